@@ -1,0 +1,31 @@
+//! The finite-element model: nodes with six degrees of freedom, 3-D beams with end offsets,
+//! six-direction spring links, supports, ties and rigid links, point masses, and assembly of
+//! the constrained stiffness and mass matrices into faer sparse matrices.
+//!
+//! Conventions: SI units; global axes x along the bridge, y transverse to the left, z up.
+//! Degrees of freedom at a node are ordered (ux, uy, uz, rx, ry, rz): translations in metres,
+//! rotations in radians, right-handed about the global axes.
+//!
+//! Supports, ties and rigid links are *eliminated* (not penalised): every nodal DOF is expanded
+//! into a linear combination of free equations by a [`DofMap`]; a fixed DOF expands to nothing.
+
+mod assembly;
+mod beam;
+mod check;
+mod dofmap;
+mod error;
+mod model;
+mod spring;
+mod statics;
+
+pub use assembly::{AssembledSystem, assemble};
+pub use beam::{BeamSection, beam_local_mass, beam_local_stiffness, beam_rotation, offset_transform};
+pub use check::{check_connectivity, check_stiffness};
+pub use dofmap::DofMap;
+pub use error::{Entity, ModelError};
+pub use model::{
+    Beam, Dof, DofSet, GroundSpring, MassKind, Model, NodeId, PointMass, RigidLink, SpringAxes,
+    SpringLink, Support, Tie,
+};
+pub use spring::spring_global_stiffness;
+pub use statics::{NodalLoad, StaticSolution, solve_static};

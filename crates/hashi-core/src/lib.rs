@@ -1,0 +1,23 @@
+//! Hashi core: the numerics and domain model of three-dimensional vehicle-bridge interaction.
+//!
+//! This crate does no file or terminal I/O. Units are SI throughout (N, m, kg, s, rad, Hz).
+//! Global axes: x along the bridge (direction of travel of lane 1), y transverse to the left,
+//! z up.
+//!
+//! Modules:
+//! - [`fem`]: nodes, elements (3-D beam, spring link), supports, constraints, assembly.
+//! - [`linalg`]: thin wrappers over faer's sparse Cholesky / LDLᵀ with probe checks.
+//! - [`eigen`]: generalized symmetric eigen-analysis (dense and shift-invert block Lanczos)
+//!   with a Sylvester inertia check.
+//! - [`modal`]: damping models (Rayleigh, modal ratios).
+//! - [`bridges`]: parametric bridge generators.
+//! - [`road`]: road-surface roughness, bumps, profiles and IRI.
+//! - [`analytical`]: closed-form reference problems shared by tests, examples and users.
+
+pub mod analytical;
+pub mod bridges;
+pub mod eigen;
+pub mod fem;
+pub mod linalg;
+pub mod modal;
+pub mod road;

@@ -1,0 +1,363 @@
+//! Thin wrappers over faer's sparse symmetric factorisations.
+//!
+//! [`SparseFactor`] factors a symmetric sparse matrix (lower triangle read) as P A Pᵀ = L Lᵀ or
+//! L D Lᵀ with an AMD ordering and faer's supernodal kernels (forced, so there is one code path
+//! for the partial solves). Every factorisation is followed by a probe solve
+//! (‖A x − b‖ / ‖b‖ < 1e-10, see `shared/notes/faer-0.24.md`); if the probe fails with parallel
+//! kernels, the factorisation is repeated sequentially, and an error is returned if it fails again.
+
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::cholesky::ldlt::factor::{LdltParams, LdltRegularization};
+use faer::linalg::cholesky::llt::factor::{LltParams, LltRegularization};
+use faer::sparse::linalg::cholesky::supernodal::{SupernodalLdltRef, SupernodalLltRef};
+use faer::sparse::linalg::cholesky::{
+    CholeskySymbolicParams, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering, factorize_symbolic_cholesky,
+};
+use faer::sparse::linalg::SupernodalThreshold;
+use faer::sparse::{SparseColMat, SparseColMatRef, Triplet};
+use faer::{Conj, Mat, MatMut, MatRef, Par, Side, Spec};
+
+/// Largest relative residual of the probe solve accepted after a factorisation.
+pub const PROBE_TOLERANCE: f64 = 1e-10;
+
+/// Failures of the sparse linear algebra.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum LinalgError {
+    /// Cholesky met a pivot that is not positive, at `index` (original numbering).
+    #[error("matrix is not positive definite: non-positive pivot at equation {index}")]
+    NonPositivePivot {
+        /// Equation (original numbering).
+        index: usize,
+    },
+    /// LDLᵀ met an exactly zero pivot at `index` (original numbering).
+    #[error("matrix is singular: zero pivot at equation {index}")]
+    ZeroPivot {
+        /// Equation (original numbering).
+        index: usize,
+    },
+    /// The probe solve after factorisation failed.
+    #[error("factorisation probe failed: relative residual {residual:e} (limit {PROBE_TOLERANCE:e})")]
+    ProbeFailed {
+        /// Relative residual of the probe solve.
+        residual: f64,
+    },
+    /// faer reported a structural failure (out of memory, index overflow).
+    #[error("sparse factorisation failed: {0}")]
+    Structure(String),
+    /// A dense eigen-decomposition did not converge.
+    #[error("dense eigen-decomposition did not converge")]
+    DenseEigen,
+}
+
+/// Which factorisation a [`SparseFactor`] holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FactorKind {
+    /// P A Pᵀ = L Lᵀ (A positive definite).
+    Cholesky,
+    /// P A Pᵀ = L D Lᵀ with unit L, no pivoting (A symmetric, possibly indefinite).
+    Ldlt,
+}
+
+/// Counts of negative, zero and positive pivots of an L D Lᵀ factorisation: by Sylvester's law
+/// of inertia, the counts of negative, zero and positive eigenvalues of A.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Inertia {
+    /// Number of negative pivots.
+    pub negative: usize,
+    /// Number of zero pivots.
+    pub zero: usize,
+    /// Number of positive pivots.
+    pub positive: usize,
+}
+
+/// A sparse symmetric factorisation with its fill-reducing permutation.
+#[derive(Debug)]
+pub struct SparseFactor {
+    symbolic: SymbolicCholesky<usize>,
+    values: Vec<f64>,
+    kind: FactorKind,
+    /// `forward[i]` is the original index of permuted row i.
+    forward: Vec<usize>,
+}
+
+impl SparseFactor {
+    /// Cholesky factorisation of a symmetric positive definite matrix (lower triangle read).
+    pub fn cholesky(matrix: SparseColMatRef<'_, usize, f64>) -> Result<SparseFactor, LinalgError> {
+        Self::factor_with_probe(matrix, FactorKind::Cholesky)
+    }
+
+    /// L D Lᵀ factorisation without pivoting of a symmetric matrix (lower triangle read).
+    pub fn ldlt(matrix: SparseColMatRef<'_, usize, f64>) -> Result<SparseFactor, LinalgError> {
+        Self::factor_with_probe(matrix, FactorKind::Ldlt)
+    }
+
+    /// L D Lᵀ factorisation without the probe check (for locating singularities only).
+    pub fn ldlt_unchecked(matrix: SparseColMatRef<'_, usize, f64>) -> Result<SparseFactor, LinalgError> {
+        Self::factor(matrix, FactorKind::Ldlt, faer::get_global_parallelism())
+    }
+
+    fn factor_with_probe(matrix: SparseColMatRef<'_, usize, f64>, kind: FactorKind) -> Result<SparseFactor, LinalgError> {
+        let parallel = faer::get_global_parallelism();
+        let factor = Self::factor(matrix, kind, parallel)?;
+        let residual = factor.probe(matrix);
+        if residual < PROBE_TOLERANCE {
+            return Ok(factor);
+        }
+        if parallel != Par::Seq {
+            let factor = Self::factor(matrix, kind, Par::Seq)?;
+            let residual = factor.probe(matrix);
+            if residual < PROBE_TOLERANCE {
+                return Ok(factor);
+            }
+            return Err(LinalgError::ProbeFailed { residual });
+        }
+        Err(LinalgError::ProbeFailed { residual })
+    }
+
+    fn factor(matrix: SparseColMatRef<'_, usize, f64>, kind: FactorKind, parallel: Par) -> Result<SparseFactor, LinalgError> {
+        let params = CholeskySymbolicParams {
+            supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
+            ..Default::default()
+        };
+        let symbolic = factorize_symbolic_cholesky(matrix.symbolic(), Side::Lower, SymmetricOrdering::Amd, params)
+            .map_err(|error| LinalgError::Structure(format!("{error:?}")))?;
+        let n = matrix.nrows();
+        let forward: Vec<usize> = match symbolic.perm() {
+            Some(perm) => perm.arrays().0.to_vec(),
+            None => (0..n).collect(),
+        };
+        let mut values = vec![0.0; symbolic.len_val()];
+        match kind {
+            FactorKind::Cholesky => {
+                let scratch = symbolic.factorize_numeric_llt_scratch::<f64>(parallel, Spec::<LltParams, f64>::default());
+                let mut buffer = MemBuffer::try_new(scratch).map_err(|error| LinalgError::Structure(format!("{error:?}")))?;
+                let result = symbolic.factorize_numeric_llt(
+                    &mut values,
+                    matrix,
+                    Side::Lower,
+                    LltRegularization::default(),
+                    parallel,
+                    MemStack::new(&mut buffer),
+                    Spec::<LltParams, f64>::default(),
+                );
+                if let Err(faer::linalg::cholesky::llt::factor::LltError::NonPositivePivot { index }) = result {
+                    return Err(LinalgError::NonPositivePivot { index: forward.get(index).copied().unwrap_or(index) });
+                }
+            }
+            FactorKind::Ldlt => {
+                let scratch = symbolic.factorize_numeric_ldlt_scratch::<f64>(parallel, Spec::<LdltParams, f64>::default());
+                let mut buffer = MemBuffer::try_new(scratch).map_err(|error| LinalgError::Structure(format!("{error:?}")))?;
+                let result = symbolic.factorize_numeric_ldlt(
+                    &mut values,
+                    matrix,
+                    Side::Lower,
+                    LdltRegularization::default(),
+                    parallel,
+                    MemStack::new(&mut buffer),
+                    Spec::<LdltParams, f64>::default(),
+                );
+                if let Err(faer::linalg::cholesky::ldlt::factor::LdltError::ZeroPivot { index }) = result {
+                    return Err(LinalgError::ZeroPivot { index: forward.get(index).copied().unwrap_or(index) });
+                }
+            }
+        }
+        Ok(SparseFactor { symbolic, values, kind, forward })
+    }
+
+    /// Relative residual of solving A x = b for a fixed b with entries in (0.5, 1.5).
+    fn probe(&self, matrix: SparseColMatRef<'_, usize, f64>) -> f64 {
+        let n = matrix.nrows();
+        let b = Mat::<f64>::from_fn(n, 1, |i, _| 1.0 + 0.5 * ((i as f64) * 0.618_033_988_75).fract() - 0.25);
+        let mut x = b.clone();
+        self.solve_in_place(x.as_mut());
+        let ax = symmetric_lower_product(matrix, x.as_ref());
+        let mut difference = 0.0;
+        let mut norm = 0.0;
+        for i in 0..n {
+            difference += (ax[(i, 0)] - b[(i, 0)]).powi(2);
+            norm += b[(i, 0)].powi(2);
+        }
+        let residual = (difference / norm).sqrt();
+        if residual.is_finite() { residual } else { f64::INFINITY }
+    }
+
+    /// Order of the matrix.
+    pub fn dimension(&self) -> usize {
+        self.forward.len()
+    }
+
+    /// The factorisation held.
+    pub fn kind(&self) -> FactorKind {
+        self.kind
+    }
+
+    /// `forward[i]` = original index of permuted row i.
+    pub fn forward_permutation(&self) -> &[usize] {
+        &self.forward
+    }
+
+    fn supernodal(&self) -> Option<&faer::sparse::linalg::cholesky::supernodal::SymbolicSupernodalCholesky<usize>> {
+        match self.symbolic.raw() {
+            SymbolicCholeskyRaw::Supernodal(supernodal) => Some(supernodal),
+            SymbolicCholeskyRaw::Simplicial(_) => None,
+        }
+    }
+
+    fn scratch(&self, columns: usize) -> MemBuffer {
+        MemBuffer::new(self.symbolic.solve_in_place_scratch::<f64>(columns, faer::get_global_parallelism()))
+    }
+
+    /// Solves A X = B in place (original numbering).
+    pub fn solve_in_place(&self, rhs: MatMut<'_, f64>) {
+        let mut buffer = self.scratch(rhs.ncols());
+        let stack = MemStack::new(&mut buffer);
+        let par = faer::get_global_parallelism();
+        match self.kind {
+            FactorKind::Cholesky => faer::sparse::linalg::cholesky::LltRef::new(&self.symbolic, &self.values)
+                .solve_in_place_with_conj(Conj::No, rhs, par, stack),
+            FactorKind::Ldlt => faer::sparse::linalg::cholesky::LdltRef::new(&self.symbolic, &self.values)
+                .solve_in_place_with_conj(Conj::No, rhs, par, stack),
+        }
+    }
+
+    /// Solves L Y = X in place, X in permuted numbering (Cholesky only; does nothing for LDLᵀ).
+    pub fn lower_solve_permuted(&self, rhs: MatMut<'_, f64>) {
+        if let (FactorKind::Cholesky, Some(supernodal)) = (self.kind, self.supernodal()) {
+            let mut buffer = self.scratch(rhs.ncols());
+            SupernodalLltRef::new(supernodal, &self.values).l_solve_with_conj(
+                Conj::No,
+                rhs,
+                faer::get_global_parallelism(),
+                MemStack::new(&mut buffer),
+            );
+        }
+    }
+
+    /// Solves Lᵀ Y = X in place, X in permuted numbering (Cholesky only; does nothing for LDLᵀ).
+    pub fn lower_transpose_solve_permuted(&self, rhs: MatMut<'_, f64>) {
+        if let (FactorKind::Cholesky, Some(supernodal)) = (self.kind, self.supernodal()) {
+            let mut buffer = self.scratch(rhs.ncols());
+            SupernodalLltRef::new(supernodal, &self.values).l_transpose_solve_with_conj(
+                Conj::No,
+                rhs,
+                faer::get_global_parallelism(),
+                MemStack::new(&mut buffer),
+            );
+        }
+    }
+
+    /// The pivots D of an L D Lᵀ factorisation, in permuted order (empty for Cholesky).
+    pub fn pivots(&self) -> Vec<f64> {
+        let Some(supernodal) = self.supernodal() else {
+            return Vec::new();
+        };
+        if self.kind != FactorKind::Ldlt {
+            return Vec::new();
+        }
+        let factor = SupernodalLdltRef::new(supernodal, &self.values);
+        let mut pivots = vec![0.0; self.dimension()];
+        for s in 0..supernodal.n_supernodes() {
+            let node = factor.supernode(s);
+            let start = node.start();
+            let block = node.val();
+            for j in 0..block.ncols() {
+                pivots[start + j] = block[(j, j)];
+            }
+        }
+        pivots
+    }
+
+    /// Sylvester inertia of the factored matrix (L D Lᵀ only; `None` for Cholesky).
+    pub fn inertia(&self) -> Option<Inertia> {
+        if self.kind != FactorKind::Ldlt {
+            return None;
+        }
+        let mut inertia = Inertia { negative: 0, zero: 0, positive: 0 };
+        for pivot in self.pivots() {
+            if pivot < 0.0 {
+                inertia.negative += 1;
+            } else if pivot == 0.0 {
+                inertia.zero += 1;
+            } else {
+                inertia.positive += 1;
+            }
+        }
+        Some(inertia)
+    }
+}
+
+/// Y = A X for a symmetric A stored as a full matrix (both triangles).
+pub fn symmetric_product(matrix: SparseColMatRef<'_, usize, f64>, x: MatRef<'_, f64>) -> Mat<f64> {
+    let mut y = Mat::<f64>::zeros(matrix.nrows(), x.ncols());
+    faer::sparse::linalg::matmul::sparse_dense_matmul(
+        y.as_mut(),
+        faer::Accum::Replace,
+        matrix,
+        x,
+        1.0,
+        faer::get_global_parallelism(),
+    );
+    y
+}
+
+/// Y = A X for a symmetric A of which only the lower triangle is read.
+fn symmetric_lower_product(matrix: SparseColMatRef<'_, usize, f64>, x: MatRef<'_, f64>) -> Mat<f64> {
+    let mut y = Mat::<f64>::zeros(matrix.nrows(), x.ncols());
+    let col_ptr = matrix.col_ptr();
+    let row_idx = matrix.row_idx();
+    let values = matrix.val();
+    for column in 0..matrix.ncols() {
+        for entry in col_ptr[column]..col_ptr[column + 1] {
+            let row = row_idx[entry];
+            if row < column {
+                continue;
+            }
+            let value = values[entry];
+            for k in 0..x.ncols() {
+                y[(row, k)] += value * x[(column, k)];
+                if row != column {
+                    y[(column, k)] += value * x[(row, k)];
+                }
+            }
+        }
+    }
+    y
+}
+
+/// a K + b M for two symmetric sparse matrices of the same order (pattern: the union).
+pub fn linear_combination(
+    a: f64,
+    first: SparseColMatRef<'_, usize, f64>,
+    b: f64,
+    second: SparseColMatRef<'_, usize, f64>,
+) -> Result<SparseColMat<usize, f64>, LinalgError> {
+    let mut triplets = Vec::with_capacity(first.compute_nnz() + second.compute_nnz());
+    for (scale, matrix) in [(a, first), (b, second)] {
+        let col_ptr = matrix.col_ptr();
+        let row_idx = matrix.row_idx();
+        let values = matrix.val();
+        for column in 0..matrix.ncols() {
+            for entry in col_ptr[column]..col_ptr[column + 1] {
+                triplets.push(Triplet::new(row_idx[entry], column, scale * values[entry]));
+            }
+        }
+    }
+    SparseColMat::try_new_from_triplets(first.nrows(), first.ncols(), &triplets)
+        .map_err(|error| LinalgError::Structure(format!("{error:?}")))
+}
+
+/// Lower-triangle entries of a symmetric sparse matrix's diagonal.
+pub fn diagonal(matrix: SparseColMatRef<'_, usize, f64>) -> Vec<f64> {
+    let mut diagonal = vec![0.0; matrix.nrows()];
+    let col_ptr = matrix.col_ptr();
+    let row_idx = matrix.row_idx();
+    let values = matrix.val();
+    for column in 0..matrix.ncols() {
+        for entry in col_ptr[column]..col_ptr[column + 1] {
+            if row_idx[entry] == column {
+                diagonal[column] += values[entry];
+            }
+        }
+    }
+    diagonal
+}

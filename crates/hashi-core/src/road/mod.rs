@@ -1,0 +1,1 @@
+//! Road surfaces (see issue 4). Under construction.
