@@ -19,7 +19,10 @@ mod spring;
 mod statics;
 
 pub use assembly::{AssembledSystem, assemble};
-pub use beam::{BeamSection, beam_local_mass, beam_local_stiffness, beam_rotation, offset_transform};
+pub use beam::{
+    BeamSection, Matrix12 as NalgebraMatrix12, beam_global_matrices, beam_local_mass, beam_local_stiffness, beam_rotation,
+    offset_transform,
+};
 pub use check::{check_connectivity, check_stiffness};
 pub use dofmap::DofMap;
 pub use error::{Entity, ModelError};

@@ -3,7 +3,7 @@
 //! [`SparseFactor`] factors a symmetric sparse matrix (lower triangle read) as P A Pᵀ = L Lᵀ or
 //! L D Lᵀ with an AMD ordering and faer's supernodal kernels (forced, so there is one code path
 //! for the partial solves). Every factorisation is followed by a probe solve
-//! (‖A x − b‖ / ‖b‖ < 1e-10, see `shared/notes/faer-0.24.md`); if the probe fails with parallel
+//! (normwise backward error ‖A x − b‖∞ / (‖A‖∞ ‖x‖∞ + ‖b‖∞) < 1e-10, see `shared/notes/faer-0.24.md`); if the probe fails with parallel
 //! kernels, the factorisation is repeated sequentially, and an error is returned if it fails again.
 
 use faer::dyn_stack::{MemBuffer, MemStack};
@@ -36,9 +36,9 @@ pub enum LinalgError {
         index: usize,
     },
     /// The probe solve after factorisation failed.
-    #[error("factorisation probe failed: relative residual {residual:e} (limit {PROBE_TOLERANCE:e})")]
+    #[error("factorisation probe failed: backward error {residual:e} (limit {PROBE_TOLERANCE:e})")]
     ProbeFailed {
-        /// Relative residual of the probe solve.
+        /// Backward error of the probe solve.
         residual: f64,
     },
     /// faer reported a structural failure (out of memory, index overflow).
@@ -164,20 +164,40 @@ impl SparseFactor {
         Ok(SparseFactor { symbolic, values, kind, forward })
     }
 
-    /// Relative residual of solving A x = b for a fixed b with entries in (0.5, 1.5).
+    /// Backward error of solving A x = b for a fixed b with entries in (0.75, 1.25).
     fn probe(&self, matrix: SparseColMatRef<'_, usize, f64>) -> f64 {
         let n = matrix.nrows();
         let b = Mat::<f64>::from_fn(n, 1, |i, _| 1.0 + 0.5 * ((i as f64) * 0.618_033_988_75).fract() - 0.25);
         let mut x = b.clone();
         self.solve_in_place(x.as_mut());
         let ax = symmetric_lower_product(matrix, x.as_ref());
-        let mut difference = 0.0;
-        let mut norm = 0.0;
-        for i in 0..n {
-            difference += (ax[(i, 0)] - b[(i, 0)]).powi(2);
-            norm += b[(i, 0)].powi(2);
+        // Normwise backward error ‖A x − b‖∞ / (‖A‖∞ ‖x‖∞ + ‖b‖∞) (Higham, *Accuracy and
+        // Stability of Numerical Algorithms*, 2nd ed., Thm 7.1): independent of conditioning.
+        let mut row_sums = vec![0.0_f64; n];
+        let col_ptr = matrix.col_ptr();
+        let row_idx = matrix.row_idx();
+        let values = matrix.val();
+        for column in 0..n {
+            for entry in col_ptr[column]..col_ptr[column + 1] {
+                let row = row_idx[entry];
+                if row >= column {
+                    row_sums[row] += values[entry].abs();
+                    if row != column {
+                        row_sums[column] += values[entry].abs();
+                    }
+                }
+            }
         }
-        let residual = (difference / norm).sqrt();
+        let matrix_norm = row_sums.iter().fold(0.0_f64, |a, b| a.max(*b));
+        let mut residual_norm = 0.0_f64;
+        let mut x_norm = 0.0_f64;
+        let mut b_norm = 0.0_f64;
+        for i in 0..n {
+            residual_norm = residual_norm.max((ax[(i, 0)] - b[(i, 0)]).abs());
+            x_norm = x_norm.max(x[(i, 0)].abs());
+            b_norm = b_norm.max(b[(i, 0)].abs());
+        }
+        let residual = residual_norm / (matrix_norm * x_norm + b_norm);
         if residual.is_finite() { residual } else { f64::INFINITY }
     }
 

@@ -1,0 +1,247 @@
+//! Measured profiles: parsing CSV text and resampling to a uniform spacing.
+//!
+//! Format: a header line `x_m, <track name>, <track name>, ...` then one line per position with
+//! x (m, strictly increasing) and one elevation per track. Fields are separated by commas and
+//! trimmed; blank lines and lines starting with `#` are skipped. Line and column numbers in
+//! errors are 1-based and count every line of the text.
+
+use super::error::{RoadError, RoadResult, require_positive};
+use super::profile::{Profile, sample_count_covering};
+
+/// The unit of the elevation columns of a CSV profile (x is always in m).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ElevationUnit {
+    /// Elevations in m.
+    Metre,
+    /// Elevations in mm (converted to m on reading).
+    Millimetre,
+}
+
+impl ElevationUnit {
+    fn to_metres(self) -> f64 {
+        match self {
+            ElevationUnit::Metre => 1.0,
+            ElevationUnit::Millimetre => 1.0e-3,
+        }
+    }
+}
+
+/// Options for reading a CSV profile.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CsvProfileOptions {
+    /// Largest allowed gap between consecutive positions, m (> 0); a larger gap is an error
+    /// naming its line.
+    pub max_gap_m: f64,
+    /// Unit of the elevation columns.
+    pub elevation_unit: ElevationUnit,
+}
+
+/// A measured profile as read: strictly increasing positions (m), possibly non-uniform, and one
+/// elevation per track and position (m).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeasuredProfile {
+    positions_m: Vec<f64>,
+    track_names: Vec<String>,
+    elevations_m: Vec<Vec<f64>>,
+}
+
+impl MeasuredProfile {
+    /// Positions x, m.
+    pub fn positions_m(&self) -> &[f64] {
+        &self.positions_m
+    }
+
+    /// Track names from the header.
+    pub fn track_names(&self) -> &[String] {
+        &self.track_names
+    }
+
+    /// Elevations of track `track` (0-based, header order), m.
+    pub fn track(&self, track: usize) -> RoadResult<&[f64]> {
+        self.elevations_m
+            .get(track)
+            .map(Vec::as_slice)
+            .ok_or(RoadError::TrackOutOfRange {
+                track,
+                track_count: self.elevations_m.len(),
+            })
+    }
+
+    /// Resamples every track to a uniform spacing (m, > 0) by linear interpolation, from the
+    /// first position to the last position (the last sample at or before it).
+    pub fn resample(&self, spacing_m: f64) -> RoadResult<Profile> {
+        require_positive("spacing_m", spacing_m)?;
+        let (Some(&first), Some(&last)) = (self.positions_m.first(), self.positions_m.last())
+        else {
+            return Err(RoadError::NotEnoughData { data_lines: 0 });
+        };
+        // Samples covering [first, last], minus the last one if it overshoots.
+        let mut count = sample_count_covering(first, last, spacing_m)?;
+        if first + (count - 1) as f64 * spacing_m > last + 1e-9 * spacing_m {
+            count -= 1;
+        }
+        if count < 2 {
+            return Err(RoadError::TooFewSamples {
+                what: "resampled profile (spacing longer than the profile)",
+                samples: count,
+                required: 2,
+            });
+        }
+        let mut tracks = vec![Vec::with_capacity(count); self.elevations_m.len()];
+        let mut segment = 0;
+        for i in 0..count {
+            let x = (first + i as f64 * spacing_m).min(last);
+            while segment + 2 < self.positions_m.len() && self.positions_m[segment + 1] < x {
+                segment += 1;
+            }
+            let x0 = self.positions_m[segment];
+            let x1 = self.positions_m[segment + 1];
+            let t = ((x - x0) / (x1 - x0)).clamp(0.0, 1.0);
+            for (output, input) in tracks.iter_mut().zip(&self.elevations_m) {
+                output.push(input[segment] + t * (input[segment + 1] - input[segment]));
+            }
+        }
+        Profile::new(first, spacing_m, self.track_names.clone(), tracks)
+    }
+}
+
+/// Parses a measured profile from CSV text (see the module documentation for the format).
+///
+/// Errors name the line (and column): [`RoadError::MissingHeader`],
+/// [`RoadError::InvalidHeader`], [`RoadError::WrongFieldCount`], [`RoadError::InvalidNumber`],
+/// [`RoadError::NonFiniteValue`], [`RoadError::NonMonotonicX`], [`RoadError::GapTooLarge`],
+/// [`RoadError::NotEnoughData`].
+pub fn parse_profile_csv(text: &str, options: &CsvProfileOptions) -> RoadResult<MeasuredProfile> {
+    require_positive("max_gap_m", options.max_gap_m)?;
+    let scale = options.elevation_unit.to_metres();
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .map(|(index, line)| (index + 1, line.trim()))
+        .filter(|(_, line)| !line.is_empty() && !line.starts_with('#'));
+
+    let Some((header_line, header)) = lines.next() else {
+        return Err(RoadError::MissingHeader);
+    };
+    let names: Vec<&str> = header.split(',').map(str::trim).collect();
+    if !names
+        .first()
+        .is_some_and(|first| first.eq_ignore_ascii_case("x_m"))
+    {
+        return Err(RoadError::InvalidHeader {
+            line: header_line,
+            reason: format!(
+                "first column must be `x_m`, found `{}`",
+                names.first().copied().unwrap_or_default()
+            ),
+        });
+    }
+    if names.len() < 2 {
+        return Err(RoadError::InvalidHeader {
+            line: header_line,
+            reason: "no track columns after `x_m`".to_string(),
+        });
+    }
+    for (index, name) in names.iter().enumerate().skip(1) {
+        if name.is_empty() {
+            return Err(RoadError::InvalidHeader {
+                line: header_line,
+                reason: format!("column {} has an empty name", index + 1),
+            });
+        }
+        if names[1..index].contains(name) {
+            return Err(RoadError::InvalidHeader {
+                line: header_line,
+                reason: format!("track name `{name}` appears twice"),
+            });
+        }
+    }
+    let track_count = names.len() - 1;
+    let mut positions_m: Vec<f64> = Vec::new();
+    let mut elevations_m = vec![Vec::new(); track_count];
+
+    for (line, content) in lines {
+        let fields: Vec<&str> = content.split(',').map(str::trim).collect();
+        if fields.len() != names.len() {
+            return Err(RoadError::WrongFieldCount {
+                line,
+                expected: names.len(),
+                found: fields.len(),
+            });
+        }
+        let mut values = Vec::with_capacity(fields.len());
+        for (index, field) in fields.iter().enumerate() {
+            let value: f64 = field.parse().map_err(|_| RoadError::InvalidNumber {
+                line,
+                column: index + 1,
+                text: (*field).to_string(),
+            })?;
+            if !value.is_finite() {
+                return Err(RoadError::NonFiniteValue {
+                    line,
+                    column: index + 1,
+                    text: (*field).to_string(),
+                });
+            }
+            values.push(value);
+        }
+        let x_m = values[0];
+        if let Some(&previous_x_m) = positions_m.last() {
+            if x_m <= previous_x_m {
+                return Err(RoadError::NonMonotonicX {
+                    line,
+                    x_m,
+                    previous_x_m,
+                });
+            }
+            let gap_m = x_m - previous_x_m;
+            if gap_m > options.max_gap_m {
+                return Err(RoadError::GapTooLarge {
+                    line,
+                    x_m,
+                    gap_m,
+                    max_gap_m: options.max_gap_m,
+                });
+            }
+        }
+        positions_m.push(x_m);
+        for (track, value) in elevations_m.iter_mut().zip(&values[1..]) {
+            track.push(value * scale);
+        }
+    }
+    if positions_m.len() < 2 {
+        return Err(RoadError::NotEnoughData {
+            data_lines: positions_m.len(),
+        });
+    }
+    Ok(MeasuredProfile {
+        positions_m,
+        track_names: names[1..].iter().map(|name| name.to_string()).collect(),
+        elevations_m,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+
+    #[test]
+    fn resampling_is_linear() {
+        let text = "x_m, left, right\n0, 0, 1\n0.3, 3, 1\n1.0, 10, -6\n";
+        let options = CsvProfileOptions {
+            max_gap_m: 1.0,
+            elevation_unit: ElevationUnit::Millimetre,
+        };
+        let measured = parse_profile_csv(text, &options).unwrap();
+        let profile = measured.resample(0.25).unwrap();
+        assert_eq!(profile.sample_count(), 5);
+        let left = profile.track(0).unwrap();
+        for (i, value) in left.iter().enumerate() {
+            assert!((value - 0.01 * 0.25 * i as f64).abs() < 1e-15);
+        }
+        let right = profile.track(1).unwrap();
+        assert!((right[1] - 0.001).abs() < 1e-15);
+        assert!((right[4] + 0.006).abs() < 1e-15);
+    }
+}

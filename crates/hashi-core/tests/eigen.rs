@@ -1,0 +1,122 @@
+//! Tests of the eigen-solvers: residuals, M-orthonormality, Lanczos against dense, the
+//! Sylvester count, repeated eigenvalues, massless DOFs, and spring-supported rigid modes.
+#![allow(clippy::unwrap_used)]
+
+mod common;
+
+use common::relative;
+use hashi_core::bridges::BeamSupport;
+use hashi_core::eigen::{EigenMethod, EigenOptions, ModeSelection, count_below, solve_eigen};
+use hashi_core::fem::{AssembledSystem, MassKind, assemble};
+
+fn system(spans: Vec<f64>, elements: usize, supports: Vec<BeamSupport>, mass: MassKind) -> AssembledSystem {
+    assemble(&common::beam_bridge(spans, elements, supports, mass).build().unwrap().model).unwrap()
+}
+
+fn options(selection: ModeSelection, method: EigenMethod) -> EigenOptions {
+    EigenOptions { selection, method, ..Default::default() }
+}
+
+/// Goal: on the same model (two spans, 60 elements each, 718 equations), 40 Lanczos modes
+/// equal the dense ones; residuals and M-orthonormality are small; the Sylvester count at the
+/// shift above the 40th mode is 40.
+/// Tolerance: eigenvalues 1e-10 relative (Lanczos tolerance 1e-10 on θ gives ~1e-10 on λ);
+/// residual 1e-7 and orthonormality 1e-10 (relative residual ‖Kφ−λMφ‖/‖Kφ‖ scales with the
+/// condition of K, ~1e10 here, times the Ritz tolerance).
+#[test]
+fn lanczos_matches_dense_with_residual_orthonormality_and_sturm_count() {
+    let system = system(vec![25.0, 35.0], 60, vec![BeamSupport::Pin, BeamSupport::Roller, BeamSupport::Roller], MassKind::Consistent);
+    let dense = solve_eigen(system.stiffness.as_ref(), system.mass.as_ref(), &options(ModeSelection::Lowest(40), EigenMethod::Dense)).unwrap();
+    let lanczos =
+        solve_eigen(system.stiffness.as_ref(), system.mass.as_ref(), &options(ModeSelection::Lowest(40), EigenMethod::Lanczos)).unwrap();
+    for (a, b) in dense.eigenvalues.iter().zip(&lanczos.eigenvalues) {
+        assert!(relative(*b, *a) < 1e-10, "{a} vs {b}");
+    }
+    for solution in [&dense, &lanczos] {
+        assert!(solution.report.max_relative_residual < 1e-7, "{:?}", solution.report);
+        assert!(solution.report.max_orthonormality_error < 1e-10, "{:?}", solution.report);
+        assert_eq!(solution.report.sturm.count_below, 40);
+        assert_eq!(solution.report.sturm.computed_below, 40);
+        assert!(solution.report.sturm.shift > solution.eigenvalues[39]);
+    }
+    // The inertia count itself: 0 below a negative shift, 40 between modes 40 and 41.
+    assert_eq!(count_below(system.stiffness.as_ref(), system.mass.as_ref(), -1.0).unwrap(), 0);
+    let between = 0.5 * (dense.eigenvalues[39] + lanczos.report.sturm.shift.max(dense.eigenvalues[39]) );
+    assert_eq!(count_below(system.stiffness.as_ref(), system.mass.as_ref(), between).unwrap(), 40);
+}
+
+/// Goal: "all modes up to F Hz" returns exactly the modes below F, the same as the lowest N.
+#[test]
+fn up_to_frequency_returns_exactly_the_modes_below_the_cut() {
+    let system = system(vec![30.0], 80, vec![BeamSupport::Pin, BeamSupport::Roller], MassKind::Consistent);
+    let up_to = solve_eigen(
+        system.stiffness.as_ref(),
+        system.mass.as_ref(),
+        &options(ModeSelection::UpToFrequency(50.0), EigenMethod::Lanczos),
+    )
+    .unwrap();
+    let frequencies = up_to.frequencies_hz();
+    assert!(frequencies.iter().all(|f| *f < 50.0));
+    let lowest = solve_eigen(
+        system.stiffness.as_ref(),
+        system.mass.as_ref(),
+        &options(ModeSelection::Lowest(up_to.count() + 1), EigenMethod::Dense),
+    )
+    .unwrap();
+    assert!(lowest.frequencies_hz()[up_to.count()] >= 50.0);
+    assert_eq!(up_to.report.sturm.count_below, up_to.count());
+}
+
+/// Goal: a repeated eigenvalue (a square section, I_y = I_z, pinned in both planes) appears
+/// twice with two M-orthogonal shapes, in both solvers, including a pair that straddles the
+/// requested count (the Sturm shift must then sit above the pair).
+/// Tolerance: the pair agrees to 1e-9 relative (round-off), orthonormality 1e-10.
+#[test]
+fn repeated_eigenvalues_of_a_symmetric_section_are_both_found() {
+    let mut bridge = common::beam_bridge(vec![20.0], 60, vec![BeamSupport::Pin, BeamSupport::Roller], MassKind::Consistent);
+    bridge.section.second_moment_z = bridge.section.second_moment_y;
+    let system = assemble(&bridge.build().unwrap().model).unwrap();
+    for method in [EigenMethod::Dense, EigenMethod::Lanczos] {
+        for count in [4, 5] {
+            let solution = solve_eigen(system.stiffness.as_ref(), system.mass.as_ref(), &options(ModeSelection::Lowest(count), method)).unwrap();
+            let f = solution.frequencies_hz();
+            assert!(relative(f[1], f[0]) < 1e-9, "{method:?}: {f:?}");
+            assert!(relative(f[3], f[2]) < 1e-9, "{method:?}: {f:?}");
+            assert!(solution.report.max_orthonormality_error < 1e-10);
+        }
+    }
+}
+
+/// Goal: lumped mass without bending rotary inertia (a singular M) is handled: the massless
+/// directions are discarded, and the frequencies agree with the consistent-mass ones within
+/// the lumped discretisation error (0.1 % at 100 elements for the first mode).
+#[test]
+fn lumped_mass_with_massless_rotations_gives_finite_modes_only() {
+    let lumped = system(vec![30.0], 100, vec![BeamSupport::Pin, BeamSupport::Roller], MassKind::Lumped);
+    let consistent = system(vec![30.0], 100, vec![BeamSupport::Pin, BeamSupport::Roller], MassKind::Consistent);
+    for method in [EigenMethod::Dense, EigenMethod::Lanczos] {
+        let a = solve_eigen(lumped.stiffness.as_ref(), lumped.mass.as_ref(), &options(ModeSelection::Lowest(6), method)).unwrap();
+        let b = solve_eigen(consistent.stiffness.as_ref(), consistent.mass.as_ref(), &options(ModeSelection::Lowest(6), method)).unwrap();
+        assert!(relative(a.frequencies_hz()[0], b.frequencies_hz()[0]) < 1e-3);
+        assert!(a.report.max_orthonormality_error < 1e-10);
+    }
+}
+
+/// Goal: a beam on elastomeric bearings (six springs to ground at each end) has its soft
+/// rigid-body modes on the springs as the lowest modes; both solvers agree and the Sylvester
+/// count holds. Parameters: 20 m beam, bearing springs 4.5e5 N/m horizontal, 1.5e9 N/m
+/// vertical (the order of the source's Table 5-2), rotational springs 1e3 N m/rad.
+#[test]
+fn spring_supported_rigid_modes_are_found_by_both_solvers() {
+    let springs = BeamSupport::Elastomeric { stiffness: [4.5e5, 6.4e5, 1.5e9, 1e3, 1e3, 1e3] };
+    let system = system(vec![20.0], 40, vec![springs, springs], MassKind::Consistent);
+    let dense = solve_eigen(system.stiffness.as_ref(), system.mass.as_ref(), &options(ModeSelection::Lowest(8), EigenMethod::Dense)).unwrap();
+    let lanczos = solve_eigen(system.stiffness.as_ref(), system.mass.as_ref(), &options(ModeSelection::Lowest(8), EigenMethod::Lanczos)).unwrap();
+    // Longitudinal sliding on two springs: ω² = 2 k_x / (m L) for a rigid beam; the beam's
+    // axial flexibility lowers it by a relative amount of order k_x L / (12 E A) ≈ 3.6e-5.
+    let sliding = (2.0 * 4.5e5_f64 / (800.0 * 20.0)).sqrt() / (2.0 * std::f64::consts::PI);
+    assert!(dense.frequencies_hz().iter().any(|f| relative(*f, sliding) < 1e-4), "{:?} vs {sliding}", dense.frequencies_hz());
+    for (a, b) in dense.eigenvalues.iter().zip(&lanczos.eigenvalues) {
+        assert!(relative(*b, *a) < 1e-9);
+    }
+}

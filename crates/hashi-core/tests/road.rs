@@ -1,0 +1,2 @@
+//! Verification tests of the road module.
+#![allow(clippy::unwrap_used)]
