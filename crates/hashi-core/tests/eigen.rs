@@ -106,6 +106,10 @@ fn lumped_mass_with_massless_rotations_gives_finite_modes_only() {
 /// rigid-body modes on the springs as the lowest modes; both solvers agree and the Sylvester
 /// count holds. Parameters: 20 m beam, bearing springs 4.5e5 N/m horizontal, 1.5e9 N/m
 /// vertical (the order of the source's Table 5-2), rotational springs 1e3 N m/rad.
+/// Tolerance: eigenvalues agree to 1e-8 relative. Springs of 1e3 N m/rad next to 1.5e9 N/m
+/// make K − σM badly conditioned (~1e14); the backward error of either factorisation,
+/// eps ‖A‖, then moves eigenvalues by up to ~eps × condition × θ/θ_max (measured 1.1e-9 at the
+/// third mode), so 1e-9 would test round-off, not the solvers.
 #[test]
 fn spring_supported_rigid_modes_are_found_by_both_solvers() {
     let springs = BeamSupport::Elastomeric { stiffness: [4.5e5, 6.4e5, 1.5e9, 1e3, 1e3, 1e3] };
@@ -117,6 +121,6 @@ fn spring_supported_rigid_modes_are_found_by_both_solvers() {
     let sliding = (2.0 * 4.5e5_f64 / (800.0 * 20.0)).sqrt() / (2.0 * std::f64::consts::PI);
     assert!(dense.frequencies_hz().iter().any(|f| relative(*f, sliding) < 1e-4), "{:?} vs {sliding}", dense.frequencies_hz());
     for (a, b) in dense.eigenvalues.iter().zip(&lanczos.eigenvalues) {
-        assert!(relative(*b, *a) < 1e-9);
+        assert!(relative(*b, *a) < 1e-8, "{a} vs {b}: {:?} {:?}", dense.report, lanczos.report);
     }
 }

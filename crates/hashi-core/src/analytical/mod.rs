@@ -60,6 +60,28 @@ pub fn two_span_continuous_beta_l(n: usize) -> f64 {
     if n % 2 == 1 { simply_supported_beta_l(k) } else { clamped_pinned_beta_l(k) }
 }
 
+/// Discrete frequency (Hz) of mode `n` of a simply supported beam meshed with `elements` equal
+/// cubic Hermite elements and lumped translational mass (no rotary inertia). Condensing the
+/// massless rotations turns the nodal deflections into a cubic spline; with nodal moments
+/// M_{j−1} + 4 M_j + M_{j+1} = 6 EI (w_{j−1} − 2 w_j + w_{j+1}) / h² and the sine modes
+/// w_j = sin(j θ), θ = n π h / L, the dispersion relation is
+/// ω² = 12 EI (1 − cos θ)² / (m h⁴ (2 + cos θ)) = (EI/m) k⁴ (1 + O(θ⁴)) — a fourth-order
+/// (superconvergent) approximation on uniform meshes (derived here; compare Strang & Fix,
+/// *An Analysis of the Finite Element Method*, 1973, §6.3, on mass lumping).
+pub fn hermite_lumped_simply_supported_frequency_hz(
+    n: usize,
+    length: f64,
+    elements: usize,
+    flexural_rigidity: f64,
+    mass_per_length: f64,
+) -> f64 {
+    let h = length / elements as f64;
+    let theta = n as f64 * PI * h / length;
+    let omega_squared =
+        12.0 * flexural_rigidity * (1.0 - theta.cos()).powi(2) / (mass_per_length * h.powi(4) * (2.0 + theta.cos()));
+    omega_squared.sqrt() / (2.0 * PI)
+}
+
 /// Natural frequency (Hz) of torsional mode `n` of a shaft with both ends restrained against
 /// twist: f = n / (2 L) √(G J / I_m), I_m the rotary inertia per length (kg m²/m)
 /// (Blevins 1979, Table 8-19).

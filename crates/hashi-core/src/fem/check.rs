@@ -79,6 +79,13 @@ pub fn check_connectivity(model: &Model) -> Result<(), ModelError> {
 /// diagonal stiffness) with the node and DOF at fault.
 pub fn check_stiffness(system: &AssembledSystem) -> Result<(), ModelError> {
     let owner = |equation: usize| system.dofs.owner(equation);
+    // DOFs that nothing stiffens at all (a zero diagonal) are reported together.
+    let diagonal = diagonal(system.stiffness.as_ref());
+    let unstiffened: Vec<usize> = (0..diagonal.len()).filter(|i| !(diagonal[*i] > 0.0)).collect();
+    if let Some(first) = unstiffened.first() {
+        let (node, dof) = owner(*first);
+        return Err(ModelError::Mechanism { node, dof, pivot_ratio: 0.0, singular_count: unstiffened.len() });
+    }
     let factor = match SparseFactor::ldlt(system.stiffness.as_ref()) {
         Ok(factor) => factor,
         Err(LinalgError::ZeroPivot { index }) => {
