@@ -1,1 +1,34 @@
-fn main(){}
+//! `hashi`: the command-line program. A thin layer: arguments are parsed, validated into typed
+//! values by `hashi-io`, computed by `hashi-core`, and written by `hashi-io`.
+
+mod modes;
+
+use clap::{Parser, Subcommand};
+
+/// Hashi: three-dimensional vehicle-bridge interaction.
+#[derive(Parser, Debug)]
+#[command(name = "hashi", version, about)]
+struct Arguments {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Natural modes of a bridge model: frequencies, labels, damping and solver checks.
+    Modes(modes::ModesArguments),
+}
+
+fn main() -> std::process::ExitCode {
+    let arguments = Arguments::parse();
+    let result = match arguments.command {
+        Command::Modes(arguments) => modes::run(&arguments),
+    };
+    match result {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(error) => {
+            eprintln!("error: {error:#}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}

@@ -1,1 +1,11 @@
-//! x
+//! Hashi input and output: TOML model files parsed and validated into `hashi-core` types, with
+//! errors that name the file, line and field; and writers (Matrix Market, JSON) that write
+//! atomically (to a temporary name, then renamed).
+
+pub mod error;
+pub mod locate;
+pub mod model_file;
+pub mod writers;
+
+pub use error::InputError;
+pub use model_file::{DampingInput, ModelFile, ModesInput, load_model_file, parse_model_file};

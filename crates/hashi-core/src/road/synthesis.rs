@@ -12,8 +12,8 @@
 //! literally with its S taken as two-sided, pass alpha multiplied by 2.
 //!
 //! Randomness: a `ChaCha8Rng::seed_from_u64(seed)` with `set_stream(stream)`. Draw order: for
-//! every component of the left track (ascending frequency) the amplitude (Gaussian amplitudes
-//! only) then the phase; then the same for the right track's independent part (not drawn for
+//! every component of the left track (ascending frequency) the amplitude (a standard normal or
+//! a uniform, not drawn for deterministic amplitudes) then the phase (a uniform); then the same for the right track's independent part (not drawn for
 //! identical tracks).
 
 use std::f64::consts::PI;
@@ -81,12 +81,16 @@ impl FrequencyBand {
 }
 
 /// How the amplitudes A_k of the components are drawn (the phases are always uniform on
-/// [0, 2 pi)).
+/// [0, 2 pi)). All three give E[A_k^2] = 2 P_k, hence the same expected variance.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Amplitudes {
-    /// Gaussian amplitudes, zero mean, variance 2 P_k: the source's eq. 4.2. Each profile is a
-    /// Gaussian process sample; its spatial variance scatters around the target.
-    Gaussian,
+    /// The source's eq. 4.2 literally: A_k Gaussian with zero mean and variance 2 P_k, with an
+    /// independent uniform phase. (|A_k| is then half-normal, so the profile is close to, but
+    /// not exactly, a Gaussian process.)
+    GaussianWithRandomPhase,
+    /// Rayleigh amplitudes with E[A_k^2] = 2 P_k and uniform phases, i.e. independent Gaussian
+    /// cosine and sine coefficients of variance P_k: an exactly Gaussian process.
+    Rayleigh,
     /// Deterministic amplitudes A_k = sqrt(2 P_k) (random phases only): every single profile
     /// has the target spectrum (up to leakage) and nearly the target variance.
     Deterministic,
@@ -280,9 +284,14 @@ fn draw_amplitudes(
         .map(|&variance| {
             let scale = (2.0 * variance).sqrt();
             let amplitude = match amplitudes {
-                Amplitudes::Gaussian => {
+                Amplitudes::GaussianWithRandomPhase => {
                     let standard: f64 = rng.sample(StandardNormal);
                     scale * standard
+                }
+                Amplitudes::Rayleigh => {
+                    // Inverse CDF of the Rayleigh law with E[A^2] = scale^2; 1 - u is in (0, 1].
+                    let uniform: f64 = rng.random::<f64>();
+                    scale * (-(1.0 - uniform).ln()).sqrt()
                 }
                 Amplitudes::Deterministic => scale,
             };
@@ -536,7 +545,7 @@ mod tests {
     fn rejects_bad_input() {
         let mut p = parameters(SynthesisMethod::SumOfSinusoids {
             components: 10,
-            amplitudes: Amplitudes::Gaussian,
+            amplitudes: Amplitudes::GaussianWithRandomPhase,
         });
         p.spacing_m = 0.5;
         assert!(matches!(

@@ -1,0 +1,123 @@
+//! `hashi modes FILE [--count N | --up-to HZ] [--json] [--export-matrices DIR]`.
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result, bail};
+use hashi_core::eigen::{EigenMethod, EigenOptions, MethodUsed, ModeSelection, solve_eigen};
+use hashi_core::fem::{assemble, check_connectivity, check_stiffness};
+use hashi_core::modal::label_mode;
+use hashi_io::model_file::load_model_file;
+use hashi_io::writers::write_matrix_market;
+
+/// Arguments of `hashi modes`.
+#[derive(clap::Args, Debug)]
+pub struct ModesArguments {
+    /// The model file (TOML).
+    file: PathBuf,
+    /// Compute the lowest N modes (overrides the file's `[modes]`).
+    #[arg(long, conflicts_with = "up_to")]
+    count: Option<usize>,
+    /// Compute all modes below this frequency in Hz (overrides the file's `[modes]`).
+    #[arg(long = "up-to", value_name = "HZ")]
+    up_to: Option<f64>,
+    /// Eigen method: automatic, dense or lanczos (overrides the file).
+    #[arg(long, value_parser = ["automatic", "dense", "lanczos"])]
+    method: Option<String>,
+    /// Print one JSON object on standard output instead of a table.
+    #[arg(long)]
+    json: bool,
+    /// Also write the constrained stiffness and mass as DIR/K.mtx and DIR/M.mtx (Matrix Market).
+    #[arg(long, value_name = "DIR")]
+    export_matrices: Option<PathBuf>,
+}
+
+/// Runs `hashi modes`.
+pub fn run(arguments: &ModesArguments) -> Result<()> {
+    let model = load_model_file(&arguments.file)?;
+    let selection = match (arguments.count, arguments.up_to) {
+        (Some(0), _) => bail!("--count must be at least 1"),
+        (Some(count), _) => ModeSelection::Lowest(count),
+        (None, Some(frequency)) if !(frequency.is_finite() && frequency > 0.0) => bail!("--up-to must be a positive frequency in Hz"),
+        (None, Some(frequency)) => ModeSelection::UpToFrequency(frequency),
+        (None, None) => model.selection.unwrap_or(ModeSelection::Lowest(10)),
+    };
+    let method = match arguments.method.as_deref() {
+        Some("dense") => EigenMethod::Dense,
+        Some("lanczos") => EigenMethod::Lanczos,
+        Some(_) => EigenMethod::Automatic,
+        None => model.method,
+    };
+    let file = arguments.file.display();
+    check_connectivity(&model.bridge.model).with_context(|| format!("{file}: the generated model"))?;
+    let system = assemble(&model.bridge.model).with_context(|| format!("{file}: the generated model"))?;
+    if let Some(directory) = &arguments.export_matrices {
+        std::fs::create_dir_all(directory).with_context(|| format!("cannot create {}", directory.display()))?;
+        let comment = format!("Hashi {}: {} ({} equations)", env!("CARGO_PKG_VERSION"), model.title, system.dofs.equation_count());
+        write_matrix_market(&directory.join("K.mtx"), system.stiffness.as_ref(), &format!("stiffness (N/m, N, N m) of {comment}"))?;
+        write_matrix_market(&directory.join("M.mtx"), system.mass.as_ref(), &format!("mass (kg, kg m, kg m^2) of {comment}"))?;
+    }
+    check_stiffness(&system).with_context(|| format!("{file}: the generated model"))?;
+    let options = EigenOptions { selection, method, ..Default::default() };
+    let solution = solve_eigen(system.stiffness.as_ref(), system.mass.as_ref(), &options)?;
+    let frequencies = solution.frequencies_hz();
+    let labels: Vec<String> = (0..solution.count())
+        .map(|mode| {
+            let shape: Vec<f64> = (0..solution.shapes.nrows()).map(|row| solution.shapes[(row, mode)]).collect();
+            label_mode(&system, &shape).to_string()
+        })
+        .collect();
+    let damping = match &model.damping {
+        Some(damping) => Some(damping.ratios(&solution.circular_frequencies()).with_context(|| format!("{file}: [damping]"))?),
+        None => None,
+    };
+    let report = &solution.report;
+    let method_name = match report.method {
+        MethodUsed::Dense => "dense",
+        MethodUsed::Lanczos => "lanczos",
+    };
+    if arguments.json {
+        let mut object = serde_json::json!({
+            "title": model.title,
+            "equations": system.dofs.equation_count(),
+            "count": solution.count(),
+            "frequencies_hz": frequencies,
+            "mode_labels": labels,
+            "max_relative_residual": report.max_relative_residual,
+            "max_orthonormality_error": report.max_orthonormality_error,
+            "method": method_name,
+            "sturm_check": {
+                "shift_rad2_per_s2": report.sturm.shift,
+                "eigenvalues_below_shift": report.sturm.count_below,
+                "computed_below_shift": report.sturm.computed_below,
+            },
+        });
+        if let Some(ratios) = &damping {
+            object["damping_ratios"] = serde_json::json!(ratios);
+        }
+        println!("{}", serde_json::to_string_pretty(&object)?);
+        return Ok(());
+    }
+    println!("{}", if model.title.is_empty() { arguments.file.display().to_string() } else { model.title.clone() });
+    println!("{} equations, {} modes ({method_name})", system.dofs.equation_count(), solution.count());
+    println!();
+    match &damping {
+        Some(_) => println!("{:>5}  {:>12}  {:>9}  {}", "mode", "frequency Hz", "damping", "motion"),
+        None => println!("{:>5}  {:>12}  {}", "mode", "frequency Hz", "motion"),
+    }
+    for mode in 0..solution.count() {
+        match &damping {
+            Some(ratios) => println!("{:>5}  {:>12.4}  {:>8.3}%  {}", mode + 1, frequencies[mode], 100.0 * ratios[mode], labels[mode]),
+            None => println!("{:>5}  {:>12.4}  {}", mode + 1, frequencies[mode], labels[mode]),
+        }
+    }
+    println!();
+    println!("largest relative residual |K phi - lambda M phi| / |K phi|: {:.2e}", report.max_relative_residual);
+    println!("largest M-orthonormality error: {:.2e}", report.max_orthonormality_error);
+    println!(
+        "Sylvester check: {} eigenvalues below {:.4} Hz, {} computed",
+        report.sturm.count_below,
+        report.sturm.shift.max(0.0).sqrt() / (2.0 * std::f64::consts::PI),
+        report.sturm.computed_below
+    );
+    Ok(())
+}

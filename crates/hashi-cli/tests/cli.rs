@@ -1,0 +1,83 @@
+//! End-to-end tests of the `hashi` binary on the shipped examples and on bad input.
+#![allow(clippy::unwrap_used)]
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn repository_root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn hashi(arguments: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_hashi")).args(arguments).current_dir(repository_root()).output().unwrap()
+}
+
+/// Kim (2003), Table 4-1: the chapter-4 girder as a beam; the first vertical bending frequency
+/// is the source's analysed 2.32 Hz within 1 % (the acceptance figure), and the first
+/// torsion frequency is the calibrated 3.56 Hz.
+#[test]
+fn kim2003_ch4_girder_beam_example_gives_the_source_frequencies() {
+    let output = hashi(&["modes", "examples/kim2003-ch4-girder-beam.toml", "--json"]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    let frequencies: Vec<f64> = json["frequencies_hz"].as_array().unwrap().iter().map(|f| f.as_f64().unwrap()).collect();
+    let labels: Vec<&str> = json["mode_labels"].as_array().unwrap().iter().map(|l| l.as_str().unwrap()).collect();
+    assert_eq!(json["count"].as_u64().unwrap() as usize, frequencies.len());
+    assert_eq!(labels[0], "vertical bending");
+    assert!((frequencies[0] - 2.32).abs() / 2.32 < 0.01, "{frequencies:?}");
+    let torsion = labels.iter().position(|l| *l == "torsion").unwrap();
+    assert!((frequencies[torsion] - 3.56).abs() / 3.56 < 0.01, "{frequencies:?}");
+    assert!(json["max_relative_residual"].as_f64().unwrap() < 1e-8);
+    // Rayleigh damping from modes 1 and 2 with h2 = h1 = 0.0253.
+    let damping = json["damping_ratios"].as_array().unwrap();
+    assert!((damping[0].as_f64().unwrap() - 0.0253).abs() < 1e-12);
+    assert!((damping[1].as_f64().unwrap() - 0.0253).abs() < 1e-12);
+}
+
+#[test]
+fn up_to_and_export_matrices_write_matrix_market_files() {
+    let directory = std::env::temp_dir().join(format!("hashi-cli-test-{}", std::process::id()));
+    let output = hashi(&[
+        "modes",
+        "examples/kim2003-ch4-girder-beam.toml",
+        "--up-to",
+        "5",
+        "--json",
+        "--export-matrices",
+        directory.to_str().unwrap(),
+    ]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    assert!(json["frequencies_hz"].as_array().unwrap().iter().all(|f| f.as_f64().unwrap() < 5.0));
+    let stiffness = std::fs::read_to_string(directory.join("K.mtx")).unwrap();
+    assert!(stiffness.starts_with("%%MatrixMarket matrix coordinate real symmetric"));
+    assert!(directory.join("M.mtx").exists());
+    std::fs::remove_dir_all(directory).unwrap();
+}
+
+#[test]
+fn bad_input_names_file_line_and_field() {
+    let example = std::fs::read_to_string(repository_root().join("examples/kim2003-ch4-girder-beam.toml")).unwrap();
+    let directory = std::env::temp_dir().join(format!("hashi-cli-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&directory).unwrap();
+    let cases = [
+        ("spans_m = [40.4]", "spans_m = [40.4, -3.0]", "field `bridge.continuous_beam.spans_m[1]`"),
+        ("area_m2 = 0.142", "area_m2 = -0.142", "field `bridge.continuous_beam.section.area_m2`"),
+        ("kind = \"roller\"", "kind = \"rolle\"", "unknown variant `rolle`"),
+        ("count = 8", "count = 8\nup_to_hz = 3.0", "field `modes`"),
+    ];
+    for (index, (from, to, expected)) in cases.iter().enumerate() {
+        let path = directory.join(format!("bad{index}.toml"));
+        std::fs::write(&path, example.replace(from, to)).unwrap();
+        let output = hashi(&["modes", path.to_str().unwrap()]);
+        assert!(!output.status.success());
+        let message = String::from_utf8_lossy(&output.stderr);
+        let line_pattern = format!("bad{index}.toml:");
+        assert!(message.contains(&line_pattern), "{message}");
+        let after = &message[message.find(&line_pattern).unwrap() + line_pattern.len()..];
+        assert!(after.chars().next().unwrap().is_ascii_digit(), "no line number in {message}");
+        assert!(message.contains(expected), "{message}");
+        assert!(!message.contains("panicked"), "{message}");
+    }
+    std::fs::remove_dir_all(directory).unwrap();
+}

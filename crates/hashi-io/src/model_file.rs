@@ -1,0 +1,354 @@
+//! The bridge model file (TOML): a bridge generator, the modes to compute and the damping.
+//!
+//! ```toml
+//! title = "Simply supported girder"
+//!
+//! [bridge.continuous_beam]
+//! spans_m = [40.4]
+//! elements_per_span = 40
+//! mass = "consistent"                 # or "lumped"
+//! supports = [{ kind = "pin" }, { kind = "roller" }]
+//! # elastomeric: { kind = "elastomeric", translational_n_per_m = [kx, ky, kz],
+//! #                rotational_nm_per_rad = [krx, kry, krz] }
+//!
+//! [bridge.continuous_beam.section]
+//! youngs_modulus_pa = 2.06e11
+//! shear_modulus_pa = 7.92e10
+//! area_m2 = 0.142
+//! second_moment_vertical_m4 = 0.212   # I_y: bending in the vertical plane
+//! second_moment_lateral_m4 = 2.0      # I_z: bending in the horizontal plane
+//! torsion_constant_m4 = 0.0548
+//! mass_per_length_kg_per_m = 7550.0
+//! rotary_inertia_kg_m2_per_m = 52500.0  # mass moment of inertia about the axis, per length
+//!
+//! [modes]
+//! count = 10            # or up_to_hz = 30.0
+//! method = "automatic"  # "dense" or "lanczos"
+//!
+//! [damping]
+//! rayleigh = { modes = [1, 2], ratios = [0.0253, 0.0253] }   # or uniform = 0.02
+//! ```
+
+use std::path::Path;
+
+use hashi_core::bridges::{BeamSupport, BeamBridge, ContinuousBeam};
+use hashi_core::eigen::{EigenMethod, ModeSelection};
+use hashi_core::fem::{BeamSection, MassKind};
+use hashi_core::modal::ModalDamping;
+use serde::Deserialize;
+
+use crate::error::InputError;
+use crate::locate::locate;
+
+/// A model file as written.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelFile {
+    /// Free text shown in outputs.
+    #[serde(default)]
+    pub title: String,
+    /// The bridge.
+    pub bridge: BridgeInput,
+    /// Modes to compute.
+    #[serde(default)]
+    pub modes: ModesInput,
+    /// Damping of the modes.
+    pub damping: Option<DampingInput>,
+}
+
+/// The bridge: one generator.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BridgeInput {
+    /// A continuous beam along x.
+    pub continuous_beam: ContinuousBeamInput,
+}
+
+/// A continuous beam as written.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContinuousBeamInput {
+    /// Span lengths (m).
+    pub spans_m: Vec<f64>,
+    /// Elements per span.
+    pub elements_per_span: usize,
+    /// Mass discretisation.
+    #[serde(default)]
+    pub mass: MassInput,
+    /// Supports from x = 0: abutment, piers, abutment.
+    pub supports: Vec<SupportInput>,
+    /// Section and material.
+    pub section: SectionInput,
+}
+
+/// Mass discretisation as written.
+#[derive(Clone, Copy, Debug, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MassInput {
+    /// Consistent.
+    #[default]
+    Consistent,
+    /// Lumped.
+    Lumped,
+}
+
+/// A support as written.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum SupportInput {
+    /// Pin.
+    Pin,
+    /// Roller.
+    Roller,
+    /// Fixed.
+    Fixed,
+    /// Elastomeric bearing.
+    Elastomeric {
+        /// kx, ky, kz (N/m).
+        translational_n_per_m: [f64; 3],
+        /// krx, kry, krz (N m/rad).
+        #[serde(default)]
+        rotational_nm_per_rad: [f64; 3],
+    },
+}
+
+/// A beam section as written.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SectionInput {
+    /// E (Pa).
+    pub youngs_modulus_pa: f64,
+    /// G (Pa).
+    pub shear_modulus_pa: f64,
+    /// A (m²).
+    pub area_m2: f64,
+    /// I_y (m⁴), vertical bending.
+    pub second_moment_vertical_m4: f64,
+    /// I_z (m⁴), lateral bending.
+    pub second_moment_lateral_m4: f64,
+    /// J (m⁴).
+    pub torsion_constant_m4: f64,
+    /// Mass per length (kg/m).
+    pub mass_per_length_kg_per_m: f64,
+    /// Rotary inertia per length about the axis (kg m²/m).
+    pub rotary_inertia_kg_m2_per_m: f64,
+}
+
+/// Modes to compute, as written.
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModesInput {
+    /// The lowest `count` modes.
+    pub count: Option<usize>,
+    /// All modes below this frequency (Hz).
+    pub up_to_hz: Option<f64>,
+    /// `automatic`, `dense` or `lanczos`.
+    #[serde(default)]
+    pub method: MethodInput,
+}
+
+/// Eigen method as written.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum MethodInput {
+    /// Dense for small models, Lanczos for large ones.
+    #[default]
+    Automatic,
+    /// Dense.
+    Dense,
+    /// Lanczos.
+    Lanczos,
+}
+
+impl From<MethodInput> for EigenMethod {
+    fn from(method: MethodInput) -> Self {
+        match method {
+            MethodInput::Automatic => EigenMethod::Automatic,
+            MethodInput::Dense => EigenMethod::Dense,
+            MethodInput::Lanczos => EigenMethod::Lanczos,
+        }
+    }
+}
+
+/// Damping as written.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DampingInput {
+    /// Rayleigh damping from two modes.
+    pub rayleigh: Option<RayleighInput>,
+    /// The same ratio for all modes.
+    pub uniform: Option<f64>,
+}
+
+/// Rayleigh damping as written.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RayleighInput {
+    /// The two reference modes (1-based).
+    #[serde(default = "default_rayleigh_modes")]
+    pub modes: [usize; 2],
+    /// Their ratios; one value means h₂ = h₁ (the source's default).
+    pub ratios: Vec<f64>,
+}
+
+fn default_rayleigh_modes() -> [usize; 2] {
+    [1, 2]
+}
+
+/// A validated model file.
+#[derive(Clone, Debug)]
+pub struct ValidatedModel {
+    /// Title.
+    pub title: String,
+    /// The generated bridge.
+    pub bridge: BeamBridge,
+    /// Modes to compute (`None` if the file does not say).
+    pub selection: Option<ModeSelection>,
+    /// Method.
+    pub method: EigenMethod,
+    /// Damping (`None` if the file does not say).
+    pub damping: Option<ModalDamping>,
+}
+
+struct Context<'a> {
+    file: &'a Path,
+    source: &'a str,
+}
+
+impl Context<'_> {
+    fn error(&self, field: &str, message: impl Into<String>) -> InputError {
+        let position = locate(self.source, field);
+        InputError {
+            file: self.file.to_path_buf(),
+            line: position.map(|p| p.0),
+            column: position.map(|p| p.1),
+            field: Some(field.to_string()),
+            message: message.into(),
+        }
+    }
+}
+
+/// Reads and validates a model file.
+pub fn load_model_file(path: &Path) -> Result<ValidatedModel, InputError> {
+    let source = std::fs::read_to_string(path).map_err(|error| InputError {
+        file: path.to_path_buf(),
+        line: None,
+        column: None,
+        field: None,
+        message: format!("cannot read the file: {error}"),
+    })?;
+    parse_model_file(path, &source)
+}
+
+/// Parses and validates model-file text; `path` is used in error messages.
+pub fn parse_model_file(path: &Path, source: &str) -> Result<ValidatedModel, InputError> {
+    let file: ModelFile = toml::from_str(source).map_err(|error| {
+        let position = error.span().map(|span| crate::locate::line_column(source, span.start));
+        InputError {
+            file: path.to_path_buf(),
+            line: position.map(|p| p.0),
+            column: position.map(|p| p.1),
+            field: None,
+            message: error.message().to_string(),
+        }
+    })?;
+    let context = Context { file: path, source };
+    let beam = &file.bridge.continuous_beam;
+    let base = "bridge.continuous_beam";
+    let section = &beam.section;
+    for (key, value, allow_zero) in [
+        ("youngs_modulus_pa", section.youngs_modulus_pa, false),
+        ("shear_modulus_pa", section.shear_modulus_pa, false),
+        ("area_m2", section.area_m2, false),
+        ("second_moment_vertical_m4", section.second_moment_vertical_m4, false),
+        ("second_moment_lateral_m4", section.second_moment_lateral_m4, false),
+        ("torsion_constant_m4", section.torsion_constant_m4, false),
+        ("mass_per_length_kg_per_m", section.mass_per_length_kg_per_m, true),
+        ("rotary_inertia_kg_m2_per_m", section.rotary_inertia_kg_m2_per_m, true),
+    ] {
+        let valid = value.is_finite() && (value > 0.0 || (allow_zero && value == 0.0));
+        if !valid {
+            let requirement = if allow_zero { "must be zero or positive" } else { "must be positive" };
+            return Err(context.error(&format!("{base}.section.{key}"), format!("{requirement}, got {value}")));
+        }
+    }
+    let supports = beam
+        .supports
+        .iter()
+        .enumerate()
+        .map(|(index, support)| match support {
+            SupportInput::Pin => Ok(BeamSupport::Pin),
+            SupportInput::Roller => Ok(BeamSupport::Roller),
+            SupportInput::Fixed => Ok(BeamSupport::Fixed),
+            SupportInput::Elastomeric { translational_n_per_m: t, rotational_nm_per_rad: r } => {
+                let stiffness = [t[0], t[1], t[2], r[0], r[1], r[2]];
+                if stiffness.iter().any(|k| !(k.is_finite() && *k >= 0.0)) {
+                    return Err(context.error(&format!("{base}.supports[{index}]"), "spring stiffnesses must be finite and non-negative"));
+                }
+                Ok(BeamSupport::Elastomeric { stiffness })
+            }
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let generator = ContinuousBeam {
+        spans: beam.spans_m.clone(),
+        section: BeamSection {
+            youngs_modulus: section.youngs_modulus_pa,
+            shear_modulus: section.shear_modulus_pa,
+            area: section.area_m2,
+            second_moment_y: section.second_moment_vertical_m4,
+            second_moment_z: section.second_moment_lateral_m4,
+            torsion_constant: section.torsion_constant_m4,
+            mass_per_length: section.mass_per_length_kg_per_m,
+            rotary_inertia_per_length: section.rotary_inertia_kg_m2_per_m,
+        },
+        elements_per_span: beam.elements_per_span,
+        supports,
+        mass: match beam.mass {
+            MassInput::Consistent => MassKind::Consistent,
+            MassInput::Lumped => MassKind::Lumped,
+        },
+    };
+    let bridge = generator.build().map_err(|error| {
+        let field = error.field.replacen("spans", "spans_m", 1);
+        context.error(&format!("{base}.{field}"), error.message)
+    })?;
+
+    let selection = match (file.modes.count, file.modes.up_to_hz) {
+        (Some(_), Some(_)) => return Err(context.error("modes", "give either `count` or `up_to_hz`, not both")),
+        (Some(0), None) => return Err(context.error("modes.count", "must be at least 1")),
+        (Some(count), None) => Some(ModeSelection::Lowest(count)),
+        (None, Some(frequency)) if !(frequency.is_finite() && frequency > 0.0) => {
+            return Err(context.error("modes.up_to_hz", format!("must be positive, got {frequency}")));
+        }
+        (None, Some(frequency)) => Some(ModeSelection::UpToFrequency(frequency)),
+        (None, None) => None,
+    };
+    let damping = match &file.damping {
+        None => None,
+        Some(DampingInput { rayleigh: Some(_), uniform: Some(_) }) => {
+            return Err(context.error("damping", "give either `rayleigh` or `uniform`, not both"));
+        }
+        Some(DampingInput { rayleigh: Some(rayleigh), .. }) => {
+            let ratios = match rayleigh.ratios.as_slice() {
+                [h] => [*h, *h],
+                [h1, h2] => [*h1, *h2],
+                _ => return Err(context.error("damping.rayleigh.ratios", "give one ratio (h2 = h1) or two")),
+            };
+            if ratios.iter().any(|h| !(h.is_finite() && *h >= 0.0 && *h < 1.0)) {
+                return Err(context.error("damping.rayleigh.ratios", "damping ratios must be in [0, 1)"));
+            }
+            if rayleigh.modes[0] == 0 || rayleigh.modes[1] == 0 || rayleigh.modes[0] == rayleigh.modes[1] {
+                return Err(context.error("damping.rayleigh.modes", "two distinct 1-based mode numbers are needed"));
+            }
+            Some(ModalDamping::Rayleigh { modes: rayleigh.modes, ratios })
+        }
+        Some(DampingInput { uniform: Some(ratio), .. }) => {
+            if !(ratio.is_finite() && *ratio >= 0.0 && *ratio < 1.0) {
+                return Err(context.error("damping.uniform", "damping ratio must be in [0, 1)"));
+            }
+            Some(ModalDamping::Uniform(*ratio))
+        }
+        Some(_) => return Err(context.error("damping", "give `rayleigh` or `uniform`")),
+    };
+    Ok(ValidatedModel { title: file.title, bridge, selection, method: file.modes.method.into(), damping })
+}
