@@ -37,7 +37,9 @@ pub fn run(arguments: &ModesArguments) -> Result<()> {
     let selection = match (arguments.count, arguments.up_to) {
         (Some(0), _) => bail!("--count must be at least 1"),
         (Some(count), _) => ModeSelection::Lowest(count),
-        (None, Some(frequency)) if !(frequency.is_finite() && frequency > 0.0) => bail!("--up-to must be a positive frequency in Hz"),
+        (None, Some(frequency)) if !(frequency.is_finite() && frequency > 0.0) => {
+            bail!("--up-to must be a positive frequency in Hz")
+        }
         (None, Some(frequency)) => ModeSelection::UpToFrequency(frequency),
         (None, None) => model.selection.unwrap_or(ModeSelection::Lowest(10)),
     };
@@ -52,9 +54,22 @@ pub fn run(arguments: &ModesArguments) -> Result<()> {
     let system = assemble(&model.bridge.model).with_context(|| format!("{file}: the generated model"))?;
     if let Some(directory) = &arguments.export_matrices {
         std::fs::create_dir_all(directory).with_context(|| format!("cannot create {}", directory.display()))?;
-        let comment = format!("Hashi {}: {} ({} equations)", env!("CARGO_PKG_VERSION"), model.title, system.dofs.equation_count());
-        write_matrix_market(&directory.join("K.mtx"), system.stiffness.as_ref(), &format!("stiffness (N/m, N, N m) of {comment}"))?;
-        write_matrix_market(&directory.join("M.mtx"), system.mass.as_ref(), &format!("mass (kg, kg m, kg m^2) of {comment}"))?;
+        let comment = format!(
+            "Hashi {}: {} ({} equations)",
+            env!("CARGO_PKG_VERSION"),
+            model.title,
+            system.dofs.equation_count()
+        );
+        write_matrix_market(
+            &directory.join("K.mtx"),
+            system.stiffness.as_ref(),
+            &format!("stiffness (N/m, N, N m) of {comment}"),
+        )?;
+        write_matrix_market(
+            &directory.join("M.mtx"),
+            system.mass.as_ref(),
+            &format!("mass (kg, kg m, kg m^2) of {comment}"),
+        )?;
     }
     check_stiffness(&system).with_context(|| format!("{file}: the generated model"))?;
     let options = EigenOptions { selection, method, ..Default::default() };
@@ -67,7 +82,9 @@ pub fn run(arguments: &ModesArguments) -> Result<()> {
         })
         .collect();
     let damping = match &model.damping {
-        Some(damping) => Some(damping.ratios(&solution.circular_frequencies()).with_context(|| format!("{file}: [damping]"))?),
+        Some(damping) => {
+            Some(damping.ratios(&solution.circular_frequencies()).with_context(|| format!("{file}: [damping]"))?)
+        }
         None => None,
     };
     let report = &solution.report;
@@ -106,7 +123,13 @@ pub fn run(arguments: &ModesArguments) -> Result<()> {
     }
     for mode in 0..solution.count() {
         match &damping {
-            Some(ratios) => println!("{:>5}  {:>12.4}  {:>8.3}%  {}", mode + 1, frequencies[mode], 100.0 * ratios[mode], labels[mode]),
+            Some(ratios) => println!(
+                "{:>5}  {:>12.4}  {:>8.3}%  {}",
+                mode + 1,
+                frequencies[mode],
+                100.0 * ratios[mode],
+                labels[mode]
+            ),
             None => println!("{:>5}  {:>12.4}  {}", mode + 1, frequencies[mode], labels[mode]),
         }
     }

@@ -20,7 +20,8 @@ fn kim2003_ch4_girder_beam_example_gives_the_source_frequencies() {
     let output = hashi(&["modes", "examples/kim2003-ch4-girder-beam.toml", "--json"]);
     assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
     let json: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
-    let frequencies: Vec<f64> = json["frequencies_hz"].as_array().unwrap().iter().map(|f| f.as_f64().unwrap()).collect();
+    let frequencies: Vec<f64> =
+        json["frequencies_hz"].as_array().unwrap().iter().map(|f| f.as_f64().unwrap()).collect();
     let labels: Vec<&str> = json["mode_labels"].as_array().unwrap().iter().map(|l| l.as_str().unwrap()).collect();
     assert_eq!(json["count"].as_u64().unwrap() as usize, frequencies.len());
     assert_eq!(labels[0], "vertical bending");

@@ -19,7 +19,11 @@ fn two_beams_with_hinge() -> Model {
     model.add_beam([left, middle_left], common::section(), [0.0, 0.0, 1.0], MassKind::Consistent);
     model.add_beam([middle_right, right], common::section(), [0.0, 0.0, 1.0], MassKind::Consistent);
     // Translations, twist and lateral rotation tied: only the vertical-bending rotation is free.
-    model.ties.push(Tie { leader: middle_left, follower: middle_right, dofs: DofSet([true, true, true, true, false, true]) });
+    model.ties.push(Tie {
+        leader: middle_left,
+        follower: middle_right,
+        dofs: DofSet([true, true, true, true, false, true]),
+    });
     model.add_support(left, DofSet([true, true, true, true, false, false]));
     model.add_support(right, DofSet([false, true, true, true, false, false]));
     model
@@ -44,10 +48,16 @@ fn a_hinge_in_a_simply_supported_span_is_reported_as_a_mechanism() {
 
 #[test]
 fn a_node_held_only_by_translational_springs_has_a_rotational_mechanism_at_that_node() {
-    let bridge = common::beam_bridge(vec![10.0], 4, vec![BeamSupport::Pin, BeamSupport::Roller], MassKind::Consistent).build().unwrap();
+    let bridge = common::beam_bridge(vec![10.0], 4, vec![BeamSupport::Pin, BeamSupport::Roller], MassKind::Consistent)
+        .build()
+        .unwrap();
     let mut model = bridge.model;
     let hanging = model.add_node([5.0, 0.0, -1.0]);
-    model.springs.push(SpringLink { nodes: [bridge.axis_nodes[2], hanging], stiffness: [1e6, 1e6, 1e6, 0.0, 0.0, 0.0], axes: SpringAxes::Global });
+    model.springs.push(SpringLink {
+        nodes: [bridge.axis_nodes[2], hanging],
+        stiffness: [1e6, 1e6, 1e6, 0.0, 0.0, 0.0],
+        axes: SpringAxes::Global,
+    });
     model.point_masses.push(PointMass { node: hanging, mass: 100.0, rotary_inertia: [0.0; 3] });
     let error = check_stiffness(&assemble(&model).unwrap()).unwrap_err();
     let ModelError::Mechanism { node, dof, singular_count, .. } = error.clone() else { panic!("{error}") };
@@ -122,6 +132,9 @@ fn generator_errors_name_the_field() {
     bridge.spans[1] = 3.0;
     bridge.supports.pop();
     assert_eq!(bridge.build().unwrap_err().field, "supports");
-    let bridge = ContinuousBeam { elements_per_span: 0, ..common::beam_bridge(vec![5.0], 1, vec![BeamSupport::Pin; 2], MassKind::Lumped) };
+    let bridge = ContinuousBeam {
+        elements_per_span: 0,
+        ..common::beam_bridge(vec![5.0], 1, vec![BeamSupport::Pin; 2], MassKind::Lumped)
+    };
     assert_eq!(bridge.build().unwrap_err().field, "elements_per_span");
 }

@@ -22,10 +22,16 @@ fn first_mode_error(elements: usize, mass: MassKind) -> f64 {
 fn signed_first_mode_error(elements: usize, mass: MassKind) -> f64 {
     let bridge = common::beam_bridge(vec![30.0], elements, vec![BeamSupport::Pin, BeamSupport::Roller], mass);
     let system = assemble(&bridge.build().unwrap().model).unwrap();
-    let options = EigenOptions { selection: ModeSelection::Lowest(1), method: EigenMethod::Dense, ..Default::default() };
+    let options =
+        EigenOptions { selection: ModeSelection::Lowest(1), method: EigenMethod::Dense, ..Default::default() };
     let solution = solve_eigen(system.stiffness.as_ref(), system.mass.as_ref(), &options).unwrap();
     let section = common::section();
-    let exact = analytical::beam_frequency_hz(std::f64::consts::PI, 30.0, section.youngs_modulus * section.second_moment_y, 800.0);
+    let exact = analytical::beam_frequency_hz(
+        std::f64::consts::PI,
+        30.0,
+        section.youngs_modulus * section.second_moment_y,
+        800.0,
+    );
     (solution.frequencies_hz()[0] - exact) / exact
 }
 
@@ -53,10 +59,13 @@ fn strang_fix_consistent_mass_converges_at_fourth_order() {
 fn lumped_mass_matches_the_discrete_dispersion_relation_and_converges_at_fourth_order() {
     let section = common::section();
     for elements in [2, 4, 8, 16] {
-        let bridge = common::beam_bridge(vec![30.0], elements, vec![BeamSupport::Pin, BeamSupport::Roller], MassKind::Lumped);
+        let bridge =
+            common::beam_bridge(vec![30.0], elements, vec![BeamSupport::Pin, BeamSupport::Roller], MassKind::Lumped);
         let system = assemble(&bridge.build().unwrap().model).unwrap();
-        let options = EigenOptions { selection: ModeSelection::Lowest(1), method: EigenMethod::Dense, ..Default::default() };
-        let computed = solve_eigen(system.stiffness.as_ref(), system.mass.as_ref(), &options).unwrap().frequencies_hz()[0];
+        let options =
+            EigenOptions { selection: ModeSelection::Lowest(1), method: EigenMethod::Dense, ..Default::default() };
+        let computed =
+            solve_eigen(system.stiffness.as_ref(), system.mass.as_ref(), &options).unwrap().frequencies_hz()[0];
         let discrete = analytical::hermite_lumped_simply_supported_frequency_hz(
             1,
             30.0,

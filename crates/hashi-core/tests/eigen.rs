@@ -25,10 +25,24 @@ fn options(selection: ModeSelection, method: EigenMethod) -> EigenOptions {
 /// condition of K, ~1e10 here, times the Ritz tolerance).
 #[test]
 fn lanczos_matches_dense_with_residual_orthonormality_and_sturm_count() {
-    let system = system(vec![25.0, 35.0], 60, vec![BeamSupport::Pin, BeamSupport::Roller, BeamSupport::Roller], MassKind::Consistent);
-    let dense = solve_eigen(system.stiffness.as_ref(), system.mass.as_ref(), &options(ModeSelection::Lowest(40), EigenMethod::Dense)).unwrap();
-    let lanczos =
-        solve_eigen(system.stiffness.as_ref(), system.mass.as_ref(), &options(ModeSelection::Lowest(40), EigenMethod::Lanczos)).unwrap();
+    let system = system(
+        vec![25.0, 35.0],
+        60,
+        vec![BeamSupport::Pin, BeamSupport::Roller, BeamSupport::Roller],
+        MassKind::Consistent,
+    );
+    let dense = solve_eigen(
+        system.stiffness.as_ref(),
+        system.mass.as_ref(),
+        &options(ModeSelection::Lowest(40), EigenMethod::Dense),
+    )
+    .unwrap();
+    let lanczos = solve_eigen(
+        system.stiffness.as_ref(),
+        system.mass.as_ref(),
+        &options(ModeSelection::Lowest(40), EigenMethod::Lanczos),
+    )
+    .unwrap();
     for (a, b) in dense.eigenvalues.iter().zip(&lanczos.eigenvalues) {
         assert!(relative(*b, *a) < 1e-10, "{a} vs {b}");
     }
@@ -41,7 +55,7 @@ fn lanczos_matches_dense_with_residual_orthonormality_and_sturm_count() {
     }
     // The inertia count itself: 0 below a negative shift, 40 between modes 40 and 41.
     assert_eq!(count_below(system.stiffness.as_ref(), system.mass.as_ref(), -1.0).unwrap(), 0);
-    let between = 0.5 * (dense.eigenvalues[39] + lanczos.report.sturm.shift.max(dense.eigenvalues[39]) );
+    let between = 0.5 * (dense.eigenvalues[39] + lanczos.report.sturm.shift.max(dense.eigenvalues[39]));
     assert_eq!(count_below(system.stiffness.as_ref(), system.mass.as_ref(), between).unwrap(), 40);
 }
 
@@ -73,12 +87,18 @@ fn up_to_frequency_returns_exactly_the_modes_below_the_cut() {
 /// Tolerance: the pair agrees to 1e-9 relative (round-off), orthonormality 1e-10.
 #[test]
 fn repeated_eigenvalues_of_a_symmetric_section_are_both_found() {
-    let mut bridge = common::beam_bridge(vec![20.0], 60, vec![BeamSupport::Pin, BeamSupport::Roller], MassKind::Consistent);
+    let mut bridge =
+        common::beam_bridge(vec![20.0], 60, vec![BeamSupport::Pin, BeamSupport::Roller], MassKind::Consistent);
     bridge.section.second_moment_z = bridge.section.second_moment_y;
     let system = assemble(&bridge.build().unwrap().model).unwrap();
     for method in [EigenMethod::Dense, EigenMethod::Lanczos] {
         for count in [4, 5] {
-            let solution = solve_eigen(system.stiffness.as_ref(), system.mass.as_ref(), &options(ModeSelection::Lowest(count), method)).unwrap();
+            let solution = solve_eigen(
+                system.stiffness.as_ref(),
+                system.mass.as_ref(),
+                &options(ModeSelection::Lowest(count), method),
+            )
+            .unwrap();
             let f = solution.frequencies_hz();
             assert!(relative(f[1], f[0]) < 1e-9, "{method:?}: {f:?}");
             assert!(relative(f[3], f[2]) < 1e-9, "{method:?}: {f:?}");
@@ -95,8 +115,15 @@ fn lumped_mass_with_massless_rotations_gives_finite_modes_only() {
     let lumped = system(vec![30.0], 100, vec![BeamSupport::Pin, BeamSupport::Roller], MassKind::Lumped);
     let consistent = system(vec![30.0], 100, vec![BeamSupport::Pin, BeamSupport::Roller], MassKind::Consistent);
     for method in [EigenMethod::Dense, EigenMethod::Lanczos] {
-        let a = solve_eigen(lumped.stiffness.as_ref(), lumped.mass.as_ref(), &options(ModeSelection::Lowest(6), method)).unwrap();
-        let b = solve_eigen(consistent.stiffness.as_ref(), consistent.mass.as_ref(), &options(ModeSelection::Lowest(6), method)).unwrap();
+        let a =
+            solve_eigen(lumped.stiffness.as_ref(), lumped.mass.as_ref(), &options(ModeSelection::Lowest(6), method))
+                .unwrap();
+        let b = solve_eigen(
+            consistent.stiffness.as_ref(),
+            consistent.mass.as_ref(),
+            &options(ModeSelection::Lowest(6), method),
+        )
+        .unwrap();
         assert!(relative(a.frequencies_hz()[0], b.frequencies_hz()[0]) < 1e-3);
         assert!(a.report.max_orthonormality_error < 1e-10);
     }
@@ -114,12 +141,26 @@ fn lumped_mass_with_massless_rotations_gives_finite_modes_only() {
 fn spring_supported_rigid_modes_are_found_by_both_solvers() {
     let springs = BeamSupport::Elastomeric { stiffness: [4.5e5, 6.4e5, 1.5e9, 1e3, 1e3, 1e3] };
     let system = system(vec![20.0], 40, vec![springs, springs], MassKind::Consistent);
-    let dense = solve_eigen(system.stiffness.as_ref(), system.mass.as_ref(), &options(ModeSelection::Lowest(8), EigenMethod::Dense)).unwrap();
-    let lanczos = solve_eigen(system.stiffness.as_ref(), system.mass.as_ref(), &options(ModeSelection::Lowest(8), EigenMethod::Lanczos)).unwrap();
+    let dense = solve_eigen(
+        system.stiffness.as_ref(),
+        system.mass.as_ref(),
+        &options(ModeSelection::Lowest(8), EigenMethod::Dense),
+    )
+    .unwrap();
+    let lanczos = solve_eigen(
+        system.stiffness.as_ref(),
+        system.mass.as_ref(),
+        &options(ModeSelection::Lowest(8), EigenMethod::Lanczos),
+    )
+    .unwrap();
     // Longitudinal sliding on two springs: ω² = 2 k_x / (m L) for a rigid beam; the beam's
     // axial flexibility lowers it by a relative amount of order k_x L / (12 E A) ≈ 3.6e-5.
     let sliding = (2.0 * 4.5e5_f64 / (800.0 * 20.0)).sqrt() / (2.0 * std::f64::consts::PI);
-    assert!(dense.frequencies_hz().iter().any(|f| relative(*f, sliding) < 1e-4), "{:?} vs {sliding}", dense.frequencies_hz());
+    assert!(
+        dense.frequencies_hz().iter().any(|f| relative(*f, sliding) < 1e-4),
+        "{:?} vs {sliding}",
+        dense.frequencies_hz()
+    );
     for (a, b) in dense.eigenvalues.iter().zip(&lanczos.eigenvalues) {
         assert!(relative(*b, *a) < 1e-8, "{a} vs {b}: {:?} {:?}", dense.report, lanczos.report);
     }

@@ -35,7 +35,8 @@ fn max_asymmetry(matrix: &NalgebraMatrix12) -> f64 {
 /// entries spanning ~10 orders of magnitude).
 #[test]
 fn beam_stiffness_is_symmetric_with_exactly_six_rigid_body_modes() {
-    let (model, beam) = free_beam([1.0, 2.0, 0.5], [4.0, 6.0, 1.5], [0.2, -0.1, 1.0], [[0.0, 0.0, -0.8], [0.1, 0.0, -0.8]]);
+    let (model, beam) =
+        free_beam([1.0, 2.0, 0.5], [4.0, 6.0, 1.5], [0.2, -0.1, 1.0], [[0.0, 0.0, -0.8], [0.1, 0.0, -0.8]]);
     let (k, m) = beam_global_matrices(&model, &beam).unwrap();
     assert!(max_asymmetry(&k) < 1e-14, "K asymmetry {}", max_asymmetry(&k));
     assert!(max_asymmetry(&m) < 1e-14, "M asymmetry {}", max_asymmetry(&m));
@@ -56,7 +57,8 @@ fn beam_matrices_are_invariant_under_rotation() {
     let rotation = nalgebra::Rotation3::from_euler_angles(0.0, 40f64.to_radians(), 30f64.to_radians());
     let axis = rotation * nalgebra::Vector3::new(5.0, 0.0, 0.0);
     let up = rotation * nalgebra::Vector3::new(0.0, 0.0, 1.0);
-    let (model_b, beam_b) = free_beam([1.0, 1.0, 1.0], [1.0 + axis.x, 1.0 + axis.y, 1.0 + axis.z], [up.x, up.y, up.z], [[0.0; 3]; 2]);
+    let (model_b, beam_b) =
+        free_beam([1.0, 1.0, 1.0], [1.0 + axis.x, 1.0 + axis.y, 1.0 + axis.z], [up.x, up.y, up.z], [[0.0; 3]; 2]);
     let (ka, ma) = beam_global_matrices(&model_a, &beam_a).unwrap();
     let (kb, mb) = beam_global_matrices(&model_b, &beam_b).unwrap();
     for (a, b) in [(ka, kb), (ma, mb)] {

@@ -14,7 +14,8 @@ use hashi_core::fem::{
 use hashi_core::modal::{ModeLabel, label_mode};
 
 fn modes(system: &AssembledSystem, count: usize) -> EigenSolution {
-    let options = EigenOptions { selection: ModeSelection::Lowest(count), method: EigenMethod::Lanczos, ..Default::default() };
+    let options =
+        EigenOptions { selection: ModeSelection::Lowest(count), method: EigenMethod::Lanczos, ..Default::default() };
     solve_eigen(system.stiffness.as_ref(), system.mass.as_ref(), &options).unwrap()
 }
 
@@ -44,7 +45,8 @@ fn frequencies_labelled(system: &AssembledSystem, solution: &EigenSolution, labe
 /// far below 1e-6; Lanczos converges to residual 1e-10.
 #[test]
 fn blevins_table_8_1_simply_supported_beam_frequencies() {
-    let bridge = common::beam_bridge(vec![30.0], 200, vec![BeamSupport::Pin, BeamSupport::Roller], MassKind::Consistent);
+    let bridge =
+        common::beam_bridge(vec![30.0], 200, vec![BeamSupport::Pin, BeamSupport::Roller], MassKind::Consistent);
     let system = assemble(&bridge.build().unwrap().model).unwrap();
     let solution = modes(&system, 12);
     let vertical = frequencies_labelled(&system, &solution, ModeLabel::VerticalBending);
@@ -60,8 +62,12 @@ fn blevins_table_8_1_simply_supported_beam_frequencies() {
     }
     // Lateral bending uses I_z and torsion uses G J / I_m, both pinned for the beam's pin/roller.
     let lateral = frequencies_labelled(&system, &solution, ModeLabel::LateralBending);
-    let exact_lateral =
-        analytical::beam_frequency_hz(std::f64::consts::PI, 30.0, section.youngs_modulus * section.second_moment_z, 800.0);
+    let exact_lateral = analytical::beam_frequency_hz(
+        std::f64::consts::PI,
+        30.0,
+        section.youngs_modulus * section.second_moment_z,
+        800.0,
+    );
     assert!(relative(lateral[0], exact_lateral) < 1e-6, "{} vs {exact_lateral}", lateral[0]);
     let torsion = frequencies_labelled(&system, &solution, ModeLabel::Torsion);
     let exact_torsion =
@@ -88,7 +94,12 @@ fn blevins_table_8_1_cantilever_frequencies() {
     let vertical = frequencies_labelled(&system, &solution, ModeLabel::VerticalBending);
     let section = common::section();
     for n in 1..=3 {
-        let exact = analytical::beam_frequency_hz(analytical::cantilever_beta_l(n), 12.0, section.youngs_modulus * section.second_moment_y, 800.0);
+        let exact = analytical::beam_frequency_hz(
+            analytical::cantilever_beta_l(n),
+            12.0,
+            section.youngs_modulus * section.second_moment_y,
+            800.0,
+        );
         assert!(relative(vertical[n - 1], exact) < 1e-6, "mode {n}: {} vs {exact}", vertical[n - 1]);
     }
     // Axial: fixed-free bar.
@@ -138,7 +149,11 @@ fn roark_table_8_1_static_deflections() {
     let middle = bridge.axis_nodes[4];
     let load = NodalLoad { node: middle, components: [0.0, 0.0, -1e5, 0.0, 0.0, 0.0] };
     let solution = solve_static(&system, &[vec![load]]).unwrap();
-    let exact = analytical::simply_supported_central_load_deflection(1e5, 16.0, section.youngs_modulus * section.second_moment_y);
+    let exact = analytical::simply_supported_central_load_deflection(
+        1e5,
+        16.0,
+        section.youngs_modulus * section.second_moment_y,
+    );
     assert!(relative(-solution[0].displacement(middle, Dof::TranslationZ), exact) < 1e-9);
     assert!(solution[0].relative_residual < 1e-12);
 
@@ -150,7 +165,8 @@ fn roark_table_8_1_static_deflections() {
     let system = assemble(&model).unwrap();
     let loads = vec![NodalLoad { node: tip, components: [0.0, 0.0, 2e4, 3e3, 0.0, 0.0] }];
     let solution = solve_static(&system, &[loads]).unwrap();
-    let (deflection, rotation) = analytical::cantilever_tip_load(2e4, 5.0, section.youngs_modulus * section.second_moment_y);
+    let (deflection, rotation) =
+        analytical::cantilever_tip_load(2e4, 5.0, section.youngs_modulus * section.second_moment_y);
     assert!(relative(solution[0].displacement(tip, Dof::TranslationZ), deflection) < 1e-9);
     // Upward load at the tip of a beam along +x rotates the tip by −dw/dx about y.
     assert!(relative(-solution[0].displacement(tip, Dof::RotationY), rotation) < 1e-9);
@@ -183,7 +199,8 @@ fn thomson_rigid_bar_on_two_springs() {
     model.ground_springs.push(hashi_core::fem::GroundSpring { node: rear, stiffness: [0.0, 0.0, 2e5, 0.0, 0.0, 0.0] });
     model.ground_springs.push(hashi_core::fem::GroundSpring { node: front, stiffness: [0.0, 0.0, 3e5, 0.0, 0.0, 0.0] });
     let system = assemble(&model).unwrap();
-    let options = EigenOptions { selection: ModeSelection::Lowest(2), method: EigenMethod::Dense, ..Default::default() };
+    let options =
+        EigenOptions { selection: ModeSelection::Lowest(2), method: EigenMethod::Dense, ..Default::default() };
     let solution = solve_eigen(system.stiffness.as_ref(), system.mass.as_ref(), &options).unwrap();
     let exact = analytical::rigid_bar_on_springs_hz(1000.0, 2500.0, [2e5, 3e5], [1.5, 2.5]);
     let computed = solution.frequencies_hz();

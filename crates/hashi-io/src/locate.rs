@@ -54,13 +54,15 @@ pub fn locate(source: &str, path: &str) -> Option<(usize, usize)> {
     let mut array: Option<&[toml::Spanned<DeValue<'_>>]> = None;
     for step in steps {
         let value = match (&step, table, array) {
-            (PathStep::Key(key), Some(current), _) => match current.iter().find(|(k, _)| k.get_ref().as_ref() == key.as_str()) {
-                Some((key_span, value)) => {
-                    span = Some(key_span.span().start);
-                    value
+            (PathStep::Key(key), Some(current), _) => {
+                match current.iter().find(|(k, _)| k.get_ref().as_ref() == key.as_str()) {
+                    Some((key_span, value)) => {
+                        span = Some(key_span.span().start);
+                        value
+                    }
+                    None => break,
                 }
-                None => break,
-            },
+            }
             (PathStep::Index(index), _, Some(items)) => match items.get(*index) {
                 Some(value) => {
                     span = Some(value.span().start);

@@ -31,7 +31,7 @@
 
 use std::path::Path;
 
-use hashi_core::bridges::{BeamSupport, BeamBridge, ContinuousBeam};
+use hashi_core::bridges::{BeamBridge, BeamSupport, ContinuousBeam};
 use hashi_core::eigen::{EigenMethod, ModeSelection};
 use hashi_core::fem::{BeamSection, MassKind};
 use hashi_core::modal::ModalDamping;
@@ -283,7 +283,10 @@ pub fn parse_model_file(path: &Path, source: &str) -> Result<ValidatedModel, Inp
             SupportInput::Elastomeric { translational_n_per_m: t, rotational_nm_per_rad: r } => {
                 let stiffness = [t[0], t[1], t[2], r[0], r[1], r[2]];
                 if stiffness.iter().any(|k| !(k.is_finite() && *k >= 0.0)) {
-                    return Err(context.error(&format!("{base}.supports[{index}]"), "spring stiffnesses must be finite and non-negative"));
+                    return Err(context.error(
+                        &format!("{base}.supports[{index}]"),
+                        "spring stiffnesses must be finite and non-negative",
+                    ));
                 }
                 Ok(BeamSupport::Elastomeric { stiffness })
             }

@@ -85,7 +85,12 @@ pub fn hermite_lumped_simply_supported_frequency_hz(
 /// Natural frequency (Hz) of torsional mode `n` of a shaft with both ends restrained against
 /// twist: f = n / (2 L) √(G J / I_m), I_m the rotary inertia per length (kg m²/m)
 /// (Blevins 1979, Table 8-19).
-pub fn torsion_fixed_fixed_frequency_hz(n: usize, length: f64, torsional_rigidity: f64, rotary_inertia_per_length: f64) -> f64 {
+pub fn torsion_fixed_fixed_frequency_hz(
+    n: usize,
+    length: f64,
+    torsional_rigidity: f64,
+    rotary_inertia_per_length: f64,
+) -> f64 {
     n as f64 / (2.0 * length) * (torsional_rigidity / rotary_inertia_per_length).sqrt()
 }
 
@@ -161,7 +166,11 @@ mod tests {
         let [bounce, pitch] = rigid_bar_on_springs_hz(1000.0, 500.0, [1e5, 1e5], [1.0, 1.0]);
         let expected_bounce = (2e5_f64 / 1000.0).sqrt() / (2.0 * PI);
         let expected_pitch = (2e5_f64 / 500.0).sqrt() / (2.0 * PI);
-        let (low, high) = if expected_bounce < expected_pitch { (expected_bounce, expected_pitch) } else { (expected_pitch, expected_bounce) };
+        let (low, high) = if expected_bounce < expected_pitch {
+            (expected_bounce, expected_pitch)
+        } else {
+            (expected_pitch, expected_bounce)
+        };
         assert!((bounce - low).abs() < 1e-12 * low);
         assert!((pitch - high).abs() < 1e-12 * high);
     }

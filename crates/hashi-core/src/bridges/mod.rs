@@ -90,14 +90,22 @@ impl ContinuousBeam {
         if self.supports.len() != self.spans.len() + 1 {
             return Err(invalid(
                 "supports",
-                format!("{} spans need {} supports (abutments and piers), got {}", self.spans.len(), self.spans.len() + 1, self.supports.len()),
+                format!(
+                    "{} spans need {} supports (abutments and piers), got {}",
+                    self.spans.len(),
+                    self.spans.len() + 1,
+                    self.supports.len()
+                ),
             ));
         }
         for (index, support) in self.supports.iter().enumerate() {
             if let BeamSupport::Elastomeric { stiffness } = support
                 && stiffness.iter().any(|k| !(k.is_finite() && *k >= 0.0))
             {
-                return Err(invalid(format!("supports[{index}].stiffness"), "spring stiffnesses must be finite and non-negative"));
+                return Err(invalid(
+                    format!("supports[{index}].stiffness"),
+                    "spring stiffnesses must be finite and non-negative",
+                ));
             }
         }
         self.section.validate(crate::fem::Entity::Beam(0)).map_err(|error| invalid("section", error.to_string()))?;
@@ -143,7 +151,11 @@ impl ContinuousBeam {
                 BeamSupport::Elastomeric { stiffness } => {
                     let ground = model.add_node(model.position(*node));
                     model.add_support(ground, DofSet::ALL);
-                    model.springs.push(SpringLink { nodes: [ground, *node], stiffness: *stiffness, axes: SpringAxes::Global });
+                    model.springs.push(SpringLink {
+                        nodes: [ground, *node],
+                        stiffness: *stiffness,
+                        axes: SpringAxes::Global,
+                    });
                 }
             }
         }

@@ -16,8 +16,8 @@
 //! block Lanczos for generalized symmetric problems).
 
 use faer::linalg::matmul::matmul;
-use faer::sparse::SparseColMatRef;
 use faer::reborrow::{Reborrow, ReborrowMut};
+use faer::sparse::SparseColMatRef;
 use faer::{Accum, Mat, MatMut, MatRef, Side};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -136,7 +136,11 @@ struct RitzPairs {
     residuals: Vec<f64>,
 }
 
-fn ritz_pairs(projected: MatRef<'_, f64>, last_r: MatRef<'_, f64>, block_start: usize) -> Result<RitzPairs, EigenError> {
+fn ritz_pairs(
+    projected: MatRef<'_, f64>,
+    last_r: MatRef<'_, f64>,
+    block_start: usize,
+) -> Result<RitzPairs, EigenError> {
     let m = projected.nrows();
     let decomposition = projected.self_adjoint_eigen(Side::Lower).map_err(|_| LinalgError::DenseEigen)?;
     let values = decomposition.S().column_vector();
@@ -221,7 +225,15 @@ pub(crate) fn solve(
             if all_wanted || (last_block && all_requested) {
                 let next_eigenvalue =
                     if wanted > count && converged[count] { Some(shift + 1.0 / pairs.theta[count]) } else { None };
-                return Ok(finish(&operator, basis.as_ref().subcols(0, filled), &pairs, count, shift, next_eigenvalue, mass));
+                return Ok(finish(
+                    &operator,
+                    basis.as_ref().subcols(0, filled),
+                    &pairs,
+                    count,
+                    shift,
+                    next_eigenvalue,
+                    mass,
+                ));
             }
             if last_block {
                 return Err(EigenError::NotConverged {

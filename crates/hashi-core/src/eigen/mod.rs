@@ -149,7 +149,9 @@ pub enum EigenError {
     Linalg(#[from] LinalgError),
     /// K − σ M is not positive definite: the shift is not below the lowest eigenvalue, or the
     /// model has a mechanism without mass.
-    #[error("K - sigma M is not positive definite at shift {shift} rad^2/s^2 (equation {equation}): lower the shift or remove the massless mechanism")]
+    #[error(
+        "K - sigma M is not positive definite at shift {shift} rad^2/s^2 (equation {equation}): lower the shift or remove the massless mechanism"
+    )]
     ShiftNotBelowSpectrum {
         /// The shift (rad²/s²).
         shift: f64,

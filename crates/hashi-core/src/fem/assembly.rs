@@ -58,7 +58,8 @@ impl Collector<'_> {
 
     fn finish(self) -> Result<SparseColMat<usize, f64>, LinalgError> {
         let n = self.dofs.equation_count();
-        SparseColMat::try_new_from_triplets(n, n, &self.triplets).map_err(|error| LinalgError::Structure(format!("{error:?}")))
+        SparseColMat::try_new_from_triplets(n, n, &self.triplets)
+            .map_err(|error| LinalgError::Structure(format!("{error:?}")))
     }
 }
 
@@ -69,12 +70,14 @@ pub fn assemble(model: &Model) -> Result<AssembledSystem, ModelError> {
     let mut stiffness = Collector { dofs: &dofs, triplets: Vec::new() };
     let mut mass = Collector { dofs: &dofs, triplets: Vec::new() };
     for (index, beam) in model.beams.iter().enumerate() {
-        let (k, m) = beam_global_matrices(model, beam).ok_or(ModelError::OrientationParallelToAxis { entity: Entity::Beam(index) })?;
+        let (k, m) = beam_global_matrices(model, beam)
+            .ok_or(ModelError::OrientationParallelToAxis { entity: Entity::Beam(index) })?;
         stiffness.add12(beam.nodes, &k);
         mass.add12(beam.nodes, &m);
     }
     for (index, spring) in model.springs.iter().enumerate() {
-        let k = spring_global_stiffness(spring).ok_or(ModelError::OrientationParallelToAxis { entity: Entity::Spring(index) })?;
+        let k = spring_global_stiffness(spring)
+            .ok_or(ModelError::OrientationParallelToAxis { entity: Entity::Spring(index) })?;
         stiffness.add12(spring.nodes, &k);
     }
     for spring in &model.ground_springs {

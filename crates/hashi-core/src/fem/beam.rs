@@ -54,10 +54,9 @@ impl BeamSection {
                 return Err(ModelError::NonPositiveSectionProperty { entity, property, value });
             }
         }
-        for (field, value) in [
-            ("mass_per_length", self.mass_per_length),
-            ("rotary_inertia_per_length", self.rotary_inertia_per_length),
-        ] {
+        for (field, value) in
+            [("mass_per_length", self.mass_per_length), ("rotary_inertia_per_length", self.rotary_inertia_per_length)]
+        {
             if !value.is_finite() {
                 return Err(ModelError::NonFiniteValue { entity, field });
             }

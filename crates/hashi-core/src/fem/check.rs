@@ -81,7 +81,8 @@ pub fn check_stiffness(system: &AssembledSystem) -> Result<(), ModelError> {
     let owner = |equation: usize| system.dofs.owner(equation);
     // DOFs that nothing stiffens at all (a zero diagonal) are reported together.
     let diagonal = diagonal(system.stiffness.as_ref());
-    let unstiffened: Vec<usize> = (0..diagonal.len()).filter(|i| !(diagonal[*i] > 0.0)).collect();
+    let unstiffened: Vec<usize> =
+        (0..diagonal.len()).filter(|i| diagonal[*i].partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)).collect();
     if let Some(first) = unstiffened.first() {
         let (node, dof) = owner(*first);
         return Err(ModelError::Mechanism { node, dof, pivot_ratio: 0.0, singular_count: unstiffened.len() });
@@ -94,7 +95,9 @@ pub fn check_stiffness(system: &AssembledSystem) -> Result<(), ModelError> {
         }
         Err(LinalgError::ProbeFailed { .. }) => {
             // A failed probe on K itself means K is numerically singular; locate it by pivots.
-            return Err(locate_mechanism(system).unwrap_or(ModelError::Linalg(LinalgError::ProbeFailed { residual: f64::NAN })));
+            return Err(
+                locate_mechanism(system).unwrap_or(ModelError::Linalg(LinalgError::ProbeFailed { residual: f64::NAN }))
+            );
         }
         Err(error) => return Err(error.into()),
     };

@@ -78,7 +78,12 @@ impl DofMap {
             return Err(ModelError::NoFreeDof);
         }
 
-        let mut resolver = Resolver { kinds: &kinds, equation_of: &equation_of, memo: vec![None; slots], visiting: vec![false; slots] };
+        let mut resolver = Resolver {
+            kinds: &kinds,
+            equation_of: &equation_of,
+            memo: vec![None; slots],
+            visiting: vec![false; slots],
+        };
         let mut offsets = Vec::with_capacity(slots + 1);
         let mut terms = Vec::new();
         offsets.push(0);

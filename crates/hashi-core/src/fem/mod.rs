@@ -20,15 +20,15 @@ mod statics;
 
 pub use assembly::{AssembledSystem, assemble};
 pub use beam::{
-    BeamSection, Matrix12 as NalgebraMatrix12, beam_global_matrices, beam_local_mass, beam_local_stiffness, beam_rotation,
-    offset_transform,
+    BeamSection, Matrix12 as NalgebraMatrix12, beam_global_matrices, beam_local_mass, beam_local_stiffness,
+    beam_rotation, offset_transform,
 };
 pub use check::{check_connectivity, check_stiffness};
 pub use dofmap::DofMap;
 pub use error::{Entity, ModelError};
 pub use model::{
-    Beam, Dof, DofSet, GroundSpring, MassKind, Model, NodeId, PointMass, RigidLink, SpringAxes,
-    SpringLink, Support, Tie,
+    Beam, Dof, DofSet, GroundSpring, MassKind, Model, NodeId, PointMass, RigidLink, SpringAxes, SpringLink, Support,
+    Tie,
 };
 pub use spring::spring_global_stiffness;
 pub use statics::{NodalLoad, StaticSolution, solve_static};

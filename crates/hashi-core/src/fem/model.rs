@@ -35,14 +35,8 @@ pub enum Dof {
 
 impl Dof {
     /// All six DOFs in storage order.
-    pub const ALL: [Dof; 6] = [
-        Dof::TranslationX,
-        Dof::TranslationY,
-        Dof::TranslationZ,
-        Dof::RotationX,
-        Dof::RotationY,
-        Dof::RotationZ,
-    ];
+    pub const ALL: [Dof; 6] =
+        [Dof::TranslationX, Dof::TranslationY, Dof::TranslationZ, Dof::RotationX, Dof::RotationY, Dof::RotationZ];
 
     /// Position of this DOF in a node's block of six (0..6).
     pub fn index(self) -> usize {
@@ -274,9 +268,10 @@ impl Model {
     pub fn size(&self) -> f64 {
         let mut extent: f64 = 0.0;
         for axis in 0..3 {
-            let (low, high) = self.nodes.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| {
-                (l.min(p[axis]), h.max(p[axis]))
-            });
+            let (low, high) = self
+                .nodes
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| (l.min(p[axis]), h.max(p[axis])));
             if high > low {
                 extent = extent.max(high - low);
             }

@@ -35,7 +35,10 @@ impl StaticSolution {
 
 /// Solves K u = f for one or more load cases sharing a factorisation. Loads on fixed DOFs go
 /// to the supports. A mechanism is reported with the node and DOF at fault.
-pub fn solve_static(system: &AssembledSystem, load_cases: &[Vec<NodalLoad>]) -> Result<Vec<StaticSolution>, ModelError> {
+pub fn solve_static(
+    system: &AssembledSystem,
+    load_cases: &[Vec<NodalLoad>],
+) -> Result<Vec<StaticSolution>, ModelError> {
     check_stiffness(system)?;
     let factor = SparseFactor::cholesky(system.stiffness.as_ref())?;
     let n = system.dofs.equation_count();

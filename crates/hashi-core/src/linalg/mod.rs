@@ -9,11 +9,11 @@
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::ldlt::factor::{LdltParams, LdltRegularization};
 use faer::linalg::cholesky::llt::factor::{LltParams, LltRegularization};
+use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::linalg::cholesky::supernodal::{SupernodalLdltRef, SupernodalLltRef};
 use faer::sparse::linalg::cholesky::{
     CholeskySymbolicParams, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering, factorize_symbolic_cholesky,
 };
-use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::{SparseColMat, SparseColMatRef, Triplet};
 use faer::{Conj, Mat, MatMut, MatRef, Par, Side, Spec};
 
@@ -96,7 +96,10 @@ impl SparseFactor {
         Self::factor(matrix, FactorKind::Ldlt, faer::get_global_parallelism())
     }
 
-    fn factor_with_probe(matrix: SparseColMatRef<'_, usize, f64>, kind: FactorKind) -> Result<SparseFactor, LinalgError> {
+    fn factor_with_probe(
+        matrix: SparseColMatRef<'_, usize, f64>,
+        kind: FactorKind,
+    ) -> Result<SparseFactor, LinalgError> {
         let parallel = faer::get_global_parallelism();
         let factor = Self::factor(matrix, kind, parallel)?;
         let residual = factor.probe(matrix);
@@ -114,7 +117,11 @@ impl SparseFactor {
         Err(LinalgError::ProbeFailed { residual })
     }
 
-    fn factor(matrix: SparseColMatRef<'_, usize, f64>, kind: FactorKind, parallel: Par) -> Result<SparseFactor, LinalgError> {
+    fn factor(
+        matrix: SparseColMatRef<'_, usize, f64>,
+        kind: FactorKind,
+        parallel: Par,
+    ) -> Result<SparseFactor, LinalgError> {
         let params = CholeskySymbolicParams {
             supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
             ..Default::default()
@@ -129,8 +136,10 @@ impl SparseFactor {
         let mut values = vec![0.0; symbolic.len_val()];
         match kind {
             FactorKind::Cholesky => {
-                let scratch = symbolic.factorize_numeric_llt_scratch::<f64>(parallel, Spec::<LltParams, f64>::default());
-                let mut buffer = MemBuffer::try_new(scratch).map_err(|error| LinalgError::Structure(format!("{error:?}")))?;
+                let scratch =
+                    symbolic.factorize_numeric_llt_scratch::<f64>(parallel, Spec::<LltParams, f64>::default());
+                let mut buffer =
+                    MemBuffer::try_new(scratch).map_err(|error| LinalgError::Structure(format!("{error:?}")))?;
                 let result = symbolic.factorize_numeric_llt(
                     &mut values,
                     matrix,
@@ -145,8 +154,10 @@ impl SparseFactor {
                 }
             }
             FactorKind::Ldlt => {
-                let scratch = symbolic.factorize_numeric_ldlt_scratch::<f64>(parallel, Spec::<LdltParams, f64>::default());
-                let mut buffer = MemBuffer::try_new(scratch).map_err(|error| LinalgError::Structure(format!("{error:?}")))?;
+                let scratch =
+                    symbolic.factorize_numeric_ldlt_scratch::<f64>(parallel, Spec::<LdltParams, f64>::default());
+                let mut buffer =
+                    MemBuffer::try_new(scratch).map_err(|error| LinalgError::Structure(format!("{error:?}")))?;
                 let result = symbolic.factorize_numeric_ldlt(
                     &mut values,
                     matrix,

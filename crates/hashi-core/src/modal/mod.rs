@@ -101,7 +101,8 @@ impl ModalDamping {
                         .copied()
                         .ok_or(DampingError::MissingMode { mode, count: circular_frequencies.len() })
                 };
-                let rayleigh = RayleighDamping::from_two_modes(frequency(modes[0])?, ratios[0], frequency(modes[1])?, ratios[1])?;
+                let rayleigh =
+                    RayleighDamping::from_two_modes(frequency(modes[0])?, ratios[0], frequency(modes[1])?, ratios[1])?;
                 Ok(circular_frequencies.iter().map(|w| rayleigh.ratio_at(*w)).collect())
             }
             ModalDamping::Uniform(ratio) => {

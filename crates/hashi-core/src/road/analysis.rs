@@ -27,11 +27,7 @@ pub struct PsdEstimate {
 /// mean removed and a periodic Hann window, periodograms scaled so that
 /// G_k = 2 |X_k|^2 dx / sum(w^2) (not doubled at 0 and Nyquist), then averaged.
 /// (Implemented here; a shared signal module will replace it.)
-pub fn welch_psd(
-    samples: &[f64],
-    spacing_m: f64,
-    segment_samples: usize,
-) -> RoadResult<PsdEstimate> {
+pub fn welch_psd(samples: &[f64], spacing_m: f64, segment_samples: usize) -> RoadResult<PsdEstimate> {
     require_positive("spacing_m", spacing_m)?;
     if segment_samples < 4 {
         return Err(RoadError::InvalidParameter {
@@ -48,11 +44,8 @@ pub fn welch_psd(
         });
     }
     let length = segment_samples;
-    let window: Vec<f64> = (0..length)
-        .map(|j| {
-            0.5 * (1.0 - (2.0 * std::f64::consts::PI * j as f64 / length as f64).cos())
-        })
-        .collect();
+    let window: Vec<f64> =
+        (0..length).map(|j| 0.5 * (1.0 - (2.0 * std::f64::consts::PI * j as f64 / length as f64).cos())).collect();
     let window_power: f64 = window.iter().map(|w| w * w).sum();
     let mut planner = RealFftPlanner::<f64>::new();
     let forward = planner.plan_fft_forward(length);
@@ -69,11 +62,7 @@ pub fn welch_psd(
         for ((slot, value), w) in input.iter_mut().zip(segment).zip(&window) {
             *slot = (value - mean) * w;
         }
-        forward
-            .process(&mut input, &mut output)
-            .map_err(|error| RoadError::Fft {
-                message: error.to_string(),
-            })?;
+        forward.process(&mut input, &mut output).map_err(|error| RoadError::Fft { message: error.to_string() })?;
         for (sum, value) in accumulated.iter_mut().zip(&output) {
             *sum += value.norm_sqr();
         }
@@ -119,28 +108,15 @@ pub struct IsoFit {
 /// ln G_k + w ln(n_k / n0). Every PSD bin weighs the same. The log of an average of about
 /// K periodograms is biased low by about 1/K (a few per cent for tens of segments), which is
 /// small against the factor 4 between class centres.
-pub fn fit_iso_8608(
-    estimate: &PsdEstimate,
-    band: FrequencyBand,
-    waviness: f64,
-) -> RoadResult<IsoFit> {
+pub fn fit_iso_8608(estimate: &PsdEstimate, band: FrequencyBand, waviness: f64) -> RoadResult<IsoFit> {
     require_positive("waviness", waviness)?;
     let n0 = ISO_REFERENCE_FREQUENCY_CYCLES_PER_M;
     let mut sum = 0.0;
     let mut count = 0usize;
     let mut lowest = f64::INFINITY;
     let mut highest: f64 = 0.0;
-    for (&n, &g) in estimate
-        .frequencies_cycles_per_m
-        .iter()
-        .zip(&estimate.one_sided_psd_m3)
-    {
-        if n > 0.0
-            && n >= band.lower_cycles_per_m()
-            && n <= band.upper_cycles_per_m()
-            && g > 0.0
-            && g.is_finite()
-        {
+    for (&n, &g) in estimate.frequencies_cycles_per_m.iter().zip(&estimate.one_sided_psd_m3) {
+        if n > 0.0 && n >= band.lower_cycles_per_m() && n <= band.upper_cycles_per_m() && g > 0.0 && g.is_finite() {
             sum += g.ln() + waviness * (n / n0).ln();
             count += 1;
             lowest = lowest.min(n);
@@ -212,14 +188,11 @@ pub struct TrackAnalysis {
 }
 
 /// Analyses every track of a profile: RMS about the mean, Welch PSD, ISO fit and class, IRI.
-pub fn analyse_profile(
-    profile: &Profile,
-    options: &AnalysisOptions,
-) -> RoadResult<Vec<TrackAnalysis>> {
+pub fn analyse_profile(profile: &Profile, options: &AnalysisOptions) -> RoadResult<Vec<TrackAnalysis>> {
     require_positive("welch_segment_length_m", options.welch_segment_length_m)?;
     let spacing = profile.spacing_m();
-    let segment_samples = ((options.welch_segment_length_m / spacing).round() as usize)
-        .clamp(4, profile.sample_count().max(4));
+    let segment_samples =
+        ((options.welch_segment_length_m / spacing).round() as usize).clamp(4, profile.sample_count().max(4));
     profile
         .tracks()
         .iter()
@@ -229,19 +202,8 @@ pub fn analyse_profile(
             let centred: Vec<f64> = track.iter().map(|value| value - mean).collect();
             let psd = welch_psd(track, spacing, segment_samples)?;
             let iso_fit = fit_iso_8608(&psd, options.fit_band, options.fit_waviness)?;
-            let iri = international_roughness_index(
-                track,
-                spacing,
-                profile.start_x_m(),
-                &options.iri,
-            )?;
-            Ok(TrackAnalysis {
-                track_name: name.clone(),
-                rms_m: root_mean_square(&centred),
-                psd,
-                iso_fit,
-                iri,
-            })
+            let iri = international_roughness_index(track, spacing, profile.start_x_m(), &options.iri)?;
+            Ok(TrackAnalysis { track_name: name.clone(), rms_m: root_mean_square(&centred), psd, iso_fit, iri })
         })
         .collect()
 }
@@ -258,12 +220,10 @@ mod tests {
         // (Parseval per segment; Hann leakage only spreads it over 3 bins).
         let spacing = 0.1;
         let frequency = 20.0 / (512.0 * spacing);
-        let samples: Vec<f64> = (0..4096)
-            .map(|i| 0.002 * (2.0 * std::f64::consts::PI * frequency * i as f64 * spacing).cos())
-            .collect();
+        let samples: Vec<f64> =
+            (0..4096).map(|i| 0.002 * (2.0 * std::f64::consts::PI * frequency * i as f64 * spacing).cos()).collect();
         let estimate = welch_psd(&samples, spacing, 512).unwrap();
-        let total: f64 = estimate.one_sided_psd_m3.iter().sum::<f64>()
-            * estimate.resolution_cycles_per_m;
+        let total: f64 = estimate.one_sided_psd_m3.iter().sum::<f64>() * estimate.resolution_cycles_per_m;
         assert!((total - 2e-6).abs() < 1e-9, "{total}");
         assert_eq!(estimate.segment_count, 15);
     }

@@ -74,10 +74,7 @@ impl BumpShape {
                         });
                     }
                     if index > 0 && offset <= points[index - 1].0 {
-                        return Err(RoadError::InvalidShapeTable {
-                            index,
-                            reason: "offsets must strictly increase",
-                        });
+                        return Err(RoadError::InvalidShapeTable { index, reason: "offsets must strictly increase" });
                     }
                 }
             }
@@ -192,30 +189,17 @@ mod tests {
 
     #[test]
     fn shapes() {
-        let half = BumpShape::HalfSine {
-            height_m: 0.016,
-            length_m: 0.78,
-        };
+        let half = BumpShape::HalfSine { height_m: 0.016, length_m: 0.78 };
         assert!((half.elevation_at_offset(0.39) - 0.016).abs() < 1e-15);
         assert_eq!(half.elevation_at_offset(-0.01), 0.0);
-        let ramp = BumpShape::Ramp {
-            height_m: 0.01,
-            length_m: 0.5,
-        };
+        let ramp = BumpShape::Ramp { height_m: 0.01, length_m: 0.5 };
         assert!((ramp.elevation_at_offset(0.25) - 0.005).abs() < 1e-15);
         assert_eq!(ramp.elevation_at_offset(2.0), 0.01);
-        let table = BumpShape::Table {
-            points: vec![(0.0, 0.0), (0.1, 0.02), (0.3, 0.0)],
-        };
+        let table = BumpShape::Table { points: vec![(0.0, 0.0), (0.1, 0.02), (0.3, 0.0)] };
         table.validate().unwrap();
         assert!((table.elevation_at_offset(0.2) - 0.01).abs() < 1e-15);
         assert_eq!(table.elevation_at_offset(0.31), 0.0);
-        let bad = BumpShape::Table {
-            points: vec![(0.0, 0.0), (0.0, 0.02)],
-        };
-        assert!(matches!(
-            bad.validate(),
-            Err(RoadError::InvalidShapeTable { index: 1, .. })
-        ));
+        let bad = BumpShape::Table { points: vec![(0.0, 0.0), (0.0, 0.02)] };
+        assert!(matches!(bad.validate(), Err(RoadError::InvalidShapeTable { index: 1, .. })));
     }
 }

@@ -17,9 +17,7 @@ pub enum RoadError {
         reason: &'static str,
     },
     /// A frequency band whose lower limit is not positive or not below its upper limit.
-    #[error(
-        "invalid frequency band [{lower_cycles_per_m}, {upper_cycles_per_m}] c/m: need 0 < lower < upper"
-    )]
+    #[error("invalid frequency band [{lower_cycles_per_m}, {upper_cycles_per_m}] c/m: need 0 < lower < upper")]
     InvalidBand {
         /// Lower limit, cycles/m.
         lower_cycles_per_m: f64,
@@ -175,11 +173,7 @@ pub(crate) fn require_positive(name: &'static str, value: f64) -> RoadResult<f64
     if value.is_finite() && value > 0.0 {
         Ok(value)
     } else {
-        Err(RoadError::InvalidParameter {
-            name,
-            value,
-            reason: "must be finite and > 0",
-        })
+        Err(RoadError::InvalidParameter { name, value, reason: "must be finite and > 0" })
     }
 }
 
@@ -188,11 +182,7 @@ pub(crate) fn require_non_negative(name: &'static str, value: f64) -> RoadResult
     if value.is_finite() && value >= 0.0 {
         Ok(value)
     } else {
-        Err(RoadError::InvalidParameter {
-            name,
-            value,
-            reason: "must be finite and >= 0",
-        })
+        Err(RoadError::InvalidParameter { name, value, reason: "must be finite and >= 0" })
     }
 }
 
@@ -201,10 +191,6 @@ pub(crate) fn require_finite(name: &'static str, value: f64) -> RoadResult<f64> 
     if value.is_finite() {
         Ok(value)
     } else {
-        Err(RoadError::InvalidParameter {
-            name,
-            value,
-            reason: "must be finite",
-        })
+        Err(RoadError::InvalidParameter { name, value, reason: "must be finite" })
     }
 }

@@ -58,11 +58,7 @@ pub fn moving_average(samples: &[f64], spacing_m: f64, window_m: f64) -> RoadRes
         .map(|j| {
             let a = (j as f64 - half_window).max(0.0);
             let b = (j as f64 + half_window).min(last_position);
-            if b - a <= 0.0 {
-                samples[j]
-            } else {
-                (integral_to(b) - integral_to(a)) / ((b - a) * spacing_m)
-            }
+            if b - a <= 0.0 { samples[j] } else { (integral_to(b) - integral_to(a)) / ((b - a) * spacing_m) }
         })
         .collect();
     Ok(output)
@@ -87,9 +83,7 @@ mod tests {
         // linear interpolation (sinc(u) = sin(pi u) / (pi u)); the interpolation images
         // (at 99 and 101 c/m) are below 1e-6 after the window.
         let sinc = |u: f64| (std::f64::consts::PI * u).sin() / (std::f64::consts::PI * u);
-        let wave: Vec<f64> = (0..2000)
-            .map(|i| (2.0 * std::f64::consts::PI * i as f64 * spacing).sin())
-            .collect();
+        let wave: Vec<f64> = (0..2000).map(|i| (2.0 * std::f64::consts::PI * i as f64 * spacing).sin()).collect();
         let smoothed = moving_average(&wave, spacing, 0.25).unwrap();
         let gain = sinc(0.25) * sinc(0.01).powi(2);
         for j in 500..1500 {

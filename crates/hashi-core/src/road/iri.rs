@@ -43,18 +43,9 @@ impl QuarterCar {
 
     /// Checks that all parameters are finite and positive.
     pub fn validate(&self) -> RoadResult<()> {
-        require_positive(
-            "tyre_stiffness_per_sprung_mass",
-            self.tyre_stiffness_per_sprung_mass,
-        )?;
-        require_positive(
-            "suspension_stiffness_per_sprung_mass",
-            self.suspension_stiffness_per_sprung_mass,
-        )?;
-        require_positive(
-            "suspension_damping_per_sprung_mass",
-            self.suspension_damping_per_sprung_mass,
-        )?;
+        require_positive("tyre_stiffness_per_sprung_mass", self.tyre_stiffness_per_sprung_mass)?;
+        require_positive("suspension_stiffness_per_sprung_mass", self.suspension_stiffness_per_sprung_mass)?;
+        require_positive("suspension_damping_per_sprung_mass", self.suspension_damping_per_sprung_mass)?;
         require_positive("unsprung_mass_ratio", self.unsprung_mass_ratio)?;
         Ok(())
     }
@@ -99,8 +90,8 @@ pub struct StateTransition {
     pub partial_response: [f64; 4],
 }
 
-/// ST and PR for a quarter car at `speed_m_per_s` (m/s, > 0) and a profile step `step_m` (m,
-/// > 0), from the exponential of the augmented matrix [[A, B], [0, 0]] dt (nalgebra's Pade
+/// ST and PR for a quarter car at `speed_m_per_s` (m/s, positive) and a profile step `step_m`
+/// (m, positive), from the exponential of the augmented matrix [[A, B], [0, 0]] dt (nalgebra's Pade
 /// scaling-and-squaring), which gives PR without inverting A.
 pub fn state_transition_matrices(
     quarter_car: &QuarterCar,
@@ -135,10 +126,7 @@ pub fn state_transition_matrices(
         }
         partial_response[row] = exponential[(row, 4)];
     }
-    Ok(StateTransition {
-        state_transition,
-        partial_response,
-    })
+    Ok(StateTransition { state_transition, partial_response })
 }
 
 /// Options of the IRI computation (the defaults are the standard IRI).
@@ -205,11 +193,7 @@ pub fn international_roughness_index(
         require_positive("segment_length_m", length)?;
     }
     if !start_x_m.is_finite() {
-        return Err(RoadError::InvalidParameter {
-            name: "start_x_m",
-            value: start_x_m,
-            reason: "must be finite",
-        });
+        return Err(RoadError::InvalidParameter { name: "start_x_m", value: start_x_m, reason: "must be finite" });
     }
     if let Some(index) = samples.iter().position(|value| !value.is_finite()) {
         return Err(RoadError::NonFiniteSample { track: 0, index });
@@ -222,17 +206,12 @@ pub fn international_roughness_index(
             required: base_samples + 2,
         });
     }
-    let transition = state_transition_matrices(
-        &options.quarter_car,
-        options.speed_m_per_s,
-        spacing_m,
-    )?;
+    let transition = state_transition_matrices(&options.quarter_car, options.speed_m_per_s, spacing_m)?;
     let st = transition.state_transition;
     let pr = transition.partial_response;
 
     // Initial state: slope over the initialisation length.
-    let initial_index = ((options.initialisation_length_m / spacing_m).round() as usize)
-        .clamp(1, samples.len() - 1);
+    let initial_index = ((options.initialisation_length_m / spacing_m).round() as usize).clamp(1, samples.len() - 1);
     let initial_slope = (samples[initial_index] - samples[0]) / (initial_index as f64 * spacing_m);
     let mut state = [initial_slope, 0.0, initial_slope, 0.0];
 
@@ -279,16 +258,12 @@ pub fn international_roughness_index(
         if segment_steps > 0 {
             segments.push(IriSegment {
                 start_x_m: start_x_m + segment_index as f64 * length,
-                end_x_m: (start_x_m + (segment_index + 1) as f64 * length)
-                    .min(start_x_m + steps as f64 * spacing_m),
+                end_x_m: (start_x_m + (segment_index + 1) as f64 * length).min(start_x_m + steps as f64 * spacing_m),
                 iri_m_per_km: 1000.0 * segment_sum / segment_steps as f64,
             });
         }
     }
-    Ok(IriResult {
-        iri_m_per_km: 1000.0 * total / steps as f64,
-        segments,
-    })
+    Ok(IriResult { iri_m_per_km: 1000.0 * total / steps as f64, segments })
 }
 
 /// IRI of every track of a profile (same order as the tracks).
@@ -296,9 +271,7 @@ pub fn iri_per_track(profile: &Profile, options: &IriOptions) -> RoadResult<Vec<
     profile
         .tracks()
         .iter()
-        .map(|track| {
-            international_roughness_index(track, profile.spacing_m(), profile.start_x_m(), options)
-        })
+        .map(|track| international_roughness_index(track, profile.spacing_m(), profile.start_x_m(), options))
         .collect()
 }
 
@@ -314,10 +287,8 @@ mod tests {
         assert_eq!(result.unwrap().iri_m_per_km, 0.0);
         // A constant grade: the 11 m initialisation puts the car in its steady state.
         let grade: Vec<f64> = (0..1000).map(|i| 0.02 * 0.25 * i as f64).collect();
-        let result =
-            international_roughness_index(&grade, 0.25, 0.0, &IriOptions::default()).unwrap();
+        let result = international_roughness_index(&grade, 0.25, 0.0, &IriOptions::default()).unwrap();
         assert!(result.iri_m_per_km.abs() < 1e-12);
-        assert!(international_roughness_index(&flat[..2], 0.25, 0.0, &IriOptions::default())
-            .is_err());
+        assert!(international_roughness_index(&flat[..2], 0.25, 0.0, &IriOptions::default()).is_err());
     }
 }

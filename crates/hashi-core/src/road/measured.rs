@@ -61,18 +61,14 @@ impl MeasuredProfile {
         self.elevations_m
             .get(track)
             .map(Vec::as_slice)
-            .ok_or(RoadError::TrackOutOfRange {
-                track,
-                track_count: self.elevations_m.len(),
-            })
+            .ok_or(RoadError::TrackOutOfRange { track, track_count: self.elevations_m.len() })
     }
 
     /// Resamples every track to a uniform spacing (m, > 0) by linear interpolation, from the
     /// first position to the last position (the last sample at or before it).
     pub fn resample(&self, spacing_m: f64) -> RoadResult<Profile> {
         require_positive("spacing_m", spacing_m)?;
-        let (Some(&first), Some(&last)) = (self.positions_m.first(), self.positions_m.last())
-        else {
+        let (Some(&first), Some(&last)) = (self.positions_m.first(), self.positions_m.last()) else {
             return Err(RoadError::NotEnoughData { data_lines: 0 });
         };
         // Samples covering [first, last], minus the last one if it overshoots.
@@ -124,23 +120,14 @@ pub fn parse_profile_csv(text: &str, options: &CsvProfileOptions) -> RoadResult<
         return Err(RoadError::MissingHeader);
     };
     let names: Vec<&str> = header.split(',').map(str::trim).collect();
-    if !names
-        .first()
-        .is_some_and(|first| first.eq_ignore_ascii_case("x_m"))
-    {
+    if !names.first().is_some_and(|first| first.eq_ignore_ascii_case("x_m")) {
         return Err(RoadError::InvalidHeader {
             line: header_line,
-            reason: format!(
-                "first column must be `x_m`, found `{}`",
-                names.first().copied().unwrap_or_default()
-            ),
+            reason: format!("first column must be `x_m`, found `{}`", names.first().copied().unwrap_or_default()),
         });
     }
     if names.len() < 2 {
-        return Err(RoadError::InvalidHeader {
-            line: header_line,
-            reason: "no track columns after `x_m`".to_string(),
-        });
+        return Err(RoadError::InvalidHeader { line: header_line, reason: "no track columns after `x_m`".to_string() });
     }
     for (index, name) in names.iter().enumerate().skip(1) {
         if name.is_empty() {
@@ -163,11 +150,7 @@ pub fn parse_profile_csv(text: &str, options: &CsvProfileOptions) -> RoadResult<
     for (line, content) in lines {
         let fields: Vec<&str> = content.split(',').map(str::trim).collect();
         if fields.len() != names.len() {
-            return Err(RoadError::WrongFieldCount {
-                line,
-                expected: names.len(),
-                found: fields.len(),
-            });
+            return Err(RoadError::WrongFieldCount { line, expected: names.len(), found: fields.len() });
         }
         let mut values = Vec::with_capacity(fields.len());
         for (index, field) in fields.iter().enumerate() {
@@ -177,31 +160,18 @@ pub fn parse_profile_csv(text: &str, options: &CsvProfileOptions) -> RoadResult<
                 text: (*field).to_string(),
             })?;
             if !value.is_finite() {
-                return Err(RoadError::NonFiniteValue {
-                    line,
-                    column: index + 1,
-                    text: (*field).to_string(),
-                });
+                return Err(RoadError::NonFiniteValue { line, column: index + 1, text: (*field).to_string() });
             }
             values.push(value);
         }
         let x_m = values[0];
         if let Some(&previous_x_m) = positions_m.last() {
             if x_m <= previous_x_m {
-                return Err(RoadError::NonMonotonicX {
-                    line,
-                    x_m,
-                    previous_x_m,
-                });
+                return Err(RoadError::NonMonotonicX { line, x_m, previous_x_m });
             }
             let gap_m = x_m - previous_x_m;
             if gap_m > options.max_gap_m {
-                return Err(RoadError::GapTooLarge {
-                    line,
-                    x_m,
-                    gap_m,
-                    max_gap_m: options.max_gap_m,
-                });
+                return Err(RoadError::GapTooLarge { line, x_m, gap_m, max_gap_m: options.max_gap_m });
             }
         }
         positions_m.push(x_m);
@@ -210,9 +180,7 @@ pub fn parse_profile_csv(text: &str, options: &CsvProfileOptions) -> RoadResult<
         }
     }
     if positions_m.len() < 2 {
-        return Err(RoadError::NotEnoughData {
-            data_lines: positions_m.len(),
-        });
+        return Err(RoadError::NotEnoughData { data_lines: positions_m.len() });
     }
     Ok(MeasuredProfile {
         positions_m,
@@ -229,10 +197,7 @@ mod tests {
     #[test]
     fn resampling_is_linear() {
         let text = "x_m, left, right\n0, 0, 1\n0.3, 3, 1\n1.0, 10, -6\n";
-        let options = CsvProfileOptions {
-            max_gap_m: 1.0,
-            elevation_unit: ElevationUnit::Millimetre,
-        };
+        let options = CsvProfileOptions { max_gap_m: 1.0, elevation_unit: ElevationUnit::Millimetre };
         let measured = parse_profile_csv(text, &options).unwrap();
         let profile = measured.resample(0.25).unwrap();
         assert_eq!(profile.sample_count(), 5);

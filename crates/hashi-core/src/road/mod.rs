@@ -33,24 +33,20 @@ pub mod surface;
 pub mod synthesis;
 
 pub use analysis::{
-    AnalysisOptions, IsoFit, PsdEstimate, TrackAnalysis, analyse_profile, fit_iso_8608,
-    root_mean_square, welch_psd,
+    AnalysisOptions, IsoFit, PsdEstimate, TrackAnalysis, analyse_profile, fit_iso_8608, root_mean_square, welch_psd,
 };
 pub use bumps::{Bump, BumpShape, BumpTracks};
 pub use error::{RoadError, RoadResult};
 pub use footprint::{TyreFootprint, moving_average};
 pub use iri::{
-    IriOptions, IriResult, IriSegment, QuarterCar, StateTransition,
-    international_roughness_index, iri_per_track, state_transition_matrices,
+    IriOptions, IriResult, IriSegment, QuarterCar, StateTransition, international_roughness_index, iri_per_track,
+    state_transition_matrices,
 };
 pub use measured::{CsvProfileOptions, ElevationUnit, MeasuredProfile, parse_profile_csv};
 pub use profile::Profile;
-pub use psd::{
-    ISO_DEFAULT_WAVINESS, ISO_REFERENCE_FREQUENCY_CYCLES_PER_M, IsoClass, RoadSpectrum,
-    SpectralAlpha,
-};
+pub use psd::{ISO_DEFAULT_WAVINESS, ISO_REFERENCE_FREQUENCY_CYCLES_PER_M, IsoClass, RoadSpectrum, SpectralAlpha};
 pub use surface::Surface;
 pub use synthesis::{
-    Amplitudes, CoherenceModel, FrequencyBand, RoughnessParameters, SynthesisMethod,
-    TrackCorrelation, generate_roughness,
+    Amplitudes, CoherenceModel, FrequencyBand, RoughnessParameters, SynthesisMethod, TrackCorrelation,
+    generate_roughness,
 };

@@ -38,48 +38,26 @@ impl Profile {
             });
         }
         let Some(first) = elevations_m.first() else {
-            return Err(RoadError::TooFewSamples {
-                what: "profile tracks",
-                samples: 0,
-                required: 1,
-            });
+            return Err(RoadError::TooFewSamples { what: "profile tracks", samples: 0, required: 1 });
         };
         let expected = first.len();
         if expected < 2 {
-            return Err(RoadError::TooFewSamples {
-                what: "profile",
-                samples: expected,
-                required: 2,
-            });
+            return Err(RoadError::TooFewSamples { what: "profile", samples: expected, required: 2 });
         }
         for (track, samples) in elevations_m.iter().enumerate() {
             if samples.len() != expected {
-                return Err(RoadError::TrackLengthMismatch {
-                    track,
-                    samples: samples.len(),
-                    expected,
-                });
+                return Err(RoadError::TrackLengthMismatch { track, samples: samples.len(), expected });
             }
             if let Some(index) = samples.iter().position(|value| !value.is_finite()) {
                 return Err(RoadError::NonFiniteSample { track, index });
             }
         }
-        Ok(Profile {
-            start_x_m,
-            spacing_m,
-            track_names,
-            elevations_m,
-        })
+        Ok(Profile { start_x_m, spacing_m, track_names, elevations_m })
     }
 
     /// A flat (zero) profile covering [start_x_m, end_x_m] (m) at `spacing_m` (m), with tracks
     /// named `track 0`, `track 1`, ... The last sample is at or just beyond `end_x_m`.
-    pub fn flat(
-        start_x_m: f64,
-        end_x_m: f64,
-        spacing_m: f64,
-        track_count: usize,
-    ) -> RoadResult<Profile> {
+    pub fn flat(start_x_m: f64, end_x_m: f64, spacing_m: f64, track_count: usize) -> RoadResult<Profile> {
         let samples = sample_count_covering(start_x_m, end_x_m, spacing_m)?;
         Profile::new(
             start_x_m,
@@ -129,10 +107,7 @@ impl Profile {
         self.elevations_m
             .get(track)
             .map(Vec::as_slice)
-            .ok_or(RoadError::TrackOutOfRange {
-                track,
-                track_count: self.track_count(),
-            })
+            .ok_or(RoadError::TrackOutOfRange { track, track_count: self.track_count() })
     }
 
     /// All tracks' elevations, m (outer index: track).
@@ -149,11 +124,7 @@ impl Profile {
         let tolerance = END_TOLERANCE_FRACTION * self.spacing_m;
         let end = self.end_x_m();
         if !(x_m >= self.start_x_m - tolerance && x_m <= end + tolerance) {
-            return Err(RoadError::OutsideProfile {
-                x_m,
-                start_x_m: self.start_x_m,
-                end_x_m: end,
-            });
+            return Err(RoadError::OutsideProfile { x_m, start_x_m: self.start_x_m, end_x_m: end });
         }
         let last_segment = self.sample_count() - 2;
         let position = ((x_m - self.start_x_m) / self.spacing_m).max(0.0);
@@ -182,16 +153,10 @@ impl Profile {
         require_finite("from_x_m", from_x_m)?;
         require_finite("to_x_m", to_x_m)?;
         let tolerance = END_TOLERANCE_FRACTION * self.spacing_m;
-        let first = ((from_x_m - self.start_x_m - tolerance) / self.spacing_m)
-            .ceil()
-            .max(0.0) as usize;
+        let first = ((from_x_m - self.start_x_m - tolerance) / self.spacing_m).ceil().max(0.0) as usize;
         let last_position = (to_x_m - self.start_x_m + tolerance) / self.spacing_m;
         if last_position < 0.0 {
-            return Err(RoadError::OutsideProfile {
-                x_m: to_x_m,
-                start_x_m: self.start_x_m,
-                end_x_m: self.end_x_m(),
-            });
+            return Err(RoadError::OutsideProfile { x_m: to_x_m, start_x_m: self.start_x_m, end_x_m: self.end_x_m() });
         }
         let last = (last_position.floor() as usize).min(self.sample_count() - 1);
         if last < first + 1 {
@@ -205,21 +170,14 @@ impl Profile {
             self.x_m(first),
             self.spacing_m,
             self.track_names.clone(),
-            self.elevations_m
-                .iter()
-                .map(|track| track[first..=last].to_vec())
-                .collect(),
+            self.elevations_m.iter().map(|track| track[first..=last].to_vec()).collect(),
         )
     }
 }
 
 /// Number of samples at `spacing_m` needed to cover [start, end] (m): the last sample is at or
 /// beyond `end` (within 1e-9 of a spacing).
-pub(crate) fn sample_count_covering(
-    start_x_m: f64,
-    end_x_m: f64,
-    spacing_m: f64,
-) -> RoadResult<usize> {
+pub(crate) fn sample_count_covering(start_x_m: f64, end_x_m: f64, spacing_m: f64) -> RoadResult<usize> {
     require_finite("start_x_m", start_x_m)?;
     require_finite("end_x_m", end_x_m)?;
     require_positive("spacing_m", spacing_m)?;
@@ -248,26 +206,14 @@ mod tests {
 
     #[test]
     fn interpolation_and_slope() {
-        let profile = Profile::new(
-            -1.0,
-            0.5,
-            vec!["a".into()],
-            vec![vec![0.0, 1.0, 1.0, -1.0]],
-        )
-        .unwrap();
+        let profile = Profile::new(-1.0, 0.5, vec!["a".into()], vec![vec![0.0, 1.0, 1.0, -1.0]]).unwrap();
         assert_eq!(profile.end_x_m(), 0.5);
         assert!((profile.elevation(0, -0.75).unwrap() - 0.5).abs() < 1e-15);
         assert!((profile.slope(0, -0.75).unwrap() - 2.0).abs() < 1e-15);
         assert!((profile.slope(0, 0.5).unwrap() + 4.0).abs() < 1e-15);
         assert!((profile.elevation(0, 0.5).unwrap() + 1.0).abs() < 1e-15);
-        assert!(matches!(
-            profile.elevation(0, 0.6),
-            Err(RoadError::OutsideProfile { .. })
-        ));
-        assert!(matches!(
-            profile.elevation(1, 0.0),
-            Err(RoadError::TrackOutOfRange { .. })
-        ));
+        assert!(matches!(profile.elevation(0, 0.6), Err(RoadError::OutsideProfile { .. })));
+        assert!(matches!(profile.elevation(1, 0.0), Err(RoadError::TrackOutOfRange { .. })));
         let section = profile.section(-0.5, 0.5).unwrap();
         assert_eq!(section.track(0).unwrap(), &[1.0, 1.0, -1.0]);
         assert_eq!(sample_count_covering(0.0, 1.0, 0.1).unwrap(), 11);

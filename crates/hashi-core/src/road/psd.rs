@@ -44,16 +44,8 @@ pub enum IsoClass {
 
 impl IsoClass {
     /// All classes, from A to H.
-    pub const ALL: [IsoClass; 8] = [
-        IsoClass::A,
-        IsoClass::B,
-        IsoClass::C,
-        IsoClass::D,
-        IsoClass::E,
-        IsoClass::F,
-        IsoClass::G,
-        IsoClass::H,
-    ];
+    pub const ALL: [IsoClass; 8] =
+        [IsoClass::A, IsoClass::B, IsoClass::C, IsoClass::D, IsoClass::E, IsoClass::F, IsoClass::G, IsoClass::H];
 
     /// Position of the class: 0 for A ... 7 for H.
     pub fn index(self) -> usize {
@@ -88,10 +80,7 @@ impl IsoClass {
 
     /// The class whose bounds contain `displacement_psd_at_reference_m3` (Gd(n0), m^3, > 0).
     pub fn from_displacement_psd(displacement_psd_at_reference_m3: f64) -> RoadResult<IsoClass> {
-        let value = require_positive(
-            "displacement_psd_at_reference_m3",
-            displacement_psd_at_reference_m3,
-        )?;
+        let value = require_positive("displacement_psd_at_reference_m3", displacement_psd_at_reference_m3)?;
         let class = IsoClass::ALL
             .iter()
             .copied()
@@ -154,11 +143,7 @@ pub enum RoadSpectrum {
 impl RoadSpectrum {
     /// The source's spectrum (eq. 4.1) with alpha in an explicit unit, beta in cycles/m and the
     /// dimensionless exponent.
-    pub fn source_power_law(
-        alpha: SpectralAlpha,
-        beta_cycles_per_m: f64,
-        exponent: f64,
-    ) -> RoadResult<RoadSpectrum> {
+    pub fn source_power_law(alpha: SpectralAlpha, beta_cycles_per_m: f64, exponent: f64) -> RoadResult<RoadSpectrum> {
         let spectrum = RoadSpectrum::SourcePowerLaw {
             alpha_m2_per_cycle_per_m: alpha.in_square_metres_per_cycle_per_metre(),
             beta_cycles_per_m,
@@ -182,14 +167,8 @@ impl RoadSpectrum {
     }
 
     /// An ISO 8608 spectrum with a given Gd(n0) (m^3, > 0) and waviness w (> 0).
-    pub fn iso_8608(
-        displacement_psd_at_reference_m3: f64,
-        waviness: f64,
-    ) -> RoadResult<RoadSpectrum> {
-        let spectrum = RoadSpectrum::Iso8608 {
-            displacement_psd_at_reference_m3,
-            waviness,
-        };
+    pub fn iso_8608(displacement_psd_at_reference_m3: f64, waviness: f64) -> RoadResult<RoadSpectrum> {
+        let spectrum = RoadSpectrum::Iso8608 { displacement_psd_at_reference_m3, waviness };
         spectrum.validate()?;
         Ok(spectrum)
     }
@@ -197,23 +176,13 @@ impl RoadSpectrum {
     /// Checks that every parameter is finite and positive.
     pub fn validate(&self) -> RoadResult<()> {
         match *self {
-            RoadSpectrum::SourcePowerLaw {
-                alpha_m2_per_cycle_per_m,
-                beta_cycles_per_m,
-                exponent,
-            } => {
+            RoadSpectrum::SourcePowerLaw { alpha_m2_per_cycle_per_m, beta_cycles_per_m, exponent } => {
                 require_positive("alpha_m2_per_cycle_per_m", alpha_m2_per_cycle_per_m)?;
                 require_positive("beta_cycles_per_m", beta_cycles_per_m)?;
                 require_positive("exponent", exponent)?;
             }
-            RoadSpectrum::Iso8608 {
-                displacement_psd_at_reference_m3,
-                waviness,
-            } => {
-                require_positive(
-                    "displacement_psd_at_reference_m3",
-                    displacement_psd_at_reference_m3,
-                )?;
+            RoadSpectrum::Iso8608 { displacement_psd_at_reference_m3, waviness } => {
+                require_positive("displacement_psd_at_reference_m3", displacement_psd_at_reference_m3)?;
                 require_positive("waviness", waviness)?;
             }
         }
@@ -227,18 +196,10 @@ impl RoadSpectrum {
             return 0.0;
         }
         match *self {
-            RoadSpectrum::SourcePowerLaw {
-                alpha_m2_per_cycle_per_m,
-                beta_cycles_per_m,
-                exponent,
-            } => {
-                alpha_m2_per_cycle_per_m
-                    / (n_cycles_per_m.powf(exponent) + beta_cycles_per_m.powf(exponent))
+            RoadSpectrum::SourcePowerLaw { alpha_m2_per_cycle_per_m, beta_cycles_per_m, exponent } => {
+                alpha_m2_per_cycle_per_m / (n_cycles_per_m.powf(exponent) + beta_cycles_per_m.powf(exponent))
             }
-            RoadSpectrum::Iso8608 {
-                displacement_psd_at_reference_m3,
-                waviness,
-            } => {
+            RoadSpectrum::Iso8608 { displacement_psd_at_reference_m3, waviness } => {
                 displacement_psd_at_reference_m3
                     * (n_cycles_per_m / ISO_REFERENCE_FREQUENCY_CYCLES_PER_M).powf(-waviness)
             }
@@ -256,20 +217,13 @@ impl RoadSpectrum {
     /// Exact for ISO 8608 and for the source's law with exponent 2 (an arctangent); otherwise
     /// composite Simpson in ln n with at least 8 intervals and 400 per decade (relative error
     /// below 1e-10 for these smooth spectra).
-    pub fn band_variance(
-        &self,
-        lower_cycles_per_m: f64,
-        upper_cycles_per_m: f64,
-    ) -> RoadResult<f64> {
+    pub fn band_variance(&self, lower_cycles_per_m: f64, upper_cycles_per_m: f64) -> RoadResult<f64> {
         if !(lower_cycles_per_m.is_finite()
             && upper_cycles_per_m.is_finite()
             && lower_cycles_per_m > 0.0
             && upper_cycles_per_m >= lower_cycles_per_m)
         {
-            return Err(RoadError::InvalidBand {
-                lower_cycles_per_m,
-                upper_cycles_per_m,
-            });
+            return Err(RoadError::InvalidBand { lower_cycles_per_m, upper_cycles_per_m });
         }
         self.validate()?;
         Ok(self.integral_unchecked(lower_cycles_per_m, upper_cycles_per_m))
@@ -281,37 +235,25 @@ impl RoadSpectrum {
             return 0.0;
         }
         match *self {
-            RoadSpectrum::Iso8608 {
-                displacement_psd_at_reference_m3,
-                waviness,
-            } => {
+            RoadSpectrum::Iso8608 { displacement_psd_at_reference_m3, waviness } => {
                 let n0 = ISO_REFERENCE_FREQUENCY_CYCLES_PER_M;
                 let scale = displacement_psd_at_reference_m3 * n0.powf(waviness);
                 if (waviness - 1.0).abs() < 1e-12 {
                     scale * (upper / lower).ln()
                 } else {
-                    scale * (upper.powf(1.0 - waviness) - lower.powf(1.0 - waviness))
-                        / (1.0 - waviness)
+                    scale * (upper.powf(1.0 - waviness) - lower.powf(1.0 - waviness)) / (1.0 - waviness)
                 }
             }
-            RoadSpectrum::SourcePowerLaw {
-                alpha_m2_per_cycle_per_m,
-                beta_cycles_per_m,
-                exponent,
-            } if exponent == 2.0 => {
-                alpha_m2_per_cycle_per_m / beta_cycles_per_m
-                    * ((upper / beta_cycles_per_m).atan() - (lower / beta_cycles_per_m).atan())
-            }
-            RoadSpectrum::SourcePowerLaw { .. } => {
+            RoadSpectrum::SourcePowerLaw { alpha_m2_per_cycle_per_m, beta_cycles_per_m, exponent } => {
+                if exponent == 2.0 {
+                    return alpha_m2_per_cycle_per_m / beta_cycles_per_m
+                        * ((upper / beta_cycles_per_m).atan() - (lower / beta_cycles_per_m).atan());
+                }
                 // Simpson in u = ln n: integral of G(e^u) e^u du.
                 let log_span = (upper / lower).ln();
                 let per_decade = 400.0;
                 let raw = (log_span / std::f64::consts::LN_10 * per_decade).ceil();
-                let mut intervals = if raw.is_finite() && raw > 8.0 {
-                    raw.min(1.0e6) as usize
-                } else {
-                    8
-                };
+                let mut intervals = if raw.is_finite() && raw > 8.0 { raw.min(1.0e6) as usize } else { 8 };
                 if intervals % 2 == 1 {
                     intervals += 1;
                 }
@@ -355,19 +297,9 @@ mod tests {
 
     #[test]
     fn source_alpha_unit_and_class() {
-        let spectrum = RoadSpectrum::source_power_law(
-            SpectralAlpha::SquareCentimetresPerCyclePerMetre(0.001),
-            0.05,
-            2.0,
-        )
-        .unwrap();
-        let RoadSpectrum::SourcePowerLaw {
-            alpha_m2_per_cycle_per_m,
-            ..
-        } = spectrum
-        else {
-            panic!("wrong variant")
-        };
+        let spectrum =
+            RoadSpectrum::source_power_law(SpectralAlpha::SquareCentimetresPerCyclePerMetre(0.001), 0.05, 2.0).unwrap();
+        let RoadSpectrum::SourcePowerLaw { alpha_m2_per_cycle_per_m, .. } = spectrum else { panic!("wrong variant") };
         assert!((alpha_m2_per_cycle_per_m - 1e-7).abs() < 1e-22);
         let gd = spectrum.displacement_psd_at_reference_m3();
         assert_eq!(IsoClass::from_displacement_psd(gd).unwrap(), IsoClass::A);
@@ -376,11 +308,8 @@ mod tests {
     #[test]
     fn numeric_band_integral_matches_closed_forms() {
         // exponent 2 closed form against the Simpson path (exponent 2 + 1e-13 takes Simpson).
-        let exact = RoadSpectrum::SourcePowerLaw {
-            alpha_m2_per_cycle_per_m: 1e-7,
-            beta_cycles_per_m: 0.05,
-            exponent: 2.0,
-        };
+        let exact =
+            RoadSpectrum::SourcePowerLaw { alpha_m2_per_cycle_per_m: 1e-7, beta_cycles_per_m: 0.05, exponent: 2.0 };
         let numeric = RoadSpectrum::SourcePowerLaw {
             alpha_m2_per_cycle_per_m: 1e-7,
             beta_cycles_per_m: 0.05,

@@ -20,11 +20,7 @@ pub struct Surface {
 impl Surface {
     /// Combines `roughness` with `bumps` (each validated; a bump on a missing track is an
     /// error) and applies `footprint` if given.
-    pub fn new(
-        roughness: Profile,
-        bumps: &[Bump],
-        footprint: Option<TyreFootprint>,
-    ) -> RoadResult<Surface> {
+    pub fn new(roughness: Profile, bumps: &[Bump], footprint: Option<TyreFootprint>) -> RoadResult<Surface> {
         let track_count = roughness.track_count();
         for bump in bumps {
             bump.validate()?;
@@ -88,17 +84,10 @@ mod tests {
         let bumps = [
             Bump {
                 start_x_m: 0.0,
-                shape: BumpShape::HalfSine {
-                    height_m: -0.016,
-                    length_m: 0.78,
-                },
+                shape: BumpShape::HalfSine { height_m: -0.016, length_m: 0.78 },
                 tracks: BumpTracks::Only(0),
             },
-            Bump {
-                start_x_m: 2.0,
-                shape: BumpShape::Step { height_m: 0.01 },
-                tracks: BumpTracks::All,
-            },
+            Bump { start_x_m: 2.0, shape: BumpShape::Step { height_m: 0.01 }, tracks: BumpTracks::All },
         ];
         let surface = Surface::new(flat.clone(), &bumps, None).unwrap();
         assert!((surface.elevation(0, 0.39).unwrap() + 0.016).abs() < 1e-15);
@@ -108,14 +97,7 @@ mod tests {
         // one side or the other depending on the rounding of the sample position.
         let slopes = surface.slope(1, 1.995).unwrap() + surface.slope(1, 2.005).unwrap();
         assert!((slopes - 1.0).abs() < 1e-9);
-        let bad = [Bump {
-            start_x_m: 0.0,
-            shape: BumpShape::Step { height_m: 0.01 },
-            tracks: BumpTracks::Only(2),
-        }];
-        assert!(matches!(
-            Surface::new(flat, &bad, None),
-            Err(RoadError::TrackOutOfRange { track: 2, .. })
-        ));
+        let bad = [Bump { start_x_m: 0.0, shape: BumpShape::Step { height_m: 0.01 }, tracks: BumpTracks::Only(2) }];
+        assert!(matches!(Surface::new(flat, &bad, None), Err(RoadError::TrackOutOfRange { track: 2, .. })));
     }
 }

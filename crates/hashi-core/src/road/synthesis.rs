@@ -29,6 +29,12 @@ use super::profile::{Profile, sample_count_covering};
 use super::psd::RoadSpectrum;
 use super::special::{bessel_k, gamma};
 
+/// Largest number of sum-of-sinusoids components accepted.
+const MAXIMUM_COMPONENTS: usize = 10_000_000;
+
+/// Largest FFT length accepted (2^28 samples, 2 GiB of spectrum per track).
+const MAXIMUM_FFT_LENGTH: usize = 1 << 28;
+
 /// A band of spatial frequencies [lower, upper], cycles/m, 0 < lower < upper.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FrequencyBand {
@@ -44,24 +50,15 @@ impl FrequencyBand {
             && lower_cycles_per_m > 0.0
             && lower_cycles_per_m < upper_cycles_per_m
         {
-            Ok(FrequencyBand {
-                lower_cycles_per_m,
-                upper_cycles_per_m,
-            })
+            Ok(FrequencyBand { lower_cycles_per_m, upper_cycles_per_m })
         } else {
-            Err(RoadError::InvalidBand {
-                lower_cycles_per_m,
-                upper_cycles_per_m,
-            })
+            Err(RoadError::InvalidBand { lower_cycles_per_m, upper_cycles_per_m })
         }
     }
 
     /// The ISO 8608 analysis band, 0.011 to 2.83 cycles/m (wavelengths 0.35 to 91 m).
     pub fn iso_8608() -> FrequencyBand {
-        FrequencyBand {
-            lower_cycles_per_m: 0.011,
-            upper_cycles_per_m: 2.83,
-        }
+        FrequencyBand { lower_cycles_per_m: 0.011, upper_cycles_per_m: 2.83 }
     }
 
     /// Lower limit, cycles/m.
@@ -149,20 +146,12 @@ impl CoherenceModel {
     /// Checks that the parameters are finite and positive.
     pub fn validate(&self) -> RoadResult<()> {
         match *self {
-            CoherenceModel::Isotropic {
-                track_spacing_m,
-                waviness,
-            } => {
+            CoherenceModel::Isotropic { track_spacing_m, waviness } => {
                 require_positive("track_spacing_m", track_spacing_m)?;
                 require_positive("waviness", waviness)?;
             }
-            CoherenceModel::Exponential {
-                corner_frequency_cycles_per_m,
-            } => {
-                require_positive(
-                    "corner_frequency_cycles_per_m",
-                    corner_frequency_cycles_per_m,
-                )?;
+            CoherenceModel::Exponential { corner_frequency_cycles_per_m } => {
+                require_positive("corner_frequency_cycles_per_m", corner_frequency_cycles_per_m)?;
             }
         }
         Ok(())
@@ -172,10 +161,7 @@ impl CoherenceModel {
     pub fn coherence(&self, n_cycles_per_m: f64) -> f64 {
         let n = n_cycles_per_m.max(0.0);
         let value = match *self {
-            CoherenceModel::Isotropic {
-                track_spacing_m,
-                waviness,
-            } => {
+            CoherenceModel::Isotropic { track_spacing_m, waviness } => {
                 let rho = 2.0 * PI * n * track_spacing_m;
                 let order = waviness / 2.0;
                 if rho < 1e-12 {
@@ -186,15 +172,9 @@ impl CoherenceModel {
                     2f64.powf(1.0 - order) / gamma(order) * rho.powf(order) * bessel_k(order, rho)
                 }
             }
-            CoherenceModel::Exponential {
-                corner_frequency_cycles_per_m,
-            } => (-n / corner_frequency_cycles_per_m).exp(),
+            CoherenceModel::Exponential { corner_frequency_cycles_per_m } => (-n / corner_frequency_cycles_per_m).exp(),
         };
-        if value.is_finite() {
-            value.clamp(0.0, 1.0)
-        } else {
-            0.0
-        }
+        if value.is_finite() { value.clamp(0.0, 1.0) } else { 0.0 }
     }
 }
 
@@ -247,12 +227,14 @@ impl RoughnessParameters {
                 nyquist_cycles_per_m: nyquist,
             });
         }
-        if let SynthesisMethod::SumOfSinusoids { components: 0, .. } = self.method {
-            return Err(RoadError::InvalidParameter {
-                name: "components",
-                value: 0.0,
-                reason: "must be at least 1",
-            });
+        if let SynthesisMethod::SumOfSinusoids { components, .. } = self.method {
+            if components == 0 || components > MAXIMUM_COMPONENTS {
+                return Err(RoadError::InvalidParameter {
+                    name: "components",
+                    value: components as f64,
+                    reason: "must be between 1 and 10,000,000",
+                });
+            }
         }
         if let TrackCorrelation::Coherent(model) = self.tracks {
             model.validate()?;
@@ -273,11 +255,7 @@ struct Components {
 }
 
 /// Draws one complex amplitude c = A e^(i phi) per component.
-fn draw_amplitudes(
-    components: &Components,
-    amplitudes: Amplitudes,
-    rng: &mut ChaCha8Rng,
-) -> Vec<Complex<f64>> {
+fn draw_amplitudes(components: &Components, amplitudes: Amplitudes, rng: &mut ChaCha8Rng) -> Vec<Complex<f64>> {
     components
         .variances_m2
         .iter()
@@ -361,11 +339,7 @@ fn evaluate_sum(
 /// Reproducible: the same parameters, `seed` and `stream` give a bit-identical profile
 /// (ChaCha8, `seed_from_u64(seed)` then `set_stream(stream)`); use one stream per Monte Carlo
 /// sample.
-pub fn generate_roughness(
-    parameters: &RoughnessParameters,
-    seed: u64,
-    stream: u64,
-) -> RoadResult<Profile> {
+pub fn generate_roughness(parameters: &RoughnessParameters, seed: u64, stream: u64) -> RoadResult<Profile> {
     parameters.validate()?;
     let start_x_m = -parameters.approach_length_m;
     let spacing_m = parameters.spacing_m;
@@ -377,50 +351,31 @@ pub fn generate_roughness(
     let spectrum = parameters.spectrum;
 
     let tracks = match parameters.method {
-        SynthesisMethod::SumOfSinusoids {
-            components,
-            amplitudes,
-        } => {
+        SynthesisMethod::SumOfSinusoids { components, amplitudes } => {
             let width = (upper - lower) / components as f64;
-            let frequencies_cycles_per_m: Vec<f64> = (0..components)
-                .map(|k| lower + (k as f64 + 0.5) * width)
-                .collect();
+            let frequencies_cycles_per_m: Vec<f64> =
+                (0..components).map(|k| lower + (k as f64 + 0.5) * width).collect();
             let variances_m2 = (0..components)
                 .map(|k| {
                     let a = lower + k as f64 * width;
-                    let b = if k + 1 == components {
-                        upper
-                    } else {
-                        lower + (k + 1) as f64 * width
-                    };
+                    let b = if k + 1 == components { upper } else { lower + (k + 1) as f64 * width };
                     spectrum.integral_unchecked(a, b)
                 })
                 .collect();
-            let set = Components {
-                frequencies_cycles_per_m,
-                variances_m2,
-            };
+            let set = Components { frequencies_cycles_per_m, variances_m2 };
             let coefficients = draw_tracks(&set, amplitudes, parameters.tracks, &mut rng);
-            coefficients.map(|c| {
-                evaluate_sum(
-                    &set.frequencies_cycles_per_m,
-                    &c,
-                    start_x_m,
-                    spacing_m,
-                    samples,
-                )
-            })
+            coefficients.map(|c| evaluate_sum(&set.frequencies_cycles_per_m, &c, start_x_m, spacing_m, samples))
         }
         SynthesisMethod::InverseFft { amplitudes } => {
             let minimum = (4.0 / (lower * spacing_m)).ceil();
-            if !(minimum.is_finite() && minimum <= (1u64 << 32) as f64) {
+            let fft_length = samples.max(minimum.min(f64::from(u32::MAX)) as usize).max(4).next_power_of_two();
+            if !minimum.is_finite() || fft_length > MAXIMUM_FFT_LENGTH {
                 return Err(RoadError::InvalidParameter {
-                    name: "band lower limit",
-                    value: lower,
-                    reason: "needs an FFT longer than 2^32 samples at this spacing",
+                    name: "spacing_m",
+                    value: spacing_m,
+                    reason: "the profile length or the band's lower limit needs an FFT longer than 2^28 samples",
                 });
             }
-            let fft_length = samples.max(minimum as usize).max(4).next_power_of_two();
             let resolution = 1.0 / (fft_length as f64 * spacing_m);
             let bins = fft_length / 2;
             let first = ((lower / resolution) - 0.5).floor().max(1.0) as usize;
@@ -438,10 +393,7 @@ pub fn generate_roughness(
                     indices.push(k);
                 }
             }
-            let set = Components {
-                frequencies_cycles_per_m,
-                variances_m2,
-            };
+            let set = Components { frequencies_cycles_per_m, variances_m2 };
             let coefficients = draw_tracks(&set, amplitudes, parameters.tracks, &mut rng);
             let mut planner = RealFftPlanner::<f64>::new();
             let inverse = planner.plan_fft_inverse(fft_length);
@@ -451,23 +403,14 @@ pub fn generate_roughness(
                 for (&k, &value) in indices.iter().zip(c) {
                     // The grid starts at start_x: shift the phase so that component k is
                     // Re(c e^(i 2 pi n_k x)) at the true positions x.
-                    let shift = Complex::from_polar(
-                        1.0,
-                        2.0 * PI * (k as f64 * resolution) * start_x_m,
-                    );
+                    let shift = Complex::from_polar(1.0, 2.0 * PI * (k as f64 * resolution) * start_x_m);
                     let shifted = value * shift;
-                    spectrum_buffer[k] = if k == bins {
-                        Complex::new(shifted.re, 0.0)
-                    } else {
-                        shifted * 0.5
-                    };
+                    spectrum_buffer[k] = if k == bins { Complex::new(shifted.re, 0.0) } else { shifted * 0.5 };
                 }
                 let mut output = inverse.make_output_vec();
                 inverse
                     .process(&mut spectrum_buffer, &mut output)
-                    .map_err(|error| RoadError::Fft {
-                        message: error.to_string(),
-                    })?;
+                    .map_err(|error| RoadError::Fft { message: error.to_string() })?;
                 output.truncate(samples);
                 result[track] = output;
             }
@@ -475,12 +418,7 @@ pub fn generate_roughness(
         }
     };
     let [left, right] = tracks;
-    Profile::new(
-        start_x_m,
-        spacing_m,
-        vec!["left".to_string(), "right".to_string()],
-        vec![left, right],
-    )
+    Profile::new(start_x_m, spacing_m, vec!["left".to_string(), "right".to_string()], vec![left, right])
 }
 
 #[cfg(test)]
@@ -505,9 +443,7 @@ mod tests {
     fn both_methods_agree_for_one_component_set() {
         // With deterministic amplitudes and one bin per FFT frequency the direct sum and the FFT
         // must give the same signal: check the FFT path against the direct evaluation.
-        let p = parameters(SynthesisMethod::InverseFft {
-            amplitudes: Amplitudes::Deterministic,
-        });
+        let p = parameters(SynthesisMethod::InverseFft { amplitudes: Amplitudes::Deterministic });
         let profile = generate_roughness(&p, 3, 0).unwrap();
         assert_eq!(profile.start_x_m(), -10.0);
         assert!(profile.end_x_m() >= 30.0 - 1e-9);
@@ -526,10 +462,7 @@ mod tests {
                 vars.push(p.spectrum.integral_unchecked(a, b));
             }
         }
-        let set = Components {
-            frequencies_cycles_per_m: freqs,
-            variances_m2: vars,
-        };
+        let set = Components { frequencies_cycles_per_m: freqs, variances_m2: vars };
         let mut rng = ChaCha8Rng::seed_from_u64(3);
         rng.set_stream(0);
         let c = draw_tracks(&set, Amplitudes::Deterministic, TrackCorrelation::Independent, &mut rng);
@@ -548,10 +481,7 @@ mod tests {
             amplitudes: Amplitudes::GaussianWithRandomPhase,
         });
         p.spacing_m = 0.5;
-        assert!(matches!(
-            generate_roughness(&p, 1, 1),
-            Err(RoadError::BandAboveNyquist { .. })
-        ));
+        assert!(matches!(generate_roughness(&p, 1, 1), Err(RoadError::BandAboveNyquist { .. })));
         p.spacing_m = f64::NAN;
         assert!(generate_roughness(&p, 1, 1).is_err());
         assert!(FrequencyBand::new(1.0, 0.5).is_err());
@@ -559,19 +489,13 @@ mod tests {
 
     #[test]
     fn coherence_limits() {
-        let iso = CoherenceModel::Isotropic {
-            track_spacing_m: 1.8,
-            waviness: 2.0,
-        };
+        let iso = CoherenceModel::Isotropic { track_spacing_m: 1.8, waviness: 2.0 };
         assert!((iso.coherence(0.0) - 1.0).abs() < 1e-15);
         // rho K1(rho) at rho = 1: 0.6019072301972346.
         let n = 1.0 / (2.0 * PI * 1.8);
         assert!((iso.coherence(n) - 0.601_907_230_197_234_6).abs() < 1e-13);
         assert!(iso.coherence(10.0) < 1e-40);
-        let w1 = CoherenceModel::Isotropic {
-            track_spacing_m: 1.0,
-            waviness: 1.0,
-        };
+        let w1 = CoherenceModel::Isotropic { track_spacing_m: 1.0, waviness: 1.0 };
         assert!((w1.coherence(0.1) - (-2.0 * PI * 0.1f64).exp()).abs() < 1e-13);
     }
 }

@@ -19,7 +19,12 @@ pub fn section() -> BeamSection {
     }
 }
 
-pub fn beam_bridge(spans: Vec<f64>, elements_per_span: usize, supports: Vec<BeamSupport>, mass: MassKind) -> ContinuousBeam {
+pub fn beam_bridge(
+    spans: Vec<f64>,
+    elements_per_span: usize,
+    supports: Vec<BeamSupport>,
+    mass: MassKind,
+) -> ContinuousBeam {
     ContinuousBeam { spans, section: section(), elements_per_span, supports, mass }
 }
 

@@ -1,0 +1,48 @@
+"""Runs every shipped example listed in examples/expected.json and checks its key figure.
+
+Usage: python3 python/check_examples.py PATH/TO/hashi
+"""
+import json
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def lookup(document, path):
+    value = document
+    for key, index in re.findall(r"([A-Za-z_]+)|\[(\d+)\]", path):
+        value = value[key] if key else value[int(index)]
+    return value
+
+
+def main():
+    hashi = sys.argv[1]
+    listing = json.loads((ROOT / "examples" / "expected.json").read_text())
+    failures = 0
+    for example in listing["examples"]:
+        command = [hashi, example["arguments"][0], str(ROOT / "examples" / example["file"]), *example["arguments"][1:]]
+        result = subprocess.run(command, capture_output=True, text=True, check=False)
+        if result.returncode != 0:
+            print(f"FAIL {example['file']}: exit {result.returncode}\n{result.stderr}")
+            failures += 1
+            continue
+        output = json.loads(result.stdout)
+        value = lookup(output, example["value"])
+        if "expected_from" in example:
+            expected = lookup(output, example["expected_from"])
+            ok = value == expected
+        else:
+            expected = example["expected"]
+            ok = abs(value - expected) <= example["relative_tolerance"] * abs(expected)
+        print(f"{'ok  ' if ok else 'FAIL'} {example['file']}: {example['value']} = {value} (expected {expected}; {example['source']})")
+        failures += 0 if ok else 1
+    total = len(listing["examples"])
+    print(f"examples: {total - failures} passed, {failures} failed")
+    sys.exit(1 if failures else 0)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,67 @@
+"""Cross-checks Hashi's eigen-solvers against SciPy on the same exported matrices.
+
+For each shipped beam example, `hashi modes --export-matrices` writes K.mtx and M.mtx. The
+reference eigenvalues are the Rayleigh quotients x'Kx / x'Mx of the eigenvectors of SciPy's dense
+generalized symmetric solver (scipy.linalg.eigh, LAPACK sygvd): sygvd's own eigenvalues carry a
+normwise error eps ||K|| ||M^-1|| that swamps the lowest modes of stiff-soft models (bearings
+1e5 times softer than the girder), while the Rayleigh quotient is second-order accurate in the
+vector error. Tolerance per mode: 1e-9 relative (the Lanczos tolerance is 1e-10 on the inverted
+eigenvalues) plus 16 times the componentwise perturbation bound
+eps (|x|'|K||x| + lambda |x|'|M||x|) / (x'Mx lambda), which is how far rounding the matrices'
+entries alone can move that eigenvalue (2e-7 for the sliding mode on bearings, ~1e-13 for the
+bending modes).
+
+Usage: python3 python/check_modes_against_scipy.py PATH/TO/hashi
+"""
+import json
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import scipy.io
+import scipy.linalg
+
+ROOT = Path(__file__).resolve().parent.parent
+EXAMPLES = ["kim2003-ch4-girder-beam.toml", "two-span-beam-elastomeric.toml"]
+TOLERANCE = 1e-9
+
+
+def main():
+    hashi = sys.argv[1]
+    failures = 0
+    checks = 0
+    for name in EXAMPLES:
+        with tempfile.TemporaryDirectory() as directory:
+            for method in ["dense", "lanczos"]:
+                command = [hashi, "modes", str(ROOT / "examples" / name), "--json", "--count", "12",
+                           "--method", method, "--export-matrices", directory]
+                result = subprocess.run(command, capture_output=True, text=True, check=True)
+                hashi_values = (2 * np.pi * np.array(json.loads(result.stdout)["frequencies_hz"])) ** 2
+                stiffness = scipy.io.mmread(Path(directory) / "K.mtx").toarray()
+                mass = scipy.io.mmread(Path(directory) / "M.mtx").toarray()
+                count = len(hashi_values)
+                _, vectors = scipy.linalg.eigh(stiffness, mass)
+                vectors = vectors[:, :count]
+                norms = np.einsum("ij,ij->j", vectors, mass @ vectors)
+                reference = np.einsum("ij,ij->j", vectors, stiffness @ vectors) / norms
+                eps = np.finfo(float).eps
+                absolute = np.abs(vectors)
+                bound = eps * (np.einsum("ij,ij->j", absolute, np.abs(stiffness) @ absolute)
+                               + reference * np.einsum("ij,ij->j", absolute, np.abs(mass) @ absolute)) / (norms * reference)
+                relative = np.abs(hashi_values - reference) / np.abs(reference)
+                allowed = TOLERANCE + 16.0 * bound
+                error = float(np.max(relative))
+                ok = bool(np.all(relative <= allowed))
+                checks += 1
+                failures += 0 if ok else 1
+                print(f"{'ok  ' if ok else 'FAIL'} {name} ({method}, {stiffness.shape[0]} equations): "
+                      f"largest relative eigenvalue difference to SciPy {error:.2e} "
+                      f"(largest allowed {float(np.max(allowed)):.1e})")
+    print(f"scipy cross-check: {checks - failures} passed, {failures} failed")
+    sys.exit(1 if failures else 0)
+
+
+if __name__ == "__main__":
+    main()
