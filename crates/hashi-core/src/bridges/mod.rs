@@ -10,6 +10,10 @@
 //! | fixed | fixed | fixed | fixed | fixed | fixed | fixed |
 //! | elastomeric | six springs to a fixed ground node (the source's double node) |
 //!
+//! [`Grillage`]: a flat grid of beams in the x-y plane (longitudinal girders, transverse beams,
+//! optional diagonals), simply supported along its two ends; used for benchmarks and as a
+//! grillage-analogy deck model.
+//!
 //! Pins and rollers restrain the twist rx: a bearing line of a real bridge has two or more
 //! bearings across its width, which a single beam line represents as a torsional restraint.
 
@@ -160,5 +164,85 @@ impl ContinuousBeam {
             }
         }
         Ok(BeamBridge { model, axis_nodes, support_nodes, support_positions })
+    }
+}
+
+/// A flat grillage in the x-y plane, simply supported at x = 0 and x = `length`.
+///
+/// Nodes form a grid of `longitudinal_divisions + 1` by `transverse_divisions + 1`; beams join
+/// neighbours along x (`longitudinal`), along y (`transverse`) and, if given, one diagonal per
+/// cell (`diagonal`). Supports: every node on x = 0 has uz fixed, every node on x = `length` has
+/// uz fixed; the corner node (0, 0) also fixes ux and uy, and the corner (0, width) fixes ux, so
+/// no rigid-body motion remains.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Grillage {
+    /// Length along x (m).
+    pub length: f64,
+    /// Width along y (m).
+    pub width: f64,
+    /// Cells along x.
+    pub longitudinal_divisions: usize,
+    /// Cells along y.
+    pub transverse_divisions: usize,
+    /// Section of the beams along x.
+    pub longitudinal: BeamSection,
+    /// Section of the beams along y.
+    pub transverse: BeamSection,
+    /// Section of the cell diagonals, if any.
+    pub diagonal: Option<BeamSection>,
+    /// Mass discretisation.
+    pub mass: MassKind,
+}
+
+impl Grillage {
+    /// Builds the model; the error names the field.
+    pub fn build(&self) -> Result<Model, GeneratorError> {
+        for (field, value) in [("length", self.length), ("width", self.width)] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(invalid(field, format!("must be positive, got {value}")));
+            }
+        }
+        if self.longitudinal_divisions == 0 || self.transverse_divisions == 0 {
+            return Err(invalid("divisions", "at least one cell in each direction"));
+        }
+        let (nx, ny) = (self.longitudinal_divisions + 1, self.transverse_divisions + 1);
+        let mut model = Model::new();
+        for i in 0..nx {
+            for j in 0..ny {
+                let x = self.length * i as f64 / self.longitudinal_divisions as f64;
+                let y = self.width * j as f64 / self.transverse_divisions as f64;
+                model.add_node([x, y, 0.0]);
+            }
+        }
+        let node = |i: usize, j: usize| NodeId(i * ny + j);
+        let up = [0.0, 0.0, 1.0];
+        for i in 0..nx {
+            for j in 0..ny {
+                if i + 1 < nx {
+                    model.add_beam([node(i, j), node(i + 1, j)], self.longitudinal, up, self.mass);
+                }
+                if j + 1 < ny {
+                    model.add_beam([node(i, j), node(i, j + 1)], self.transverse, up, self.mass);
+                }
+                if let Some(diagonal) = self.diagonal
+                    && i + 1 < nx
+                    && j + 1 < ny
+                {
+                    model.add_beam([node(i, j), node(i + 1, j + 1)], diagonal, up, self.mass);
+                }
+            }
+        }
+        for j in 0..ny {
+            for i in [0, nx - 1] {
+                let mut fixed = DofSet::of(&[crate::fem::Dof::TranslationZ]);
+                if i == 0 && j == 0 {
+                    fixed = DofSet([true, true, true, false, false, false]);
+                } else if i == 0 && j == ny - 1 {
+                    fixed = DofSet([true, false, true, false, false, false]);
+                }
+                model.add_support(node(i, j), fixed);
+            }
+        }
+        Ok(model)
     }
 }

@@ -152,7 +152,7 @@ pub enum RoadError {
         max_gap_m: f64,
     },
     /// The CSV text has a header but fewer than two data lines.
-    #[error("CSV: {data_lines} data lines, at least 2 needed")]
+    #[error("CSV: found {data_lines} data line(s), at least 2 needed")]
     NotEnoughData {
         /// Number of data lines found.
         data_lines: usize,
