@@ -43,22 +43,43 @@ fn main() {
     let system = assemble(&model).expect("grillage model is valid");
     let assembly_seconds = start.elapsed().as_secs_f64();
     let n = system.dofs.equation_count();
-    println!("grillage: {} nodes, {} beams, {n} equations, nnz(K) = {}", model.node_count(), model.beams.len(), system.stiffness.compute_nnz());
+    println!(
+        "grillage: {} nodes, {} beams, {n} equations, nnz(K) = {}",
+        model.node_count(),
+        model.beams.len(),
+        system.stiffness.compute_nnz()
+    );
     println!("build + assembly: {assembly_seconds:.3} s");
 
     let directory = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../target/bench-eigen");
     std::fs::create_dir_all(&directory).expect("can create target/bench-eigen");
-    write_matrix_market(&directory.join("K.mtx"), system.stiffness.as_ref(), "benchmark grillage stiffness").expect("write K");
+    write_matrix_market(&directory.join("K.mtx"), system.stiffness.as_ref(), "benchmark grillage stiffness")
+        .expect("write K");
     write_matrix_market(&directory.join("M.mtx"), system.mass.as_ref(), "benchmark grillage mass").expect("write M");
 
-    let options = EigenOptions { selection: ModeSelection::Lowest(modes), method: EigenMethod::Lanczos, ..Default::default() };
+    let block_size: usize = std::env::var("HASHI_BENCH_BLOCK")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(EigenOptions::default().block_size);
+    let options = EigenOptions {
+        selection: ModeSelection::Lowest(modes),
+        method: EigenMethod::Lanczos,
+        block_size,
+        ..Default::default()
+    };
     let mut best = f64::INFINITY;
     let mut solution = None;
     for repeat in 0..repeats {
         let start = Instant::now();
-        let result = solve_eigen(system.stiffness.as_ref(), system.mass.as_ref(), &options).expect("eigen-analysis succeeds");
+        let result =
+            solve_eigen(system.stiffness.as_ref(), system.mass.as_ref(), &options).expect("eigen-analysis succeeds");
         let seconds = start.elapsed().as_secs_f64();
-        println!("run {}: {seconds:.3} s ({} operator applications, subspace {})", repeat + 1, result.report.operator_applications, result.report.subspace_dimension);
+        println!(
+            "run {}: {seconds:.3} s ({} operator applications, subspace {})",
+            repeat + 1,
+            result.report.operator_applications,
+            result.report.subspace_dimension
+        );
         best = best.min(seconds);
         solution = Some(result);
     }

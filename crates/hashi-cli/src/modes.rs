@@ -118,8 +118,8 @@ pub fn run(arguments: &ModesArguments) -> Result<()> {
     println!("{} equations, {} modes ({method_name})", system.dofs.equation_count(), solution.count());
     println!();
     match &damping {
-        Some(_) => println!("{:>5}  {:>12}  {:>9}  {}", "mode", "frequency Hz", "damping", "motion"),
-        None => println!("{:>5}  {:>12}  {}", "mode", "frequency Hz", "motion"),
+        Some(_) => println!("{:>5}  {:>12}  {:>9}  motion", "mode", "frequency Hz", "damping"),
+        None => println!("{:>5}  {:>12}  motion", "mode", "frequency Hz"),
     }
     for mode in 0..solution.count() {
         match &damping {

@@ -23,7 +23,7 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::{EigenError, EigenOptions, MethodUsed, RawSolution, mass_normalise};
-use crate::linalg::{LinalgError, SparseFactor, symmetric_product};
+use crate::linalg::{LinalgError, SparseFactor, for_column_slices};
 
 /// A column whose norm falls below this fraction of the operator's scale after
 /// orthogonalisation is taken as linearly dependent.
@@ -36,39 +36,72 @@ struct Operator<'a> {
 }
 
 impl Operator<'_> {
-    /// W = L⁻¹ P M Pᵀ L⁻ᵀ X, all in permuted numbering.
+    /// W = L⁻¹ P M Pᵀ L⁻ᵀ X, all in permuted numbering, in column slices per thread.
     fn apply(&mut self, x: MatRef<'_, f64>) -> Mat<f64> {
-        let n = x.nrows();
-        let forward = self.factor.forward_permutation();
-        let mut y = x.to_owned();
-        self.factor.lower_transpose_solve_permuted(y.as_mut());
-        let original = Mat::<f64>::from_fn(n, x.ncols(), |_, _| 0.0);
-        let mut original = original;
-        for (position, row) in forward.iter().enumerate() {
-            for k in 0..x.ncols() {
-                original[(*row, k)] = y[(position, k)];
-            }
-        }
-        let z = symmetric_product(self.mass, original.as_ref());
-        let mut w = Mat::<f64>::from_fn(n, x.ncols(), |position, k| z[(forward[position], k)]);
-        self.factor.lower_solve_permuted(w.as_mut());
+        let mut w = x.to_owned();
+        let (factor, mass) = (&self.factor, self.mass);
+        for_column_slices(w.as_mut(), |piece| apply_sequential(factor, mass, piece));
         self.applications += x.ncols();
         w
     }
 }
 
-/// W ← W − V (Vᵀ W), twice; returns the accumulated coefficients Vᵀ W (CGS2).
-fn project_out(basis: MatRef<'_, f64>, mut w: MatMut<'_, f64>) -> Mat<f64> {
+/// The operator on a few columns, in place, with sequential kernels.
+fn apply_sequential(factor: &SparseFactor, mass: SparseColMatRef<'_, usize, f64>, mut x: MatMut<'_, f64>) {
+    let n = x.nrows();
+    let forward = factor.forward_permutation();
+    factor.lower_transpose_solve_permuted(x.rb_mut());
+    let mut original = Mat::<f64>::zeros(n, x.ncols());
+    for (position, row) in forward.iter().enumerate() {
+        for k in 0..x.ncols() {
+            original[(*row, k)] = x[(position, k)];
+        }
+    }
+    let mut z = Mat::<f64>::zeros(n, x.ncols());
+    faer::sparse::linalg::matmul::sparse_dense_matmul(
+        z.as_mut(),
+        Accum::Replace,
+        mass,
+        original.as_ref(),
+        1.0,
+        faer::Par::Seq,
+    );
+    for (position, row) in forward.iter().enumerate() {
+        for k in 0..x.ncols() {
+            x[(position, k)] = z[(*row, k)];
+        }
+    }
+    factor.lower_solve_permuted(x);
+}
+
+/// W ← W − V (Vᵀ W) for the basis V, returning Vᵀ W. The last `local` columns of V (the
+/// current and previous blocks, which hold almost all of W) are removed first; then one global
+/// classical Gram-Schmidt pass, repeated only if it shrank some column below 1/√2 of its norm
+/// (the "twice is enough" criterion: Giraud, Langou, Rozložník, Comput. Math. Appl. 50 (2005)).
+fn project_out(basis: MatRef<'_, f64>, mut w: MatMut<'_, f64>, local: usize) -> Mat<f64> {
     let par = faer::get_global_parallelism();
-    let mut total = Mat::<f64>::zeros(basis.ncols(), w.ncols());
-    if basis.ncols() == 0 {
+    let m = basis.ncols();
+    let mut total = Mat::<f64>::zeros(m, w.ncols());
+    if m == 0 {
         return total;
     }
+    let local = local.min(m);
+    let recent = basis.subcols(m - local, local);
+    let mut coefficients = Mat::<f64>::zeros(local, w.ncols());
+    matmul(coefficients.as_mut(), Accum::Replace, recent.transpose(), w.rb(), 1.0, par);
+    matmul(w.rb_mut(), Accum::Add, recent, coefficients.as_ref(), -1.0, par);
+    total.as_mut().subrows_mut(m - local, local).copy_from(&coefficients);
     for _ in 0..2 {
-        let mut coefficients = Mat::<f64>::zeros(basis.ncols(), w.ncols());
+        let before: Vec<f64> = (0..w.ncols()).map(|column| column_norm(w.rb(), column)).collect();
+        let mut coefficients = Mat::<f64>::zeros(m, w.ncols());
         matmul(coefficients.as_mut(), Accum::Replace, basis.transpose(), w.rb(), 1.0, par);
         matmul(w.rb_mut(), Accum::Add, basis, coefficients.as_ref(), -1.0, par);
         total += &coefficients;
+        let shrank =
+            (0..w.ncols()).any(|column| column_norm(w.rb(), column) < std::f64::consts::FRAC_1_SQRT_2 * before[column]);
+        if !shrank {
+            break;
+        }
     }
     total
 }
@@ -111,7 +144,7 @@ fn orthonormalise(
                 r[(previous, column)] = 0.0;
             }
             let mut fresh = Mat::<f64>::from_fn(n, 1, |_, _| random.random_range(-1.0..1.0));
-            project_out(basis, fresh.as_mut());
+            project_out(basis, fresh.as_mut(), 0);
             for _ in 0..2 {
                 for previous in 0..column {
                     let coefficient: f64 = (0..n).map(|i| w[(i, previous)] * fresh[(i, 0)]).sum();
@@ -199,7 +232,7 @@ pub(crate) fn solve(
     loop {
         let block_start = filled - block;
         let mut w = operator.apply(basis.as_ref().subcols(block_start, block));
-        let coefficients = project_out(basis.as_ref().subcols(0, filled), w.as_mut());
+        let coefficients = project_out(basis.as_ref().subcols(0, filled), w.as_mut(), 2 * block);
         for row in 0..filled {
             for k in 0..block {
                 let value = coefficients[(row, k)];
@@ -270,7 +303,7 @@ fn finish(
     let selected = pairs.vectors.as_ref().submatrix(0, 0, m, count);
     let mut ritz = Mat::<f64>::zeros(n, count);
     matmul(ritz.as_mut(), Accum::Replace, basis, selected, 1.0, faer::get_global_parallelism());
-    operator.factor.lower_transpose_solve_permuted(ritz.as_mut());
+    for_column_slices(ritz.as_mut(), |piece| operator.factor.lower_transpose_solve_permuted(piece));
     let forward = operator.factor.forward_permutation();
     let mut shapes = Mat::<f64>::zeros(n, count);
     for (position, row) in forward.iter().enumerate() {

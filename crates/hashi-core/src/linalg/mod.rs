@@ -212,6 +212,11 @@ impl SparseFactor {
         if residual.is_finite() { residual } else { f64::INFINITY }
     }
 
+    /// Number of stored values of the factor.
+    pub fn value_count(&self) -> usize {
+        self.values.len()
+    }
+
     /// Order of the matrix.
     pub fn dimension(&self) -> usize {
         self.forward.len()
@@ -258,7 +263,7 @@ impl SparseFactor {
             SupernodalLltRef::new(supernodal, &self.values).l_solve_with_conj(
                 Conj::No,
                 rhs,
-                faer::get_global_parallelism(),
+                Par::Seq,
                 MemStack::new(&mut buffer),
             );
         }
@@ -271,7 +276,7 @@ impl SparseFactor {
             SupernodalLltRef::new(supernodal, &self.values).l_transpose_solve_with_conj(
                 Conj::No,
                 rhs,
-                faer::get_global_parallelism(),
+                Par::Seq,
                 MemStack::new(&mut buffer),
             );
         }
@@ -317,17 +322,53 @@ impl SparseFactor {
     }
 }
 
+/// Runs `kernel` on column slices of `x`, one slice per rayon thread. Sparse triangular solves
+/// and sparse products on a few columns are too fine-grained for faer's internal parallelism
+/// (measured 5× slower than sequential on one block of 8 columns), so Hashi parallelises them
+/// over columns instead, each slice with sequential kernels.
+pub fn for_column_slices(x: MatMut<'_, f64>, kernel: impl Fn(MatMut<'_, f64>) + Sync + Send) {
+    use rayon::prelude::*;
+    let threads = rayon::current_num_threads().clamp(1, x.ncols().max(1));
+    let chunk = x.ncols().div_ceil(threads).max(1);
+    let mut pieces: Vec<MatMut<'_, f64>> = Vec::with_capacity(threads);
+    let mut rest = x;
+    while rest.ncols() > chunk {
+        let (head, tail) = rest.split_at_col_mut(chunk);
+        pieces.push(head);
+        rest = tail;
+    }
+    pieces.push(rest);
+    pieces.into_par_iter().for_each(kernel);
+}
+
 /// Y = A X for a symmetric A stored as a full matrix (both triangles).
 pub fn symmetric_product(matrix: SparseColMatRef<'_, usize, f64>, x: MatRef<'_, f64>) -> Mat<f64> {
     let mut y = Mat::<f64>::zeros(matrix.nrows(), x.ncols());
-    faer::sparse::linalg::matmul::sparse_dense_matmul(
-        y.as_mut(),
-        faer::Accum::Replace,
-        matrix,
-        x,
-        1.0,
-        faer::get_global_parallelism(),
-    );
+    let columns = x.ncols();
+    let threads = rayon::current_num_threads().clamp(1, columns.max(1));
+    let chunk = columns.div_ceil(threads).max(1);
+    let mut pieces: Vec<(usize, MatMut<'_, f64>)> = Vec::with_capacity(threads);
+    let mut rest = y.as_mut();
+    let mut start = 0;
+    while rest.ncols() > chunk {
+        let (head, tail) = rest.split_at_col_mut(chunk);
+        pieces.push((start, head));
+        start += chunk;
+        rest = tail;
+    }
+    pieces.push((start, rest));
+    use rayon::prelude::*;
+    pieces.into_par_iter().for_each(|(start, piece)| {
+        let width = piece.ncols();
+        faer::sparse::linalg::matmul::sparse_dense_matmul(
+            piece,
+            faer::Accum::Replace,
+            matrix,
+            x.subcols(start, width),
+            1.0,
+            Par::Seq,
+        );
+    });
     y
 }
 
