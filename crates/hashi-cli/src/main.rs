@@ -2,6 +2,7 @@
 //! values by `hashi-io`, computed by `hashi-core`, and written by `hashi-io`.
 
 mod modes;
+mod vehicle;
 
 use clap::{Parser, Subcommand};
 
@@ -17,12 +18,15 @@ struct Arguments {
 enum Command {
     /// Natural modes of a bridge model: frequencies, labels, damping and solver checks.
     Modes(modes::ModesArguments),
+    /// A vehicle model: natural frequencies with mode labels, damping, static wheel loads.
+    Vehicle(vehicle::VehicleArguments),
 }
 
 fn main() -> std::process::ExitCode {
     let arguments = Arguments::parse();
     let result = match arguments.command {
         Command::Modes(arguments) => modes::run(&arguments),
+        Command::Vehicle(arguments) => vehicle::run(&arguments),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

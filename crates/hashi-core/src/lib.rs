@@ -12,6 +12,7 @@
 //! - [`modal`]: damping models (Rayleigh, modal ratios).
 //! - [`bridges`]: parametric bridge generators.
 //! - [`road`]: road-surface roughness, bumps, profiles and IRI.
+//! - [`vehicle`]: linear multibody vehicles, presets, vehicles on a rigid road.
 //! - [`analytical`]: closed-form reference problems shared by tests, examples and users.
 
 pub mod analytical;
@@ -21,3 +22,4 @@ pub mod fem;
 pub mod linalg;
 pub mod modal;
 pub mod road;
+pub mod vehicle;

@@ -5,6 +5,7 @@
 pub mod error;
 pub mod locate;
 pub mod model_file;
+pub mod vehicle_file;
 pub mod writers;
 
 pub use error::InputError;

@@ -1,0 +1,1 @@
+//! Vehicle models (issue 3). Under construction.

@@ -1,0 +1,1 @@
+//! Vehicle files (issue 3). Under construction.
