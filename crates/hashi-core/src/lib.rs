@@ -11,6 +11,9 @@
 //!   with a Sylvester inertia check.
 //! - [`modal`]: damping models (Rayleigh, modal ratios).
 //! - [`bridges`]: parametric bridge generators.
+//! - [`metrics`]: DIF, impact factor, DLC, correlation, envelopes.
+//! - [`stats`]: design-code impact factors.
+//! - [`signal`]: spectra, Welch PSD, 1/3-octave bands, ISO 2631 weighting, vibration levels.
 //! - [`road`]: road-surface roughness, bumps, profiles and IRI.
 //! - [`vehicle`]: linear multibody vehicles, presets, vehicles on a rigid road.
 //! - [`analytical`]: closed-form reference problems shared by tests, examples and users.
@@ -20,6 +23,9 @@ pub mod bridges;
 pub mod eigen;
 pub mod fem;
 pub mod linalg;
+pub mod metrics;
 pub mod modal;
 pub mod road;
+pub mod signal;
+pub mod stats;
 pub mod vehicle;
