@@ -2,6 +2,7 @@
 //! values by `hashi-io`, computed by `hashi-core`, and written by `hashi-io`.
 
 mod modes;
+mod spectrum;
 mod vehicle;
 
 use clap::{Parser, Subcommand};
@@ -18,6 +19,8 @@ struct Arguments {
 enum Command {
     /// Natural modes of a bridge model: frequencies, labels, damping and solver checks.
     Modes(modes::ModesArguments),
+    /// Spectrum of a signal in a time-history CSV: dominant frequency, RMS, VL, OAL, 1/3-octave levels.
+    Spectrum(spectrum::SpectrumArguments),
     /// A vehicle model: natural frequencies with mode labels, damping, static wheel loads.
     Vehicle(vehicle::VehicleArguments),
 }
@@ -26,6 +29,7 @@ fn main() -> std::process::ExitCode {
     let arguments = Arguments::parse();
     let result = match arguments.command {
         Command::Modes(arguments) => modes::run(&arguments),
+        Command::Spectrum(arguments) => spectrum::run(&arguments),
         Command::Vehicle(arguments) => vehicle::run(&arguments),
     };
     match result {

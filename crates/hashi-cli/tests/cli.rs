@@ -82,3 +82,39 @@ fn bad_input_names_file_line_and_field() {
     }
     std::fs::remove_dir_all(directory).unwrap();
 }
+
+/// `hashi spectrum` on a two-tone acceleration: 0.05 m/s² at 10 Hz plus 0.02 m/s² at 2 Hz,
+/// fs = 200 Hz, 10 s (whole periods). Closed forms: RMS = sqrt((0.05² + 0.02²)/2), the dominant
+/// frequency is 10 Hz, the 10 Hz band holds VL = 20 log10(0.05/√2/1e-5) and the 1.995 Hz band
+/// (edges 1.78–2.24 Hz) the 2 Hz tone; OAL is the level of the total RMS. Tolerance round-off.
+#[test]
+fn spectrum_of_a_two_tone_acceleration() {
+    let directory = std::env::temp_dir().join(format!("hashi-cli-spectrum-{}", std::process::id()));
+    std::fs::create_dir_all(&directory).unwrap();
+    let path = directory.join("history.csv");
+    let mut text = String::from("time_s,deck_acceleration_m_s2\n");
+    for i in 0..2000 {
+        let t = i as f64 / 200.0;
+        let a =
+            0.05 * (2.0 * std::f64::consts::PI * 10.0 * t).sin() + 0.02 * (2.0 * std::f64::consts::PI * 2.0 * t).sin();
+        text.push_str(&format!("{t},{a}\n"));
+    }
+    std::fs::write(&path, text).unwrap();
+    let output = hashi(&["spectrum", path.to_str().unwrap(), "--column", "deck_acceleration_m_s2", "--json"]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    let rms = ((0.05f64.powi(2) + 0.02f64.powi(2)) / 2.0).sqrt();
+    assert!((json["rms"].as_f64().unwrap() - rms).abs() < 1e-9 * rms);
+    assert!((json["dominant_frequency_hz"].as_f64().unwrap() - 10.0).abs() < 1e-9);
+    assert!((json["oal_db"].as_f64().unwrap() - 20.0 * (rms / 1e-5).log10()).abs() < 1e-6);
+    assert!((json["vl_db"].as_f64().unwrap() - 20.0 * (rms / 1e-5).log10()).abs() < 1e-6);
+    let bands = json["third_octave"].as_array().unwrap();
+    assert_eq!(bands.len(), 21);
+    let band_10 = bands.iter().find(|b| (b["centre_hz"].as_f64().unwrap() - 10.0).abs() < 1e-9).unwrap();
+    let expected = 20.0 * (0.05 / 2f64.sqrt() / 1e-5).log10();
+    assert!((band_10["level_db"].as_f64().unwrap() - expected).abs() < 1e-6);
+    let missing = hashi(&["spectrum", path.to_str().unwrap(), "--column", "nope"]);
+    assert!(!missing.status.success());
+    assert!(String::from_utf8_lossy(&missing.stderr).contains("deck_acceleration_m_s2"));
+    std::fs::remove_dir_all(directory).unwrap();
+}

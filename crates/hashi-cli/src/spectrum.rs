@@ -1,0 +1,99 @@
+//! `hashi spectrum FILE.csv --column NAME [--weighting none|wk|wd] [--json]`.
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result, anyhow};
+use hashi_core::signal::{
+    FrequencyWeighting, ThirdOctaveOptions, dominant_frequency_hz, overall_level_db, periodogram, third_octave_levels,
+    vibration_level_db,
+};
+use hashi_io::history_csv::load_time_histories;
+
+/// Arguments of `hashi spectrum`.
+#[derive(clap::Args, Debug)]
+pub struct SpectrumArguments {
+    /// A CSV file: header row, first column time (s), other columns named signals.
+    file: PathBuf,
+    /// The signal to analyse (an acceleration in m/s² for the levels to mean dB re 1e-5 m/s²).
+    #[arg(long)]
+    column: String,
+    /// Frequency weighting: none, wk (ISO 2631-1 vertical) or wd (horizontal).
+    #[arg(long, default_value = "none", value_parser = ["none", "wk", "wd"])]
+    weighting: String,
+    /// Print one JSON object on standard output instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Runs `hashi spectrum`.
+pub fn run(arguments: &SpectrumArguments) -> Result<()> {
+    let histories = load_time_histories(&arguments.file)?;
+    let file = arguments.file.display();
+    let signal = histories.column(&arguments.column).ok_or_else(|| {
+        anyhow!("{file}: no column `{}`; the columns are: {}", arguments.column, histories.names.join(", "))
+    })?;
+    let weighting = match arguments.weighting.as_str() {
+        "wk" => FrequencyWeighting::Wk,
+        "wd" => FrequencyWeighting::Wd,
+        _ => FrequencyWeighting::None,
+    };
+    let fs = histories.sample_rate_hz;
+    let spectrum = periodogram(signal, fs).with_context(|| format!("{file}: column `{}`", arguments.column))?;
+    let dominant = dominant_frequency_hz(&spectrum);
+    let mean_square: f64 = spectrum
+        .frequencies_hz
+        .iter()
+        .zip(&spectrum.density)
+        .map(|(f, d)| d * weighting.gain(*f).powi(2) * spectrum.resolution_hz)
+        .sum();
+    let rms = mean_square.sqrt();
+    let options = ThirdOctaveOptions { weighting, ..Default::default() };
+    let bands = third_octave_levels(signal, fs, &options)?;
+    let audible: Vec<f64> = bands.iter().filter(|b| b.rms > 0.0).map(|b| b.level_db).collect();
+    let overall = overall_level_db(&audible);
+    if arguments.json {
+        let third_octave: Vec<serde_json::Value> = bands
+            .iter()
+            .map(|b| serde_json::json!({ "centre_hz": b.centre_hz, "level_db": if b.rms > 0.0 { Some(b.level_db) } else { None }, "rms": b.rms }))
+            .collect();
+        let object = serde_json::json!({
+            "column": arguments.column,
+            "sample_rate_hz": fs,
+            "samples": signal.len(),
+            "weighting": arguments.weighting,
+            "dominant_frequency_hz": dominant,
+            "rms": rms,
+            "vl_db": vibration_level_db(rms),
+            "oal_db": overall,
+            "third_octave": third_octave,
+        });
+        println!("{}", serde_json::to_string_pretty(&object)?);
+        return Ok(());
+    }
+    println!(
+        "{file}: column `{}`, {} samples at {fs:.3} Hz, weighting {}",
+        arguments.column,
+        signal.len(),
+        arguments.weighting
+    );
+    match dominant {
+        Some(frequency) => {
+            println!("dominant frequency: {frequency:.4} Hz (resolution {:.4} Hz)", spectrum.resolution_hz)
+        }
+        None => println!("dominant frequency: none"),
+    }
+    println!(
+        "RMS (mean removed): {rms:.6e}; VL = {:.2} dB re 1e-5; OAL (1-100 Hz) = {overall:.2} dB",
+        vibration_level_db(rms)
+    );
+    println!();
+    println!("{:>10}  {:>10}", "centre Hz", "VAL dB");
+    for band in &bands {
+        if band.rms > 0.0 {
+            println!("{:>10.3}  {:>10.2}", band.centre_hz, band.level_db);
+        } else {
+            println!("{:>10.3}  {:>10}", band.centre_hz, "-");
+        }
+    }
+    Ok(())
+}
