@@ -11,6 +11,7 @@
 //!   with a Sylvester inertia check.
 //! - [`modal`]: damping models (Rayleigh, modal ratios).
 //! - [`bridges`]: parametric bridge generators.
+//! - [`interaction`]: the coupled vehicle-bridge transit (contact, Newmark with Woodbury).
 //! - [`metrics`]: DIF, impact factor, DLC, correlation, envelopes.
 //! - [`stats`]: design-code impact factors.
 //! - [`signal`]: spectra, Welch PSD, 1/3-octave bands, ISO 2631 weighting, vibration levels.
@@ -22,6 +23,7 @@ pub mod analytical;
 pub mod bridges;
 pub mod eigen;
 pub mod fem;
+pub mod interaction;
 pub mod linalg;
 pub mod metrics;
 pub mod modal;

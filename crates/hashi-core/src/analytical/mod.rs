@@ -175,3 +175,191 @@ mod tests {
         assert!((pitch - high).abs() < 1e-12 * high);
     }
 }
+
+/// Response of one damped modal oscillator q'' + 2 h ω q' + ω² q = F sin(Ω t) from rest,
+/// in closed form (particular solution plus the free vibration that cancels q(0) and q'(0);
+/// at undamped resonance, Ω = ω, the limit F/(2ω²)(sin ωt − ωt cos ωt)). Returns (q, q').
+/// h < 1; a damped oscillator needs no special case.
+pub fn damped_oscillator_sine_response(omega: f64, ratio: f64, amplitude: f64, forcing: f64, time: f64) -> (f64, f64) {
+    let (w, h, big) = (omega, ratio, forcing);
+    if h == 0.0 && (w - big).abs() <= 1e-12 * w {
+        // Undamped resonance: q = F / (2 ω²) (sin ω t − ω t cos ω t).
+        let (s, c) = (w * time).sin_cos();
+        let scale = amplitude / (2.0 * w * w);
+        return (scale * (s - w * time * c), scale * w * w * time * s);
+    }
+    let denominator = (w * w - big * big).powi(2) + (2.0 * h * w * big).powi(2);
+    let a = amplitude * (w * w - big * big) / denominator;
+    let b = -amplitude * 2.0 * h * w * big / denominator;
+    let wd = w * (1.0 - h * h).sqrt();
+    let c1 = -b;
+    let c2 = (h * w * c1 - a * big) / wd;
+    let decay = (-h * w * time).exp();
+    let (sd, cd) = (wd * time).sin_cos();
+    let q = a * (big * time).sin() + b * (big * time).cos() + decay * (c1 * cd + c2 * sd);
+    let dq = a * big * (big * time).cos() - b * big * (big * time).sin()
+        + decay * (-h * w * (c1 * cd + c2 * sd) + wd * (-c1 * sd + c2 * cd));
+    (q, dq)
+}
+
+/// A simply supported Euler-Bernoulli beam: span L (m), flexural rigidity EI (N m²), mass per
+/// length m (kg/m), the same damping ratio h in every mode.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SimplySupportedBeam {
+    /// Span L (m).
+    pub length: f64,
+    /// EI (N m²).
+    pub flexural_rigidity: f64,
+    /// m (kg/m).
+    pub mass_per_length: f64,
+    /// Modal damping ratio h.
+    pub damping_ratio: f64,
+}
+
+impl SimplySupportedBeam {
+    /// ω_n (rad/s) of mode n: (n π / L)² √(EI/m).
+    pub fn circular_frequency(&self, n: usize) -> f64 {
+        (n as f64 * PI / self.length).powi(2) * (self.flexural_rigidity / self.mass_per_length).sqrt()
+    }
+
+    /// Downward deflection (m) at `x` and time `time` (s) under a constant downward force
+    /// `load` (N) entering at x = 0 at t = 0 with speed `speed` (m/s), while it is on the span
+    /// (t ≤ L / v), from the first `modes` modes: the modal series of Frýba, *Vibration of
+    /// Solids and Structures under Moving Loads* (1972, 3rd ed. 1999), §1.3, with each mode's
+    /// damped response in closed form (`damped_oscillator_sine_response`): modal force
+    /// 2 P / (m L) sin(n π v t / L).
+    pub fn moving_force_deflection(&self, load: f64, speed: f64, x: f64, time: f64, modes: usize) -> f64 {
+        (1..=modes)
+            .map(|n| {
+                let k = n as f64 * PI / self.length;
+                let amplitude = 2.0 * load / (self.mass_per_length * self.length);
+                let (q, _) = damped_oscillator_sine_response(
+                    self.circular_frequency(n),
+                    self.damping_ratio,
+                    amplitude,
+                    k * speed,
+                    time,
+                );
+                q * (k * x).sin()
+            })
+            .sum()
+    }
+}
+
+/// A sprung mass (one DOF) crossing a simply supported beam: the reference solution computed
+/// here independently of the finite elements, the Newmark scheme and the Woodbury solve.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SprungMassCrossing {
+    /// The beam.
+    pub beam: SimplySupportedBeam,
+    /// Sprung mass M (kg); its static load is M g.
+    pub mass: f64,
+    /// Spring k (N/m) between the mass and the contact point.
+    pub stiffness: f64,
+    /// Dashpot c (N s/m).
+    pub damping: f64,
+    /// Speed v (m/s); the contact enters at x = 0 at t = 0, the mass in static equilibrium.
+    pub speed: f64,
+    /// Gravity (m/s²).
+    pub gravity: f64,
+}
+
+/// Histories of a [`SprungMassCrossing`], sampled every `output_every` RK4 steps.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SprungMassHistory {
+    /// Times (s).
+    pub times: Vec<f64>,
+    /// Downward beam deflection at mid-span (m).
+    pub midspan_deflection: Vec<f64>,
+    /// Contact force (N, compression positive).
+    pub contact_force: Vec<f64>,
+    /// Upward displacement of the mass from static equilibrium (m).
+    pub mass_displacement: Vec<f64>,
+}
+
+impl SprungMassCrossing {
+    /// Integrates the beam's first `modes` sine modes and the mass with classical fourth-order
+    /// Runge-Kutta at step `step` (s) while the contact is on the span, with a road elevation
+    /// `road(x)` (m, up positive) and its slope `road_slope(x)` under the contact. Equations (z up; w positive down is converted):
+    /// q_n'' + 2 h ω_n q_n' + ω_n² q_n = (2 / (m L)) sin(n π x_c / L) P,
+    /// M z'' = k δ + c δ', δ = −w_c + r − z, P = M g + k δ + c δ', where w_c (down) = Σ q_n sin(n π x_c/L)
+    /// and δ' includes the convective terms v ∂w/∂x and v dr/dx.
+    pub fn integrate(
+        &self,
+        modes: usize,
+        step: f64,
+        output_every: usize,
+        road: &dyn Fn(f64) -> f64,
+        road_slope: &dyn Fn(f64) -> f64,
+    ) -> SprungMassHistory {
+        let beam = self.beam;
+        let n_states = 2 * modes + 2;
+        let length = beam.length;
+        let weight = self.mass * self.gravity;
+        let contact = |state: &[f64], time: f64| -> (f64, f64, f64) {
+            // Returns (δ, δ', P).
+            let x = self.speed * time;
+            let (mut w, mut w_rate) = (0.0, 0.0);
+            for n in 0..modes {
+                let k = (n + 1) as f64 * PI / length;
+                w += state[n] * (k * x).sin();
+                w_rate += state[modes + n] * (k * x).sin() + state[n] * k * self.speed * (k * x).cos();
+            }
+            let (z, z_rate) = (state[2 * modes], state[2 * modes + 1]);
+            let delta = -w + road(x) - z;
+            let delta_rate = -w_rate + self.speed * road_slope(x) - z_rate;
+            (delta, delta_rate, weight + self.stiffness * delta + self.damping * delta_rate)
+        };
+        let derivative = |state: &[f64], time: f64| -> Vec<f64> {
+            let (delta, delta_rate, force) = contact(state, time);
+            let x = self.speed * time;
+            let mut rate = vec![0.0; n_states];
+            for n in 0..modes {
+                let k = (n + 1) as f64 * PI / length;
+                let omega = beam.circular_frequency(n + 1);
+                rate[n] = state[modes + n];
+                rate[modes + n] = 2.0 / (beam.mass_per_length * length) * (k * x).sin() * force
+                    - 2.0 * beam.damping_ratio * omega * state[modes + n]
+                    - omega * omega * state[n];
+            }
+            rate[2 * modes] = state[2 * modes + 1];
+            rate[2 * modes + 1] = (self.stiffness * delta + self.damping * delta_rate) / self.mass;
+            rate
+        };
+        // Static equilibrium on the road at x = 0: z = r(0).
+        let mut state = vec![0.0; n_states];
+        state[2 * modes] = road(0.0);
+        let total_steps = (length / self.speed / step).floor() as usize;
+        let mut history = SprungMassHistory {
+            times: Vec::new(),
+            midspan_deflection: Vec::new(),
+            contact_force: Vec::new(),
+            mass_displacement: Vec::new(),
+        };
+        let mut time = 0.0;
+        for index in 0..=total_steps {
+            if index % output_every.max(1) == 0 {
+                let midspan: f64 = (0..modes).map(|n| state[n] * ((n + 1) as f64 * PI / 2.0).sin()).sum();
+                history.times.push(time);
+                history.midspan_deflection.push(midspan);
+                history.contact_force.push(contact(&state, time).2);
+                history.mass_displacement.push(state[2 * modes]);
+            }
+            if index == total_steps {
+                break;
+            }
+            let k1 = derivative(&state, time);
+            let s2: Vec<f64> = state.iter().zip(&k1).map(|(s, k)| s + 0.5 * step * k).collect();
+            let k2 = derivative(&s2, time + 0.5 * step);
+            let s3: Vec<f64> = state.iter().zip(&k2).map(|(s, k)| s + 0.5 * step * k).collect();
+            let k3 = derivative(&s3, time + 0.5 * step);
+            let s4: Vec<f64> = state.iter().zip(&k3).map(|(s, k)| s + step * k).collect();
+            let k4 = derivative(&s4, time + step);
+            for i in 0..n_states {
+                state[i] += step / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+            }
+            time = (index + 1) as f64 * step;
+        }
+        history
+    }
+}

@@ -1,0 +1,95 @@
+//! Contact on the deck: where a tyre is, and the modal distribution vector there.
+//!
+//! For a point of the deck, φ = Φᵀ ψ is the vector of the retained modes' vertical
+//! displacements at that point (the source's eq. 2.15, w = ψᵀ D = ψᵀ Φ a), and φ_x = ∂φ/∂x its
+//! slope along the direction of travel (for the convective terms).
+
+use crate::fem::{Dof, DofMap, NodeId};
+
+/// A deck on which tyres run, seen through the retained modes.
+pub trait Deck: Sync {
+    /// Number of retained modes.
+    fn mode_count(&self) -> usize;
+    /// Writes φ (m per unit modal coordinate) and ∂φ/∂x (1/m per unit modal coordinate) at
+    /// (x, y) (m, global axes) into `phi` and `slope`, and returns `true`; returns `false` and
+    /// leaves them untouched when the point is off the deck.
+    fn modal_vectors(&self, x: f64, y: f64, phi: &mut [f64], slope: &mut [f64]) -> bool;
+    /// The x range (m) covered by the deck.
+    fn extent_x(&self) -> (f64, f64);
+}
+
+/// A beam bridge along global x: the deck is the beam axis with a rigid cross-section, so a
+/// tyre at transverse offset e (m, +y to the left) sees w + e θx. Vertical deflection is
+/// interpolated with the beam element's cubic Hermite functions (with dw/dx = −θy), twist
+/// linearly, as in the element.
+#[derive(Clone, Debug)]
+pub struct BeamDeck {
+    positions: Vec<f64>,
+    /// Per axis node, per mode: uz, −θy (= dw/dx) and θx modal values; row-major by node.
+    vertical: Vec<f64>,
+    slope: Vec<f64>,
+    twist: Vec<f64>,
+    modes: usize,
+}
+
+impl BeamDeck {
+    /// Builds the deck from the axis nodes (ordered by x), their x positions (m), the DOF map
+    /// and the mass-normalised mode shapes (equations × modes).
+    pub fn new(axis_nodes: &[NodeId], positions: &[f64], dofs: &DofMap, shapes: faer::MatRef<'_, f64>) -> BeamDeck {
+        let modes = shapes.ncols();
+        let modal = |node: NodeId, dof: Dof, mode: usize| -> f64 {
+            dofs.expansion(node, dof)
+                .iter()
+                .map(|(equation, coefficient)| coefficient * shapes[(*equation, mode)])
+                .sum()
+        };
+        let mut vertical = Vec::with_capacity(axis_nodes.len() * modes);
+        let mut slope = Vec::with_capacity(axis_nodes.len() * modes);
+        let mut twist = Vec::with_capacity(axis_nodes.len() * modes);
+        for node in axis_nodes {
+            for mode in 0..modes {
+                vertical.push(modal(*node, Dof::TranslationZ, mode));
+                slope.push(-modal(*node, Dof::RotationY, mode));
+                twist.push(modal(*node, Dof::RotationX, mode));
+            }
+        }
+        BeamDeck { positions: positions.to_vec(), vertical, slope, twist, modes }
+    }
+}
+
+impl Deck for BeamDeck {
+    fn mode_count(&self) -> usize {
+        self.modes
+    }
+
+    fn extent_x(&self) -> (f64, f64) {
+        (self.positions[0], self.positions[self.positions.len() - 1])
+    }
+
+    fn modal_vectors(&self, x: f64, y: f64, phi: &mut [f64], slope: &mut [f64]) -> bool {
+        let (first, last) = self.extent_x();
+        if !(x >= first && x <= last) || self.positions.len() < 2 {
+            return false;
+        }
+        let element = match self.positions.partition_point(|p| *p <= x) {
+            0 => 0,
+            k => (k - 1).min(self.positions.len() - 2),
+        };
+        let h = self.positions[element + 1] - self.positions[element];
+        let xi = (x - self.positions[element]) / h;
+        let (xi2, xi3) = (xi * xi, xi * xi * xi);
+        let n = [1.0 - 3.0 * xi2 + 2.0 * xi3, h * (xi - 2.0 * xi2 + xi3), 3.0 * xi2 - 2.0 * xi3, h * (xi3 - xi2)];
+        let dn =
+            [(6.0 * xi2 - 6.0 * xi) / h, 1.0 - 4.0 * xi + 3.0 * xi2, (6.0 * xi - 6.0 * xi2) / h, 3.0 * xi2 - 2.0 * xi];
+        let a = element * self.modes;
+        let b = (element + 1) * self.modes;
+        for mode in 0..self.modes {
+            let (wa, sa, ta) = (self.vertical[a + mode], self.slope[a + mode], self.twist[a + mode]);
+            let (wb, sb, tb) = (self.vertical[b + mode], self.slope[b + mode], self.twist[b + mode]);
+            let twist = (1.0 - xi) * ta + xi * tb;
+            phi[mode] = n[0] * wa + n[1] * sa + n[2] * wb + n[3] * sb + y * twist;
+            slope[mode] = dn[0] * wa + dn[1] * sa + dn[2] * wb + dn[3] * sb + y * (tb - ta) / h;
+        }
+        true
+    }
+}
