@@ -2,6 +2,7 @@
 //! values by `hashi-io`, computed by `hashi-core`, and written by `hashi-io`.
 
 mod modes;
+mod run;
 mod spectrum;
 mod vehicle;
 
@@ -19,6 +20,8 @@ struct Arguments {
 enum Command {
     /// Natural modes of a bridge model: frequencies, labels, damping and solver checks.
     Modes(modes::ModesArguments),
+    /// A coupled vehicle-bridge transit: histories, DIF and impact factors, wheel loads, DLC.
+    Run(run::RunArguments),
     /// Spectrum of a signal in a time-history CSV: dominant frequency, RMS, VL, OAL, 1/3-octave levels.
     Spectrum(spectrum::SpectrumArguments),
     /// A vehicle model: natural frequencies with mode labels, damping, static wheel loads.
@@ -29,6 +32,7 @@ fn main() -> std::process::ExitCode {
     let arguments = Arguments::parse();
     let result = match arguments.command {
         Command::Modes(arguments) => modes::run(&arguments),
+        Command::Run(arguments) => run::run(&arguments),
         Command::Spectrum(arguments) => spectrum::run(&arguments),
         Command::Vehicle(arguments) => vehicle::run(&arguments),
     };

@@ -118,3 +118,33 @@ fn spectrum_of_a_two_tone_acceleration() {
     assert!(String::from_utf8_lossy(&missing.stderr).contains("deck_acceleration_m_s2"));
     std::fs::remove_dir_all(directory).unwrap();
 }
+
+/// `hashi run` on the teaching example: the static counterpart of the mid-span deflection
+/// peaks at P L³ / (48 EI) (Roark, Table 8.1 case 1e) for P = 5 t × g; the bump makes the
+/// dynamic response exceed it (DIF > 1); summary.json and histories.csv are written.
+#[test]
+fn run_teaching_example_writes_summary_and_histories() {
+    let directory = std::env::temp_dir().join(format!("hashi-cli-run-{}", std::process::id()));
+    let output =
+        hashi(&["run", "examples/teaching-sprung-mass-beam.toml", "--json", "--out", directory.to_str().unwrap()]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    let midspan = &json["outputs"]["midspan"];
+    let exact = -5000.0 * 9.80665 * 30f64.powi(3) / (48.0 * 2.1e11 * 0.02);
+    assert!((midspan["static_extreme"].as_f64().unwrap() - exact).abs() < 1e-6 * exact.abs());
+    assert!(midspan["dif"].as_f64().unwrap() > 1.0);
+    assert!(json["wheels"][0]["dlc"].as_f64().unwrap() > 0.0);
+    let histories = std::fs::read_to_string(directory.join("histories.csv")).unwrap();
+    assert!(histories.starts_with("time_s,midspan,midspan_static,midspan_acceleration,sprung_mass_tyre0_load_n"));
+    assert!(directory.join("summary.json").exists());
+    std::fs::remove_dir_all(&directory).unwrap();
+    // An output off the deck is named with its line.
+    let example = std::fs::read_to_string(repository_root().join("examples/teaching-sprung-mass-beam.toml")).unwrap();
+    let bad = std::env::temp_dir().join(format!("hashi-cli-run-bad-{}.toml", std::process::id()));
+    std::fs::write(&bad, example.replace("x_m = 15.0\n\n", "x_m = 45.0\n\n")).unwrap();
+    let output = hashi(&["run", bad.to_str().unwrap()]);
+    assert!(!output.status.success());
+    let message = String::from_utf8_lossy(&output.stderr);
+    assert!(message.contains("outputs[0].x_m") && message.contains("off the deck"), "{message}");
+    std::fs::remove_file(bad).unwrap();
+}

@@ -242,3 +242,32 @@ fn newmark_average_acceleration_converges_at_second_order() {
         assert!((order - 2.0).abs() < 0.2, "{order}");
     }
 }
+
+/// Roark (8th ed.), Table 8.1 case 1e: the mid-span deflection of a simply supported beam under
+/// a point load P at a ≤ L/2 is P a (3 L² − 4 a²) / (48 EI). Goal: the influence field by
+/// reciprocity (K u = ψ at mid-span, read with ψ at the load) reproduces this influence line,
+/// at nodes and inside elements (a = 7.25 m is an element midpoint): the deflection under a
+/// nodal point load is piecewise cubic, which the Hermite interpolation holds exactly.
+/// Tolerance 1e-9 relative (round-off).
+#[test]
+fn roark_influence_line_of_midspan_deflection() {
+    let generated =
+        common::beam_bridge(vec![SPAN], 60, vec![BeamSupport::Pin, BeamSupport::Roller], MassKind::Consistent)
+            .build()
+            .unwrap();
+    let system = assemble(&generated.model).unwrap();
+    let options = EigenOptions { selection: ModeSelection::Lowest(4), ..Default::default() };
+    let solution = solve_eigen(system.stiffness.as_ref(), system.mass.as_ref(), &options).unwrap();
+    let positions: Vec<f64> = generated.axis_nodes.iter().map(|n| generated.model.position(*n)[0]).collect();
+    let deck = BeamDeck::new(&generated.axis_nodes, &positions, &system.dofs, solution.shapes.as_ref());
+    let factor = hashi_core::interaction::stiffness_factor(&system).unwrap();
+    let output = deck.distribution(SPAN / 2.0, 0.0).unwrap();
+    let field = hashi_core::interaction::InfluenceField::new(&factor, &output);
+    let ei = common::section().youngs_modulus * common::section().second_moment_y;
+    for a in [0.0, 3.0, 7.25, 10.0, 15.0] {
+        let exact = -(a * (3.0 * SPAN * SPAN - 4.0 * a * a)) / (48.0 * ei);
+        let computed = field.unit_load_response(&deck, a, 0.0);
+        assert!((computed - exact).abs() <= 1e-9 * exact.abs().max(1e-12), "a = {a}: {computed} vs {exact}");
+    }
+    assert_eq!(field.unit_load_response(&deck, -1.0, 0.0), 0.0);
+}

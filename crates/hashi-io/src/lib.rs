@@ -6,6 +6,7 @@ pub mod error;
 pub mod history_csv;
 pub mod locate;
 pub mod model_file;
+pub mod scenario;
 pub mod vehicle_file;
 pub mod writers;
 

@@ -210,13 +210,17 @@ pub struct ValidatedModel {
     pub damping: Option<ModalDamping>,
 }
 
-struct Context<'a> {
-    file: &'a Path,
-    source: &'a str,
+/// A file being validated: its path and text, for locating errors.
+pub(crate) struct Context<'a> {
+    /// The file.
+    pub(crate) file: &'a Path,
+    /// Its text.
+    pub(crate) source: &'a str,
 }
 
 impl Context<'_> {
-    fn error(&self, field: &str, message: impl Into<String>) -> InputError {
+    /// An error at `field`, located in the text.
+    pub(crate) fn error(&self, field: &str, message: impl Into<String>) -> InputError {
         let position = locate(self.source, field);
         InputError {
             file: self.file.to_path_buf(),
@@ -253,7 +257,21 @@ pub fn parse_model_file(path: &Path, source: &str) -> Result<ValidatedModel, Inp
         }
     })?;
     let context = Context { file: path, source };
-    let beam = &file.bridge.continuous_beam;
+    let (bridge, selection, damping) = validate_bridge(&context, &file.bridge, &file.modes, file.damping.as_ref())?;
+    Ok(ValidatedModel { title: file.title, bridge, selection, method: file.modes.method.into(), damping })
+}
+
+/// The validated bridge part of a file: the generated bridge, the mode selection and damping.
+pub(crate) type BridgeParts = (BeamBridge, Option<ModeSelection>, Option<ModalDamping>);
+
+/// Validates `[bridge]`, `[modes]` and `[damping]` (shared by model files and scenarios).
+pub(crate) fn validate_bridge(
+    context: &Context<'_>,
+    bridge: &BridgeInput,
+    modes: &ModesInput,
+    damping: Option<&DampingInput>,
+) -> Result<BridgeParts, InputError> {
+    let beam = &bridge.continuous_beam;
     let base = "bridge.continuous_beam";
     let section = &beam.section;
     for (key, value, allow_zero) in [
@@ -316,7 +334,7 @@ pub fn parse_model_file(path: &Path, source: &str) -> Result<ValidatedModel, Inp
         context.error(&format!("{base}.{field}"), error.message)
     })?;
 
-    let selection = match (file.modes.count, file.modes.up_to_hz) {
+    let selection = match (modes.count, modes.up_to_hz) {
         (Some(_), Some(_)) => return Err(context.error("modes", "give either `count` or `up_to_hz`, not both")),
         (Some(0), None) => return Err(context.error("modes.count", "must be at least 1")),
         (Some(count), None) => Some(ModeSelection::Lowest(count)),
@@ -326,7 +344,7 @@ pub fn parse_model_file(path: &Path, source: &str) -> Result<ValidatedModel, Inp
         (None, Some(frequency)) => Some(ModeSelection::UpToFrequency(frequency)),
         (None, None) => None,
     };
-    let damping = match &file.damping {
+    let damping = match damping {
         None => None,
         Some(DampingInput { rayleigh: Some(_), uniform: Some(_) }) => {
             return Err(context.error("damping", "give either `rayleigh` or `uniform`, not both"));
@@ -353,5 +371,5 @@ pub fn parse_model_file(path: &Path, source: &str) -> Result<ValidatedModel, Inp
         }
         Some(_) => return Err(context.error("damping", "give `rayleigh` or `uniform`")),
     };
-    Ok(ValidatedModel { title: file.title, bridge, selection, method: file.modes.method.into(), damping })
+    Ok((bridge, selection, damping))
 }

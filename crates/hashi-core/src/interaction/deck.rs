@@ -30,6 +30,8 @@ pub struct BeamDeck {
     slope: Vec<f64>,
     twist: Vec<f64>,
     modes: usize,
+    /// Per axis node: the expansions of uz, θy and θx into equations.
+    expansions: Vec<[Vec<(usize, f64)>; 3]>,
 }
 
 impl BeamDeck {
@@ -53,8 +55,58 @@ impl BeamDeck {
                 twist.push(modal(*node, Dof::RotationX, mode));
             }
         }
-        BeamDeck { positions: positions.to_vec(), vertical, slope, twist, modes }
+        let expansions = axis_nodes
+            .iter()
+            .map(|node| {
+                [Dof::TranslationZ, Dof::RotationY, Dof::RotationX].map(|dof| dofs.expansion(*node, dof).to_vec())
+            })
+            .collect();
+        BeamDeck { positions: positions.to_vec(), vertical, slope, twist, modes, expansions }
     }
+
+    /// Element index and local coordinate ξ ∈ [0, 1] of x, or `None` off the deck.
+    fn locate(&self, x: f64) -> Option<(usize, f64, f64)> {
+        let (first, last) = (self.positions[0], self.positions[self.positions.len() - 1]);
+        if !(x >= first && x <= last) || self.positions.len() < 2 {
+            return None;
+        }
+        let element = match self.positions.partition_point(|p| *p <= x) {
+            0 => 0,
+            k => (k - 1).min(self.positions.len() - 2),
+        };
+        let h = self.positions[element + 1] - self.positions[element];
+        Some((element, (x - self.positions[element]) / h, h))
+    }
+
+    /// The distribution vector ψ at (x, y) (m) over the model's equations (the source's eq.
+    /// 2.16): w(x, y) = Σ coefficient × D[equation]. `None` off the deck.
+    pub fn distribution(&self, x: f64, y: f64) -> Option<Vec<(usize, f64)>> {
+        let (element, xi, h) = self.locate(x)?;
+        let n = hermite(xi, h).0;
+        let mut terms = Vec::new();
+        let mut add = |node: usize, component: usize, weight: f64| {
+            for (equation, coefficient) in &self.expansions[node][component] {
+                terms.push((*equation, weight * coefficient));
+            }
+        };
+        // w = N1 w_a + N2 w'_a + N3 w_b + N4 w'_b with w' = −θy; twist linear.
+        add(element, 0, n[0]);
+        add(element, 1, -n[1]);
+        add(element + 1, 0, n[2]);
+        add(element + 1, 1, -n[3]);
+        add(element, 2, y * (1.0 - xi));
+        add(element + 1, 2, y * xi);
+        Some(terms)
+    }
+}
+
+/// Cubic Hermite shape functions on an element of length h at ξ, and their x-derivatives.
+fn hermite(xi: f64, h: f64) -> ([f64; 4], [f64; 4]) {
+    let (xi2, xi3) = (xi * xi, xi * xi * xi);
+    (
+        [1.0 - 3.0 * xi2 + 2.0 * xi3, h * (xi - 2.0 * xi2 + xi3), 3.0 * xi2 - 2.0 * xi3, h * (xi3 - xi2)],
+        [(6.0 * xi2 - 6.0 * xi) / h, 1.0 - 4.0 * xi + 3.0 * xi2, (6.0 * xi - 6.0 * xi2) / h, 3.0 * xi2 - 2.0 * xi],
+    )
 }
 
 impl Deck for BeamDeck {
@@ -67,20 +119,10 @@ impl Deck for BeamDeck {
     }
 
     fn modal_vectors(&self, x: f64, y: f64, phi: &mut [f64], slope: &mut [f64]) -> bool {
-        let (first, last) = self.extent_x();
-        if !(x >= first && x <= last) || self.positions.len() < 2 {
+        let Some((element, xi, h)) = self.locate(x) else {
             return false;
-        }
-        let element = match self.positions.partition_point(|p| *p <= x) {
-            0 => 0,
-            k => (k - 1).min(self.positions.len() - 2),
         };
-        let h = self.positions[element + 1] - self.positions[element];
-        let xi = (x - self.positions[element]) / h;
-        let (xi2, xi3) = (xi * xi, xi * xi * xi);
-        let n = [1.0 - 3.0 * xi2 + 2.0 * xi3, h * (xi - 2.0 * xi2 + xi3), 3.0 * xi2 - 2.0 * xi3, h * (xi3 - xi2)];
-        let dn =
-            [(6.0 * xi2 - 6.0 * xi) / h, 1.0 - 4.0 * xi + 3.0 * xi2, (6.0 * xi - 6.0 * xi2) / h, 3.0 * xi2 - 2.0 * xi];
+        let (n, dn) = hermite(xi, h);
         let a = element * self.modes;
         let b = (element + 1) * self.modes;
         for mode in 0..self.modes {

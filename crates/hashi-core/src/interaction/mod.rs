@@ -19,9 +19,11 @@
 //! Woodbury identity: O(modes × tyres²) per step, no factorisation of the coupled system.
 
 mod deck;
+mod statics;
 mod transit;
 
 pub use deck::{BeamDeck, Deck};
+pub use statics::{InfluenceField, stiffness_factor};
 pub use transit::{
     ModalProperties, TransitError, TransitOptions, TransitResult, TransitTyre, TransitVehicle, Traveller, simulate,
 };
