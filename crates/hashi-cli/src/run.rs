@@ -6,7 +6,7 @@ use anyhow::{Context, Result};
 use hashi_core::eigen::{EigenOptions, solve_eigen};
 use hashi_core::fem::{assemble, check_connectivity, check_stiffness};
 use hashi_core::interaction::{
-    BeamDeck, Deck, InfluenceField, ModalProperties, TransitOptions, TransitTyre, TransitVehicle, Traveller, simulate,
+    BeamDeck, Deck, InfluenceField, ModalProperties, TransitOptions, TransitVehicle, Traveller, simulate,
     stiffness_factor,
 };
 use hashi_core::metrics::{MajorPeriod, dynamic_load_coefficient, impact};
@@ -16,10 +16,6 @@ use hashi_core::signal::{
 };
 use hashi_io::scenario::{Quantity, VehicleModel, load_scenario};
 use hashi_io::writers::write_atomically;
-use nalgebra::{DMatrix, DVector};
-
-/// Standard gravity (m/s²) for the static load of simple vehicles.
-const GRAVITY: f64 = 9.80665;
 
 /// Arguments of `hashi run`.
 #[derive(clap::Args, Debug)]
@@ -37,20 +33,9 @@ pub struct RunArguments {
 fn transit_vehicle(model: &VehicleModel) -> TransitVehicle {
     match model {
         VehicleModel::MovingForce(load) => TransitVehicle::moving_force(*load),
-        VehicleModel::SprungMass { mass, stiffness, damping } => TransitVehicle {
-            mass: DMatrix::from_element(1, 1, *mass),
-            damping: DMatrix::zeros(1, 1),
-            stiffness: DMatrix::zeros(1, 1),
-            tyres: vec![TransitTyre {
-                displacement_map: DVector::from_element(1, 1.0),
-                stiffness: *stiffness,
-                damping: *damping,
-                static_load: mass * GRAVITY,
-                longitudinal_position: 0.0,
-                lateral_position: 0.0,
-                track: 0,
-            }],
-        },
+        VehicleModel::SprungMass { mass, stiffness, damping } => {
+            TransitVehicle::sprung_mass(*mass, *stiffness, *damping)
+        }
     }
 }
 
@@ -76,15 +61,10 @@ pub fn run(arguments: &RunArguments) -> Result<()> {
     let traffic: Vec<Traveller> = scenario
         .vehicles
         .iter()
-        .map(|v| Traveller {
-            vehicle: transit_vehicle(&v.model),
-            start_position: v.start,
-            speed: v.speed,
-            lateral_offset: v.lateral_offset,
-        })
+        .map(|v| Traveller::constant(transit_vehicle(&v.model), v.start, v.speed, v.lateral_offset))
         .collect();
     let highest_hz = omega.iter().copied().fold(0.0, f64::max) / (2.0 * std::f64::consts::PI);
-    let fastest = traffic.iter().map(|t| t.speed).fold(0.0, f64::max);
+    let fastest = scenario.vehicles.iter().map(|v| v.speed).fold(0.0, f64::max);
     let mut warnings = Vec::new();
     let automatic = (1.0 / (20.0 * highest_hz))
         .min(scenario.shortest_bump.map_or(f64::INFINITY, |length| length / (10.0 * fastest)));
@@ -101,15 +81,14 @@ pub fn run(arguments: &RunArguments) -> Result<()> {
         }
         None => automatic,
     };
-    let (_, bridge_end) = deck.extent_x();
-    let end_time = traffic
-        .iter()
-        .map(|t| {
-            let rearmost = t.vehicle.tyres.iter().map(|y| y.longitudinal_position).fold(f64::INFINITY, f64::min);
-            (bridge_end - t.start_position - rearmost) / t.speed
-        })
-        .fold(0.0, f64::max)
-        + scenario.run_out;
+    let mut end_time: f64 = 0.0;
+    for (vehicle, traveller) in scenario.vehicles.iter().zip(&traffic) {
+        let clear = traveller
+            .time_to_clear(deck.extent_x())
+            .with_context(|| format!("{file}: vehicle `{}` stops before it has crossed the bridge", vehicle.name))?;
+        end_time = end_time.max(clear);
+    }
+    end_time += scenario.run_out;
     let steps = (end_time / time_step).ceil() as usize;
     let transit_options = TransitOptions { time_step, steps, convective: scenario.convective, ..Default::default() };
     let result = simulate(&deck, &modal, Some(&scenario.road), &traffic, &transit_options)?;

@@ -93,12 +93,7 @@ fn fryba_moving_force_on_a_simply_supported_beam() {
             let crossing = SPAN / speed;
             let steps = 2000;
             let options = TransitOptions { time_step: crossing / steps as f64, steps, ..Default::default() };
-            let traffic = [Traveller {
-                vehicle: TransitVehicle::moving_force(1e5),
-                start_position: 0.0,
-                speed,
-                lateral_offset: 0.0,
-            }];
+            let traffic = [Traveller::constant(TransitVehicle::moving_force(1e5), 0.0, speed, 0.0)];
             let result = simulate(&bridge.deck, &bridge.modal, None, &traffic, &options).unwrap();
             let computed = result.superpose(&bridge.midspan, 0);
             let mut worst: f64 = 0.0;
@@ -171,7 +166,7 @@ fn sprung_mass_crossing_matches_the_runge_kutta_reference() {
         let dt = 1e-4;
         let steps = (SPAN / speed / dt).round() as usize;
         let options = TransitOptions { time_step: dt, steps, ..Default::default() };
-        let traffic = [Traveller { vehicle: sprung_mass(), start_position: 0.0, speed, lateral_offset: 0.0 }];
+        let traffic = [Traveller::constant(sprung_mass(), 0.0, speed, 0.0)];
         let result = simulate(&bridge.deck, &bridge.modal, Some(&surface), &traffic, &options).unwrap();
         let computed = result.superpose(&bridge.midspan, 0);
         let reference =
@@ -216,12 +211,7 @@ fn newmark_average_acceleration_converges_at_second_order() {
         .iter()
         .map(|steps| {
             let options = TransitOptions { time_step: crossing / *steps as f64, steps: *steps, ..Default::default() };
-            let traffic = [Traveller {
-                vehicle: TransitVehicle::moving_force(1e5),
-                start_position: 0.0,
-                speed,
-                lateral_offset: 0.0,
-            }];
+            let traffic = [Traveller::constant(TransitVehicle::moving_force(1e5), 0.0, speed, 0.0)];
             let result = simulate(&bridge.deck, &bridge.modal, None, &traffic, &options).unwrap();
             let computed = result.superpose(&bridge.midspan, 0);
             result

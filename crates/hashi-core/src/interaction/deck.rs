@@ -16,6 +16,10 @@ pub trait Deck: Sync {
     fn modal_vectors(&self, x: f64, y: f64, phi: &mut [f64], slope: &mut [f64]) -> bool;
     /// The x range (m) covered by the deck.
     fn extent_x(&self) -> (f64, f64);
+    /// The y range (m) on which tyres may run, if the deck knows it.
+    fn extent_y(&self) -> Option<(f64, f64)> {
+        None
+    }
 }
 
 /// A beam bridge along global x: the deck is the beam axis with a rigid cross-section, so a
@@ -30,6 +34,8 @@ pub struct BeamDeck {
     slope: Vec<f64>,
     twist: Vec<f64>,
     modes: usize,
+    /// The y range (m) tyres may use, if given.
+    carriageway: Option<(f64, f64)>,
     /// Per axis node: the expansions of uz, θy and θx into equations.
     expansions: Vec<[Vec<(usize, f64)>; 3]>,
 }
@@ -61,7 +67,14 @@ impl BeamDeck {
                 [Dof::TranslationZ, Dof::RotationY, Dof::RotationX].map(|dof| dofs.expansion(*node, dof).to_vec())
             })
             .collect();
-        BeamDeck { positions: positions.to_vec(), vertical, slope, twist, modes, expansions }
+        BeamDeck { positions: positions.to_vec(), vertical, slope, twist, modes, carriageway: None, expansions }
+    }
+
+    /// Limits the y range (m, global) tyres may use to [lower, upper]: a tyre path outside it
+    /// is rejected by the transit with [`super::TransitError::OffDeck`].
+    pub fn with_carriageway(mut self, lower: f64, upper: f64) -> BeamDeck {
+        self.carriageway = Some((lower, upper));
+        self
     }
 
     /// Element index and local coordinate ξ ∈ [0, 1] of x, or `None` off the deck.
@@ -116,6 +129,10 @@ impl Deck for BeamDeck {
 
     fn extent_x(&self) -> (f64, f64) {
         (self.positions[0], self.positions[self.positions.len() - 1])
+    }
+
+    fn extent_y(&self) -> Option<(f64, f64)> {
+        self.carriageway
     }
 
     fn modal_vectors(&self, x: f64, y: f64, phi: &mut [f64], slope: &mut [f64]) -> bool {

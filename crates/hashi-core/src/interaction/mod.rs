@@ -20,10 +20,12 @@
 
 mod deck;
 mod statics;
+mod traffic;
 mod transit;
 
 pub use deck::{BeamDeck, Deck};
 pub use statics::{InfluenceField, stiffness_factor};
+pub use traffic::{Direction, SpeedProfile, TransitTyre, TransitVehicle, Traveller, critical_headway};
 pub use transit::{
-    ModalProperties, TransitError, TransitOptions, TransitResult, TransitTyre, TransitVehicle, Traveller, simulate,
+    ModalProperties, Scheme, StepSolver, TransitError, TransitOptions, TransitResult, simulate, simulate_with_progress,
 };

@@ -5,7 +5,7 @@
 use faer::Mat;
 
 use super::deck::BeamDeck;
-use super::transit::Traveller;
+use super::traffic::Traveller;
 use crate::fem::AssembledSystem;
 use crate::linalg::{LinalgError, SparseFactor};
 
@@ -40,18 +40,13 @@ impl InfluenceField {
                 traffic
                     .iter()
                     .map(|traveller| {
-                        let reference = traveller.start_position + traveller.speed * time;
                         traveller
                             .vehicle
                             .tyres
                             .iter()
                             .map(|tyre| {
-                                tyre.static_load
-                                    * self.unit_load_response(
-                                        deck,
-                                        reference + tyre.longitudinal_position,
-                                        traveller.lateral_offset + tyre.lateral_position,
-                                    )
+                                let (x, y) = traveller.tyre_position(tyre, *time);
+                                tyre.static_load * self.unit_load_response(deck, x, y)
                             })
                             .sum::<f64>()
                     })

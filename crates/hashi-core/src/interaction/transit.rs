@@ -3,6 +3,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::deck::Deck;
+use super::traffic::{TransitVehicle, Traveller};
 use crate::road::Surface;
 
 /// Modal properties of the retained bridge modes.
@@ -14,75 +15,107 @@ pub struct ModalProperties {
     pub damping_ratios: Vec<f64>,
 }
 
-/// A tyre as the transit sees it.
-#[derive(Clone, Debug, PartialEq)]
-pub struct TransitTyre {
-    /// g_j: the upward displacement (m) of the axle point above the tyre is g_jᵀ q.
-    pub displacement_map: DVector<f64>,
-    /// k_j (N/m).
-    pub stiffness: f64,
-    /// c_j (N s/m).
-    pub damping: f64,
-    /// Static wheel load W_j (N, compression positive).
-    pub static_load: f64,
-    /// Position ahead of the vehicle's reference point (m).
-    pub longitudinal_position: f64,
-    /// Offset to the left of the vehicle's centre line (m).
-    pub lateral_position: f64,
-    /// Road track (0 = left, 1 = right).
-    pub track: usize,
+/// The time-integration scheme (all second-order accurate, unconditionally stable for the
+/// linear coupled system with constant coefficients).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Scheme {
+    /// Newmark's method with β and γ (β = 1/4, γ = 1/2: average acceleration, no numerical
+    /// damping; the default).
+    Newmark {
+        /// β.
+        beta: f64,
+        /// γ.
+        gamma: f64,
+    },
+    /// Hilber-Hughes-Taylor α (Hilber, Hughes & Taylor 1977), α ∈ [−1/3, 0]: numerical damping
+    /// of the high modes growing as α decreases; β = (1 − α)²/4, γ = 1/2 − α.
+    Hht {
+        /// α (≤ 0).
+        alpha: f64,
+    },
+    /// Generalised-α (Chung & Hulbert 1993) with high-frequency spectral radius ρ∞ ∈ [0, 1]:
+    /// α_m = (2ρ∞ − 1)/(ρ∞ + 1), α_f = ρ∞/(ρ∞ + 1), γ = 1/2 − α_m + α_f, β = (1 − α_m + α_f)²/4.
+    GeneralizedAlpha {
+        /// ρ∞.
+        spectral_radius: f64,
+    },
 }
 
-/// A linear vehicle: M_v, C_v, K_v (suspension only, DOFs from static equilibrium, up
-/// positive) and its tyres. A vehicle with no DOFs and tyres of zero stiffness is a set of
-/// moving constant forces W_j.
-#[derive(Clone, Debug, PartialEq)]
-pub struct TransitVehicle {
-    /// Mass matrix (kg, kg m²).
-    pub mass: DMatrix<f64>,
-    /// Damping matrix.
-    pub damping: DMatrix<f64>,
-    /// Stiffness matrix.
-    pub stiffness: DMatrix<f64>,
-    /// Tyres.
-    pub tyres: Vec<TransitTyre>,
+impl Default for Scheme {
+    fn default() -> Self {
+        Scheme::Newmark { beta: 0.25, gamma: 0.5 }
+    }
 }
 
-impl TransitVehicle {
-    /// A constant force `load` (N, downward) moving with no vehicle dynamics.
-    pub fn moving_force(load: f64) -> TransitVehicle {
-        TransitVehicle {
-            mass: DMatrix::zeros(0, 0),
-            damping: DMatrix::zeros(0, 0),
-            stiffness: DMatrix::zeros(0, 0),
-            tyres: vec![TransitTyre {
-                displacement_map: DVector::zeros(0),
-                stiffness: 0.0,
-                damping: 0.0,
-                static_load: load,
-                longitudinal_position: 0.0,
-                lateral_position: 0.0,
-                track: 0,
-            }],
+/// β, γ, α_m, α_f of a scheme in the generalised-α form
+/// M x''_{n+1−α_m} + C x'_{n+1−α_f} + K x_{n+1−α_f} = F_{n+1−α_f}, x_{n+1−α} = (1−α) x_{n+1} + α x_n.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct SchemeParameters {
+    beta: f64,
+    gamma: f64,
+    alpha_m: f64,
+    alpha_f: f64,
+}
+
+impl Scheme {
+    fn parameters(self) -> Result<SchemeParameters, TransitError> {
+        match self {
+            Scheme::Newmark { beta, gamma } => {
+                if !(beta.is_finite() && beta > 0.0) {
+                    return Err(TransitError::InvalidParameter { name: "beta", value: beta });
+                }
+                if !(gamma.is_finite() && gamma >= 0.5) {
+                    return Err(TransitError::InvalidParameter { name: "gamma", value: gamma });
+                }
+                Ok(SchemeParameters { beta, gamma, alpha_m: 0.0, alpha_f: 0.0 })
+            }
+            Scheme::Hht { alpha } => {
+                if !(alpha.is_finite() && (-1.0 / 3.0..=0.0).contains(&alpha)) {
+                    return Err(TransitError::InvalidParameter { name: "alpha", value: alpha });
+                }
+                Ok(SchemeParameters {
+                    beta: (1.0 - alpha).powi(2) / 4.0,
+                    gamma: 0.5 - alpha,
+                    alpha_m: 0.0,
+                    alpha_f: -alpha,
+                })
+            }
+            Scheme::GeneralizedAlpha { spectral_radius: rho } => {
+                if !(rho.is_finite() && (0.0..=1.0).contains(&rho)) {
+                    return Err(TransitError::InvalidParameter { name: "spectral_radius", value: rho });
+                }
+                let alpha_m = (2.0 * rho - 1.0) / (rho + 1.0);
+                let alpha_f = rho / (rho + 1.0);
+                Ok(SchemeParameters {
+                    beta: (1.0 - alpha_m + alpha_f).powi(2) / 4.0,
+                    gamma: 0.5 - alpha_m + alpha_f,
+                    alpha_m,
+                    alpha_f,
+                })
+            }
         }
     }
-
-    fn dof_count(&self) -> usize {
-        self.mass.nrows()
-    }
 }
 
-/// A vehicle in the traffic: where it is at t = 0 and how it moves.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Traveller {
-    /// The vehicle.
-    pub vehicle: TransitVehicle,
-    /// x (m) of the vehicle's reference point at t = 0 (negative: before the bridge).
-    pub start_position: f64,
-    /// Constant speed (m/s) along +x.
-    pub speed: f64,
-    /// y (m) of the vehicle's centre line (its transverse offset from the deck axis).
-    pub lateral_offset: f64,
+/// How the linear system of each step is solved.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum StepSolver {
+    /// The Woodbury identity on the diagonal-plus-blocks matrix and the rank-r tyre update:
+    /// O(modes × tyres²) per step (the default).
+    Woodbury,
+    /// A dense LU factorisation of the whole coupled matrix at every step: O((modes + vehicle
+    /// DOFs)³). A reference for tests and the baseline of the benchmark.
+    Dense,
+    /// The source's iterative scheme: per step, the vehicles are solved on the bridge
+    /// displacements of the last iterate, then the bridge under the resulting wheel loads
+    /// (block Gauss-Seidel), until the largest change is at most `tolerance` times the largest
+    /// unknown.
+    Iterative {
+        /// ε (relative, dimensionless).
+        tolerance: f64,
+        /// Iterations allowed per step before [`TransitError::NotConverged`].
+        max_iterations: usize,
+    },
 }
 
 /// Options of [`simulate`].
@@ -92,17 +125,23 @@ pub struct TransitOptions {
     pub time_step: f64,
     /// Number of steps after t = 0.
     pub steps: usize,
-    /// Newmark β (1/4: average acceleration).
-    pub beta: f64,
-    /// Newmark γ (1/2).
-    pub gamma: f64,
+    /// Time-integration scheme.
+    pub scheme: Scheme,
+    /// Linear solver of each step.
+    pub solver: StepSolver,
     /// Include the convective term c_j v ∂φ/∂x (true by default).
     pub convective: bool,
 }
 
 impl Default for TransitOptions {
     fn default() -> Self {
-        TransitOptions { time_step: 1e-3, steps: 1000, beta: 0.25, gamma: 0.5, convective: true }
+        TransitOptions {
+            time_step: 1e-3,
+            steps: 1000,
+            scheme: Scheme::default(),
+            solver: StepSolver::Woodbury,
+            convective: true,
+        }
     }
 }
 
@@ -143,6 +182,30 @@ pub enum TransitError {
         /// The road module's message.
         message: String,
     },
+    /// A tyre runs over the deck outside its transverse extent.
+    #[error("vehicle {vehicle}, tyre {tyre}: its path y = {y} m is off the deck (y from {lower} to {upper} m)")]
+    OffDeck {
+        /// Vehicle index.
+        vehicle: usize,
+        /// Tyre index.
+        tyre: usize,
+        /// The tyre's y (m).
+        y: f64,
+        /// The deck's lowest y (m).
+        lower: f64,
+        /// The deck's highest y (m).
+        upper: f64,
+    },
+    /// The iterative scheme did not converge.
+    #[error("the iterative scheme did not converge in {iterations} iterations at t = {time} s (change {change:.3e})")]
+    NotConverged {
+        /// Time (s).
+        time: f64,
+        /// Iterations made.
+        iterations: usize,
+        /// The last relative change.
+        change: f64,
+    },
     /// The coupled system's capacitance matrix became singular.
     #[error("the coupled system is singular at t = {time} s")]
     SingularStep {
@@ -166,6 +229,8 @@ pub struct TransitResult {
     pub modal_accelerations: Vec<f64>,
     /// Per vehicle: DOF displacements (steps × DOFs, row-major), m or rad.
     pub vehicle_displacements: Vec<Vec<f64>>,
+    /// Per vehicle: DOF velocities (steps × DOFs), m/s or rad/s.
+    pub vehicle_velocities: Vec<Vec<f64>>,
     /// Per vehicle: DOF accelerations (steps × DOFs).
     pub vehicle_accelerations: Vec<Vec<f64>>,
     /// Per vehicle: wheel loads P_j (N, steps × tyres).
@@ -173,6 +238,8 @@ pub struct TransitResult {
     /// Per vehicle, per tyre: number of recorded steps with P_j < 0 (the tyre would lift off;
     /// the linear model keeps it in contact).
     pub lift_off_steps: Vec<Vec<usize>>,
+    /// The most iterations any step needed ([`StepSolver::Iterative`]; 1 for direct solvers).
+    pub max_iterations: usize,
 }
 
 impl TransitResult {
@@ -209,6 +276,7 @@ struct Contact {
     stiffness: f64,
     damping: f64,
     static_load: f64,
+    /// dx/dt of the tyre (m/s, signed).
     speed: f64,
     on_deck: bool,
 }
@@ -234,10 +302,9 @@ impl System<'_> {
         let mut phi = vec![0.0; m];
         let mut slope = vec![0.0; m];
         for (v, traveller) in self.traffic.iter().enumerate() {
-            let reference = traveller.start_position + traveller.speed * time;
+            let velocity = traveller.velocity(time);
             for (t, tyre) in traveller.vehicle.tyres.iter().enumerate() {
-                let x = reference + tyre.longitudinal_position;
-                let y = traveller.lateral_offset + tyre.lateral_position;
+                let (x, y) = traveller.tyre_position(tyre, time);
                 let mut b = vec![0.0; self.layout.size];
                 let on_deck = self.deck.modal_vectors(x, y, &mut phi, &mut slope);
                 if on_deck {
@@ -267,7 +334,7 @@ impl System<'_> {
                     stiffness: tyre.stiffness,
                     damping: tyre.damping,
                     static_load: tyre.static_load,
-                    speed: traveller.speed,
+                    speed: velocity,
                     on_deck,
                 });
             }
@@ -378,6 +445,11 @@ impl BlockInverse {
         for (value, inverse) in x.iter_mut().zip(&self.modal) {
             *value *= inverse;
         }
+        self.apply_vehicles(layout, x);
+    }
+
+    /// Applies only the vehicle blocks (the modal part of `x` is left as it is).
+    fn apply_vehicles(&self, layout: &Layout, x: &mut [f64]) {
         for (block, offset) in self.vehicles.iter().zip(&layout.offsets) {
             if let Some(cholesky) = block {
                 let n = cholesky.l_dirty().nrows();
@@ -398,12 +470,30 @@ pub fn simulate(
     traffic: &[Traveller],
     options: &TransitOptions,
 ) -> Result<TransitResult, TransitError> {
+    simulate_with_progress(deck, modal, road, traffic, options, &mut |_| {})
+}
+
+/// [`simulate`], calling `progress(step)` after every step (for progress bars).
+pub fn simulate_with_progress(
+    deck: &dyn Deck,
+    modal: &ModalProperties,
+    road: Option<&Surface>,
+    traffic: &[Traveller],
+    options: &TransitOptions,
+    progress: &mut dyn FnMut(usize),
+) -> Result<TransitResult, TransitError> {
     let dt = options.time_step;
     if !(dt.is_finite() && dt > 0.0) {
         return Err(TransitError::InvalidParameter { name: "time_step", value: dt });
     }
-    if !(options.beta > 0.0 && options.gamma >= 0.5) {
-        return Err(TransitError::InvalidParameter { name: "beta", value: options.beta });
+    let SchemeParameters { beta, gamma, alpha_m, alpha_f } = options.scheme.parameters()?;
+    if let StepSolver::Iterative { tolerance, max_iterations } = options.solver {
+        if !(tolerance.is_finite() && tolerance > 0.0) {
+            return Err(TransitError::InvalidParameter { name: "tolerance", value: tolerance });
+        }
+        if max_iterations == 0 {
+            return Err(TransitError::InvalidParameter { name: "max_iterations", value: 0.0 });
+        }
     }
     let m = modal.circular_frequencies.len();
     if deck.mode_count() != m || modal.damping_ratios.len() != m {
@@ -424,8 +514,16 @@ pub fn simulate(
                 message: "matrix or tyre-map sizes differ".into(),
             });
         }
-        if !traveller.speed.is_finite() || !traveller.start_position.is_finite() {
-            return Err(TransitError::InvalidParameter { name: "speed", value: traveller.speed });
+        if !traveller.start_position.is_finite() || !traveller.lateral_offset.is_finite() {
+            return Err(TransitError::InvalidParameter { name: "start_position", value: traveller.start_position });
+        }
+        if let Some((lower, upper)) = deck.extent_y() {
+            for (tyre_index, tyre) in vehicle.tyres.iter().enumerate() {
+                let y = traveller.lateral_offset + traveller.direction.sign() * tyre.lateral_position;
+                if !(y >= lower && y <= upper) {
+                    return Err(TransitError::OffDeck { vehicle: index, tyre: tyre_index, y, lower, upper });
+                }
+            }
         }
         offsets.push(size);
         size += n;
@@ -436,17 +534,19 @@ pub fn simulate(
     let system = System { deck, road, traffic, layout, omega, two_h_omega, convective: options.convective };
     let layout = &system.layout;
 
-    let (beta, gamma) = (options.beta, options.gamma);
+    // Newmark constants, and the weights of the generalised-α form (see `SchemeParameters`).
     let a0 = 1.0 / (beta * dt * dt);
     let a1 = gamma / (beta * dt);
     let a2 = 1.0 / (beta * dt);
     let a3 = 1.0 / (2.0 * beta) - 1.0;
     let a4 = gamma / beta - 1.0;
     let a5 = dt / 2.0 * (gamma / beta - 2.0);
+    let weights = Weights { mass: (1.0 - alpha_m) * a0, damping: (1.0 - alpha_f) * a1, stiffness: 1.0 - alpha_f };
 
     let factor_blocks = |scale_mass: f64,
                          scale_damping: f64,
-                         scale_stiffness: f64|
+                         scale_stiffness: f64,
+                         with_tyres: bool|
      -> Result<BlockInverse, TransitError> {
         let modal_inverse = (0..m)
             .map(|i| {
@@ -460,18 +560,28 @@ pub fn simulate(
                 vehicles.push(None);
                 continue;
             }
-            let matrix = &v.mass * scale_mass + &v.damping * scale_damping + &v.stiffness * scale_stiffness;
+            let mut matrix = &v.mass * scale_mass + &v.damping * scale_damping + &v.stiffness * scale_stiffness;
+            if with_tyres {
+                for tyre in &v.tyres {
+                    let s = scale_stiffness * tyre.stiffness + scale_damping * tyre.damping;
+                    matrix += &tyre.displacement_map * tyre.displacement_map.transpose() * s;
+                }
+            }
             vehicles.push(Some(matrix.cholesky().ok_or(TransitError::SingularVehicle { vehicle: index })?));
         }
         Ok(BlockInverse { modal: modal_inverse, vehicles })
     };
-    let effective = factor_blocks(a0, a1, 1.0)?;
-    let mass_inverse = factor_blocks(1.0, 0.0, 0.0)?;
+    let effective = factor_blocks(weights.mass, weights.damping, weights.stiffness, false)?;
+    let mass_inverse = factor_blocks(1.0, 0.0, 0.0, false)?;
+    let splitting = match options.solver {
+        StepSolver::Iterative { .. } => Some(factor_blocks(weights.mass, weights.damping, weights.stiffness, true)?),
+        _ => None,
+    };
 
     // Initial state: bridge at rest; vehicles in static equilibrium on the road at t = 0:
     // (K_v + Σ k g gᵀ) q = Σ g k r.
     let mut x = vec![0.0; size];
-    let contacts = system.contacts(0.0)?;
+    let mut contacts = system.contacts(0.0)?;
     {
         let mut tyre = 0;
         for (index, traveller) in traffic.iter().enumerate() {
@@ -492,8 +602,8 @@ pub fn simulate(
         }
     }
     let mut velocity = vec![0.0; size];
+    let mut load = system.load(&contacts);
     let mut acceleration = {
-        let load = system.load(&contacts);
         let kx = system.stiffness_times(&x, &contacts);
         let mut residual: Vec<f64> = load.iter().zip(&kx).map(|(f, k)| f - k).collect();
         mass_inverse.apply(layout, &mut residual);
@@ -507,9 +617,11 @@ pub fn simulate(
         modal_velocities: Vec::with_capacity((options.steps + 1) * m),
         modal_accelerations: Vec::with_capacity((options.steps + 1) * m),
         vehicle_displacements: vec![Vec::new(); traffic.len()],
+        vehicle_velocities: vec![Vec::new(); traffic.len()],
         vehicle_accelerations: vec![Vec::new(); traffic.len()],
         wheel_loads: vec![Vec::new(); traffic.len()],
         lift_off_steps: traffic.iter().map(|t| vec![0; t.vehicle.tyres.len()]).collect(),
+        max_iterations: 1,
     };
     let record = |result: &mut TransitResult, time: f64, x: &[f64], v: &[f64], a: &[f64], loads: &[f64]| {
         result.times.push(time);
@@ -520,6 +632,7 @@ pub fn simulate(
         for (index, traveller) in traffic.iter().enumerate() {
             let (offset, n) = (layout.offsets[index], traveller.vehicle.dof_count());
             result.vehicle_displacements[index].extend_from_slice(&x[offset..offset + n]);
+            result.vehicle_velocities[index].extend_from_slice(&v[offset..offset + n]);
             result.vehicle_accelerations[index].extend_from_slice(&a[offset..offset + n]);
             for t in 0..traveller.vehicle.tyres.len() {
                 result.wheel_loads[index].push(loads[tyre]);
@@ -535,54 +648,40 @@ pub fn simulate(
 
     for step in 1..=options.steps {
         let time = step as f64 * dt;
-        let contacts = system.contacts(time)?;
-        let load = system.load(&contacts);
-        let history_mass: Vec<f64> = (0..size).map(|i| a0 * x[i] + a2 * velocity[i] + a3 * acceleration[i]).collect();
+        let next_contacts = system.contacts(time)?;
+        let next_load = system.load(&next_contacts);
+        // Right-hand side of the generalised-α step (α_m = α_f = 0: Newmark):
+        // (1−α_f) F_{n+1} + α_f (F_n − C_n v_n − K_n x_n) − α_m M a_n
+        //   + (1−α_m) M (a0 x_n + a2 v_n + a3 a_n) + (1−α_f) C_{n+1} (a1 x_n + a4 v_n + a5 a_n).
+        let history_mass: Vec<f64> = (0..size)
+            .map(|i| {
+                (1.0 - alpha_m) * (a0 * x[i] + a2 * velocity[i] + a3 * acceleration[i]) - alpha_m * acceleration[i]
+            })
+            .collect();
         let history_damping: Vec<f64> =
-            (0..size).map(|i| a1 * x[i] + a4 * velocity[i] + a5 * acceleration[i]).collect();
+            (0..size).map(|i| (1.0 - alpha_f) * (a1 * x[i] + a4 * velocity[i] + a5 * acceleration[i])).collect();
         let mass_part = system.mass_times(&history_mass);
-        let damping_part = system.damping_times(&history_damping, &contacts);
-        let rhs: Vec<f64> = (0..size).map(|i| load[i] + mass_part[i] + damping_part[i]).collect();
+        let damping_part = system.damping_times(&history_damping, &next_contacts);
+        let mut rhs: Vec<f64> =
+            (0..size).map(|i| (1.0 - alpha_f) * next_load[i] + mass_part[i] + damping_part[i]).collect();
+        if alpha_f != 0.0 {
+            let damping_now = system.damping_times(&velocity, &contacts);
+            let stiffness_now = system.stiffness_times(&x, &contacts);
+            for i in 0..size {
+                rhs[i] += alpha_f * (load[i] - damping_now[i] - stiffness_now[i]);
+            }
+        }
 
-        // Woodbury: A = A₀ + B Yᵀ with columns b_j and y_j = s_j b_j + c_j v d_j.
-        let mut z = rhs;
-        effective.apply(layout, &mut z);
-        let active: Vec<&Contact> = contacts.iter().filter(|c| c.stiffness != 0.0 || c.damping != 0.0).collect();
-        let r = active.len();
-        let next = if r == 0 {
-            z
-        } else {
-            let mut columns_z = Vec::with_capacity(r);
-            for contact in &active {
-                let mut column = contact.b.clone();
-                effective.apply(layout, &mut column);
-                columns_z.push(column);
+        let (next, iterations) = match options.solver {
+            StepSolver::Woodbury => (woodbury_solve(&system, &effective, &weights, &next_contacts, rhs, time)?, 1),
+            StepSolver::Dense => (dense_solve(&system, &weights, &next_contacts, &rhs, time)?, 1),
+            StepSolver::Iterative { tolerance, max_iterations } => {
+                let splitting = splitting.as_ref().ok_or(TransitError::SingularStep { time })?;
+                let settings = IterationSettings { tolerance, max_iterations, time };
+                iterative_solve(&system, splitting, &weights, &next_contacts, &rhs, &x, settings)?
             }
-            let y_dot = |contact: &Contact, vector: &[f64]| -> f64 {
-                let s = contact.stiffness + a1 * contact.damping;
-                let mut value = s * dot(&contact.b, vector);
-                if !contact.slope.is_empty() {
-                    value += contact.damping * contact.speed * dot(&contact.slope, &vector[..m]);
-                }
-                value
-            };
-            let mut capacitance = DMatrix::<f64>::identity(r, r);
-            let mut projected = DVector::<f64>::zeros(r);
-            for (row, contact) in active.iter().enumerate() {
-                for (column, zc) in columns_z.iter().enumerate() {
-                    capacitance[(row, column)] += y_dot(contact, zc);
-                }
-                projected[row] = y_dot(contact, &z);
-            }
-            let correction = capacitance.lu().solve(&projected).ok_or(TransitError::SingularStep { time })?;
-            for (column, zc) in columns_z.iter().enumerate() {
-                let weight = correction[column];
-                for (value, c) in z.iter_mut().zip(zc) {
-                    *value -= weight * c;
-                }
-            }
-            z
         };
+        result.max_iterations = result.max_iterations.max(iterations);
         let next_acceleration: Vec<f64> =
             (0..size).map(|i| a0 * (next[i] - x[i]) - a2 * velocity[i] - a3 * acceleration[i]).collect();
         for i in 0..size {
@@ -590,8 +689,179 @@ pub fn simulate(
         }
         x = next;
         acceleration = next_acceleration;
+        contacts = next_contacts;
+        load = next_load;
         let loads = system.wheel_loads(&contacts, &x, &velocity);
         record(&mut result, time, &x, &velocity, &acceleration, &loads);
+        progress(step);
     }
     Ok(result)
+}
+
+/// The weights of M, C and K in the effective matrix of a step.
+struct Weights {
+    mass: f64,
+    damping: f64,
+    stiffness: f64,
+}
+
+impl Weights {
+    /// y_j · v for the tyre's column y_j = (w_k k_j + w_c c_j) b_j + w_k c_j v_j d_j.
+    fn tyre_row_dot(&self, contact: &Contact, modes: usize, vector: &[f64]) -> f64 {
+        let s = self.stiffness * contact.stiffness + self.damping * contact.damping;
+        let mut value = s * dot(&contact.b, vector);
+        if !contact.slope.is_empty() {
+            value += self.stiffness * contact.damping * contact.speed * dot(&contact.slope, &vector[..modes]);
+        }
+        value
+    }
+}
+
+fn is_active(contact: &Contact) -> bool {
+    contact.stiffness != 0.0 || contact.damping != 0.0
+}
+
+/// A x = rhs with A = A₀ + B Yᵀ by the Woodbury identity.
+fn woodbury_solve(
+    system: &System<'_>,
+    effective: &BlockInverse,
+    weights: &Weights,
+    contacts: &[Contact],
+    rhs: Vec<f64>,
+    time: f64,
+) -> Result<Vec<f64>, TransitError> {
+    let layout = &system.layout;
+    let m = layout.modes;
+    let mut z = rhs;
+    effective.apply(layout, &mut z);
+    let active: Vec<&Contact> = contacts.iter().filter(|c| is_active(c)).collect();
+    let r = active.len();
+    if r == 0 {
+        return Ok(z);
+    }
+    let mut columns_z = Vec::with_capacity(r);
+    for contact in &active {
+        let mut column = contact.b.clone();
+        effective.apply(layout, &mut column);
+        columns_z.push(column);
+    }
+    let mut capacitance = DMatrix::<f64>::identity(r, r);
+    let mut projected = DVector::<f64>::zeros(r);
+    for (row, contact) in active.iter().enumerate() {
+        for (column, zc) in columns_z.iter().enumerate() {
+            capacitance[(row, column)] += weights.tyre_row_dot(contact, m, zc);
+        }
+        projected[row] = weights.tyre_row_dot(contact, m, &z);
+    }
+    let correction = capacitance.lu().solve(&projected).ok_or(TransitError::SingularStep { time })?;
+    for (column, zc) in columns_z.iter().enumerate() {
+        let weight = correction[column];
+        for (value, c) in z.iter_mut().zip(zc) {
+            *value -= weight * c;
+        }
+    }
+    Ok(z)
+}
+
+/// A x = rhs with A formed densely and factored by LU (the reference and benchmark baseline).
+fn dense_solve(
+    system: &System<'_>,
+    weights: &Weights,
+    contacts: &[Contact],
+    rhs: &[f64],
+    time: f64,
+) -> Result<Vec<f64>, TransitError> {
+    let layout = &system.layout;
+    let (m, size) = (layout.modes, layout.size);
+    let mut matrix = DMatrix::<f64>::zeros(size, size);
+    for i in 0..m {
+        matrix[(i, i)] =
+            weights.mass + weights.damping * system.two_h_omega[i] + weights.stiffness * system.omega[i].powi(2);
+    }
+    for (traveller, offset) in system.traffic.iter().zip(&layout.offsets) {
+        let v = &traveller.vehicle;
+        let block = &v.mass * weights.mass + &v.damping * weights.damping + &v.stiffness * weights.stiffness;
+        matrix.view_mut((*offset, *offset), block.shape()).copy_from(&block);
+    }
+    for contact in contacts.iter().filter(|c| is_active(c)) {
+        let s = weights.stiffness * contact.stiffness + weights.damping * contact.damping;
+        for (i, bi) in contact.b.iter().enumerate() {
+            if *bi == 0.0 {
+                continue;
+            }
+            for (j, bj) in contact.b.iter().enumerate() {
+                matrix[(i, j)] += s * bi * bj;
+            }
+            if !contact.slope.is_empty() {
+                let scale = weights.stiffness * contact.damping * contact.speed * bi;
+                for (j, dj) in contact.slope.iter().enumerate() {
+                    matrix[(i, j)] += scale * dj;
+                }
+            }
+        }
+    }
+    let solution = matrix.lu().solve(&DVector::from_column_slice(rhs)).ok_or(TransitError::SingularStep { time })?;
+    Ok(solution.as_slice().to_vec())
+}
+
+struct IterationSettings {
+    tolerance: f64,
+    max_iterations: usize,
+    time: f64,
+}
+
+/// N v = (A − P) v, with P the block diagonal of A (bridge modes; each vehicle with its own
+/// tyre springs and dashpots): the bridge-tyre coupling the iterative scheme lags.
+fn coupling_times(system: &System<'_>, weights: &Weights, contacts: &[Contact], vector: &[f64]) -> Vec<f64> {
+    let m = system.layout.modes;
+    let mut y = vec![0.0; system.layout.size];
+    for contact in contacts.iter().filter(|c| is_active(c)) {
+        let s = weights.stiffness * contact.stiffness + weights.damping * contact.damping;
+        let full = weights.tyre_row_dot(contact, m, vector);
+        let vehicle_part = s * dot(&contact.b[m..], &vector[m..]);
+        for (value, b) in y.iter_mut().zip(&contact.b) {
+            *value += full * b;
+        }
+        for (value, b) in y[m..].iter_mut().zip(&contact.b[m..]) {
+            *value -= vehicle_part * b;
+        }
+    }
+    y
+}
+
+/// The source's iterative scheme: block Gauss-Seidel on the step's system, vehicles first.
+fn iterative_solve(
+    system: &System<'_>,
+    splitting: &BlockInverse,
+    weights: &Weights,
+    contacts: &[Contact],
+    rhs: &[f64],
+    start: &[f64],
+    settings: IterationSettings,
+) -> Result<(Vec<f64>, usize), TransitError> {
+    let layout = &system.layout;
+    let m = layout.modes;
+    let mut current = start.to_vec();
+    let mut change = f64::INFINITY;
+    for iteration in 1..=settings.max_iterations {
+        // Vehicles on the bridge displacements of the last iterate.
+        let coupling = coupling_times(system, weights, contacts, &current);
+        let mut next: Vec<f64> = rhs.iter().zip(&coupling).map(|(r, c)| r - c).collect();
+        splitting.apply_vehicles(layout, &mut next);
+        // The bridge under the loads of the updated vehicles.
+        let mut mixed = current[..m].to_vec();
+        mixed.extend_from_slice(&next[m..]);
+        let coupling = coupling_times(system, weights, contacts, &mixed);
+        for i in 0..m {
+            next[i] = (rhs[i] - coupling[i]) * splitting.modal[i];
+        }
+        let largest = next.iter().fold(0.0_f64, |acc, v| acc.max(v.abs()));
+        let difference = next.iter().zip(&current).fold(0.0_f64, |acc, (a, b)| acc.max((a - b).abs()));
+        change = if largest > 0.0 { difference / largest } else { difference };
+        current = next;
+        if change <= settings.tolerance {
+            return Ok((current, iteration));
+        }
+    }
+    Err(TransitError::NotConverged { time: settings.time, iterations: settings.max_iterations, change })
 }
