@@ -9,7 +9,10 @@ use hashi_core::analytical::{SimplySupportedBeam, SprungMassCrossing};
 use hashi_core::bridges::BeamSupport;
 use hashi_core::eigen::{EigenOptions, ModeSelection, solve_eigen};
 use hashi_core::fem::{Dof, MassKind, assemble};
-use hashi_core::interaction::{BeamDeck, ModalProperties, TransitOptions, TransitVehicle, Traveller, simulate};
+use hashi_core::interaction::{
+    BeamDeck, Deck, Direction, ModalProperties, Scheme, SpeedProfile, StepSolver, TransitError, TransitOptions,
+    TransitVehicle, Traveller, simulate,
+};
 use hashi_core::road::{Bump, BumpShape, BumpTracks, Profile, Surface};
 use nalgebra::{DMatrix, DVector};
 
@@ -260,4 +263,378 @@ fn roark_influence_line_of_midspan_deflection() {
         assert!((computed - exact).abs() <= 1e-9 * exact.abs().max(1e-12), "a = {a}: {computed} vs {exact}");
     }
     assert_eq!(field.unit_load_response(&deck, -1.0, 0.0), 0.0);
+}
+
+/// The source's three-axle dump truck (Table 4-2, 8 DOF) as the transit sees it.
+fn three_axle_truck() -> TransitVehicle {
+    let vehicle = hashi_core::vehicle::preset("kim2003-three-axle").unwrap();
+    TransitVehicle::from_assembled(&hashi_core::vehicle::assemble(&vehicle).unwrap())
+}
+
+/// A two-track road with a 15 mm half-sine bump on both tracks at x = 4 m and a 10 mm one on
+/// the left track only at x = 17 m (so that roll and tramp are excited).
+fn bumpy_road() -> Surface {
+    let bumps = [
+        Bump { start_x_m: 4.0, shape: BumpShape::HalfSine { height_m: 0.015, length_m: 0.6 }, tracks: BumpTracks::All },
+        Bump {
+            start_x_m: 17.0,
+            shape: BumpShape::HalfSine { height_m: 0.010, length_m: 0.4 },
+            tracks: BumpTracks::Only(0),
+        },
+    ];
+    Surface::new(Profile::flat(-20.0, 80.0, 0.01, 2).unwrap(), &bumps, None).unwrap()
+}
+
+fn largest_difference(a: &[f64], b: &[f64]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+}
+
+fn largest_magnitude(a: &[f64]) -> f64 {
+    a.iter().map(|x| x.abs()).fold(0.0, f64::max)
+}
+
+/// Design check of the step solver (shared/spec/coupled-equations.md, "One Newmark step"):
+/// the Woodbury solve and a dense LU factorisation of the whole coupled matrix at every step
+/// are the same linear algebra, so the 8-DOF truck (Kim 2003 Table 4-2) crossing the 30 m beam
+/// at 20 m/s, 0.6 m right of the axis, over two bumps, with convective terms, must give the
+/// same histories to round-off. Tolerance 1e-9 of the largest wheel load and of the largest
+/// mid-span deflection (the coupled matrix's condition number is about 1e3 at Δt = 1 ms).
+#[test]
+fn woodbury_step_equals_a_dense_factorisation_of_the_coupled_system() {
+    let bridge = bridge(150.0, 0.02);
+    let road = bumpy_road();
+    let traffic = [Traveller::constant(three_axle_truck(), -0.5, 20.0, -0.6)];
+    let run = |solver| {
+        let options = TransitOptions { time_step: 1e-3, steps: 1900, solver, ..Default::default() };
+        simulate(&bridge.deck, &bridge.modal, Some(&road), &traffic, &options).unwrap()
+    };
+    let woodbury = run(StepSolver::Woodbury);
+    let dense = run(StepSolver::Dense);
+    let loads = largest_difference(&woodbury.wheel_loads[0], &dense.wheel_loads[0]);
+    let (a, b) = (woodbury.superpose(&bridge.midspan, 0), dense.superpose(&bridge.midspan, 0));
+    let deflection = largest_difference(&a, &b);
+    println!(
+        "wheel loads differ by {:.2e} of the largest, mid-span deflection by {:.2e}",
+        loads / largest_magnitude(&dense.wheel_loads[0]),
+        deflection / largest_magnitude(&b)
+    );
+    assert!(loads <= 1e-9 * largest_magnitude(&dense.wheel_loads[0]));
+    assert!(deflection <= 1e-9 * largest_magnitude(&b));
+}
+
+/// Kim (2003) §2.4 solves each step iteratively (vehicle, then bridge, until the change is
+/// below ε); issue 5 asks that this and the direct solve agree. Same truck and road as the
+/// Woodbury test. With ε = 1e-12 the iteration's fixed point is the direct solution, so the
+/// histories agree to 1e-9 of their largest values; the test also asserts that the scheme
+/// converges in a handful of iterations (the bridge-tyre coupling is weak against a₀ = 4/Δt²).
+#[test]
+fn kim2003_iterative_scheme_agrees_with_the_direct_solve() {
+    let bridge = bridge(150.0, 0.02);
+    let road = bumpy_road();
+    let traffic = [Traveller::constant(three_axle_truck(), -0.5, 20.0, -0.6)];
+    let run = |solver| {
+        let options = TransitOptions { time_step: 1e-3, steps: 1900, solver, ..Default::default() };
+        simulate(&bridge.deck, &bridge.modal, Some(&road), &traffic, &options).unwrap()
+    };
+    let direct = run(StepSolver::Woodbury);
+    let iterative = run(StepSolver::Iterative { tolerance: 1e-12, max_iterations: 50 });
+    let loads = largest_difference(&direct.wheel_loads[0], &iterative.wheel_loads[0]);
+    let (a, b) = (direct.superpose(&bridge.midspan, 0), iterative.superpose(&bridge.midspan, 0));
+    println!(
+        "iterations per step at most {}; wheel loads differ by {:.2e}, deflections by {:.2e} (relative)",
+        iterative.max_iterations,
+        loads / largest_magnitude(&direct.wheel_loads[0]),
+        largest_difference(&a, &b) / largest_magnitude(&a)
+    );
+    assert!(loads <= 1e-9 * largest_magnitude(&direct.wheel_loads[0]));
+    assert!(largest_difference(&a, &b) <= 1e-9 * largest_magnitude(&a));
+    assert!(iterative.max_iterations <= 12, "{} iterations", iterative.max_iterations);
+    // A tolerance the scheme cannot reach in one iteration is reported, not hidden.
+    let options = TransitOptions {
+        time_step: 1e-3,
+        steps: 1900,
+        solver: StepSolver::Iterative { tolerance: 1e-14, max_iterations: 1 },
+        ..Default::default()
+    };
+    let error = simulate(&bridge.deck, &bridge.modal, Some(&road), &traffic, &options).unwrap_err();
+    assert!(matches!(error, TransitError::NotConverged { .. }), "{error}");
+}
+
+/// Hilber, Hughes & Taylor (1977) and Chung & Hulbert (1993): both schemes are second-order
+/// accurate. Goal: the moving-force error against Frýba's series falls by 4 per halving of Δt
+/// for HHT with α = −0.1 and generalised-α with ρ∞ = 0.8 (same case as the Newmark
+/// convergence test: α_speed = 0.5, undamped, modes below 40 Hz). Tolerance: observed order
+/// within 0.25 of 2 (the asymptotic range starts near 100 steps per crossing).
+#[test]
+fn hht_and_generalized_alpha_converge_at_second_order() {
+    let bridge = bridge(40.0, 0.0);
+    let f1 = bridge.beam.circular_frequency(1) / (2.0 * std::f64::consts::PI);
+    let speed = 0.5 * 2.0 * f1 * SPAN;
+    let crossing = SPAN / speed;
+    for scheme in [Scheme::Hht { alpha: -0.1 }, Scheme::GeneralizedAlpha { spectral_radius: 0.8 }] {
+        let errors: Vec<f64> = [100, 200, 400]
+            .iter()
+            .map(|steps| {
+                let options =
+                    TransitOptions { time_step: crossing / *steps as f64, steps: *steps, scheme, ..Default::default() };
+                let traffic = [Traveller::constant(TransitVehicle::moving_force(1e5), 0.0, speed, 0.0)];
+                let result = simulate(&bridge.deck, &bridge.modal, None, &traffic, &options).unwrap();
+                let computed = result.superpose(&bridge.midspan, 0);
+                result
+                    .times
+                    .iter()
+                    .enumerate()
+                    .map(|(step, time)| {
+                        (-computed[step]
+                            - bridge.beam.moving_force_deflection(1e5, speed, SPAN / 2.0, *time, bridge.vertical_modes))
+                        .abs()
+                    })
+                    .fold(0.0, f64::max)
+            })
+            .collect();
+        let orders: Vec<f64> = errors.windows(2).map(|pair| (pair[0] / pair[1]).log2()).collect();
+        println!("{scheme:?}: errors {errors:?}, orders {orders:?}");
+        for order in orders {
+            assert!((order - 2.0).abs() < 0.25, "{scheme:?}: order {order}");
+        }
+    }
+}
+
+/// Issue 5: "a vehicle on a bridge made very stiff equals the same vehicle on a rigid road".
+/// The 8-DOF truck at 20 m/s over the bumpy road, once on the test beam with every modal
+/// frequency multiplied by 1000 (E I × 10⁶: deflections of nanometres) and once alone on the
+/// rigid road (`vehicle::run_on_rigid_road`, an independent Newmark integration of the vehicle
+/// with the tyres in its own matrices). Goal: equal wheel-load histories. Tolerance 1e-5 of the
+/// static load: the residual bridge deflection (≈ 3e-9 m) times the tyre stiffness is ≈ 1e-4 N.
+#[test]
+fn stiff_bridge_transit_equals_the_vehicle_on_a_rigid_road() {
+    let bridge = bridge(150.0, 0.02);
+    let stiff = ModalProperties {
+        circular_frequencies: bridge.modal.circular_frequencies.iter().map(|w| w * 1000.0).collect(),
+        damping_ratios: bridge.modal.damping_ratios.clone(),
+    };
+    let road = bumpy_road();
+    let vehicle = hashi_core::vehicle::assemble(&hashi_core::vehicle::preset("kim2003-three-axle").unwrap()).unwrap();
+    let traffic = [Traveller::constant(TransitVehicle::from_assembled(&vehicle), -0.5, 20.0, 0.0)];
+    let options = TransitOptions { time_step: 1e-3, steps: 1900, ..Default::default() };
+    let transit = simulate(&bridge.deck, &stiff, Some(&road), &traffic, &options).unwrap();
+    let rigid = hashi_core::vehicle::run_on_rigid_road(
+        &vehicle,
+        &road,
+        &hashi_core::vehicle::RigidRoadOptions {
+            speed_m_per_s: 20.0,
+            start_x_m: -0.5,
+            time_step_s: 1e-3,
+            step_count: 1900,
+            initial: Default::default(),
+        },
+    )
+    .unwrap();
+    let tyres = vehicle.tyres.len();
+    let mut worst: f64 = 0.0;
+    for (tyre, contact) in vehicle.tyres.iter().enumerate() {
+        let transit_loads: Vec<f64> = transit.wheel_loads[0].iter().skip(tyre).step_by(tyres).copied().collect();
+        let difference = largest_difference(&transit_loads, &rigid.wheel_loads_n[tyre]) / contact.static_load_n;
+        worst = worst.max(difference);
+        let swing = largest_difference(&rigid.wheel_loads_n[tyre], &vec![contact.static_load_n; transit_loads.len()]);
+        assert!(swing > 0.05 * contact.static_load_n, "the bumps must load tyre {tyre}");
+    }
+    println!("largest wheel-load difference {worst:.2e} of the static load");
+    assert!(worst < 1e-5);
+}
+
+/// Energy balance with all damping off (bridge, suspension and tyres), derived from the
+/// coupled equations: E = ½ Σ (a'ᵢ² + ωᵢ² aᵢ²) + ½ q'ᵀ M q' + ½ qᵀ K q + Σ ½ k_j δ_j² + Σ W_j w_j
+/// changes only by the work of the contact forces on the deck's slope as the tyres move,
+/// dE/dt = Σ P_j v ∂w/∂x(x_j). Goal: the balance residual |E(t) − E(0) − ∫ Π dt| is a time
+/// discretisation error: it falls at second order with Δt and is below 1e-4 of the gravity
+/// work Σ W_j |w_j| at Δt = 0.5 ms. Truck of Table 4-2 at 25 m/s on a smooth road, released at
+/// t = 0 with all its tyres on the deck (rear tandem at x = 0.91 m; the bridge at rest takes the
+/// wheel loads suddenly) and followed until just before its front tyre leaves (x = 29.25 m):
+/// a tyre crossing a support makes the power Σ P v ∂w/∂x jump (the deck's slope at the support
+/// is not zero), which the trapezoidal quadrature of the work cannot resolve to better than
+/// O(Δt) at a phase-dependent error, so no tyre crosses a support in this test.
+#[test]
+fn energy_balance_without_damping() {
+    let bridge = bridge(150.0, 0.0);
+    let mut truck = three_axle_truck();
+    truck.damping.fill(0.0);
+    for tyre in &mut truck.tyres {
+        tyre.damping = 0.0;
+    }
+    let traffic = [Traveller::constant(truck.clone(), 5.5, 25.0, 0.4)];
+    let m = bridge.modal.circular_frequencies.len();
+    let residual = |dt: f64| -> (f64, f64) {
+        let steps = (0.95 / dt).round() as usize;
+        let options = TransitOptions { time_step: dt, steps, ..Default::default() };
+        let result = simulate(&bridge.deck, &bridge.modal, None, &traffic, &options).unwrap();
+        let n = truck.dof_count();
+        let tyres = truck.tyres.len();
+        let mut phi = vec![0.0; m];
+        let mut slope = vec![0.0; m];
+        let (mut energies, mut powers, mut gravity_scale) = (Vec::new(), Vec::new(), 0.0_f64);
+        for (step, time) in result.times.iter().enumerate() {
+            let a = &result.modal_displacements[step * m..(step + 1) * m];
+            let da = &result.modal_velocities[step * m..(step + 1) * m];
+            let q = DVector::from_column_slice(&result.vehicle_displacements[0][step * n..(step + 1) * n]);
+            let dq = DVector::from_column_slice(&result.vehicle_velocities[0][step * n..(step + 1) * n]);
+            let mut energy: f64 =
+                (0..m).map(|i| 0.5 * (da[i] * da[i] + (bridge.modal.circular_frequencies[i] * a[i]).powi(2))).sum();
+            energy += 0.5 * (dq.transpose() * &truck.mass * &dq)[(0, 0)]
+                + 0.5 * (q.transpose() * &truck.stiffness * &q)[(0, 0)];
+            let mut power = 0.0;
+            for (j, tyre) in truck.tyres.iter().enumerate() {
+                let load = result.wheel_loads[0][step * tyres + j];
+                let delta = (load - tyre.static_load) / tyre.stiffness;
+                energy += 0.5 * tyre.stiffness * delta * delta;
+                let (x, y) = traffic[0].tyre_position(tyre, *time);
+                if bridge.deck.modal_vectors(x, y, &mut phi, &mut slope) {
+                    let w: f64 = phi.iter().zip(a).map(|(p, ai)| p * ai).sum();
+                    energy += tyre.static_load * w;
+                    gravity_scale = gravity_scale.max((tyre.static_load * w).abs());
+                    power += load * 25.0 * slope.iter().zip(a).map(|(s, ai)| s * ai).sum::<f64>();
+                }
+            }
+            energies.push(energy);
+            powers.push(power);
+        }
+        let mut work = 0.0;
+        let mut worst: f64 = 0.0;
+        for step in 1..energies.len() {
+            work += 0.5 * dt * (powers[step] + powers[step - 1]);
+            worst = worst.max((energies[step] - energies[0] - work).abs());
+        }
+        (worst, gravity_scale)
+    };
+    let (coarse, scale) = residual(1e-3);
+    let (fine, _) = residual(5e-4);
+    println!(
+        "balance residual {:.3e} / {:.3e} of the gravity work; order {:.2}",
+        coarse / scale,
+        fine / scale,
+        (coarse / fine).log2()
+    );
+    assert!(fine < 1e-4 * scale);
+    assert!((coarse / fine).log2() > 1.7);
+}
+
+/// Issue 5: two vehicles in the massless limit equal the superposition of two moving forces.
+/// Two "vehicles" of 1 g on stiff tyres (10 MN/m) carrying 100 kN and 80 kN, the second 12 m
+/// behind, at 18 and 22 m/s, on opposite sides of the axis (±0.5 m: bending and torsion),
+/// against two separate moving-force runs added. Generalised-α with ρ∞ = 0 annihilates the
+/// vehicles' spurious 16 kHz tyre mode (ωΔt = 100), and the same scheme is used for the
+/// moving-force runs. Tolerance 1e-6 of the largest deflection: the vehicles' inertia forces
+/// (1 g × bridge accelerations) are below 1e-7 of the loads.
+#[test]
+fn two_massless_vehicles_equal_the_superposition_of_two_moving_forces() {
+    let bridge = bridge(150.0, 0.02);
+    let light = |load: f64| {
+        let mut vehicle = TransitVehicle::sprung_mass(1e-3, 1e7, 0.0);
+        vehicle.tyres[0].static_load = load;
+        vehicle
+    };
+    let options = TransitOptions {
+        time_step: 1e-3,
+        steps: 2400,
+        scheme: Scheme::GeneralizedAlpha { spectral_radius: 0.0 },
+        ..Default::default()
+    };
+    let run = |traffic: &[Traveller]| {
+        let result = simulate(&bridge.deck, &bridge.modal, None, traffic, &options).unwrap();
+        (result.superpose(&bridge.midspan, 0), result)
+    };
+    let (both, result) =
+        run(&[Traveller::constant(light(1e5), 0.0, 18.0, 0.5), Traveller::constant(light(8e4), -12.0, 22.0, -0.5)]);
+    let (first, _) = run(&[Traveller::constant(TransitVehicle::moving_force(1e5), 0.0, 18.0, 0.5)]);
+    let (second, _) = run(&[Traveller::constant(TransitVehicle::moving_force(8e4), -12.0, 22.0, -0.5)]);
+    let sum: Vec<f64> = first.iter().zip(&second).map(|(a, b)| a + b).collect();
+    let difference = largest_difference(&both, &sum) / largest_magnitude(&sum);
+    println!("superposition difference {difference:.2e} of the largest deflection");
+    assert!(difference < 1e-6);
+    assert_eq!(result.wheel_loads.len(), 2);
+}
+
+/// Symmetry: the simply supported beam is symmetric under a half turn about the vertical axis
+/// through mid-span, (x, y) → (L − x, −y). A truck crossing along −x from x = L + 0.5 on the
+/// path y = +0.6 is the image of one crossing along +x from x = −0.5 on y = −0.6, over the
+/// image of the road (a bump at x ↦ one at L − x, on the image track). Goal: equal wheel
+/// loads and equal mid-span deflections. Tolerance 1e-8 relative (the FE mesh is symmetric;
+/// the modes are computed once and shared, so only round-off differs). The start positions
+/// (∓0.5037 m beyond the ends) keep the tyres off the road's sample points at the step times:
+/// the sampled profile is piecewise linear and its slope at a sample point is the one of the
+/// interval ahead in +x, which is not mirror-symmetric (it made the tyre dashpot forces of the
+/// two runs differ by up to 23 % at the bump's ends when the tyres landed on sample points).
+#[test]
+fn a_truck_in_the_opposite_direction_is_the_mirror_image() {
+    let bridge = bridge(150.0, 0.02);
+    let bump = |start: f64, track| Bump {
+        start_x_m: start,
+        shape: BumpShape::HalfSine { height_m: 0.01, length_m: 0.5 },
+        tracks: track,
+    };
+    let forward_road =
+        Surface::new(Profile::flat(-40.0, 70.0, 0.01, 2).unwrap(), &[bump(8.0, BumpTracks::Only(0))], None).unwrap();
+    // The image of the left track of a +x vehicle is the left track of the −x vehicle.
+    let backward_road = Surface::new(
+        Profile::flat(-40.0, 70.0, 0.01, 2).unwrap(),
+        &[bump(SPAN - 8.0 - 0.5, BumpTracks::Only(0))],
+        None,
+    )
+    .unwrap();
+    let options = TransitOptions { time_step: 1e-3, steps: 1900, ..Default::default() };
+    let forward = simulate(
+        &bridge.deck,
+        &bridge.modal,
+        Some(&forward_road),
+        &[Traveller::constant(three_axle_truck(), -0.5037, 20.0, -0.6)],
+        &options,
+    )
+    .unwrap();
+    let mut backward_traveller = Traveller::constant(three_axle_truck(), SPAN + 0.5037, 20.0, 0.6);
+    backward_traveller.direction = Direction::Decreasing;
+    let backward =
+        simulate(&bridge.deck, &bridge.modal, Some(&backward_road), &[backward_traveller], &options).unwrap();
+    let loads = largest_difference(&forward.wheel_loads[0], &backward.wheel_loads[0]);
+    let (a, b) = (forward.superpose(&bridge.midspan, 0), backward.superpose(&bridge.midspan, 0));
+    println!(
+        "wheel loads differ by {:.2e}, deflections by {:.2e} (relative)",
+        loads / largest_magnitude(&forward.wheel_loads[0]),
+        largest_difference(&a, &b) / largest_magnitude(&a)
+    );
+    assert!(loads <= 1e-8 * largest_magnitude(&forward.wheel_loads[0]));
+    assert!(largest_difference(&a, &b) <= 1e-8 * largest_magnitude(&a));
+}
+
+/// Speed profiles: distances are the exact integrals of the speeds (a constant acceleration:
+/// v₀ t + a t²/2 until the vehicle stops; a table: the trapezoidal integral of its linear
+/// pieces), and `time_to_travel` inverts them. Hand values, tolerance 1e-12.
+#[test]
+fn speed_profiles_integrate_and_invert_exactly() {
+    let braking = SpeedProfile::ConstantAcceleration { initial_speed: 20.0, acceleration: -4.0 };
+    assert!((braking.distance(2.0) - 32.0).abs() < 1e-12);
+    assert!((braking.distance(10.0) - 50.0).abs() < 1e-12); // stopped at t = 5 s
+    assert_eq!(braking.speed(6.0), 0.0);
+    assert!(braking.time_to_travel(60.0).is_none());
+    assert!((braking.time_to_travel(32.0).unwrap() - 2.0).abs() < 1e-9);
+    let table = SpeedProfile::Table(vec![(0.0, 10.0), (2.0, 20.0), (4.0, 20.0)]);
+    assert!((table.distance(1.0) - 12.5).abs() < 1e-12);
+    assert!((table.distance(3.0) - 50.0).abs() < 1e-12);
+    assert!((table.distance(5.0) - 90.0).abs() < 1e-12);
+    assert!((table.speed(1.0) - 15.0).abs() < 1e-12);
+    assert!((table.time_to_travel(50.0).unwrap() - 3.0).abs() < 1e-9);
+    assert!((hashi_core::interaction::critical_headway(2.0, 20.0, 0.25) - 10.0).abs() < 1e-12);
+}
+
+/// Bad input: a tyre path off the carriageway is rejected with the vehicle, tyre and y.
+#[test]
+fn a_lane_off_the_deck_is_reported() {
+    let bridge = bridge(40.0, 0.02);
+    let deck = bridge.deck.clone().with_carriageway(-3.5, 3.5);
+    let traffic = [Traveller::constant(three_axle_truck(), -0.5, 20.0, 3.0)];
+    let error = simulate(&deck, &bridge.modal, None, &traffic, &TransitOptions::default()).unwrap_err();
+    match error {
+        TransitError::OffDeck { vehicle: 0, y, .. } => assert!((y - 3.9).abs() < 1e-9, "{y}"),
+        other => panic!("unexpected error {other}"),
+    }
 }
