@@ -75,6 +75,14 @@ pub fn assemble(model: &Model) -> Result<AssembledSystem, ModelError> {
         stiffness.add12(beam.nodes, &k);
         mass.add12(beam.nodes, &m);
     }
+    for (index, shell) in model.shells.iter().enumerate() {
+        let positions = super::shell::shell_positions(model, shell);
+        let (k, m) = super::shell::shell_global_matrices(&positions, &shell.section, shell.mass)
+            .map_err(|error| super::shell::geometry_error(index, error))?;
+        let nodes = shell.nodes.as_slice();
+        stiffness.add(nodes, k.as_slice(), k.nrows());
+        mass.add(nodes, m.as_slice(), m.nrows());
+    }
     for (index, spring) in model.springs.iter().enumerate() {
         let k = spring_global_stiffness(spring)
             .ok_or(ModelError::OrientationParallelToAxis { entity: Entity::Spring(index) })?;

@@ -44,6 +44,14 @@ pub fn check_connectivity(model: &Model) -> Result<(), ModelError> {
         touched[b.0] = true;
         union(&mut parent, a, b);
     }
+    for shell in &model.shells {
+        let nodes = shell.nodes.as_slice();
+        for pair in nodes.windows(2) {
+            touched[pair[0].0] = true;
+            touched[pair[1].0] = true;
+            union(&mut parent, pair[0], pair[1]);
+        }
+    }
     for support in &model.supports {
         touched[support.node.0] = true;
         if support.fixed.iter().next().is_some() {

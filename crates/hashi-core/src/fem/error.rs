@@ -21,6 +21,8 @@ pub enum Entity {
     RigidLink(usize),
     /// A point mass.
     PointMass(usize),
+    /// A shell element.
+    Shell(usize),
 }
 
 impl std::fmt::Display for Entity {
@@ -34,6 +36,7 @@ impl std::fmt::Display for Entity {
             Entity::Tie(i) => write!(f, "tie {i}"),
             Entity::RigidLink(i) => write!(f, "rigid link {i}"),
             Entity::PointMass(i) => write!(f, "point mass {i}"),
+            Entity::Shell(i) => write!(f, "shell {i}"),
         }
     }
 }
@@ -171,6 +174,52 @@ pub enum ModelError {
         pivot_ratio: f64,
         /// Number of DOFs found singular in all.
         singular_count: usize,
+    },
+    /// A shell whose (projected) area is zero or negligible.
+    #[error("shell {shell} has zero area ({area:e} m²)")]
+    ZeroAreaShell {
+        /// The shell.
+        shell: usize,
+        /// Its area (m²).
+        area: f64,
+    },
+    /// A shell with a corner collinear with its neighbours or re-entrant (a non-convex or
+    /// clockwise quadrilateral, repeated positions).
+    #[error(
+        "shell {shell}: corner {corner} (0-based) is collinear with its neighbours or re-entrant; \
+         nodes must go round a convex polygon"
+    )]
+    DegenerateShell {
+        /// The shell.
+        shell: usize,
+        /// The corner (0-based position in the shell's node list).
+        corner: usize,
+    },
+    /// A quadrilateral whose corners lie too far from one plane.
+    #[error("shell {shell} is warped: corners {warp:.3} of the shorter diagonal off the mean plane (limit {limit})")]
+    WarpedShell {
+        /// The shell.
+        shell: usize,
+        /// Largest distance of a corner from the mean plane / shorter diagonal.
+        warp: f64,
+        /// The accepted limit.
+        limit: f64,
+    },
+    /// A material or prestress axis of a shell is zero or normal to the shell's plane.
+    #[error("shell {shell}: `{field}` is zero or normal to the shell's plane")]
+    AxisNormalToShell {
+        /// The shell.
+        shell: usize,
+        /// The field.
+        field: &'static str,
+    },
+    /// Material constants that do not give a positive-definite material.
+    #[error("{entity}: invalid material: {reason}")]
+    InvalidMaterial {
+        /// The entity.
+        entity: Entity,
+        /// What is wrong.
+        reason: &'static str,
     },
     /// The model has no free DOF.
     #[error("the model has no free degree of freedom")]

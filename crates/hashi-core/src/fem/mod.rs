@@ -1,5 +1,5 @@
 //! The finite-element model: nodes with six degrees of freedom, 3-D beams with end offsets,
-//! six-direction spring links, supports, ties and rigid links, point masses, and assembly of
+//! flat shells (quadrilateral and triangle, see [`shell`]), six-direction spring links, supports, ties and rigid links, point masses, and assembly of
 //! the constrained stiffness and mass matrices into faer sparse matrices.
 //!
 //! Conventions: SI units; global axes x along the bridge, y transverse to the left, z up.
@@ -15,6 +15,7 @@ mod check;
 mod dofmap;
 mod error;
 mod model;
+pub mod shell;
 mod spring;
 mod statics;
 
@@ -30,5 +31,6 @@ pub use model::{
     Beam, Dof, DofSet, GroundSpring, MassKind, Model, NodeId, PointMass, RigidLink, SpringAxes, SpringLink, Support,
     Tie,
 };
+pub use shell::{MembranePrestress, Shell, ShellMaterial, ShellNodes, ShellSection, shell_global_matrices};
 pub use spring::spring_global_stiffness;
 pub use statics::{NodalLoad, StaticSolution, solve_static};

@@ -5,6 +5,7 @@
 
 use super::beam::BeamSection;
 use super::error::{Entity, ModelError};
+use super::shell::{Shell, ShellNodes, ShellSection};
 
 /// Index of a node in a [`Model`] (its position in [`Model::nodes`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -89,7 +90,7 @@ impl DofSet {
     }
 }
 
-/// Mass discretisation of beam elements.
+/// Mass discretisation of beam and shell elements.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum MassKind {
     /// Half the element's mass and torsional inertia at each end; no rotary inertia for the
@@ -217,6 +218,8 @@ pub struct Model {
     pub rigid_links: Vec<RigidLink>,
     /// Point masses.
     pub point_masses: Vec<PointMass>,
+    /// Flat shell elements (quadrilaterals and triangles).
+    pub shells: Vec<Shell>,
 }
 
 /// Distance below which two nodes count as coincident for a [`Tie`], relative to the model's
@@ -245,6 +248,13 @@ impl Model {
     ) -> usize {
         self.beams.push(Beam { nodes, section, orientation, offsets: [[0.0; 3]; 2], mass });
         self.beams.len() - 1
+    }
+
+    /// Adds a flat shell (a quadrilateral or a triangle, nodes counter-clockwise about its
+    /// normal) and returns its index in [`Model::shells`].
+    pub fn add_shell(&mut self, nodes: ShellNodes, section: ShellSection, mass: MassKind) -> usize {
+        self.shells.push(Shell { nodes, section, mass });
+        self.shells.len() - 1
     }
 
     /// Fixes `fixed` DOFs of `node`.
@@ -290,7 +300,8 @@ impl Model {
             })
             .sum();
         let points: f64 = self.point_masses.iter().map(|point| point.mass).sum();
-        beams + points
+        let shells: f64 = self.shells.iter().map(|shell| super::shell::shell_mass(self, shell)).sum();
+        beams + points + shells
     }
 
     /// Checks indices, coordinates, lengths, section properties, masses, stiffnesses and
@@ -324,6 +335,9 @@ impl Model {
             if super::beam::beam_rotation(&self.end_positions(beam), beam.orientation).is_none() {
                 return Err(ModelError::OrientationParallelToAxis { entity });
             }
+        }
+        for (index, shell) in self.shells.iter().enumerate() {
+            super::shell::validate_shell(self, index, shell)?;
         }
         for (index, spring) in self.springs.iter().enumerate() {
             let entity = Entity::Spring(index);
