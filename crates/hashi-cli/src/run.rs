@@ -6,15 +6,14 @@ use anyhow::{Context, Result};
 use hashi_core::eigen::{EigenOptions, solve_eigen};
 use hashi_core::fem::{assemble, check_connectivity, check_stiffness};
 use hashi_core::interaction::{
-    BeamDeck, Deck, InfluenceField, ModalProperties, TransitOptions, TransitVehicle, Traveller, simulate,
-    stiffness_factor,
+    BeamDeck, Deck, InfluenceField, ModalProperties, TransitOptions, simulate_with_progress, stiffness_factor,
 };
 use hashi_core::metrics::{MajorPeriod, dynamic_load_coefficient, impact};
 use hashi_core::signal::{
     ThirdOctaveOptions, dominant_frequency_hz, overall_level_db, periodogram, root_mean_square, third_octave_levels,
     vibration_level_db,
 };
-use hashi_io::scenario::{Quantity, VehicleModel, load_scenario};
+use hashi_io::scenario::{Quantity, load_scenario};
 use hashi_io::writers::write_atomically;
 
 /// Arguments of `hashi run`.
@@ -28,15 +27,6 @@ pub struct RunArguments {
     /// Print the summary as JSON on standard output.
     #[arg(long)]
     json: bool,
-}
-
-fn transit_vehicle(model: &VehicleModel) -> TransitVehicle {
-    match model {
-        VehicleModel::MovingForce(load) => TransitVehicle::moving_force(*load),
-        VehicleModel::SprungMass { mass, stiffness, damping } => {
-            TransitVehicle::sprung_mass(*mass, *stiffness, *damping)
-        }
-    }
 }
 
 /// Runs `hashi run`.
@@ -58,13 +48,10 @@ pub fn run(arguments: &RunArguments) -> Result<()> {
     let deck = BeamDeck::new(&scenario.bridge.axis_nodes, &positions, &system.dofs, modes.shapes.as_ref());
     let modal = ModalProperties { circular_frequencies: omega.clone(), damping_ratios: ratios };
 
-    let traffic: Vec<Traveller> = scenario
-        .vehicles
-        .iter()
-        .map(|v| Traveller::constant(transit_vehicle(&v.model), v.start, v.speed, v.lateral_offset))
-        .collect();
+    let periods: Vec<f64> = omega.iter().map(|w| 2.0 * std::f64::consts::PI / w).collect();
+    let traffic = scenario.traffic(deck.extent_x(), &periods)?;
     let highest_hz = omega.iter().copied().fold(0.0, f64::max) / (2.0 * std::f64::consts::PI);
-    let fastest = scenario.vehicles.iter().map(|v| v.speed).fold(0.0, f64::max);
+    let fastest = scenario.vehicles.iter().map(|v| v.speed.speed(0.0)).fold(0.0, f64::max);
     let mut warnings = Vec::new();
     let automatic = (1.0 / (20.0 * highest_hz))
         .min(scenario.shortest_bump.map_or(f64::INFINITY, |length| length / (10.0 * fastest)));
@@ -90,8 +77,39 @@ pub fn run(arguments: &RunArguments) -> Result<()> {
     }
     end_time += scenario.run_out;
     let steps = (end_time / time_step).ceil() as usize;
-    let transit_options = TransitOptions { time_step, steps, convective: scenario.convective, ..Default::default() };
-    let result = simulate(&deck, &modal, Some(&scenario.road), &traffic, &transit_options)?;
+    // The road must cover every tyre from t = 0 to the end, with a margin.
+    let (mut lower, mut upper) = deck.extent_x();
+    for traveller in &traffic {
+        for tyre in &traveller.vehicle.tyres {
+            for time in [0.0, end_time] {
+                let x = traveller.tyre_position(tyre, time).0;
+                lower = lower.min(x);
+                upper = upper.max(x);
+            }
+        }
+    }
+    let road = scenario.road_surface(lower - 5.0, upper + 5.0)?;
+    let transit_options = TransitOptions {
+        time_step,
+        steps,
+        scheme: scenario.scheme,
+        solver: scenario.solver,
+        convective: scenario.convective,
+    };
+    let bar = indicatif::ProgressBar::new(steps as u64);
+    if !std::io::IsTerminal::is_terminal(&std::io::stderr()) || steps < 20_000 {
+        bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+    }
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} steps, {eta} left")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let result = simulate_with_progress(&deck, &modal, Some(&road), &traffic, &transit_options, &mut |step| {
+        if step % 256 == 0 {
+            bar.set_position(step as u64);
+        }
+    })?;
+    bar.finish_and_clear();
     let sample_rate = 1.0 / time_step;
 
     let factor = stiffness_factor(&system)?;
@@ -152,25 +170,36 @@ pub fn run(arguments: &RunArguments) -> Result<()> {
     let mut wheel_summaries = Vec::new();
     for (index, (vehicle, traveller)) in scenario.vehicles.iter().zip(&traffic).enumerate() {
         let tyres = traveller.vehicle.tyres.len();
+        let tyre_names = vehicle.model.tyre_names();
+        let prefix = vehicle.name.replace([' ', ','], "_");
         for (tyre_index, tyre) in traveller.vehicle.tyres.iter().enumerate() {
             let loads: Vec<f64> = result.wheel_loads[index].iter().skip(tyre_index).step_by(tyres).copied().collect();
             let lift_off = result.lift_off_steps[index][tyre_index];
+            let tyre_name = tyre_names.get(tyre_index).cloned().unwrap_or_else(|| format!("tyre {tyre_index}"));
             if lift_off > 0 {
                 warnings.push(format!(
-                    "vehicle `{}` tyre {tyre_index}: the wheel load went into tension in {lift_off} steps (the tyre would lift off; the linear model kept it in contact)",
+                    "vehicle `{}` tyre `{tyre_name}`: the wheel load went into tension in {lift_off} steps (the tyre would lift off; the linear model kept it in contact)",
                     vehicle.name
                 ));
             }
             wheel_summaries.push(serde_json::json!({
                 "vehicle": vehicle.name,
                 "tyre": tyre_index,
+                "tyre_name": tyre_name,
                 "static_load_n": tyre.static_load,
                 "max_load_n": loads.iter().copied().fold(f64::NEG_INFINITY, f64::max),
                 "min_load_n": loads.iter().copied().fold(f64::INFINITY, f64::min),
                 "dlc": dynamic_load_coefficient(&loads, tyre.static_load).ok(),
                 "lift_off_steps": lift_off,
             }));
-            columns.push((format!("{}_tyre{tyre_index}_load_n", vehicle.name.replace(' ', "_")), loads));
+            columns.push((format!("{prefix}_tyre{tyre_index}_load_n"), loads));
+        }
+        let dofs = traveller.vehicle.dof_count();
+        for (dof, name) in vehicle.model.dof_names().iter().enumerate() {
+            let dof_name = name.replace([' ', ','], "_");
+            let pick = |values: &[f64]| values.iter().skip(dof).step_by(dofs).copied().collect::<Vec<f64>>();
+            columns.push((format!("{prefix}_{dof_name}"), pick(&result.vehicle_displacements[index])));
+            columns.push((format!("{prefix}_{dof_name}_acceleration"), pick(&result.vehicle_accelerations[index])));
         }
     }
     let summary = serde_json::json!({
@@ -181,6 +210,9 @@ pub fn run(arguments: &RunArguments) -> Result<()> {
         "highest_mode_hz": highest_hz,
         "time_step_s": time_step,
         "steps": steps,
+        "scheme": format!("{:?}", scenario.scheme),
+        "solver": format!("{:?}", scenario.solver),
+        "max_iterations_per_step": result.max_iterations,
         "duration_s": steps as f64 * time_step,
         "outputs": output_summaries,
         "wheels": wheel_summaries,

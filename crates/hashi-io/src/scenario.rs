@@ -13,21 +13,36 @@
 //!
 //! [[vehicles]]
 //! name = "sprung mass"
-//! speed_kmh = 72.0
-//! start_m = -5.0                    # x of the vehicle's reference point at t = 0
-//! lateral_offset_m = 0.0            # y of its centre line (left positive)
+//! speed_kmh = 72.0                  # or speed = { initial_kmh = 60.0, acceleration_m_per_s2 = -1.5 }
+//!                                   # or speed = { table = [[0.0, 60.0], [3.0, 40.0]] }  (s, km/h)
+//! direction = "increasing"          # along +x; "decreasing": along -x, entering at the far end
+//! lateral_offset_m = 0.0            # y of its centre line (left of +x positive)
+//! # where it is: one of
+//! start_m = -5.0                    # x of the reference point at t = 0
+//! # entry_time_s = 0.5              # when its front tyre reaches the bridge (default: after
+//! #                                 # [analysis] approach_m on the road)
+//! # follows = "truck 1", headway_m = 30.0         # front tyre this far behind the leader's
+//! # follows = "truck 1", critical_headway = { mode = 1, periods = 1.0 }   # L = n v T_i
 //! model = { kind = "sprung_mass", mass_kg = 5000.0, stiffness_n_per_m = 2.0e6, damping_n_s_per_m = 2.0e4 }
 //! # or model = { kind = "moving_force", load_n = 1.0e5 }
+//! # or model = { kind = "preset", name = "kim2003-three-axle" }    (`hashi vehicle --list`)
+//! # or model = { kind = "file", path = "vehicles/my-truck.toml" }  (relative to this file)
 //!
 //! [road]                            # smooth unless roughness or bumps are given
 //! spacing_m = 0.01
 //! roughness = { iso_class = "B", seed = 1, tracks = "independent" }
+//! # or roughness = { power_law = { alpha_cm2_per_cycle_per_m = 0.001, beta_cycles_per_m = 0.05,
+//! #                                exponent = 2.0 }, seed = 1 }      (the source's eq. 4.1)
 //! bumps = [{ shape = "half_sine", start_m = 10.0, height_m = 0.02, length_m = 1.0, track = "all" }]
 //!
 //! [analysis]
 //! time_step_s = 0.0005              # optional: automatic from the highest mode and the bumps
+//! approach_m = 10.0                 # default road run before the bridge (for entry_time_s)
 //! run_out_s = 0.5                   # after the last tyre leaves the bridge
 //! convective = true
+//! scheme = { kind = "newmark" }     # or { kind = "hht", alpha = -0.05 },
+//!                                   # { kind = "generalized_alpha", spectral_radius = 0.8 }
+//! solver = { kind = "woodbury" }    # or { kind = "iterative", tolerance = 1e-8 }, { kind = "dense" }
 //!
 //! [[outputs]]
 //! name = "midspan"
@@ -36,7 +51,7 @@
 //! quantity = "displacement"         # or "velocity", "acceleration" (vertical, deck point)
 //! ```
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
@@ -44,7 +59,15 @@ use crate::error::InputError;
 use crate::model_file::{BridgeInput, Context, DampingInput, ModesInput, validate_bridge};
 use hashi_core::bridges::BeamBridge;
 use hashi_core::eigen::ModeSelection;
+use hashi_core::interaction::{
+    Direction, Scheme, SpeedProfile, StepSolver, TransitVehicle, Traveller, critical_headway,
+};
 use hashi_core::modal::ModalDamping;
+use hashi_core::road::{
+    Amplitudes, Bump, BumpShape, BumpTracks, FrequencyBand, IsoClass, Profile, RoadSpectrum, RoughnessParameters,
+    SpectralAlpha, Surface, SynthesisMethod, TrackCorrelation, generate_roughness,
+};
+use hashi_core::vehicle::AssembledVehicle;
 
 /// A scenario as written.
 #[derive(Clone, Debug, Deserialize)]
@@ -80,15 +103,65 @@ pub struct VehicleInput {
     /// Name used in outputs.
     pub name: String,
     /// Constant speed (km/h).
-    pub speed_kmh: f64,
-    /// x of the reference point at t = 0 (m).
+    pub speed_kmh: Option<f64>,
+    /// A varying speed.
+    pub speed: Option<SpeedInput>,
+    /// Direction of travel (default `increasing`).
     #[serde(default)]
-    pub start_m: f64,
+    pub direction: DirectionInput,
+    /// x of the reference point at t = 0 (m).
+    pub start_m: Option<f64>,
+    /// When the front tyre reaches the bridge (s).
+    pub entry_time_s: Option<f64>,
+    /// Name of the vehicle this one follows.
+    pub follows: Option<String>,
+    /// Distance (m) from the leader's front tyre to this one's, at t = 0.
+    pub headway_m: Option<f64>,
+    /// The source's critical headway L_cr = n v T_i.
+    pub critical_headway: Option<CriticalHeadwayInput>,
     /// y of the centre line (m, left positive).
     #[serde(default)]
     pub lateral_offset_m: f64,
     /// The model.
     pub model: VehicleModelInput,
+}
+
+/// A varying speed as written: a constant acceleration, or a table.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpeedInput {
+    /// Speed at t = 0 (km/h), with `acceleration_m_per_s2`.
+    pub initial_kmh: Option<f64>,
+    /// Constant acceleration (m/s², negative for braking).
+    pub acceleration_m_per_s2: Option<f64>,
+    /// Rows of [time s, speed km/h], times increasing from 0.
+    pub table: Option<Vec<[f64; 2]>>,
+}
+
+/// The direction of travel as written.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum DirectionInput {
+    /// Along +x.
+    #[default]
+    Increasing,
+    /// Along −x.
+    Decreasing,
+}
+
+/// The critical headway as written.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CriticalHeadwayInput {
+    /// The bridge mode i (1-based, in the retained modes).
+    pub mode: usize,
+    /// n, the number of periods (default 1).
+    #[serde(default = "default_periods")]
+    pub periods: f64,
+}
+
+fn default_periods() -> f64 {
+    1.0
 }
 
 /// A vehicle model as written.
@@ -109,6 +182,16 @@ pub enum VehicleModelInput {
         /// Dashpot (N s/m).
         #[serde(default)]
         damping_n_s_per_m: f64,
+    },
+    /// A preset vehicle (`hashi vehicle --list`).
+    Preset {
+        /// Preset name.
+        name: String,
+    },
+    /// A vehicle file, relative to the scenario file.
+    File {
+        /// Path.
+        path: String,
     },
 }
 
@@ -136,18 +219,32 @@ impl Default for RoadInput {
     }
 }
 
-/// Roughness as written: an ISO 8608 class.
+/// Roughness as written: an ISO 8608 class, or the source's power law (eq. 4.1).
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RoughnessInput {
     /// ISO 8608 class letter, A to H.
-    pub iso_class: String,
+    pub iso_class: Option<String>,
+    /// The source's S(W) = α / (W^n + β^n).
+    pub power_law: Option<PowerLawInput>,
     /// Seed of the random profile.
     #[serde(default)]
     pub seed: u64,
     /// `identical` or `independent` tracks.
     #[serde(default = "default_tracks")]
     pub tracks: String,
+}
+
+/// The source's roughness PSD S(W) = α / (W^n + β^n), W in cycles/m.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PowerLawInput {
+    /// α in cm²/(cycle/m), the source's unit (0.001 in chapters 4 and 5).
+    pub alpha_cm2_per_cycle_per_m: f64,
+    /// β (cycles/m).
+    pub beta_cycles_per_m: f64,
+    /// n.
+    pub exponent: f64,
 }
 
 fn default_tracks() -> String {
@@ -182,10 +279,77 @@ fn default_track() -> String {
 pub struct AnalysisInput {
     /// Time step (s); automatic if absent.
     pub time_step_s: Option<f64>,
+    /// Road run (m) before the front tyre reaches the bridge, for vehicles placed by neither
+    /// `start_m` nor `entry_time_s` nor `follows` (default 10 m).
+    pub approach_m: Option<f64>,
     /// Time after the last tyre leaves the bridge (s).
     pub run_out_s: Option<f64>,
     /// Convective terms (default true).
     pub convective: Option<bool>,
+    /// Time-integration scheme (default Newmark average acceleration).
+    pub scheme: Option<SchemeInput>,
+    /// Linear solver of each step (default Woodbury).
+    pub solver: Option<SolverInput>,
+}
+
+/// A time-integration scheme as written.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum SchemeInput {
+    /// Newmark (default β = 1/4, γ = 1/2).
+    Newmark {
+        /// β.
+        #[serde(default = "default_beta")]
+        beta: f64,
+        /// γ.
+        #[serde(default = "default_gamma")]
+        gamma: f64,
+    },
+    /// HHT-α.
+    Hht {
+        /// α ∈ [−1/3, 0].
+        alpha: f64,
+    },
+    /// Generalised-α.
+    GeneralizedAlpha {
+        /// ρ∞ ∈ [0, 1].
+        spectral_radius: f64,
+    },
+}
+
+fn default_beta() -> f64 {
+    0.25
+}
+
+fn default_gamma() -> f64 {
+    0.5
+}
+
+/// A step solver as written.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum SolverInput {
+    /// Woodbury identity (default).
+    Woodbury,
+    /// Dense LU of the coupled matrix per step (reference).
+    Dense,
+    /// The source's iterative scheme.
+    Iterative {
+        /// ε (default 1e-8).
+        #[serde(default = "default_tolerance")]
+        tolerance: f64,
+        /// Iterations per step (default 50).
+        #[serde(default = "default_iterations")]
+        max_iterations: usize,
+    },
+}
+
+fn default_tolerance() -> f64 {
+    1e-8
+}
+
+fn default_iterations() -> usize {
+    50
 }
 
 /// An output as written.
@@ -208,7 +372,7 @@ fn default_quantity() -> String {
     "displacement".into()
 }
 
-/// A validated vehicle.
+/// A validated vehicle model.
 #[derive(Clone, Debug, PartialEq)]
 pub enum VehicleModel {
     /// A moving force (N).
@@ -222,6 +386,70 @@ pub enum VehicleModel {
         /// N s/m.
         damping: f64,
     },
+    /// A multibody vehicle (preset or file), assembled.
+    Multibody(Box<AssembledVehicle>),
+}
+
+impl VehicleModel {
+    /// The transit view of the model.
+    pub fn transit_vehicle(&self) -> TransitVehicle {
+        match self {
+            VehicleModel::MovingForce(load) => TransitVehicle::moving_force(*load),
+            VehicleModel::SprungMass { mass, stiffness, damping } => {
+                TransitVehicle::sprung_mass(*mass, *stiffness, *damping)
+            }
+            VehicleModel::Multibody(vehicle) => TransitVehicle::from_assembled(vehicle),
+        }
+    }
+
+    /// Names of the vehicle's DOFs (for history columns).
+    pub fn dof_names(&self) -> Vec<String> {
+        match self {
+            VehicleModel::MovingForce(_) => Vec::new(),
+            VehicleModel::SprungMass { .. } => vec!["bounce".into()],
+            VehicleModel::Multibody(vehicle) => vehicle.dofs.iter().map(|dof| dof.name.clone()).collect(),
+        }
+    }
+
+    /// Names of the tyres.
+    pub fn tyre_names(&self) -> Vec<String> {
+        match self {
+            VehicleModel::MovingForce(_) => vec!["force".into()],
+            VehicleModel::SprungMass { .. } => vec!["tyre".into()],
+            VehicleModel::Multibody(vehicle) => vehicle.tyres.iter().map(|tyre| tyre.name.clone()).collect(),
+        }
+    }
+}
+
+/// Where a vehicle is at t = 0.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Placement {
+    /// Its reference point at x (m).
+    Start(f64),
+    /// Its front tyre reaches the bridge at this time (s).
+    EntryTime(f64),
+    /// Its front tyre `distance` behind the front tyre of vehicle `leader` (index).
+    Follows {
+        /// Leader index (earlier in the list).
+        leader: usize,
+        /// The headway.
+        headway: Headway,
+    },
+}
+
+/// A headway.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Headway {
+    /// Metres.
+    Distance(f64),
+    /// L_cr = n v T_i: mode i (0-based) of the retained modes, n periods, v this vehicle's
+    /// speed at t = 0.
+    Critical {
+        /// Mode index (0-based).
+        mode: usize,
+        /// n.
+        periods: f64,
+    },
 }
 
 /// A validated vehicle of the traffic.
@@ -229,10 +457,12 @@ pub enum VehicleModel {
 pub struct ScenarioVehicle {
     /// Name.
     pub name: String,
-    /// Speed (m/s).
-    pub speed: f64,
-    /// Start position (m).
-    pub start: f64,
+    /// Speed profile (m/s).
+    pub speed: SpeedProfile,
+    /// Direction.
+    pub direction: Direction,
+    /// Where it starts.
+    pub placement: Placement,
     /// Lateral offset (m).
     pub lateral_offset: f64,
     /// Model.
@@ -263,9 +493,22 @@ pub struct ScenarioOutput {
     pub quantity: Quantity,
 }
 
+/// A validated road: synthesised over the range the traffic needs by [`RoadSpec::surface`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct RoadSpec {
+    /// Sample spacing (m).
+    pub spacing: f64,
+    /// Spectrum, seed and track correlation of the roughness, if any.
+    pub roughness: Option<(RoadSpectrum, u64, TrackCorrelation)>,
+    /// Bumps.
+    pub bumps: Vec<Bump>,
+}
+
 /// A validated scenario.
 #[derive(Clone, Debug)]
 pub struct Scenario {
+    /// The file it came from (for messages).
+    pub path: PathBuf,
     /// Title.
     pub title: String,
     /// The bridge.
@@ -276,14 +519,20 @@ pub struct Scenario {
     pub damping: ModalDamping,
     /// Traffic.
     pub vehicles: Vec<ScenarioVehicle>,
-    /// The road surface over the whole travelled range.
-    pub road: hashi_core::road::Surface,
+    /// The road.
+    pub road: RoadSpec,
     /// Time step (s), if given.
     pub time_step: Option<f64>,
+    /// Default approach (m) on the road before the bridge.
+    pub approach: f64,
     /// Run-out (s).
     pub run_out: f64,
     /// Convective terms.
     pub convective: bool,
+    /// Time-integration scheme.
+    pub scheme: Scheme,
+    /// Step solver.
+    pub solver: StepSolver,
     /// Outputs.
     pub outputs: Vec<ScenarioOutput>,
     /// Shortest bump length (m), for the automatic time step.
@@ -302,7 +551,107 @@ pub fn load_scenario(path: &Path) -> Result<Scenario, InputError> {
     parse_scenario(path, &source)
 }
 
-/// Parses and validates scenario text; `path` is used in error messages.
+fn positive(context: &Context<'_>, field: &str, value: f64) -> Result<f64, InputError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(context.error(field, format!("must be positive, got {value}")))
+    }
+}
+
+fn speed_profile(
+    context: &Context<'_>,
+    vehicle: &VehicleInput,
+    field: &dyn Fn(&str) -> String,
+) -> Result<SpeedProfile, InputError> {
+    match (vehicle.speed_kmh, &vehicle.speed) {
+        (Some(speed), None) => Ok(SpeedProfile::Constant(positive(context, &field("speed_kmh"), speed)? / 3.6)),
+        (None, Some(input)) => match (input.initial_kmh, input.acceleration_m_per_s2, &input.table) {
+            (Some(initial), Some(acceleration), None) => {
+                let initial = positive(context, &field("speed.initial_kmh"), initial)? / 3.6;
+                if !acceleration.is_finite() {
+                    return Err(context.error(&field("speed.acceleration_m_per_s2"), "must be a finite number"));
+                }
+                Ok(SpeedProfile::ConstantAcceleration { initial_speed: initial, acceleration })
+            }
+            (None, None, Some(table)) => {
+                if table.is_empty() {
+                    return Err(context.error(&field("speed.table"), "needs at least one [time_s, speed_kmh] row"));
+                }
+                let mut rows = Vec::with_capacity(table.len());
+                for (row, [time, speed]) in table.iter().enumerate() {
+                    let previous = rows.last().map_or(-1.0, |r: &(f64, f64)| r.0);
+                    if !(time.is_finite() && *time >= 0.0 && *time > previous) {
+                        return Err(context.error(
+                            &field(&format!("speed.table[{row}]")),
+                            format!("times must be zero or positive and increasing, got {time} s"),
+                        ));
+                    }
+                    if !(speed.is_finite() && *speed >= 0.0) {
+                        return Err(context.error(
+                            &field(&format!("speed.table[{row}]")),
+                            format!("speeds must be zero or positive, got {speed} km/h"),
+                        ));
+                    }
+                    rows.push((*time, speed / 3.6));
+                }
+                if rows[0].1 <= 0.0 {
+                    return Err(context.error(&field("speed.table[0]"), "the speed at the start must be positive"));
+                }
+                Ok(SpeedProfile::Table(rows))
+            }
+            _ => Err(context.error(
+                &field("speed"),
+                "give either `initial_kmh` and `acceleration_m_per_s2`, or `table` ([[time_s, speed_kmh], ...])",
+            )),
+        },
+        (Some(_), Some(_)) => Err(context.error(&field("speed"), "give `speed_kmh` or `speed`, not both")),
+        (None, None) => Err(context.error(&field("name"), "the vehicle needs `speed_kmh` or `speed`")),
+    }
+}
+
+fn vehicle_model(
+    context: &Context<'_>,
+    input: &VehicleModelInput,
+    field: &dyn Fn(&str) -> String,
+) -> Result<VehicleModel, InputError> {
+    let assembled = |vehicle: hashi_core::vehicle::Vehicle, name: &str| {
+        hashi_core::vehicle::assemble(&vehicle)
+            .map(|assembled| VehicleModel::Multibody(Box::new(assembled)))
+            .map_err(|error| context.error(&field(name), error.to_string()))
+    };
+    match input {
+        VehicleModelInput::MovingForce { load_n } => {
+            Ok(VehicleModel::MovingForce(positive(context, &field("model.load_n"), *load_n)?))
+        }
+        VehicleModelInput::SprungMass { mass_kg, stiffness_n_per_m, damping_n_s_per_m } => {
+            let mass = positive(context, &field("model.mass_kg"), *mass_kg)?;
+            let stiffness = positive(context, &field("model.stiffness_n_per_m"), *stiffness_n_per_m)?;
+            if !(damping_n_s_per_m.is_finite() && *damping_n_s_per_m >= 0.0) {
+                return Err(context.error(
+                    &field("model.damping_n_s_per_m"),
+                    format!("must be zero or positive, got {damping_n_s_per_m}"),
+                ));
+            }
+            Ok(VehicleModel::SprungMass { mass, stiffness, damping: *damping_n_s_per_m })
+        }
+        VehicleModelInput::Preset { name } => {
+            let vehicle = hashi_core::vehicle::preset(name).map_err(|_| {
+                let names: Vec<&str> = hashi_core::vehicle::PRESETS.iter().map(|p| p.name).collect();
+                context.error(&field("model.name"), format!("no preset `{name}`; presets: {}", names.join(", ")))
+            })?;
+            assembled(vehicle, "model.name")
+        }
+        VehicleModelInput::File { path } => {
+            let resolved = context.file.parent().unwrap_or(Path::new(".")).join(path);
+            let vehicle = crate::vehicle_file::load_vehicle_file(&resolved)?;
+            assembled(vehicle, "model.path")
+        }
+    }
+}
+
+/// Parses and validates scenario text; `path` is used in error messages and to resolve
+/// vehicle files.
 pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError> {
     let file: ScenarioFile = toml::from_str(source).map_err(|error| {
         let position = error.span().map(|span| crate::locate::line_column(source, span.start));
@@ -319,83 +668,169 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
     if file.vehicles.is_empty() {
         return Err(context.error("vehicles", "at least one [[vehicles]] entry is needed"));
     }
-    let mut vehicles = Vec::new();
+    let mut vehicles: Vec<ScenarioVehicle> = Vec::new();
     for (index, vehicle) in file.vehicles.iter().enumerate() {
         let field = |name: &str| format!("vehicles[{index}].{name}");
-        if !(vehicle.speed_kmh.is_finite() && vehicle.speed_kmh > 0.0) {
-            return Err(context.error(&field("speed_kmh"), format!("must be positive, got {}", vehicle.speed_kmh)));
+        if vehicles.iter().any(|v| v.name == vehicle.name) {
+            return Err(context.error(&field("name"), format!("the name `{}` is used twice", vehicle.name)));
         }
-        for (name, value) in [("start_m", vehicle.start_m), ("lateral_offset_m", vehicle.lateral_offset_m)] {
-            if !value.is_finite() {
-                return Err(context.error(&field(name), "must be a finite number"));
-            }
+        let speed = speed_profile(&context, vehicle, &field)?;
+        let direction = match vehicle.direction {
+            DirectionInput::Increasing => Direction::Increasing,
+            DirectionInput::Decreasing => Direction::Decreasing,
+        };
+        if !vehicle.lateral_offset_m.is_finite() {
+            return Err(context.error(&field("lateral_offset_m"), "must be a finite number"));
         }
-        let model = match vehicle.model {
-            VehicleModelInput::MovingForce { load_n } => {
-                if !(load_n.is_finite() && load_n > 0.0) {
-                    return Err(context.error(&field("model.load_n"), "must be positive"));
+        let placement = match (vehicle.start_m, vehicle.entry_time_s, &vehicle.follows) {
+            (Some(start), None, None) => {
+                if !start.is_finite() {
+                    return Err(context.error(&field("start_m"), "must be a finite number"));
                 }
-                VehicleModel::MovingForce(load_n)
+                Placement::Start(start)
             }
-            VehicleModelInput::SprungMass { mass_kg, stiffness_n_per_m, damping_n_s_per_m } => {
-                for (name, value, strictly) in [
-                    ("mass_kg", mass_kg, true),
-                    ("stiffness_n_per_m", stiffness_n_per_m, true),
-                    ("damping_n_s_per_m", damping_n_s_per_m, false),
-                ] {
-                    if !(value.is_finite() && (value > 0.0 || (!strictly && value == 0.0))) {
-                        return Err(
-                            context.error(&field(&format!("model.{name}")), format!("must be positive, got {value}"))
-                        );
+            (None, Some(time), None) => {
+                if !(time.is_finite() && time >= 0.0) {
+                    return Err(context.error(&field("entry_time_s"), format!("must be zero or positive, got {time}")));
+                }
+                Placement::EntryTime(time)
+            }
+            (None, None, Some(leader_name)) => {
+                let leader = vehicles.iter().position(|v| &v.name == leader_name).ok_or_else(|| {
+                    context.error(
+                        &field("follows"),
+                        format!("no vehicle `{leader_name}` before this one (a leader must come first)"),
+                    )
+                })?;
+                if vehicles[leader].direction != direction {
+                    return Err(context.error(&field("follows"), "a follower must travel in its leader's direction"));
+                }
+                let headway = match (vehicle.headway_m, &vehicle.critical_headway) {
+                    (Some(distance), None) => Headway::Distance(positive(&context, &field("headway_m"), distance)?),
+                    (None, Some(critical)) => {
+                        if critical.mode == 0 {
+                            return Err(context.error(&field("critical_headway.mode"), "modes are numbered from 1"));
+                        }
+                        let periods = positive(&context, &field("critical_headway.periods"), critical.periods)?;
+                        Headway::Critical { mode: critical.mode - 1, periods }
                     }
-                }
-                VehicleModel::SprungMass { mass: mass_kg, stiffness: stiffness_n_per_m, damping: damping_n_s_per_m }
+                    _ => {
+                        return Err(context.error(
+                            &field("follows"),
+                            "a follower needs exactly one of `headway_m` and `critical_headway`",
+                        ));
+                    }
+                };
+                Placement::Follows { leader, headway }
+            }
+            (None, None, None) => Placement::EntryTime(f64::NAN),
+            _ => {
+                return Err(
+                    context.error(&field("name"), "give at most one of `start_m`, `entry_time_s` and `follows`")
+                );
             }
         };
+        if !matches!(placement, Placement::Follows { .. })
+            && (vehicle.headway_m.is_some() || vehicle.critical_headway.is_some())
+        {
+            return Err(context.error(&field("name"), "`headway_m` and `critical_headway` need `follows`"));
+        }
+        let model = vehicle_model(&context, &vehicle.model, &field)?;
         vehicles.push(ScenarioVehicle {
             name: vehicle.name.clone(),
-            speed: vehicle.speed_kmh / 3.6,
-            start: vehicle.start_m,
+            speed,
+            direction,
+            placement,
             lateral_offset: vehicle.lateral_offset_m,
             model,
         });
     }
 
     let analysis = &file.analysis;
-    if let Some(step) = analysis.time_step_s
-        && !(step.is_finite() && step > 0.0)
-    {
-        return Err(context.error("analysis.time_step_s", "must be positive"));
+    if let Some(step) = analysis.time_step_s {
+        positive(&context, "analysis.time_step_s", step)?;
     }
     let run_out = analysis.run_out_s.unwrap_or(0.5);
     if !(run_out.is_finite() && run_out >= 0.0) {
         return Err(context.error("analysis.run_out_s", "must be zero or positive"));
     }
+    let approach = analysis.approach_m.unwrap_or(10.0);
+    if !(approach.is_finite() && approach >= 0.0) {
+        return Err(context.error("analysis.approach_m", "must be zero or positive"));
+    }
+    let approach_time_default = approach;
+    for vehicle in &mut vehicles {
+        if let Placement::EntryTime(time) = &mut vehicle.placement
+            && time.is_nan()
+        {
+            // Default: the front tyre runs `approach_m` on the road first.
+            *time = vehicle.speed.time_to_travel(approach_time_default).unwrap_or(0.0);
+        }
+    }
+    let scheme = match analysis.scheme.clone().unwrap_or(SchemeInput::Newmark { beta: 0.25, gamma: 0.5 }) {
+        SchemeInput::Newmark { beta, gamma } => Scheme::Newmark { beta, gamma },
+        SchemeInput::Hht { alpha } => {
+            if !(-1.0 / 3.0..=0.0).contains(&alpha) {
+                return Err(context.error("analysis.scheme.alpha", format!("must lie in [-1/3, 0], got {alpha}")));
+            }
+            Scheme::Hht { alpha }
+        }
+        SchemeInput::GeneralizedAlpha { spectral_radius } => {
+            if !(0.0..=1.0).contains(&spectral_radius) {
+                return Err(context
+                    .error("analysis.scheme.spectral_radius", format!("must lie in [0, 1], got {spectral_radius}")));
+            }
+            Scheme::GeneralizedAlpha { spectral_radius }
+        }
+    };
+    if let Scheme::Newmark { beta, gamma } = scheme
+        && !(beta > 0.0 && gamma >= 0.5 && beta.is_finite() && gamma.is_finite())
+    {
+        return Err(context.error("analysis.scheme", "Newmark needs beta > 0 and gamma >= 1/2"));
+    }
+    let solver = match analysis.solver.clone().unwrap_or(SolverInput::Woodbury) {
+        SolverInput::Woodbury => StepSolver::Woodbury,
+        SolverInput::Dense => StepSolver::Dense,
+        SolverInput::Iterative { tolerance, max_iterations } => {
+            positive(&context, "analysis.solver.tolerance", tolerance)?;
+            if max_iterations == 0 {
+                return Err(context.error("analysis.solver.max_iterations", "must be at least 1"));
+            }
+            StepSolver::Iterative { tolerance, max_iterations }
+        }
+    };
 
-    // The road must cover every tyre from t = 0 to the end of the run.
-    let bridge_end = *bridge.support_positions.last().unwrap_or(&0.0);
-    let start = vehicles.iter().map(|v| v.start).fold(0.0_f64, f64::min) - 5.0;
-    let end = bridge_end + 5.0 + run_out * vehicles.iter().map(|v| v.speed).fold(0.0, f64::max) + 5.0;
     let road = &file.road;
     if !(road.spacing_m.is_finite() && road.spacing_m > 0.0) {
         return Err(context.error("road.spacing_m", "must be positive"));
     }
     let roughness = match &road.roughness {
-        None => hashi_core::road::Profile::flat(start, end, road.spacing_m, 2)
-            .map_err(|error| context.error("road.spacing_m", error.to_string()))?,
+        None => None,
         Some(roughness) => {
-            use hashi_core::road::{
-                Amplitudes, FrequencyBand, IsoClass, RoadSpectrum, RoughnessParameters, SynthesisMethod,
-                TrackCorrelation, generate_roughness,
+            let spectrum = match (&roughness.iso_class, &roughness.power_law) {
+                (Some(letter_input), None) => {
+                    let letter = letter_input.trim().to_ascii_uppercase();
+                    let class = IsoClass::ALL
+                        .into_iter()
+                        .find(|class| class.letter().to_string() == letter)
+                        .ok_or_else(|| {
+                            context.error(
+                                "road.roughness.iso_class",
+                                format!("`{letter_input}` is not an ISO 8608 class (A to H)"),
+                            )
+                        })?;
+                    RoadSpectrum::iso_class(class)
+                }
+                (None, Some(law)) => RoadSpectrum::source_power_law(
+                    SpectralAlpha::SquareCentimetresPerCyclePerMetre(law.alpha_cm2_per_cycle_per_m),
+                    law.beta_cycles_per_m,
+                    law.exponent,
+                )
+                .map_err(|error| context.error("road.roughness.power_law", error.to_string()))?,
+                _ => {
+                    return Err(context.error("road.roughness", "give exactly one of `iso_class` and `power_law`"));
+                }
             };
-            let letter = roughness.iso_class.trim().to_ascii_uppercase();
-            let class =
-                IsoClass::ALL.into_iter().find(|class| class.letter().to_string() == letter).ok_or_else(|| {
-                    context.error(
-                        "road.roughness.iso_class",
-                        format!("`{}` is not an ISO 8608 class (A to H)", roughness.iso_class),
-                    )
-                })?;
             let tracks = match roughness.tracks.as_str() {
                 "identical" => TrackCorrelation::Identical,
                 "independent" => TrackCorrelation::Independent,
@@ -405,25 +840,12 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
                     );
                 }
             };
-            let upper = 2.83_f64.min(0.5 / road.spacing_m);
-            let parameters = RoughnessParameters {
-                spectrum: RoadSpectrum::iso_class(class),
-                band: FrequencyBand::new(0.011, upper)
-                    .map_err(|error| context.error("road.spacing_m", error.to_string()))?,
-                method: SynthesisMethod::InverseFft { amplitudes: Amplitudes::Rayleigh },
-                tracks,
-                length_m: end,
-                approach_length_m: -start,
-                spacing_m: road.spacing_m,
-            };
-            generate_roughness(&parameters, roughness.seed, 0)
-                .map_err(|error| context.error("road.roughness", error.to_string()))?
+            Some((spectrum, roughness.seed, tracks))
         }
     };
     let mut bumps = Vec::new();
     let mut shortest_bump: Option<f64> = None;
     for (index, bump) in road.bumps.iter().enumerate() {
-        use hashi_core::road::{Bump, BumpShape, BumpTracks};
         let field = |name: &str| format!("road.bumps[{index}].{name}");
         let shape = match bump.shape.as_str() {
             "half_sine" => BumpShape::HalfSine { height_m: bump.height_m, length_m: bump.length_m },
@@ -449,9 +871,8 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
         }
         bumps.push(bump_value);
     }
-    let surface = hashi_core::road::Surface::new(roughness, &bumps, None)
-        .map_err(|error| context.error("road", error.to_string()))?;
 
+    let bridge_end = *bridge.support_positions.last().unwrap_or(&0.0);
     let mut outputs = Vec::new();
     let (first, last) = (bridge.support_positions[0], bridge_end);
     for (index, output) in file.outputs.iter().enumerate() {
@@ -478,16 +899,220 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
         outputs.push(ScenarioOutput { name: output.name.clone(), x: output.x_m, y: output.y_m, quantity });
     }
     Ok(Scenario {
+        path: path.to_path_buf(),
         title: file.title,
         bridge,
         selection: selection.unwrap_or(ModeSelection::UpToFrequency(30.0)),
         damping: damping.unwrap_or(ModalDamping::Uniform(0.02)),
         vehicles,
-        road: surface,
+        road: RoadSpec { spacing: road.spacing_m, roughness, bumps },
         time_step: analysis.time_step_s,
+        approach,
         run_out,
         convective: analysis.convective.unwrap_or(true),
+        scheme,
+        solver,
         outputs,
         shortest_bump,
     })
+}
+
+impl Scenario {
+    fn error(&self, field: &str, message: impl Into<String>) -> InputError {
+        let source = std::fs::read_to_string(&self.path).unwrap_or_default();
+        Context { file: &self.path, source: &source }.error(field, message)
+    }
+
+    /// The travellers of the transit, placed on the deck whose x range is `extent` (m), with
+    /// `periods` (s) of the retained bridge modes for critical headways.
+    pub fn traffic(&self, extent: (f64, f64), periods: &[f64]) -> Result<Vec<Traveller>, InputError> {
+        let mut travellers: Vec<Traveller> = Vec::with_capacity(self.vehicles.len());
+        for (index, vehicle) in self.vehicles.iter().enumerate() {
+            let transit = vehicle.model.transit_vehicle();
+            let front = transit.tyre_extent().0;
+            let sign = vehicle.direction.sign();
+            let entrance = match vehicle.direction {
+                Direction::Increasing => extent.0,
+                Direction::Decreasing => extent.1,
+            };
+            let start = match &vehicle.placement {
+                Placement::Start(start) => *start,
+                // The front tyre, at reference + sign × front, reaches the entrance at t.
+                Placement::EntryTime(time) => entrance - sign * (front + vehicle.speed.distance(*time)),
+                Placement::Follows { leader, headway } => {
+                    let distance = match headway {
+                        Headway::Distance(distance) => *distance,
+                        Headway::Critical { mode, periods: n } => {
+                            let period = periods.get(*mode).copied().ok_or_else(|| {
+                                self.error(
+                                    &format!("vehicles[{index}].critical_headway.mode"),
+                                    format!("mode {} is not among the {} retained modes", mode + 1, periods.len()),
+                                )
+                            })?;
+                            critical_headway(*n, vehicle.speed.speed(0.0), period)
+                        }
+                    };
+                    let ahead = &travellers[*leader];
+                    let leader_front = ahead.start_position + sign * ahead.vehicle.tyre_extent().0;
+                    leader_front - sign * (distance + front)
+                }
+            };
+            travellers.push(Traveller {
+                vehicle: transit,
+                start_position: start,
+                speed: vehicle.speed.clone(),
+                direction: vehicle.direction,
+                lateral_offset: vehicle.lateral_offset,
+            });
+        }
+        Ok(travellers)
+    }
+
+    /// The road surface over x ∈ [lower, upper] (m). With roughness, the profile is generated
+    /// over that range from the seed, so the same scenario always gives the same profile.
+    pub fn road_surface(&self, lower: f64, upper: f64) -> Result<Surface, InputError> {
+        let road = &self.road;
+        let profile = match &road.roughness {
+            None => {
+                Profile::flat(lower, upper, road.spacing, 2).map_err(|error| self.error("road", error.to_string()))?
+            }
+            Some((spectrum, seed, tracks)) => {
+                let band = FrequencyBand::new(0.011, 2.83_f64.min(0.5 / road.spacing))
+                    .map_err(|error| self.error("road.spacing_m", error.to_string()))?;
+                let parameters = RoughnessParameters {
+                    spectrum: spectrum.clone(),
+                    band,
+                    method: SynthesisMethod::InverseFft { amplitudes: Amplitudes::Rayleigh },
+                    tracks: *tracks,
+                    length_m: upper,
+                    approach_length_m: -lower,
+                    spacing_m: road.spacing,
+                };
+                generate_roughness(&parameters, *seed, 0)
+                    .map_err(|error| self.error("road.roughness", error.to_string()))?
+            }
+        };
+        Surface::new(profile, &road.bumps, None).map_err(|error| self.error("road", error.to_string()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+
+    const BRIDGE: &str = r#"
+[bridge.continuous_beam]
+spans_m = [30.0]
+elements_per_span = 10
+supports = [{ kind = "pin" }, { kind = "roller" }]
+
+[bridge.continuous_beam.section]
+youngs_modulus_pa = 2.1e11
+shear_modulus_pa = 8.1e10
+area_m2 = 0.1
+second_moment_vertical_m4 = 0.02
+second_moment_lateral_m4 = 0.05
+torsion_constant_m4 = 0.01
+mass_per_length_kg_per_m = 800.0
+rotary_inertia_kg_m2_per_m = 120.0
+"#;
+
+    fn parse(vehicles: &str) -> Result<Scenario, InputError> {
+        parse_scenario(Path::new("test.toml"), &format!("{BRIDGE}\n{vehicles}"))
+    }
+
+    /// Placement by entry time, by headway and by the source's critical headway
+    /// L_cr = n v T_i (Kim 2003 §5: two vehicles n periods apart): the front tyres are where
+    /// the definitions put them. Hand values, tolerance 1e-9 m.
+    #[test]
+    fn vehicles_are_placed_by_entry_time_headway_and_critical_headway() {
+        let scenario = parse(
+            r#"
+[[vehicles]]
+name = "lead"
+model = { kind = "preset", name = "kim2003-three-axle" }
+speed_kmh = 72.0
+entry_time_s = 0.5
+
+[[vehicles]]
+name = "second"
+model = { kind = "moving_force", load_n = 1.0e5 }
+speed_kmh = 72.0
+follows = "lead"
+headway_m = 25.0
+
+[[vehicles]]
+name = "third"
+model = { kind = "moving_force", load_n = 1.0e5 }
+speed_kmh = 36.0
+follows = "second"
+critical_headway = { mode = 2, periods = 3.0 }
+
+[[vehicles]]
+name = "oncoming"
+model = { kind = "moving_force", load_n = 1.0e5 }
+speed_kmh = 36.0
+direction = "decreasing"
+lateral_offset_m = -1.75
+"#,
+        )
+        .unwrap();
+        let traffic = scenario.traffic((0.0, 30.0), &[0.25, 0.1]).unwrap();
+        // The lead's front tyre reaches x = 0 at t = 0.5 s at 20 m/s: it starts at −10 m.
+        let front = |index: usize, time: f64| {
+            let traveller = &traffic[index];
+            let foremost = traveller
+                .vehicle
+                .tyres
+                .iter()
+                .max_by(|a, b| a.longitudinal_position.total_cmp(&b.longitudinal_position))
+                .unwrap();
+            traveller.tyre_position(foremost, time).0
+        };
+        assert!((front(0, 0.5) - 0.0).abs() < 1e-9);
+        assert!((front(0, 0.0) + 10.0).abs() < 1e-9);
+        assert!((front(1, 0.0) - (front(0, 0.0) - 25.0)).abs() < 1e-9);
+        // L_cr = 3 × 10 m/s × 0.1 s = 3 m behind the second vehicle.
+        assert!((front(2, 0.0) - (front(1, 0.0) - 3.0)).abs() < 1e-9);
+        // The oncoming vehicle runs the default 10 m approach beyond x = 30 m.
+        assert!((front(3, 0.0) - 40.0).abs() < 1e-9);
+        assert!((front(3, 1.0) - 30.0).abs() < 1e-9);
+        assert_eq!(traffic[3].direction, Direction::Decreasing);
+    }
+
+    /// Bad input names the field and its line: an unknown preset (listing the presets), an
+    /// unknown leader, two placements, a mode beyond those retained.
+    #[test]
+    fn bad_traffic_is_located() {
+        let error = parse(
+            "[[vehicles]]\nname = \"t\"\nspeed_kmh = 50.0\nmodel = { kind = \"preset\", name = \"kim2003-four-axle\" }\n",
+        )
+        .unwrap_err();
+        assert_eq!(error.field.as_deref(), Some("vehicles[0].model.name"));
+        assert!(error.message.contains("kim2003-three-axle"), "{error}");
+        assert!(error.line.is_some());
+        let error = parse(
+            "[[vehicles]]\nname = \"t\"\nspeed_kmh = 50.0\nfollows = \"nobody\"\nheadway_m = 5.0\nmodel = { kind = \"moving_force\", load_n = 1.0 }\n",
+        )
+        .unwrap_err();
+        assert_eq!(error.field.as_deref(), Some("vehicles[0].follows"));
+        assert_eq!(error.line, Some(20)); // the `follows` line (the bridge takes lines 1-16)
+        let error = parse(
+            "[[vehicles]]\nname = \"t\"\nspeed_kmh = 50.0\nstart_m = 0.0\nentry_time_s = 1.0\nmodel = { kind = \"moving_force\", load_n = 1.0 }\n",
+        )
+        .unwrap_err();
+        assert!(error.message.contains("at most one"), "{error}");
+        let error = parse(
+            "[[vehicles]]\nname = \"t\"\nspeed = { initial_kmh = 50.0 }\nmodel = { kind = \"moving_force\", load_n = 1.0 }\n",
+        )
+        .unwrap_err();
+        assert_eq!(error.field.as_deref(), Some("vehicles[0].speed"));
+        let scenario = parse(
+            "[[vehicles]]\nname = \"a\"\nspeed_kmh = 50.0\nmodel = { kind = \"moving_force\", load_n = 1.0 }\n[[vehicles]]\nname = \"b\"\nspeed_kmh = 50.0\nfollows = \"a\"\ncritical_headway = { mode = 9 }\nmodel = { kind = \"moving_force\", load_n = 1.0 }\n",
+        )
+        .unwrap();
+        let error = scenario.traffic((0.0, 30.0), &[0.25]).unwrap_err();
+        assert!(error.message.contains("mode 9"), "{error}");
+    }
 }
