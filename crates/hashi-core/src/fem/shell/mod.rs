@@ -6,9 +6,10 @@
 //!   displacement (l/8)(θⱼ − θᵢ) along each edge; Allman 1984 for the triangle, Ibrahimbegović,
 //!   Taylor & Wilson 1990 for the quadrilateral) with the Hughes-Brezzi (1989) penalty
 //!   γ t ∫ (θz − ω)² dA, γ = G₁₂ ([`DRILLING_PENALTY_FRACTION`]), ω = ½ (∂v/∂x − ∂u/∂y).
-//! - Plate: MITC4 (Dvorkin & Bathe 1984) for the quadrilateral, MITC3 (Lee & Bathe 2004) for
-//!   the triangle: assumed covariant transverse shear tied at edge mid-points, so thin plates
-//!   do not lock; shear correction 5/6.
+//! - Plate: MITC4 (Dvorkin & Bathe 1984) for the quadrilateral, Reissner-Mindlin with assumed
+//!   covariant transverse shear tied at edge mid-points (thin plates do not lock; shear
+//!   correction 5/6); the discrete Kirchhoff triangle DKT (Batoz, Bathe & Ho 1980) for the
+//!   triangle (thin plate, no transverse shear deformation).
 //! - Prestress: a uniform membrane force field N (N/m) adds ∫ ∇wᵀ N ∇w dA.
 //! - Mass: consistent ρt ∫ NᵢNⱼ on the translations and ρt³/12 ∫ NᵢNⱼ on the three rotations;
 //!   lumped: the row sums ρt ∫ Nᵢ and ρt³/12 ∫ Nᵢ. The drilling rotation gets the same rotary
@@ -68,7 +69,7 @@ const DEGENERACY_TOLERANCE: f64 = 1e-8;
 pub enum ShellNodes {
     /// A four-node quadrilateral (MITC4 plate).
     Quad([NodeId; 4]),
-    /// A three-node triangle (MITC3 plate).
+    /// A three-node triangle (DKT plate).
     Triangle([NodeId; 3]),
 }
 

@@ -149,7 +149,7 @@ pub fn quad_membrane_stiffness(xy: &[[f64; 2]; 4], rigidities: &ShellRigidities)
 /// Adds to a 12-vector over (w, θx, θy) per node the covariant transverse shear of edge i → j
 /// sampled at its mid-point: `scale` (∂w along the edge) + `scale` β_mid · (xⱼ − xᵢ), with
 /// β = (θy, −θx) the rotation of the normal (γ = ∇w + β).
-pub(super) fn edge_shear(row: &mut SMatrix<f64, 1, 12>, i: usize, j: usize, a: [f64; 2], b: [f64; 2], scale: f64) {
+fn edge_shear(row: &mut SMatrix<f64, 1, 12>, i: usize, j: usize, a: [f64; 2], b: [f64; 2], scale: f64) {
     let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
     row[3 * i] -= scale;
     row[3 * j] += scale;

@@ -1,8 +1,13 @@
 //! The three-node flat triangle in its local plane: Allman (1984) membrane with drilling
 //! rotations plus the Hughes-Brezzi penalty (which also removes Allman's spurious
-//! equal-rotation mode), MITC3 Reissner-Mindlin plate bending (Lee & Bathe 2004: constant
-//! covariant tangential shear along each edge), geometric stiffness of a membrane prestress,
-//! consistent and lumped mass.
+//! equal-rotation mode), discrete Kirchhoff (DKT) plate bending (Batoz, Bathe & Ho 1980),
+//! geometric stiffness of a membrane prestress, consistent and lumped mass.
+//!
+//! DKT rather than MITC3: a triangle with constant tangential shear along each edge (MITC3)
+//! has one Kirchhoff constraint per edge, about as many as its mesh has DOFs, and locked on the
+//! thin-plate tests (a clamped 4 × 4 plate at 24 times its frequency). DKT imposes the
+//! Kirchhoff constraints exactly and has no transverse shear energy: it is a thin-plate element
+//! (no shear deformation), which suits bridge decks and webs (t / span well below 1/10).
 //!
 //! Nodes are numbered counter-clockwise about the local normal z; area coordinates
 //! (r, s) = (0, 0), (1, 0), (0, 1). Local DOFs per node: (u, v, w, θx, θy, θz).
@@ -10,7 +15,7 @@
 use nalgebra::{Matrix2, SMatrix, Vector2};
 
 use super::material::ShellRigidities;
-use super::quad::{allman_edge, edge_shear};
+use super::quad::allman_edge;
 use super::{Matrix18, place_membrane, place_plate};
 use crate::fem::model::MassKind;
 
@@ -87,38 +92,82 @@ pub fn triangle_membrane_stiffness(xy: &[[f64; 2]; 3], rigidities: &ShellRigidit
     k
 }
 
-/// Plate stiffness (9 × 9) over (w, θx, θy) per node: constant bending curvature and the MITC3
-/// shear field ẽ_r = e_r⁽¹⁾ + c s, ẽ_s = e_s⁽²⁾ − c r, c = e_s⁽²⁾ − e_r⁽¹⁾ − e_q⁽³⁾, with the
-/// covariant tangential shears e_r⁽¹⁾, e_s⁽²⁾, e_q⁽³⁾ tied at the mid-points of edges 1-2, 1-3
-/// and 2-3 (so the tangential shear is constant along each edge).
+/// Quadratic six-node shape functions (corners 1-3, mid-sides 4 on 2-3, 5 on 3-1, 6 on 1-2)
+/// and their derivatives with respect to r and s.
+fn quadratic(r: f64, s: f64) -> ([f64; 6], [f64; 6]) {
+    let l = 1.0 - r - s;
+    let dr = [-(4.0 * l - 1.0), 4.0 * r - 1.0, 0.0, 4.0 * s, -4.0 * s, 4.0 * (l - r)];
+    let ds = [-(4.0 * l - 1.0), 0.0, 4.0 * s - 1.0, 4.0 * r, 4.0 * (l - s), -4.0 * r];
+    (dr, ds)
+}
+
+/// Plate stiffness (9 × 9) over (w, θx, θy) per node: the discrete Kirchhoff triangle (DKT;
+/// Batoz, Bathe & Ho 1980, eqs. for H_x, H_y in their Appendix): the normal rotations
+/// β = (θy, −θx) are quadratic, the Kirchhoff constraint γ = ∇w + β = 0 holds at the corners and
+/// along the edges at their mid-points, so the element has no transverse shear energy and cannot
+/// lock. Curvatures are linear; the mid-side rule integrates the energy exactly.
 pub fn triangle_plate_stiffness(xy: &[[f64; 2]; 3], rigidities: &ShellRigidities) -> SMatrix<f64, 9, 9> {
     let j = jacobian(xy);
     let area = 0.5 * j.determinant();
     let inverse = j.try_inverse().unwrap_or_else(Matrix2::zeros);
-    let (dx, dy) = linear_derivatives(&inverse);
-    let mut curvature = SMatrix::<f64, 3, 9>::zeros();
-    for i in 0..3 {
-        curvature[(0, 3 * i + 2)] = dx[i];
-        curvature[(1, 3 * i + 1)] = -dy[i];
-        curvature[(2, 3 * i + 2)] = dy[i];
-        curvature[(2, 3 * i + 1)] = -dx[i];
+    // Side coefficients for sides 4 (2-3), 5 (3-1), 6 (1-2), with x_ij = x_i − x_j.
+    let sides = [(1, 2), (2, 0), (0, 1)];
+    let mut a = [0.0; 3];
+    let mut b = [0.0; 3];
+    let mut c = [0.0; 3];
+    let mut d = [0.0; 3];
+    let mut e = [0.0; 3];
+    for (k, (i, jn)) in sides.iter().enumerate() {
+        let x = xy[*i][0] - xy[*jn][0];
+        let y = xy[*i][1] - xy[*jn][1];
+        let l2 = x * x + y * y;
+        a[k] = -x / l2;
+        b[k] = 0.75 * x * y / l2;
+        c[k] = (0.25 * x * x - 0.5 * y * y) / l2;
+        d[k] = -y / l2;
+        e[k] = (0.25 * y * y - 0.5 * x * x) / l2;
     }
-    let mut k = curvature.transpose() * rigidities.bending * curvature * area;
-    let mut e_r = SMatrix::<f64, 1, 12>::zeros();
-    let mut e_s = SMatrix::<f64, 1, 12>::zeros();
-    let mut e_q = SMatrix::<f64, 1, 12>::zeros();
-    edge_shear(&mut e_r, 0, 1, xy[0], xy[1], 1.0);
-    edge_shear(&mut e_s, 0, 2, xy[0], xy[2], 1.0);
-    edge_shear(&mut e_q, 1, 2, xy[1], xy[2], 1.0);
-    let shrink = |row: SMatrix<f64, 1, 12>| SMatrix::<f64, 1, 9>::from_fn(|_, c| row[c]);
-    let (e_r, e_s, e_q) = (shrink(e_r), shrink(e_s), shrink(e_q));
-    let c = e_s - e_r - e_q;
+    // H_x (β_x = θy) and H_y (β_y = −θx), linear in the six quadratic functions n.
+    let h = |n: &[f64; 6]| -> (SMatrix<f64, 1, 9>, SMatrix<f64, 1, 9>) {
+        let (n4, n5, n6) = (n[3], n[4], n[5]);
+        let hx = SMatrix::<f64, 1, 9>::from_row_slice(&[
+            1.5 * (a[2] * n6 - a[1] * n5),
+            b[1] * n5 + b[2] * n6,
+            n[0] - c[1] * n5 - c[2] * n6,
+            1.5 * (a[0] * n4 - a[2] * n6),
+            b[2] * n6 + b[0] * n4,
+            n[1] - c[2] * n6 - c[0] * n4,
+            1.5 * (a[1] * n5 - a[0] * n4),
+            b[0] * n4 + b[1] * n5,
+            n[2] - c[0] * n4 - c[1] * n5,
+        ]);
+        let hy = SMatrix::<f64, 1, 9>::from_row_slice(&[
+            1.5 * (d[2] * n6 - d[1] * n5),
+            -n[0] + e[1] * n5 + e[2] * n6,
+            -b[1] * n5 - b[2] * n6,
+            1.5 * (d[0] * n4 - d[2] * n6),
+            -n[1] + e[2] * n6 + e[0] * n4,
+            -b[2] * n6 - b[0] * n4,
+            1.5 * (d[1] * n5 - d[0] * n4),
+            -n[2] + e[0] * n4 + e[1] * n5,
+            -b[0] * n4 - b[1] * n5,
+        ]);
+        (hx, hy)
+    };
+    let mut k = SMatrix::<f64, 9, 9>::zeros();
     for [r, s] in MIDSIDES {
-        let mut natural = SMatrix::<f64, 2, 9>::zeros();
-        natural.set_row(0, &(e_r + c * s));
-        natural.set_row(1, &(e_s - c * r));
-        let shear = inverse * natural;
-        k += shear.transpose() * rigidities.shear * shear * (area / 3.0);
+        let (dr, ds) = quadratic(r, s);
+        let (hx_r, hy_r) = h(&dr);
+        let (hx_s, hy_s) = h(&ds);
+        let hx_x = hx_r * inverse[(0, 0)] + hx_s * inverse[(0, 1)];
+        let hx_y = hx_r * inverse[(1, 0)] + hx_s * inverse[(1, 1)];
+        let hy_x = hy_r * inverse[(0, 0)] + hy_s * inverse[(0, 1)];
+        let hy_y = hy_r * inverse[(1, 0)] + hy_s * inverse[(1, 1)];
+        let mut curvature = SMatrix::<f64, 3, 9>::zeros();
+        curvature.set_row(0, &hx_x);
+        curvature.set_row(1, &hy_y);
+        curvature.set_row(2, &(hx_y + hy_x));
+        k += curvature.transpose() * rigidities.bending * curvature * (area / 3.0);
     }
     k
 }
