@@ -250,8 +250,8 @@ impl Model {
         self.beams.len() - 1
     }
 
-    /// Adds a flat shell (a quadrilateral or a triangle, nodes counter-clockwise about its
-    /// normal) and returns its index in [`Model::shells`].
+    /// Adds a flat shell (a quadrilateral or a triangle, nodes in order round its boundary;
+    /// see [`ShellNodes`]) and returns its index in [`Model::shells`].
     pub fn add_shell(&mut self, nodes: ShellNodes, section: ShellSection, mass: MassKind) -> usize {
         self.shells.push(Shell { nodes, section, mass });
         self.shells.len() - 1

@@ -19,8 +19,8 @@
 //!
 //! Local frame: z = the facet normal (for a quadrilateral, the normalised cross product of the
 //! diagonals x₃ − x₁ and x₄ − x₂); x = the direction from the mid-point of edge 4-1 to that of
-//! edge 2-3 (for a triangle, from node 1 to node 2) projected on the plane; y = z × x. Nodes must
-//! go counter-clockwise about z, which for a quadrilateral means it is convex. A slightly warped
+//! edge 2-3 (for a triangle, from node 1 to node 2) projected on the plane; y = z × x. The nodes go
+//! counter-clockwise about z (which fixes the sense of z); a quadrilateral must be convex. A slightly warped
 //! quadrilateral is projected on its mean plane and its nodes joined to the projected corners by
 //! rigid offsets (u' = u + θ × (x' − x)), which keeps its rigid-body modes exact; warping above
 //! [`WARP_LIMIT`] is rejected.
@@ -64,7 +64,8 @@ pub const WARP_LIMIT: f64 = 0.05;
 /// collinear or re-entrant.
 const DEGENERACY_TOLERANCE: f64 = 1e-8;
 
-/// The nodes of a shell element, counter-clockwise about the intended normal.
+/// The nodes of a shell element, in order round its boundary; the facet's normal (local z)
+/// is the one about which they go counter-clockwise (reversing the order flips the normal).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ShellNodes {
     /// A four-node quadrilateral (MITC4 plate).
@@ -86,7 +87,7 @@ impl ShellNodes {
 /// A flat shell element.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Shell {
-    /// Its nodes (counter-clockwise about its normal).
+    /// Its nodes, in order round its boundary.
     pub nodes: ShellNodes,
     /// Section: thickness, density, material, prestress.
     pub section: ShellSection,
