@@ -17,10 +17,11 @@ use std::f64::consts::PI;
 use hashi_core::stats::{
     DesignCode, Distribution, EN1990_RC2_TARGETS, EULER_GAMMA, FitMethod, Parameter, ProbabilityPaper,
     RunningStatistics, SOURCE_TARGETS, StatsError, TargetVerdict, TrafficVolume, assess_code_value, code_impact_factor,
-    draw_variables, exceedance_probability, exceedance_probability_of_index, expected_exceedances_per_day,
-    fit_extreme_type_i, fit_lognormal, fit_normal, goodness_of_fit, histogram, histogram_with_edges,
-    kolmogorov_smirnov, kolmogorov_survival, plotting_positions, probability_of_any_exceedance, probability_paper,
-    reliability_index, running_statistics, sample_stream, sample_substream, standard_normal_inverse_cdf,
+    derived_seed, draw_variables, exceedance_probability, exceedance_probability_of_index,
+    expected_exceedances_per_day, fit_extreme_type_i, fit_lognormal, fit_normal, goodness_of_fit, histogram,
+    histogram_with_edges, kolmogorov_smirnov, kolmogorov_survival, plotting_positions, probability_of_any_exceedance,
+    probability_paper, reliability_index, running_statistics, sample_stream, sample_substream,
+    standard_normal_inverse_cdf,
 };
 use rand::Rng;
 use rayon::prelude::*;
@@ -731,4 +732,19 @@ fn bad_parameters_give_typed_errors() {
     assert!(exceedance_probability(&literal, 0.5).is_err());
     let message = Distribution::normal(1.0, -2.0).unwrap_err().to_string();
     assert!(message.contains("`std`") && message.contains("-2"), "{message}");
+}
+
+/// Steele, Lea & Flood (2014), SplitMix64: `derived_seed(0, k)` is the (k + 1)-th output of
+/// SplitMix64 from state 0, whose first outputs are 0xe220a8397b1dcdaf and 0x6e789e6aa1b965f4
+/// (the reference implementation's published values). Derived seeds of 10,000 purposes are all
+/// distinct and differ from the study seed. Tolerance: exact.
+#[test]
+fn steele_2014_splitmix64_derived_seeds() {
+    assert_eq!(derived_seed(0, 0), 0xe220_a839_7b1d_cdaf);
+    assert_eq!(derived_seed(0, 1), 0x6e78_9e6a_a1b9_65f4);
+    let mut seeds: Vec<u64> = (0..10_000).map(|purpose| derived_seed(2026, purpose)).collect();
+    assert!(!seeds.contains(&2026));
+    seeds.sort_unstable();
+    seeds.dedup();
+    assert_eq!(seeds.len(), 10_000);
 }

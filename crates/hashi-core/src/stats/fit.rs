@@ -12,7 +12,7 @@
 //!
 //! Goodness of fit: the Kolmogorov-Smirnov statistic D_n = sup |F_n − F| with its p-value from
 //! the asymptotic Kolmogorov distribution, and the correlation coefficient of the points on the
-//! matching probability paper ([`super::probability_paper`]). **When the distribution was fitted
+//! matching probability paper ([`super::probability_paper()`]). **When the distribution was fitted
 //! to the same samples, the KS p-value is too large** (the fit pulls F towards F_n; Lilliefors
 //! 1967): use it to compare candidate distributions, not as a test at a nominal level.
 
@@ -411,7 +411,7 @@ pub fn running_statistics(samples: &[f64]) -> Result<Vec<RunningPoint>, StatsErr
 /// Counts of samples in bins.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Histogram {
-    /// Bin edges, increasing, one more than the bins. Bin j is [edges[j], edges[j + 1]), the
+    /// Bin edges, increasing, one more than the bins. Bin j is `[edges[j], edges[j + 1])`, the
     /// last bin also includes its upper edge.
     pub edges: Vec<f64>,
     /// Samples in each bin.

@@ -8,7 +8,7 @@
 //! - [`sampling`]: [`sample_stream`]`(study_seed, sample_index)`, one ChaCha8 stream per sample.
 //! - [`fit`]: normal, lognormal and extreme type I fits with standard errors, Kolmogorov-Smirnov,
 //!   Welford running statistics, histograms.
-//! - [`probability_paper`]: points and fitted lines on the three papers.
+//! - [`mod@probability_paper`]: points and fitted lines on the three papers.
 //! - [`reliability`]: P(exceed code value), β = −Φ⁻¹(P), targets, exceedances per day.
 
 mod code_impact;

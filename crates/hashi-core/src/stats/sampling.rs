@@ -67,7 +67,8 @@ pub fn derived_seed(study_seed: u64, purpose: u64) -> u64 {
 
 /// One draw of each variable for sample `sample_index`, in order, from substream 0 of
 /// [`sample_stream`]: variable k uses the k-th 64-bit word, whatever the distributions (each
-/// draw is by inversion of one uniform, and a deterministic variable skips its word). The
+/// draw is by inversion of one uniform, and a deterministic variable consumes and ignores its
+/// word). The
 /// distributions should have been validated; an invalid one gives NaN.
 pub fn draw_variables(distributions: &[Distribution], study_seed: u64, sample_index: u64) -> Vec<f64> {
     let mut rng = sample_stream(study_seed, sample_index);
