@@ -695,3 +695,68 @@ fn bad_shell_input_gives_typed_errors_naming_the_shell() {
     model.shells[0].nodes = ShellNodes::Triangle([a, b, b]);
     assert_eq!(model.validate().unwrap_err(), ModelError::SelfConnected { entity: Entity::Shell(0), node: b });
 }
+
+/// Tip displacements (in the load's direction) of the MacNeal-Harder twisted beam on an
+/// `nw` × `nl` mesh: (load along the tip's width, load normal to the tip's plane).
+fn twisted_beam(nw: usize, nl: usize, element: Element) -> (f64, f64) {
+    let (length, width, twist) = (12.0, 1.1, std::f64::consts::FRAC_PI_2);
+    let section = isotropic(0.32, 29.0e6, 0.22, 0.0);
+    let mut model = Model::new();
+    let grid = mesh(&mut model, nl, nw, element, section, MassKind::Consistent, |s, t| {
+        let angle = twist * s;
+        let across = width * (t - 0.5);
+        [length * s, across * angle.cos(), across * angle.sin()]
+    });
+    for row in &grid {
+        model.add_support(row[0], DofSet::ALL);
+    }
+    // Unit tip load shared by the tip nodes like a linear edge's consistent load.
+    let shares: Vec<f64> =
+        (0..=nw).map(|j| if j == 0 || j == nw { 0.5 / nw as f64 } else { 1.0 / nw as f64 }).collect();
+    let case = |direction: [f64; 3]| -> Vec<NodalLoad> {
+        (0..=nw)
+            .map(|j| NodalLoad {
+                node: grid[j][nl],
+                components: [0.0, shares[j] * direction[1], shares[j] * direction[2], 0.0, 0.0, 0.0],
+            })
+            .collect()
+    };
+    // At the tip the width is along z: "in-plane" is z, "out-of-plane" is y.
+    let system = assemble(&model).unwrap();
+    let solution = solve_static(&system, &[case([0.0, 0.0, 1.0]), case([0.0, 1.0, 0.0])]).unwrap();
+    let tip = grid[nw / 2][nl];
+    (solution[0].displacement(tip, Dof::TranslationZ), solution[1].displacement(tip, Dof::TranslationY))
+}
+
+/// MacNeal & Harder (1985), Fig. 9 and Table 11: the twisted beam, a cantilever strip twisted
+/// through 90° from root to tip, loaded at the tip by a unit force along the tip's width
+/// ("in-plane", reference 5.424e-3 in) or normal to it ("out-of-plane", reference 1.754e-3 in).
+///
+/// ```text
+///   root (clamped)                               tip (width along z)
+///   width along y  ===~~~~---___   ...  ___---~~~~|||   L = 12 in, width 1.1 in, t = 0.32 in
+///                        90° twist about x                E = 29e6 psi, ν = 0.22, P = 1 lb
+/// ```
+/// Goal: warped quadrilaterals (every element of the twisted strip is warped, ~0.016 of its
+/// diagonal, handled by projection plus rigid offsets) reproduce the reference on
+/// MacNeal-Harder's own 2 × 12 mesh; the flat triangles converge to it.
+/// Parameters as sketched (in, lb); the load is shared by the tip nodes like a consistent edge
+/// load, and the displacement is read at the tip's middle node.
+/// Tolerances: 1 % for the quadrilateral at 2 × 12 (measured 0.4 % and 0.3 %) and for the
+/// triangle at 8 × 48 (measured 0.5 % and 0.8 %; DKT has no transverse shear, which this
+/// fairly thick strip, t / width = 0.29, has a little of; at 2 × 12 the triangle is 1.6 % and 7 %
+/// low).
+#[test]
+fn macneal_harder_1985_twisted_beam() {
+    let (in_plane_reference, out_of_plane_reference) = (5.424e-3, 1.754e-3);
+    for (element, nw, nl) in [(Element::Quad, 2, 12), (Element::Triangle, 8, 48)] {
+        let (in_plane, out_of_plane) = twisted_beam(nw, nl, element);
+        println!(
+            "twisted beam {element:?} {nw}x{nl}: in-plane ratio {}, out-of-plane ratio {}",
+            in_plane / in_plane_reference,
+            out_of_plane / out_of_plane_reference
+        );
+        assert!(relative(in_plane, in_plane_reference) < 0.01, "{element:?}: in-plane {in_plane:e}");
+        assert!(relative(out_of_plane, out_of_plane_reference) < 0.01, "{element:?}: out-of-plane {out_of_plane:e}");
+    }
+}
