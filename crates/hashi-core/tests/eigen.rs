@@ -165,3 +165,46 @@ fn spring_supported_rigid_modes_are_found_by_both_solvers() {
         assert!(relative(*b, *a) < 1e-8, "{a} vs {b}: {:?} {:?}", dense.report, lanczos.report);
     }
 }
+
+/// Invariant: a count that cuts a cluster of equal eigenvalues. Three equal 10 m spans with
+/// twist fixed at every support have each torsion mode three times over (the spans twist
+/// independently). Asking for the lowest N modes where N ends inside such a triple must not be
+/// reported as a missed mode: the Sylvester check then counts every mode below the cluster
+/// (found by the 2026-12 transit benchmark, where 200 modes of a three-span beam cut a triple).
+/// Goal: both solvers succeed for every N that cuts the first torsion triple, return modes equal
+/// to the dense reference (1e-8 relative), and the check's shift lies below the cluster.
+#[test]
+fn a_count_that_cuts_a_cluster_of_equal_eigenvalues_is_checked_below_the_cluster() {
+    let system = system(
+        vec![10.0, 10.0, 10.0],
+        20,
+        vec![BeamSupport::Pin, BeamSupport::Roller, BeamSupport::Roller, BeamSupport::Roller],
+        MassKind::Consistent,
+    );
+    let all = solve_eigen(
+        system.stiffness.as_ref(),
+        system.mass.as_ref(),
+        &options(ModeSelection::Lowest(60), EigenMethod::Dense),
+    )
+    .unwrap();
+    let eigenvalues = &all.eigenvalues;
+    let first = (0..eigenvalues.len() - 2)
+        .find(|&i| relative(eigenvalues[i + 2], eigenvalues[i]) < 1e-9)
+        .expect("the three-span beam has a triple eigenvalue");
+    for method in [EigenMethod::Dense, EigenMethod::Lanczos] {
+        for count in [first + 1, first + 2] {
+            let solution = solve_eigen(
+                system.stiffness.as_ref(),
+                system.mass.as_ref(),
+                &options(ModeSelection::Lowest(count), method),
+            )
+            .unwrap_or_else(|error| panic!("{method:?}, {count} modes: {error}"));
+            assert_eq!(solution.count(), count);
+            for (computed, reference) in solution.eigenvalues.iter().zip(eigenvalues) {
+                assert!(relative(*computed, *reference) < 1e-8);
+            }
+            let check = &solution.report.sturm;
+            assert!(check.shift < eigenvalues[first] && check.count_below == first, "{check:?}");
+        }
+    }
+}

@@ -235,14 +235,37 @@ pub fn solve_eigen(
         EigenMethod::Automatic => n <= options.dense_limit,
     };
     let shifted = linear_combination(1.0, stiffness, -options.shift, mass)?;
-    let raw = if count == 0 {
-        RawSolution::empty(n)
-    } else if use_dense {
-        dense::solve(shifted.as_ref(), mass, options.shift, count)?
-    } else {
-        lanczos::solve(shifted.as_ref(), mass, options, count)?
-    };
-    finish(stiffness, mass, raw, cut)
+    if count == 0 {
+        return finish(stiffness, mass, RawSolution::empty(n), cut);
+    }
+    if use_dense {
+        let raw = dense::solve(shifted.as_ref(), mass, options.shift, count)?;
+        return finish(stiffness, mass, raw, cut);
+    }
+    // Lanczos without restarts can miss a member of a tight cluster at the top of the wanted
+    // range; the Sylvester check detects it. Then the solve is repeated for more modes than
+    // wanted (the miss plus a margin, new starting block) and cut back to the wanted ones, at
+    // most twice; a miss that survives is reported.
+    let mut extra = 0;
+    let mut attempt = 0;
+    loop {
+        let mut retry_options = options.clone();
+        retry_options.seed = options.seed.wrapping_add(attempt as u64);
+        let wanted = (count + extra).min(n);
+        let mut raw = lanczos::solve(shifted.as_ref(), mass, &retry_options, wanted)?;
+        if raw.eigenvalues.len() > count {
+            raw.next_eigenvalue = Some(raw.eigenvalues[count]);
+            raw.eigenvalues.truncate(count);
+            raw.shapes = raw.shapes.subcols(0, count).to_owned();
+        }
+        match finish(stiffness, mass, raw, cut) {
+            Err(EigenError::MissedModes { count_below, computed_below, .. }) if attempt < 2 && wanted < n => {
+                attempt += 1;
+                extra += (count_below.saturating_sub(computed_below) + 1).max(count / 10).max(4);
+            }
+            other => return other,
+        }
+    }
 }
 
 /// Eigenpairs before the checks: eigenvalues ascending, shapes M-normalised, plus the next
@@ -309,7 +332,17 @@ fn finish(
             let scale = highest.abs().max(1e-12);
             match raw.next_eigenvalue {
                 Some(next) if next > highest + CLUSTER_GAP * scale => 0.5 * (highest + next),
-                _ => highest + 1e-6 * scale,
+                Some(_) => {
+                    // The requested count cuts a cluster of (nearly) equal eigenvalues, e.g. the
+                    // same mode in equal spans: check every mode below the cluster instead.
+                    let start = raw.eigenvalues.iter().position(|l| *l > highest - CLUSTER_GAP * scale).unwrap_or(0);
+                    if start == 0 {
+                        highest - 0.5 * scale
+                    } else {
+                        0.5 * (raw.eigenvalues[start - 1] + raw.eigenvalues[start])
+                    }
+                }
+                None => highest + 1e-6 * scale,
             }
         }
     };
