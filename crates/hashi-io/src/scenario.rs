@@ -67,7 +67,7 @@ use hashi_core::road::{
     Amplitudes, Bump, BumpShape, BumpTracks, FrequencyBand, IsoClass, Profile, RoadSpectrum, RoughnessParameters,
     SpectralAlpha, Surface, SynthesisMethod, TrackCorrelation, generate_roughness,
 };
-use hashi_core::vehicle::AssembledVehicle;
+use hashi_core::vehicle::{AssembledVehicle, Vehicle};
 
 /// A scenario as written.
 #[derive(Clone, Debug, Deserialize)]
@@ -386,8 +386,13 @@ pub enum VehicleModel {
         /// N s/m.
         damping: f64,
     },
-    /// A multibody vehicle (preset or file), assembled.
-    Multibody(Box<AssembledVehicle>),
+    /// A multibody vehicle (preset or file) as described and as assembled.
+    Multibody {
+        /// The description (bodies, suspensions, tyres), e.g. to scale masses and re-assemble.
+        vehicle: Box<Vehicle>,
+        /// Its assembled matrices and tyres.
+        assembled: Box<AssembledVehicle>,
+    },
 }
 
 impl VehicleModel {
@@ -398,7 +403,7 @@ impl VehicleModel {
             VehicleModel::SprungMass { mass, stiffness, damping } => {
                 TransitVehicle::sprung_mass(*mass, *stiffness, *damping)
             }
-            VehicleModel::Multibody(vehicle) => TransitVehicle::from_assembled(vehicle),
+            VehicleModel::Multibody { assembled, .. } => TransitVehicle::from_assembled(assembled),
         }
     }
 
@@ -407,7 +412,7 @@ impl VehicleModel {
         match self {
             VehicleModel::MovingForce(_) => Vec::new(),
             VehicleModel::SprungMass { .. } => vec!["bounce".into()],
-            VehicleModel::Multibody(vehicle) => vehicle.dofs.iter().map(|dof| dof.name.clone()).collect(),
+            VehicleModel::Multibody { assembled, .. } => assembled.dofs.iter().map(|dof| dof.name.clone()).collect(),
         }
     }
 
@@ -416,7 +421,7 @@ impl VehicleModel {
         match self {
             VehicleModel::MovingForce(_) => vec!["force".into()],
             VehicleModel::SprungMass { .. } => vec!["tyre".into()],
-            VehicleModel::Multibody(vehicle) => vehicle.tyres.iter().map(|tyre| tyre.name.clone()).collect(),
+            VehicleModel::Multibody { assembled, .. } => assembled.tyres.iter().map(|tyre| tyre.name.clone()).collect(),
         }
     }
 }
@@ -617,7 +622,7 @@ fn vehicle_model(
 ) -> Result<VehicleModel, InputError> {
     let assembled = |vehicle: hashi_core::vehicle::Vehicle, name: &str| {
         hashi_core::vehicle::assemble(&vehicle)
-            .map(|assembled| VehicleModel::Multibody(Box::new(assembled)))
+            .map(|assembled| VehicleModel::Multibody { vehicle: Box::new(vehicle), assembled: Box::new(assembled) })
             .map_err(|error| context.error(&field(name), error.to_string()))
     };
     match input {

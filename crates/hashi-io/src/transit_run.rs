@@ -1,0 +1,402 @@
+//! The `hashi run` pipeline as a library: prepare the bridge once (assembly, checks, modes,
+//! deck, static factor), then run any number of transit cases on it (traffic, road, time
+//! stepping, outputs with their static counterparts and metrics). The Monte Carlo runner
+//! reuses one [`PreparedBridge`] for every sample.
+
+use std::collections::BTreeMap;
+
+use hashi_core::eigen::{EigenError, EigenOptions, EigenSolution, solve_eigen};
+use hashi_core::fem::{AssembledSystem, ModelError, assemble, check_connectivity, check_stiffness};
+use hashi_core::interaction::{
+    BeamDeck, Deck, InfluenceField, ModalProperties, TransitError, TransitOptions, TransitResult,
+    simulate_with_progress, stiffness_factor,
+};
+use hashi_core::linalg::{LinalgError, SparseFactor};
+use hashi_core::metrics::{MajorPeriod, dynamic_load_coefficient, impact};
+use hashi_core::signal::{
+    ThirdOctaveOptions, dominant_frequency_hz, overall_level_db, periodogram, root_mean_square, third_octave_levels,
+    vibration_level_db,
+};
+use serde::Serialize;
+
+use crate::error::InputError;
+use crate::scenario::{Quantity, Scenario};
+
+/// Why a run failed.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// The scenario is inconsistent with the bridge or the modes.
+    #[error(transparent)]
+    Input(#[from] InputError),
+    /// The bridge model.
+    #[error("the bridge: {0}")]
+    Model(#[from] ModelError),
+    /// The eigen-analysis.
+    #[error("the eigen-analysis: {0}")]
+    Eigen(#[from] EigenError),
+    /// The static factorisation.
+    #[error("the static solve: {0}")]
+    Linalg(#[from] LinalgError),
+    /// The transit.
+    #[error("the transit: {0}")]
+    Transit(#[from] TransitError),
+    /// No mode below the cut-off.
+    #[error("no mode below the frequency cut-off; raise [modes]")]
+    NoModes,
+    /// A vehicle stops before it has crossed.
+    #[error("vehicle `{0}` stops before it has crossed the bridge")]
+    VehicleStops(String),
+}
+
+/// The bridge, analysed once for any number of transits.
+pub struct PreparedBridge {
+    /// Assembled K and M.
+    pub system: AssembledSystem,
+    /// The retained modes.
+    pub modes: EigenSolution,
+    /// The deck seen through the modes.
+    pub deck: BeamDeck,
+    /// Modal frequencies and damping ratios.
+    pub modal: ModalProperties,
+    /// Cholesky factor of K for static counterparts.
+    pub factor: SparseFactor,
+    /// Periods of the retained modes (s).
+    pub periods: Vec<f64>,
+    /// Highest retained frequency (Hz).
+    pub highest_hz: f64,
+}
+
+/// Assembles, checks and analyses the scenario's bridge.
+pub fn prepare_bridge(scenario: &Scenario) -> Result<PreparedBridge, RunError> {
+    let model = &scenario.bridge.model;
+    check_connectivity(model)?;
+    let system = assemble(model)?;
+    check_stiffness(&system)?;
+    let options = EigenOptions { selection: scenario.selection, ..Default::default() };
+    let modes = solve_eigen(system.stiffness.as_ref(), system.mass.as_ref(), &options)?;
+    if modes.count() == 0 {
+        return Err(RunError::NoModes);
+    }
+    let omega = modes.circular_frequencies();
+    let ratios = scenario.damping.ratios(&omega).map_err(|error| InputError {
+        file: scenario.path.clone(),
+        line: None,
+        column: None,
+        field: Some("damping".into()),
+        message: error.to_string(),
+    })?;
+    let positions: Vec<f64> = scenario.bridge.axis_nodes.iter().map(|n| model.position(*n)[0]).collect();
+    let deck = BeamDeck::new(&scenario.bridge.axis_nodes, &positions, &system.dofs, modes.shapes.as_ref());
+    let periods: Vec<f64> = omega.iter().map(|w| 2.0 * std::f64::consts::PI / w).collect();
+    let highest_hz = omega.iter().copied().fold(0.0, f64::max) / (2.0 * std::f64::consts::PI);
+    let factor = stiffness_factor(&system)?;
+    Ok(PreparedBridge {
+        system,
+        modes,
+        deck,
+        modal: ModalProperties { circular_frequencies: omega, damping_ratios: ratios },
+        factor,
+        periods,
+        highest_hz,
+    })
+}
+
+/// Summary of one deck output.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct OutputSummary {
+    /// `displacement`, `velocity` or `acceleration`.
+    pub quantity: String,
+    /// Deck point x (m).
+    pub x_m: f64,
+    /// Deck point y (m).
+    pub y_m: f64,
+    /// Largest dynamic value (m, m/s or m/s², up positive).
+    pub max_dynamic: f64,
+    /// Smallest dynamic value.
+    pub min_dynamic: f64,
+    /// Static extreme Y_st (displacements; m, signed).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub static_extreme: Option<f64>,
+    /// Dynamic extreme in the direction of the static one (m, signed).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dynamic_extreme: Option<f64>,
+    /// DIF = 1 + ΔY/|Y_st| (the source's Fig. 4-1).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dif: Option<f64>,
+    /// ΔY/|Y_st|.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dif_increment_ratio: Option<f64>,
+    /// Impact factor Y_dyn/Y_st − 1.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub impact_factor: Option<f64>,
+    /// RMS (accelerations, m/s²).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rms: Option<f64>,
+    /// Vibration level VL (dB re 1e-5 m/s²).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub vl_db: Option<f64>,
+    /// Overall level of the 1/3-octave bands (dB).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub oal_db: Option<f64>,
+    /// Dominant frequency (Hz).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dominant_frequency_hz: Option<f64>,
+}
+
+/// Summary of one tyre.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct WheelSummary {
+    /// Vehicle name.
+    pub vehicle: String,
+    /// Tyre index in the vehicle.
+    pub tyre: usize,
+    /// Tyre name.
+    pub tyre_name: String,
+    /// Static load W (N).
+    pub static_load_n: f64,
+    /// Largest load (N, compression positive).
+    pub max_load_n: f64,
+    /// Smallest load (N).
+    pub min_load_n: f64,
+    /// Dynamic load coefficient (std of P over W).
+    pub dlc: Option<f64>,
+    /// Steps with the tyre in tension.
+    pub lift_off_steps: usize,
+}
+
+/// The summary of a transit (`summary.json`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TransitSummary {
+    /// Scenario title.
+    pub title: String,
+    /// Scenario file.
+    pub scenario: String,
+    /// Version of Hashi.
+    pub hashi_version: String,
+    /// Retained modes.
+    pub modes: usize,
+    /// Highest retained frequency (Hz).
+    pub highest_mode_hz: f64,
+    /// Time step (s).
+    pub time_step_s: f64,
+    /// Steps.
+    pub steps: usize,
+    /// Duration (s).
+    pub duration_s: f64,
+    /// Scheme.
+    pub scheme: String,
+    /// Step solver.
+    pub solver: String,
+    /// Most iterations in a step.
+    pub max_iterations_per_step: usize,
+    /// Per output.
+    pub outputs: BTreeMap<String, OutputSummary>,
+    /// Per tyre.
+    pub wheels: Vec<WheelSummary>,
+    /// Warnings.
+    pub warnings: Vec<String>,
+}
+
+/// A transit's results.
+pub struct RunOutcome {
+    /// The summary.
+    pub summary: TransitSummary,
+    /// Times (s).
+    pub times: Vec<f64>,
+    /// Named histories, one value per time.
+    pub columns: Vec<(String, Vec<f64>)>,
+    /// The raw transit result.
+    pub result: TransitResult,
+}
+
+impl RunOutcome {
+    /// The histories as CSV text (`time_s` then one column per history).
+    pub fn histories_csv(&self) -> String {
+        let mut csv = String::from("time_s");
+        for (name, _) in &self.columns {
+            csv.push(',');
+            csv.push_str(name);
+        }
+        csv.push('\n');
+        for (step, time) in self.times.iter().enumerate() {
+            csv.push_str(&format!("{time:.9}"));
+            for (_, values) in &self.columns {
+                csv.push_str(&format!(",{:.9e}", values[step]));
+            }
+            csv.push('\n');
+        }
+        csv
+    }
+}
+
+/// Runs the scenario's transit on a prepared bridge; `progress(step, steps)` after each step.
+pub fn run_transit(
+    bridge: &PreparedBridge,
+    scenario: &Scenario,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<RunOutcome, RunError> {
+    let deck = &bridge.deck;
+    let traffic = scenario.traffic(deck.extent_x(), &bridge.periods)?;
+    let highest_hz = bridge.highest_hz;
+    let fastest = scenario.vehicles.iter().map(|v| v.speed.speed(0.0)).fold(0.0, f64::max);
+    let mut warnings = Vec::new();
+    let automatic = (1.0 / (20.0 * highest_hz))
+        .min(scenario.shortest_bump.map_or(f64::INFINITY, |length| length / (10.0 * fastest)));
+    let time_step = match scenario.time_step {
+        Some(step) => {
+            if step > 1.0 / (10.0 * highest_hz) {
+                warnings.push(format!(
+                    "time step {step} s is more than 1/10 of the period of the highest retained mode ({highest_hz:.2} Hz): \
+                     its response is distorted; use at most {:.2e} s or fewer modes",
+                    1.0 / (10.0 * highest_hz)
+                ));
+            }
+            step
+        }
+        None => automatic,
+    };
+    let mut end_time: f64 = 0.0;
+    for (vehicle, traveller) in scenario.vehicles.iter().zip(&traffic) {
+        let clear =
+            traveller.time_to_clear(deck.extent_x()).ok_or_else(|| RunError::VehicleStops(vehicle.name.clone()))?;
+        end_time = end_time.max(clear);
+    }
+    end_time += scenario.run_out;
+    let steps = (end_time / time_step).ceil() as usize;
+    // The road must cover every tyre from t = 0 to the end, with a margin.
+    let (mut lower, mut upper) = deck.extent_x();
+    for traveller in &traffic {
+        for tyre in &traveller.vehicle.tyres {
+            for time in [0.0, end_time] {
+                let x = traveller.tyre_position(tyre, time).0;
+                lower = lower.min(x);
+                upper = upper.max(x);
+            }
+        }
+    }
+    let road = scenario.road_surface(lower - 5.0, upper + 5.0)?;
+    let options = TransitOptions {
+        time_step,
+        steps,
+        scheme: scenario.scheme,
+        solver: scenario.solver,
+        convective: scenario.convective,
+    };
+    let result = simulate_with_progress(deck, &bridge.modal, Some(&road), &traffic, &options, &mut |step| {
+        progress(step, steps)
+    })?;
+    let sample_rate = 1.0 / time_step;
+
+    let mut columns: Vec<(String, Vec<f64>)> = Vec::new();
+    let mut outputs = BTreeMap::new();
+    let m = bridge.modes.count();
+    let (mut phi, mut slope) = (vec![0.0; m], vec![0.0; m]);
+    for output in &scenario.outputs {
+        deck.modal_vectors(output.x, output.y, &mut phi, &mut slope);
+        let derivative = match output.quantity {
+            Quantity::Displacement => 0,
+            Quantity::Velocity => 1,
+            Quantity::Acceleration => 2,
+        };
+        let dynamic = result.superpose(&phi, derivative);
+        columns.push((output.name.clone(), dynamic.clone()));
+        let mut summary = OutputSummary {
+            quantity: format!("{:?}", output.quantity).to_lowercase(),
+            x_m: output.x,
+            y_m: output.y,
+            max_dynamic: dynamic.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            min_dynamic: dynamic.iter().copied().fold(f64::INFINITY, f64::min),
+            ..Default::default()
+        };
+        match output.quantity {
+            Quantity::Displacement => {
+                let distribution = deck.distribution(output.x, output.y).unwrap_or_default();
+                let field = InfluenceField::new(&bridge.factor, &distribution);
+                let static_history = field.static_history(deck, &traffic, &result.times);
+                match impact(&dynamic, &static_history, sample_rate, MajorPeriod::Dominant) {
+                    Ok(metrics) => {
+                        summary.static_extreme = Some(metrics.static_extreme);
+                        summary.dynamic_extreme = Some(metrics.dynamic_extreme);
+                        summary.dif = Some(metrics.dynamic_increment_factor);
+                        summary.dif_increment_ratio = Some(metrics.increment_ratio);
+                        summary.impact_factor = Some(metrics.impact_factor);
+                    }
+                    Err(error) => warnings.push(format!("output `{}`: no impact metrics ({error})", output.name)),
+                }
+                columns.push((format!("{}_static", output.name), static_history));
+            }
+            Quantity::Acceleration => {
+                let levels = periodogram(&dynamic, sample_rate).and_then(|spectrum| {
+                    let bands = third_octave_levels(&dynamic, sample_rate, &ThirdOctaveOptions::default())?;
+                    Ok((spectrum, bands))
+                });
+                match levels {
+                    Ok((spectrum, bands)) => {
+                        let band_levels: Vec<f64> = bands.iter().filter(|b| b.rms > 0.0).map(|b| b.level_db).collect();
+                        let rms = root_mean_square(&dynamic);
+                        summary.rms = Some(rms);
+                        summary.vl_db = Some(vibration_level_db(rms));
+                        summary.oal_db = Some(overall_level_db(&band_levels));
+                        summary.dominant_frequency_hz = dominant_frequency_hz(&spectrum);
+                    }
+                    Err(error) => warnings.push(format!("output `{}`: no vibration levels ({error})", output.name)),
+                }
+            }
+            Quantity::Velocity => {}
+        }
+        outputs.insert(output.name.clone(), summary);
+    }
+
+    let mut wheels = Vec::new();
+    for (index, (vehicle, traveller)) in scenario.vehicles.iter().zip(&traffic).enumerate() {
+        let tyres = traveller.vehicle.tyres.len();
+        let tyre_names = vehicle.model.tyre_names();
+        let prefix = vehicle.name.replace([' ', ','], "_");
+        for (tyre_index, tyre) in traveller.vehicle.tyres.iter().enumerate() {
+            let loads: Vec<f64> = result.wheel_loads[index].iter().skip(tyre_index).step_by(tyres).copied().collect();
+            let lift_off = result.lift_off_steps[index][tyre_index];
+            let tyre_name = tyre_names.get(tyre_index).cloned().unwrap_or_else(|| format!("tyre {tyre_index}"));
+            if lift_off > 0 {
+                warnings.push(format!(
+                    "vehicle `{}` tyre `{tyre_name}`: the wheel load went into tension in {lift_off} steps (the tyre would lift off; the linear model kept it in contact)",
+                    vehicle.name
+                ));
+            }
+            wheels.push(WheelSummary {
+                vehicle: vehicle.name.clone(),
+                tyre: tyre_index,
+                tyre_name,
+                static_load_n: tyre.static_load,
+                max_load_n: loads.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+                min_load_n: loads.iter().copied().fold(f64::INFINITY, f64::min),
+                dlc: dynamic_load_coefficient(&loads, tyre.static_load).ok(),
+                lift_off_steps: lift_off,
+            });
+            columns.push((format!("{prefix}_tyre{tyre_index}_load_n"), loads));
+        }
+        let dofs = traveller.vehicle.dof_count();
+        for (dof, name) in vehicle.model.dof_names().iter().enumerate() {
+            let dof_name = name.replace([' ', ','], "_");
+            let pick = |values: &[f64]| values.iter().skip(dof).step_by(dofs).copied().collect::<Vec<f64>>();
+            columns.push((format!("{prefix}_{dof_name}"), pick(&result.vehicle_displacements[index])));
+            columns.push((format!("{prefix}_{dof_name}_acceleration"), pick(&result.vehicle_accelerations[index])));
+        }
+    }
+    let summary = TransitSummary {
+        title: scenario.title.clone(),
+        scenario: scenario.path.display().to_string(),
+        hashi_version: env!("CARGO_PKG_VERSION").to_string(),
+        modes: m,
+        highest_mode_hz: highest_hz,
+        time_step_s: time_step,
+        steps,
+        duration_s: steps as f64 * time_step,
+        scheme: format!("{:?}", scenario.scheme),
+        solver: format!("{:?}", scenario.solver),
+        max_iterations_per_step: result.max_iterations,
+        outputs,
+        wheels,
+        warnings,
+    };
+    Ok(RunOutcome { summary, times: result.times.clone(), columns, result })
+}
