@@ -638,3 +638,43 @@ fn a_lane_off_the_deck_is_reported() {
         other => panic!("unexpected error {other}"),
     }
 }
+
+/// Mode-truncation convergence (issue 5): a constant force crossing the simply supported beam
+/// at α = 0.3 (undamped), with all modes below 20, 80 and 320 Hz (2, 4 and 8 vertical bending
+/// modes, f_n = 4 n² Hz), against all modes below 2000 Hz (22 vertical) with the same Δt.
+/// A mode's share of the deflection under a point force falls as n⁻⁴, so the truncation error
+/// of the mid-span deflection should fall as N⁻³ (a factor 8 per doubling of N); that of the
+/// acceleration falls much more slowly (the quasi-static accelerations fall only as n⁻²).
+/// Asserted: deflection order ≥ 2.5 per doubling; acceleration error decreasing. Measured
+/// values are printed.
+#[test]
+fn mode_truncation_converges_for_displacements_and_accelerations() {
+    let speed = 0.3 * 2.0 * 4.0 * SPAN;
+    let dt = 1e-4;
+    let steps = (SPAN / speed / dt).round() as usize;
+    let run = |cut: f64| {
+        let bridge = bridge(cut, 0.0);
+        let options = TransitOptions { time_step: dt, steps, ..Default::default() };
+        let traffic = [Traveller::constant(TransitVehicle::moving_force(1e5), 0.0, speed, 0.0)];
+        let result = simulate(&bridge.deck, &bridge.modal, None, &traffic, &options).unwrap();
+        (result.superpose(&bridge.midspan, 0), result.superpose(&bridge.midspan, 2), bridge.vertical_modes)
+    };
+    let (reference_deflection, reference_acceleration, _) = run(2000.0);
+    let mut deflection_errors = Vec::new();
+    let mut acceleration_errors = Vec::new();
+    for cut in [20.0, 80.0, 320.0] {
+        let (deflection, acceleration, vertical) = run(cut);
+        let d = largest_difference(&deflection, &reference_deflection) / largest_magnitude(&reference_deflection);
+        let a = largest_difference(&acceleration, &reference_acceleration) / largest_magnitude(&reference_acceleration);
+        println!("modes below {cut} Hz ({vertical} vertical): deflection error {d:.3e}, acceleration error {a:.3e}");
+        deflection_errors.push(d);
+        acceleration_errors.push(a);
+    }
+    for pair in deflection_errors.windows(2) {
+        let order = (pair[0] / pair[1]).log2();
+        assert!(order >= 2.5, "deflection truncation order {order}");
+    }
+    for pair in acceleration_errors.windows(2) {
+        assert!(pair[1] < pair[0], "acceleration errors {acceleration_errors:?}");
+    }
+}
