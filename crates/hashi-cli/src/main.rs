@@ -1,6 +1,7 @@
 //! `hashi`: the command-line program. A thin layer: arguments are parsed, validated into typed
 //! values by `hashi-io`, computed by `hashi-core`, and written by `hashi-io`.
 
+mod mcs;
 mod modes;
 mod run;
 mod spectrum;
@@ -18,6 +19,8 @@ struct Arguments {
 
 #[derive(Subcommand, Debug)]
 enum Command {
+    /// A Monte Carlo study of impact factors (`hashi mcs STUDY`), or `hashi mcs merge DIR...` of its shards.
+    Mcs(mcs::McsArguments),
     /// Natural modes of a bridge model: frequencies, labels, damping and solver checks.
     Modes(modes::ModesArguments),
     /// A coupled vehicle-bridge transit: histories, DIF and impact factors, wheel loads, DLC.
@@ -31,6 +34,7 @@ enum Command {
 fn main() -> std::process::ExitCode {
     let arguments = Arguments::parse();
     let result = match arguments.command {
+        Command::Mcs(arguments) => mcs::run(&arguments),
         Command::Modes(arguments) => modes::run(&arguments),
         Command::Run(arguments) => run::run(&arguments),
         Command::Spectrum(arguments) => spectrum::run(&arguments),

@@ -14,6 +14,7 @@
 //! - [`interaction`]: the coupled vehicle-bridge transit (contact, Newmark with Woodbury).
 //! - [`metrics`]: DIF, impact factor, DLC, correlation, envelopes.
 //! - [`stats`]: design-code impact factors.
+//! - [`montecarlo`]: the parallel, ordered, resumable runner of Monte Carlo studies; shards.
 //! - [`signal`]: spectra, Welch PSD, 1/3-octave bands, ISO 2631 weighting, vibration levels.
 //! - [`road`]: road-surface roughness, bumps, profiles and IRI.
 //! - [`vehicle`]: linear multibody vehicles, presets, vehicles on a rigid road.
@@ -27,6 +28,7 @@ pub mod interaction;
 pub mod linalg;
 pub mod metrics;
 pub mod modal;
+pub mod montecarlo;
 pub mod road;
 pub mod signal;
 pub mod stats;

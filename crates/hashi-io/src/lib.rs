@@ -7,6 +7,7 @@ pub mod history_csv;
 pub mod locate;
 pub mod model_file;
 pub mod scenario;
+pub mod study;
 pub mod transit_run;
 pub mod vehicle_file;
 pub mod writers;

@@ -1,0 +1,284 @@
+//! `hashi mcs STUDY [--out DIR] [--threads N] [--resume] [--shard i/N] [--json]` and
+//! `hashi mcs merge DIR... --out DIR [--json]`: Monte Carlo studies.
+//!
+//! The output folder holds `samples.csv` (one row per job, appended in job order as the jobs
+//! finish), `shard.json` (which study and which slice of its jobs the rows are) and, for a
+//! whole study, `summary.json` (computed from `samples.csv`). `--resume` checks the rows
+//! already there against the study (header, sample, variant and the inputs drawn), drops a torn
+//! last line and runs the remaining jobs. `merge` checks that the shards are of one study,
+//! complete and cover every job once, and writes the rows of one run.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, anyhow, bail};
+use hashi_core::montecarlo::{Flow, RunnerError, Shard, run_ordered};
+use hashi_io::study::{Study, load_study};
+use hashi_io::transit_run::prepare_bridge;
+use hashi_io::writers::write_atomically;
+use serde_json::json;
+
+/// Arguments of `hashi mcs`.
+#[derive(clap::Args, Debug)]
+#[command(args_conflicts_with_subcommands = true)]
+pub struct McsArguments {
+    #[command(subcommand)]
+    command: Option<McsCommand>,
+    #[command(flatten)]
+    study: StudyArguments,
+}
+
+#[derive(clap::Subcommand, Debug)]
+enum McsCommand {
+    /// Combine the output folders of the shards of one study into one.
+    Merge(MergeArguments),
+}
+
+/// Arguments of a study run.
+#[derive(clap::Args, Debug)]
+struct StudyArguments {
+    /// The study file (TOML).
+    study: Option<PathBuf>,
+    /// Output folder (default: out/<study name>, or out/<study name>-shard-i-of-N).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Worker threads (default: one per core). Results do not depend on it.
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
+    /// Continue an interrupted study in its output folder.
+    #[arg(long)]
+    resume: bool,
+    /// Run only slice i of N (1-based) of the study's jobs; combine with `hashi mcs merge`.
+    #[arg(long)]
+    shard: Option<String>,
+    /// Print the summary as JSON on standard output.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Arguments of `hashi mcs merge`.
+#[derive(clap::Args, Debug)]
+struct MergeArguments {
+    /// The shards' output folders, in any order.
+    #[arg(required = true)]
+    shards: Vec<PathBuf>,
+    /// Output folder of the merged study.
+    #[arg(long)]
+    out: PathBuf,
+    /// Print the summary as JSON on standard output.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Runs `hashi mcs`.
+pub fn run(arguments: &McsArguments) -> Result<()> {
+    match &arguments.command {
+        Some(McsCommand::Merge(merge_arguments)) => merge(merge_arguments),
+        None => run_study(&arguments.study),
+    }
+}
+
+fn progress_bar(length: u64, position: u64) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(length);
+    if !std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+        bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+    }
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} samples, {per_sec}, {eta} left")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar.set_position(position);
+    bar.reset_eta();
+    bar
+}
+
+fn shard_record(study: &Study, shard: Shard) -> Result<serde_json::Value> {
+    let path = std::fs::canonicalize(&study.path).unwrap_or_else(|_| study.path.clone());
+    let jobs = shard.jobs(study.job_count());
+    Ok(json!({
+        "study": path.display().to_string(),
+        "fingerprint": format!("{:016x}", study.fingerprint),
+        "shard": shard.index,
+        "shards": shard.count,
+        "first_job": jobs.start,
+        "end_job": jobs.end,
+    }))
+}
+
+fn write_summary(study: &Study, directory: &Path, text: &str, json_output: bool) -> Result<()> {
+    let summary = study.summarize(text)?;
+    let rendered = serde_json::to_string_pretty(&summary)?;
+    write_atomically(&directory.join("summary.json"), rendered.as_bytes())?;
+    if json_output {
+        println!("{rendered}");
+    } else {
+        println!("{}", if summary.title.is_empty() { summary.study.clone() } else { summary.title.clone() });
+        for variant in &summary.variants {
+            println!("variant `{}`: {} samples", variant.name, variant.samples);
+            for (name, output) in &variant.outputs {
+                println!(
+                    "  {name}: {} mean {:?}, std {:?}",
+                    output.metric, output.statistics.mean, output.statistics.std
+                );
+            }
+        }
+        println!("wrote {}/samples.csv and summary.json", directory.display());
+    }
+    Ok(())
+}
+
+fn run_study(arguments: &StudyArguments) -> Result<()> {
+    let Some(path) = &arguments.study else { bail!("give a study file (or `hashi mcs merge DIR...`)") };
+    let study = load_study(path)?;
+    let shard = match &arguments.shard {
+        Some(text) => Shard::parse(text)?,
+        None => Shard::WHOLE,
+    };
+    let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "study".into());
+    let directory = arguments.out.clone().unwrap_or_else(|| {
+        let name =
+            if shard == Shard::WHOLE { stem } else { format!("{stem}-shard-{}-of-{}", shard.index, shard.count) };
+        PathBuf::from("out").join(name)
+    });
+    std::fs::create_dir_all(&directory).with_context(|| format!("cannot create {}", directory.display()))?;
+    let jobs = shard.jobs(study.job_count());
+    let csv_path = directory.join("samples.csv");
+    let record_path = directory.join("shard.json");
+    let record = shard_record(&study, shard)?;
+
+    let mut done = 0u64;
+    if arguments.resume && csv_path.exists() {
+        if record_path.exists() {
+            let found: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&record_path)?)?;
+            if found["fingerprint"] != record["fingerprint"]
+                || found["shard"] != record["shard"]
+                || found["shards"] != record["shards"]
+            {
+                bail!(
+                    "{} is from another study or shard ({}), not this one ({}); use another --out",
+                    directory.display(),
+                    found,
+                    record
+                );
+            }
+        }
+        let text = std::fs::read_to_string(&csv_path).with_context(|| format!("cannot read {}", csv_path.display()))?;
+        let (length, rows) = study.check_rows(&text, jobs.start).with_context(|| csv_path.display().to_string())?;
+        if rows > jobs.end - jobs.start {
+            bail!("{} has {rows} rows, more than the {} jobs of this shard", csv_path.display(), jobs.end - jobs.start);
+        }
+        if length < text.len() {
+            eprintln!("note: dropping a torn last line of {} ({} bytes)", csv_path.display(), text.len() - length);
+        }
+        let file = std::fs::OpenOptions::new().write(true).open(&csv_path)?;
+        file.set_len(length as u64)?;
+        done = rows;
+    } else {
+        if csv_path.exists() {
+            bail!("{} exists: pass --resume to continue it, or remove it (or use another --out)", csv_path.display());
+        }
+        std::fs::write(&csv_path, study.csv_header())?;
+    }
+    write_atomically(&record_path, serde_json::to_string_pretty(&record)?.as_bytes())?;
+
+    let remaining = (jobs.start + done)..jobs.end;
+    if !remaining.is_empty() {
+        let bridge = prepare_bridge(&study.scenario).with_context(|| study.scenario.path.display().to_string())?;
+        let mut file = std::fs::OpenOptions::new().append(true).open(&csv_path)?;
+        let bar = progress_bar(jobs.end - jobs.start, done);
+        let result = run_ordered(
+            remaining,
+            arguments.threads,
+            |job| study.run_job(&bridge, job).map(|outcome| study.csv_row(&outcome)),
+            |_, row| -> std::io::Result<Flow> {
+                file.write_all(row.as_bytes())?;
+                file.flush()?;
+                bar.inc(1);
+                Ok(Flow::Continue)
+            },
+        );
+        bar.finish_and_clear();
+        match result {
+            Ok(_) => {}
+            Err(RunnerError::Job { error, .. }) => return Err(anyhow!(error).context(study.path.display().to_string())),
+            Err(RunnerError::Sink { error, .. }) => {
+                return Err(anyhow!(error).context(format!("cannot write {}", csv_path.display())));
+            }
+            Err(error @ RunnerError::ThreadPool { .. }) => return Err(anyhow!("{error}")),
+        }
+    }
+    if shard == Shard::WHOLE {
+        let text = std::fs::read_to_string(&csv_path)?;
+        write_summary(&study, &directory, &text, arguments.json)?;
+    } else if arguments.json {
+        println!("{}", serde_json::to_string_pretty(&record)?);
+    } else {
+        println!(
+            "shard {}/{}: jobs {}..{} in {}; combine the shards with `hashi mcs merge`",
+            shard.index,
+            shard.count,
+            jobs.start,
+            jobs.end,
+            csv_path.display()
+        );
+    }
+    Ok(())
+}
+
+fn merge(arguments: &MergeArguments) -> Result<()> {
+    let mut parts = Vec::new();
+    for directory in &arguments.shards {
+        let record_path = directory.join("shard.json");
+        let record: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(&record_path).with_context(|| format!("cannot read {}", record_path.display()))?,
+        )
+        .with_context(|| record_path.display().to_string())?;
+        let csv_path = directory.join("samples.csv");
+        let text = std::fs::read_to_string(&csv_path).with_context(|| format!("cannot read {}", csv_path.display()))?;
+        parts.push((directory.clone(), record, text));
+    }
+    let first = &parts[0].1;
+    let study_path = PathBuf::from(first["study"].as_str().ok_or_else(|| anyhow!("shard.json has no study"))?);
+    let study = load_study(&study_path)?;
+    let fingerprint = format!("{:016x}", study.fingerprint);
+    let count = first["shards"].as_u64().unwrap_or(0);
+    for (directory, record, _) in &parts {
+        if record["fingerprint"].as_str() != Some(fingerprint.as_str()) {
+            bail!(
+                "{} is not a shard of {} as it is now (the study or its scenario differs)",
+                directory.display(),
+                study_path.display()
+            );
+        }
+        if record["shards"].as_u64() != Some(count) {
+            bail!("{} is a shard of a {}-way split, not {count}", directory.display(), record["shards"]);
+        }
+    }
+    parts.sort_by_key(|(_, record, _)| record["shard"].as_u64().unwrap_or(0));
+    let indices: Vec<u64> = parts.iter().map(|(_, record, _)| record["shard"].as_u64().unwrap_or(0)).collect();
+    if indices != (1..=count).collect::<Vec<_>>() {
+        bail!("the shards given are {indices:?}; every shard 1 to {count} is needed once");
+    }
+    let header = study.csv_header();
+    let mut merged = header.clone();
+    for (directory, record, text) in &parts {
+        let shard = Shard { index: record["shard"].as_u64().unwrap_or(0), count };
+        let jobs = shard.jobs(study.job_count());
+        let (length, rows) =
+            study.check_rows(text, jobs.start).with_context(|| directory.join("samples.csv").display().to_string())?;
+        if rows != jobs.end - jobs.start || length != text.len() {
+            bail!(
+                "{}: shard {}/{count} has {rows} complete rows of {}; finish it with --resume",
+                directory.display(),
+                shard.index,
+                jobs.end - jobs.start
+            );
+        }
+        merged.push_str(&text[header.len()..]);
+    }
+    std::fs::create_dir_all(&arguments.out).with_context(|| format!("cannot create {}", arguments.out.display()))?;
+    write_atomically(&arguments.out.join("samples.csv"), merged.as_bytes())?;
+    let record = shard_record(&study, Shard::WHOLE)?;
+    write_atomically(&arguments.out.join("shard.json"), serde_json::to_string_pretty(&record)?.as_bytes())?;
+    write_summary(&study, &arguments.out, &merged, arguments.json)
+}

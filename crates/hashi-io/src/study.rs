@@ -1,0 +1,1370 @@
+//! Monte Carlo study files for `hashi mcs` (TOML): a base scenario, random variables with their
+//! distributions, variants run side by side, and what to assess (outputs, code impact factors,
+//! traffic). Also the pieces the runner needs: one sample's scenario and inputs, its row of
+//! `samples.csv`, and `summary.json` computed from the rows.
+//!
+//! ```toml
+//! title = "Deck impact factors"
+//! scenario = "my-scenario.toml"     # relative to this file
+//! samples = 100
+//! seed = 2003
+//!
+//! [[variables]]
+//! target = "vehicles[0].speed_kmh"  # km/h
+//! distribution = { kind = "truncated_normal", mean = 60.0, std = 10.0, lower = 30.0, upper = 100.0 }
+//! [[variables]]
+//! target = "vehicles[0].lateral_offset_m"    # m, left of +x positive
+//! distribution = { kind = "normal", mean = 0.0, std = 0.2 }
+//! [[variables]]
+//! target = "vehicles[0].axle_weight_factor"  # multiplies every body mass (so every static load)
+//! distribution = { kind = "lognormal", mean = 1.0, std = 0.1 }
+//! scale_springs = false                      # true: suspension and tyre springs scale too
+//! [[variables]]
+//! target = "road.bumps[0].height_m"          # m
+//! distribution = { kind = "extreme_type_i", mean = 0.01, std = 0.005 }
+//! [[variables]]
+//! target = "road.roughness.seed"             # no distribution: a new profile per sample
+//!
+//! [[variants]]                      # default: one variant "base" with no change
+//! name = "random"
+//! [[variants]]
+//! name = "40 km/h, no bump"
+//! set = { "vehicles[0].speed_kmh" = 40.0 }
+//! without_bumps = true              # also: without_roughness = true
+//!
+//! [assessment]
+//! outputs = ["P1", "P2"]            # displacement outputs of the scenario (default: all of them)
+//! metric = "impact_factor"          # or "dif_increment" (DIF − 1)
+//! span_m = 2.65                     # the loaded length for the codes (m)
+//! codes = ["aashto", "din1072", "jshb", "ohbdc"]   # also lrfd_deck_joints, lrfd_fatigue,
+//!                                   # lrfd_other, en1991_joint (needs joint_distance_m)
+//! targets = ["source"]              # or en1990_rc2, aashto_lrfd
+//! traffic = { vehicles_per_hour_per_lane = 862.0, hours_per_day = 24.0, heavy_fraction = 0.2, class_fraction = 0.3 }
+//! ```
+//!
+//! Distributions: `normal` (mean, std), `truncated_normal` (mean, std of the parent normal,
+//! lower, upper; either bound may be omitted), `lognormal` (mean, std of the variable),
+//! `extreme_type_i` (mean, std; the largest-value Gumbel), `uniform` (lower, upper),
+//! `deterministic` (value). Variables are independent.
+//!
+//! **Random numbers.** Job j of a study with V variants is sample ⌊j / V⌋ of variant j mod V.
+//! The numeric variables of sample i are drawn by [`draw_variables`] from
+//! [`hashi_core::stats::sample_stream`]`(seed, i)` (variable k from the k-th 64-bit word), and a
+//! new road profile has the seed `derived_seed(derived_seed(seed, 1), i)`: every variant of a
+//! sample sees the same draws (common random numbers), and a variant's `set` replaces the draw.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use hashi_core::interaction::SpeedProfile;
+use hashi_core::road::BumpShape;
+use hashi_core::stats::{
+    AASHTO_LRFD_TARGETS, DesignCode, Distribution, EN1990_RC2_TARGETS, FitMethod, LimitState, LrfdComponent,
+    SOURCE_TARGETS, StatsError, TargetIndex, TargetVerdict, TrafficVolume, aashto_lrfd_dynamic_load_allowance,
+    assess_code_value, code_impact_factor, derived_seed, draw_variables, eurocode_expansion_joint_factor,
+    fit_extreme_type_i, fit_lognormal, fit_normal, goodness_of_fit, histogram,
+};
+use hashi_core::vehicle::{Rotation, assemble};
+use serde::{Deserialize, Serialize};
+
+use crate::error::InputError;
+use crate::model_file::Context;
+use crate::scenario::{Quantity, Scenario, VehicleModel, load_scenario};
+use crate::transit_run::{PreparedBridge, RunError, TransitSummary, run_transit};
+
+/// A study file as written.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StudyFile {
+    /// Free text.
+    #[serde(default)]
+    pub title: String,
+    /// The base scenario, relative to the study file.
+    pub scenario: String,
+    /// Number of samples (per variant).
+    pub samples: u64,
+    /// The study seed.
+    pub seed: u64,
+    /// Random variables.
+    #[serde(default)]
+    pub variables: Vec<VariableInput>,
+    /// Variants run side by side.
+    #[serde(default)]
+    pub variants: Vec<VariantInput>,
+    /// What to assess.
+    #[serde(default)]
+    pub assessment: AssessmentInput,
+}
+
+/// A random variable as written.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VariableInput {
+    /// Column name in `samples.csv` (default: the target).
+    pub name: Option<String>,
+    /// What it changes, e.g. `vehicles[0].speed_kmh`.
+    pub target: String,
+    /// Its distribution (none for `road.roughness.seed`).
+    pub distribution: Option<DistributionInput>,
+    /// For `axle_weight_factor`: scale the suspension and tyre springs with the load.
+    #[serde(default)]
+    pub scale_springs: bool,
+}
+
+/// A distribution as written (units of the target).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum DistributionInput {
+    /// Normal.
+    Normal {
+        /// Mean.
+        mean: f64,
+        /// Standard deviation.
+        std: f64,
+    },
+    /// A normal restricted to [lower, upper] (mean and std of the parent normal).
+    TruncatedNormal {
+        /// Mean of the parent normal.
+        mean: f64,
+        /// Standard deviation of the parent normal.
+        std: f64,
+        /// Lower bound (default −∞).
+        lower: Option<f64>,
+        /// Upper bound (default +∞).
+        upper: Option<f64>,
+    },
+    /// Lognormal by the mean and standard deviation of the variable.
+    Lognormal {
+        /// Mean.
+        mean: f64,
+        /// Standard deviation.
+        std: f64,
+    },
+    /// Extreme type I (largest) by mean and standard deviation.
+    ExtremeTypeI {
+        /// Mean.
+        mean: f64,
+        /// Standard deviation.
+        std: f64,
+    },
+    /// Uniform.
+    Uniform {
+        /// Lower bound.
+        lower: f64,
+        /// Upper bound.
+        upper: f64,
+    },
+    /// A fixed value.
+    Deterministic {
+        /// The value.
+        value: f64,
+    },
+}
+
+/// A variant as written.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VariantInput {
+    /// Name (the `variant` column of `samples.csv`).
+    pub name: String,
+    /// Targets fixed in this variant (the value replaces the draw).
+    #[serde(default)]
+    pub set: BTreeMap<String, f64>,
+    /// Remove every bump of the scenario.
+    #[serde(default)]
+    pub without_bumps: bool,
+    /// Remove the roughness (a smooth road).
+    #[serde(default)]
+    pub without_roughness: bool,
+}
+
+/// The assessment as written.
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AssessmentInput {
+    /// Displacement outputs to assess (default: all).
+    pub outputs: Option<Vec<String>>,
+    /// `impact_factor` (default) or `dif_increment`.
+    pub metric: Option<String>,
+    /// Loaded length for the codes (m).
+    pub span_m: Option<f64>,
+    /// Code names.
+    pub codes: Option<Vec<String>>,
+    /// For `en1991_joint`: distance of the section from the joint (m).
+    pub joint_distance_m: Option<f64>,
+    /// Target sets.
+    pub targets: Option<Vec<String>>,
+    /// Traffic for the expected exceedances per day.
+    pub traffic: Option<TrafficInput>,
+}
+
+/// Traffic as written.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrafficInput {
+    /// All vehicles per hour on the lane (1/h).
+    pub vehicles_per_hour_per_lane: f64,
+    /// Hours of that traffic a day (h, default 24).
+    #[serde(default = "default_hours")]
+    pub hours_per_day: f64,
+    /// Fraction of heavy vehicles, in [0, 1].
+    pub heavy_fraction: f64,
+    /// Fraction of the heavy vehicles of the studied class, in [0, 1].
+    pub class_fraction: f64,
+}
+
+fn default_hours() -> f64 {
+    24.0
+}
+
+/// What a variable changes in the scenario.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Target {
+    /// A vehicle's constant speed (km/h in the study, m/s in the scenario).
+    SpeedKmh {
+        /// Vehicle index.
+        vehicle: usize,
+    },
+    /// A vehicle's lateral offset (m).
+    LateralOffset {
+        /// Vehicle index.
+        vehicle: usize,
+    },
+    /// A factor on every body mass of a vehicle (so on its static loads), re-assembled.
+    AxleWeightFactor {
+        /// Vehicle index.
+        vehicle: usize,
+        /// Scale the suspension and tyre springs by the same factor.
+        scale_springs: bool,
+    },
+    /// The height of a bump (m).
+    BumpHeight {
+        /// Bump index.
+        bump: usize,
+    },
+    /// The roughness seed: a new profile per sample.
+    RoughnessSeed,
+}
+
+/// A validated random variable.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StudyVariable {
+    /// Column name.
+    pub name: String,
+    /// What it changes.
+    pub target: Target,
+    /// Its distribution (`None` for [`Target::RoughnessSeed`]).
+    pub distribution: Option<Distribution>,
+}
+
+/// A validated variant.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Variant {
+    /// Name.
+    pub name: String,
+    /// Fixed targets and their values (units of the target).
+    pub set: Vec<(Target, f64)>,
+    /// Remove the bumps.
+    pub without_bumps: bool,
+    /// Remove the roughness.
+    pub without_roughness: bool,
+}
+
+/// The quantity compared with the code impact factors.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Metric {
+    /// Y_dyn,max / Y_st,max − 1.
+    ImpactFactor,
+    /// DIF − 1 = ΔY / |Y_st,max| (the source's Fig. 4-1).
+    DifIncrement,
+}
+
+impl Metric {
+    /// Its name in files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Metric::ImpactFactor => "impact_factor",
+            Metric::DifIncrement => "dif_increment",
+        }
+    }
+}
+
+/// A code value to compare with.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CodeValue {
+    /// The code's name.
+    pub code: String,
+    /// Its impact factor (an increment, e.g. 0.3).
+    pub value: f64,
+}
+
+/// A validated assessment.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Assessment {
+    /// Output names (displacement outputs).
+    pub outputs: Vec<String>,
+    /// What is compared.
+    pub metric: Metric,
+    /// Loaded length (m).
+    pub span_m: f64,
+    /// Code values.
+    pub codes: Vec<CodeValue>,
+    /// Target indices.
+    pub targets: Vec<TargetIndex>,
+    /// Passages of the studied class per day, if traffic was given.
+    pub vehicles_per_day: Option<f64>,
+}
+
+/// A validated study.
+#[derive(Clone, Debug)]
+pub struct Study {
+    /// The study file.
+    pub path: PathBuf,
+    /// Title.
+    pub title: String,
+    /// The base scenario.
+    pub scenario: Scenario,
+    /// Samples per variant.
+    pub samples: u64,
+    /// Seed.
+    pub seed: u64,
+    /// Variables.
+    pub variables: Vec<StudyVariable>,
+    /// Variants (at least one).
+    pub variants: Vec<Variant>,
+    /// Assessment.
+    pub assessment: Assessment,
+    /// FNV-1a hash of the study and scenario texts (to tell shards of different studies apart).
+    pub fingerprint: u64,
+}
+
+/// Why a sample or a summary failed.
+#[derive(Debug, thiserror::Error)]
+pub enum StudyError {
+    /// A value drawn or set is not valid for its target.
+    #[error("sample {sample}, variant `{variant}`: {message}")]
+    Value {
+        /// Sample index.
+        sample: u64,
+        /// Variant name.
+        variant: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// The transit failed.
+    #[error("sample {sample}, variant `{variant}`: {error}")]
+    Run {
+        /// Sample index.
+        sample: u64,
+        /// Variant name.
+        variant: String,
+        /// The error.
+        error: Box<RunError>,
+    },
+    /// `samples.csv` does not belong to this study or is damaged.
+    #[error("samples.csv line {line}: {message}")]
+    Rows {
+        /// 1-based line.
+        line: usize,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+/// The value a sample used for a variable.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum InputValue {
+    /// A number (units of the target).
+    Number(f64),
+    /// A road seed.
+    Seed(u64),
+    /// Not used in this variant (e.g. a bump height without bumps).
+    Unused,
+}
+
+impl std::fmt::Display for InputValue {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            InputValue::Number(value) => write!(f, "{value}"),
+            InputValue::Seed(seed) => write!(f, "{seed}"),
+            InputValue::Unused => Ok(()),
+        }
+    }
+}
+
+/// Reads and validates a study file and its scenario.
+pub fn load_study(path: &Path) -> Result<Study, InputError> {
+    let source = std::fs::read_to_string(path).map_err(|error| InputError {
+        file: path.to_path_buf(),
+        line: None,
+        column: None,
+        field: None,
+        message: format!("cannot read the file: {error}"),
+    })?;
+    parse_study(path, &source)
+}
+
+/// FNV-1a (64-bit) of some bytes.
+fn fnv1a(hash: u64, bytes: &[u8]) -> u64 {
+    bytes.iter().fold(hash, |hash, byte| (hash ^ u64::from(*byte)).wrapping_mul(0x0100_0000_01b3))
+}
+
+fn parse_index(text: &str) -> Option<(usize, &str)> {
+    let close = text.find(']')?;
+    Some((text[..close].parse().ok()?, &text[close + 1..]))
+}
+
+/// Parses a target path (see the module documentation).
+fn parse_target(text: &str, scale_springs: bool) -> Option<Target> {
+    if text == "road.roughness.seed" {
+        return Some(Target::RoughnessSeed);
+    }
+    if let Some(rest) = text.strip_prefix("vehicles[") {
+        let (vehicle, field) = parse_index(rest)?;
+        return match field {
+            ".speed_kmh" => Some(Target::SpeedKmh { vehicle }),
+            ".lateral_offset_m" => Some(Target::LateralOffset { vehicle }),
+            ".axle_weight_factor" => Some(Target::AxleWeightFactor { vehicle, scale_springs }),
+            _ => None,
+        };
+    }
+    if let Some(rest) = text.strip_prefix("road.bumps[") {
+        let (bump, field) = parse_index(rest)?;
+        return (field == ".height_m").then_some(Target::BumpHeight { bump });
+    }
+    None
+}
+
+const TARGETS: &str = "vehicles[i].speed_kmh, vehicles[i].lateral_offset_m, vehicles[i].axle_weight_factor, \
+                       road.bumps[i].height_m, road.roughness.seed";
+
+fn same_place(a: Target, b: Target) -> bool {
+    match (a, b) {
+        (Target::AxleWeightFactor { vehicle: x, .. }, Target::AxleWeightFactor { vehicle: y, .. }) => x == y,
+        _ => a == b,
+    }
+}
+
+/// Checks that a target exists in the scenario.
+fn check_target(context: &Context<'_>, field: &str, target: Target, scenario: &Scenario) -> Result<(), InputError> {
+    let vehicles = scenario.vehicles.len();
+    match target {
+        Target::SpeedKmh { vehicle } | Target::LateralOffset { vehicle } | Target::AxleWeightFactor { vehicle, .. } => {
+            if vehicle >= vehicles {
+                return Err(context.error(field, format!("vehicle {vehicle}: the scenario has {vehicles} vehicles")));
+            }
+        }
+        Target::BumpHeight { bump } => match scenario.road.bumps.get(bump) {
+            None => {
+                return Err(
+                    context.error(field, format!("bump {bump}: the scenario has {} bumps", scenario.road.bumps.len()))
+                );
+            }
+            Some(found) if matches!(found.shape, BumpShape::Table { .. }) => {
+                return Err(context.error(field, "a tabulated bump has no single height"));
+            }
+            Some(_) => {}
+        },
+        Target::RoughnessSeed => {
+            if scenario.road.roughness.is_none() {
+                return Err(context.error(field, "the scenario's road has no roughness"));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Whether a target needs strictly positive values.
+fn needs_positive(target: Target) -> bool {
+    matches!(target, Target::SpeedKmh { .. } | Target::AxleWeightFactor { .. })
+}
+
+fn distribution(context: &Context<'_>, field: &str, input: &DistributionInput) -> Result<Distribution, InputError> {
+    let made = match *input {
+        DistributionInput::Normal { mean, std } => Distribution::normal(mean, std),
+        DistributionInput::TruncatedNormal { mean, std, lower, upper } => Distribution::truncated_normal(
+            mean,
+            std,
+            lower.unwrap_or(f64::NEG_INFINITY),
+            upper.unwrap_or(f64::INFINITY),
+        ),
+        DistributionInput::Lognormal { mean, std } => Distribution::lognormal_from_mean_std(mean, std),
+        DistributionInput::ExtremeTypeI { mean, std } => Distribution::extreme_type_i_from_mean_std(mean, std),
+        DistributionInput::Uniform { lower, upper } => Distribution::uniform(lower, upper),
+        DistributionInput::Deterministic { value } => Distribution::deterministic(value),
+    };
+    made.and_then(|d| d.validate().map(|_| d)).map_err(|error: StatsError| context.error(field, error.to_string()))
+}
+
+/// Whether every value the distribution can give is > 0.
+fn positive_support(distribution: &Distribution) -> bool {
+    match *distribution {
+        Distribution::Normal { .. } | Distribution::ExtremeTypeI { .. } => false,
+        Distribution::TruncatedNormal { lower, .. } => lower > 0.0,
+        Distribution::Lognormal { .. } => true,
+        Distribution::Uniform { lower, .. } => lower > 0.0,
+        Distribution::Deterministic { value } => value > 0.0,
+    }
+}
+
+fn plain_name(context: &Context<'_>, field: &str, name: &str) -> Result<(), InputError> {
+    if name.is_empty() || name.contains([',', '"', '\n', '\r']) {
+        Err(context.error(field, format!("`{name}`: a name must be non-empty, without commas, quotes or line breaks")))
+    } else {
+        Ok(())
+    }
+}
+
+/// Parses and validates study text; `path` is used in messages and to find the scenario.
+pub fn parse_study(path: &Path, source: &str) -> Result<Study, InputError> {
+    let file: StudyFile = toml::from_str(source).map_err(|error| {
+        let position = error.span().map(|span| crate::locate::line_column(source, span.start));
+        InputError {
+            file: path.to_path_buf(),
+            line: position.map(|p| p.0),
+            column: position.map(|p| p.1),
+            field: None,
+            message: error.message().to_string(),
+        }
+    })?;
+    let context = Context { file: path, source };
+    let scenario_path = path.parent().unwrap_or(Path::new(".")).join(&file.scenario);
+    let scenario_source = std::fs::read_to_string(&scenario_path)
+        .map_err(|error| context.error("scenario", format!("cannot read {}: {error}", scenario_path.display())))?;
+    let scenario = load_scenario(&scenario_path)?;
+    if file.samples == 0 {
+        return Err(context.error("samples", "must be at least 1"));
+    }
+
+    let mut variables: Vec<StudyVariable> = Vec::new();
+    for (index, input) in file.variables.iter().enumerate() {
+        let field = |name: &str| format!("variables[{index}].{name}");
+        let target = parse_target(&input.target, input.scale_springs).ok_or_else(|| {
+            context.error(&field("target"), format!("`{}` is not a target; targets: {TARGETS}", input.target))
+        })?;
+        check_target(&context, &field("target"), target, &scenario)?;
+        if variables.iter().any(|v| same_place(v.target, target)) {
+            return Err(context.error(&field("target"), format!("`{}` has two variables", input.target)));
+        }
+        if input.scale_springs && !matches!(target, Target::AxleWeightFactor { .. }) {
+            return Err(context.error(&field("scale_springs"), "only for `axle_weight_factor`"));
+        }
+        let distribution = match (target, &input.distribution) {
+            (Target::RoughnessSeed, None) => None,
+            (Target::RoughnessSeed, Some(_)) => {
+                return Err(context.error(
+                    &field("distribution"),
+                    "`road.roughness.seed` takes no distribution: each sample gets a new profile",
+                ));
+            }
+            (_, None) => return Err(context.error(&field("target"), "this variable needs a `distribution`")),
+            (_, Some(input)) => {
+                let made = distribution(&context, &field("distribution"), input)?;
+                if needs_positive(target) && !positive_support(&made) {
+                    return Err(context.error(
+                        &field("distribution"),
+                        "this target must stay positive: use a lognormal, a truncated_normal with lower > 0, \
+                         or a uniform with lower > 0",
+                    ));
+                }
+                Some(made)
+            }
+        };
+        let name = input.name.clone().unwrap_or_else(|| input.target.clone());
+        plain_name(&context, &field("name"), &name)?;
+        if variables.iter().any(|v| v.name == name) {
+            return Err(context.error(&field("name"), format!("the name `{name}` is used twice")));
+        }
+        variables.push(StudyVariable { name, target, distribution });
+    }
+
+    let mut variants: Vec<Variant> = Vec::new();
+    for (index, input) in file.variants.iter().enumerate() {
+        let field = |name: &str| format!("variants[{index}].{name}");
+        plain_name(&context, &field("name"), &input.name)?;
+        if variants.iter().any(|v| v.name == input.name) {
+            return Err(context.error(&field("name"), format!("the name `{}` is used twice", input.name)));
+        }
+        let mut set = Vec::new();
+        for (key, value) in &input.set {
+            let target = parse_target(key, false)
+                .ok_or_else(|| context.error(&field("set"), format!("`{key}` is not a target; targets: {TARGETS}")))?;
+            // A fixed axle weight factor scales the springs as its variable says.
+            let target = match (target, variables.iter().find(|v| same_place(v.target, target))) {
+                (Target::AxleWeightFactor { .. }, Some(variable)) => variable.target,
+                _ => target,
+            };
+            check_target(&context, &field("set"), target, &scenario)?;
+            let valid = match target {
+                Target::RoughnessSeed => *value >= 0.0 && value.fract() == 0.0 && *value <= 9.007_199_254_740_992e15,
+                _ if needs_positive(target) => value.is_finite() && *value > 0.0,
+                _ => value.is_finite(),
+            };
+            if !valid {
+                return Err(context.error(&field("set"), format!("`{key}` = {value} is not valid for this target")));
+            }
+            set.push((target, *value));
+        }
+        if input.without_roughness && scenario.road.roughness.is_none() {
+            return Err(context.error(&field("without_roughness"), "the scenario's road has no roughness"));
+        }
+        variants.push(Variant {
+            name: input.name.clone(),
+            set,
+            without_bumps: input.without_bumps,
+            without_roughness: input.without_roughness,
+        });
+    }
+    if variants.is_empty() {
+        variants.push(Variant { name: "base".into(), set: Vec::new(), without_bumps: false, without_roughness: false });
+    }
+
+    let assessment = assessment(&context, &file.assessment, &scenario)?;
+    let fingerprint = fnv1a(fnv1a(0xcbf2_9ce4_8422_2325, source.as_bytes()), scenario_source.as_bytes());
+    Ok(Study {
+        path: path.to_path_buf(),
+        title: file.title,
+        scenario,
+        samples: file.samples,
+        seed: file.seed,
+        variables,
+        variants,
+        assessment,
+        fingerprint,
+    })
+}
+
+fn assessment(context: &Context<'_>, input: &AssessmentInput, scenario: &Scenario) -> Result<Assessment, InputError> {
+    let displacement: Vec<&str> =
+        scenario.outputs.iter().filter(|o| o.quantity == Quantity::Displacement).map(|o| o.name.as_str()).collect();
+    let outputs: Vec<String> = match &input.outputs {
+        None => displacement.iter().map(|s| s.to_string()).collect(),
+        Some(names) => {
+            for (index, name) in names.iter().enumerate() {
+                if !displacement.contains(&name.as_str()) {
+                    return Err(context.error(
+                        &format!("assessment.outputs[{index}]"),
+                        format!(
+                            "`{name}` is not a displacement output of the scenario (those are: {})",
+                            displacement.join(", ")
+                        ),
+                    ));
+                }
+            }
+            names.clone()
+        }
+    };
+    if outputs.is_empty() {
+        return Err(context.error("assessment.outputs", "the scenario has no displacement output to assess"));
+    }
+    let metric = match input.metric.as_deref() {
+        None | Some("impact_factor") => Metric::ImpactFactor,
+        Some("dif_increment") => Metric::DifIncrement,
+        Some(other) => {
+            return Err(context.error("assessment.metric", format!("`{other}`: use impact_factor or dif_increment")));
+        }
+    };
+    let span_m = match input.span_m {
+        None => {
+            let supports = &scenario.bridge.support_positions;
+            supports.windows(2).map(|w| w[1] - w[0]).fold(0.0, f64::max)
+        }
+        Some(span) if span.is_finite() && span > 0.0 => span,
+        Some(span) => return Err(context.error("assessment.span_m", format!("must be positive, got {span}"))),
+    };
+    let default_codes = ["aashto", "din1072", "jshb", "ohbdc"].map(String::from).to_vec();
+    let mut codes = Vec::new();
+    for (index, name) in input.codes.clone().unwrap_or(default_codes).iter().enumerate() {
+        let value = match name.as_str() {
+            "aashto" => code_impact_factor(DesignCode::AashtoStandard, span_m),
+            "din1072" => code_impact_factor(DesignCode::Din1072, span_m),
+            "jshb" => code_impact_factor(DesignCode::Jshb, span_m),
+            "ohbdc" => code_impact_factor(DesignCode::Ohbdc, span_m),
+            "lrfd_deck_joints" => aashto_lrfd_dynamic_load_allowance(LrfdComponent::DeckJoints),
+            "lrfd_fatigue" => aashto_lrfd_dynamic_load_allowance(LrfdComponent::Fatigue),
+            "lrfd_other" => aashto_lrfd_dynamic_load_allowance(LrfdComponent::Other),
+            "en1991_joint" => match input.joint_distance_m {
+                Some(distance) if distance.is_finite() && distance >= 0.0 => {
+                    eurocode_expansion_joint_factor(distance) - 1.0
+                }
+                _ => {
+                    return Err(context.error(
+                        "assessment.joint_distance_m",
+                        "`en1991_joint` needs joint_distance_m (m, >= 0): the section's distance from the joint",
+                    ));
+                }
+            },
+            other => {
+                return Err(context.error(
+                    &format!("assessment.codes[{index}]"),
+                    format!(
+                        "`{other}`: use aashto, din1072, jshb, ohbdc, lrfd_deck_joints, lrfd_fatigue, lrfd_other, en1991_joint"
+                    ),
+                ));
+            }
+        };
+        codes.push(CodeValue { code: name.clone(), value });
+    }
+    let mut targets = Vec::new();
+    for (index, name) in input.targets.clone().unwrap_or_else(|| vec!["source".into()]).iter().enumerate() {
+        match name.as_str() {
+            "source" => targets.extend_from_slice(&SOURCE_TARGETS),
+            "en1990_rc2" => targets.extend_from_slice(&EN1990_RC2_TARGETS),
+            "aashto_lrfd" => targets.extend_from_slice(&AASHTO_LRFD_TARGETS),
+            other => {
+                return Err(context.error(
+                    &format!("assessment.targets[{index}]"),
+                    format!("`{other}`: use source, en1990_rc2 or aashto_lrfd"),
+                ));
+            }
+        }
+    }
+    let vehicles_per_day = match &input.traffic {
+        None => None,
+        Some(traffic) => Some(
+            TrafficVolume {
+                vehicles_per_hour_per_lane: traffic.vehicles_per_hour_per_lane,
+                hours_per_day: traffic.hours_per_day,
+                heavy_fraction: traffic.heavy_fraction,
+                class_fraction: traffic.class_fraction,
+            }
+            .vehicles_per_day()
+            .map_err(|error| context.error("assessment.traffic", error.to_string()))?,
+        ),
+    };
+    Ok(Assessment { outputs, metric, span_m, codes, targets, vehicles_per_day })
+}
+
+/// Column name of a tyre's DLC.
+fn wheel_column(vehicle: &str, tyre: &str) -> String {
+    format!("{vehicle}_{tyre}_dlc").replace(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == '-'), "_")
+}
+
+fn output_column(name: &str, what: &str) -> String {
+    format!("{name}_{what}").replace([',', '"', '\n', '\r', ' '], "_")
+}
+
+/// The outcome of one job: the inputs it used and its transit summary.
+#[derive(Clone, Debug)]
+pub struct JobOutcome {
+    /// Job index.
+    pub job: u64,
+    /// The inputs used, one per variable.
+    pub inputs: Vec<InputValue>,
+    /// The transit's summary.
+    pub summary: TransitSummary,
+}
+
+impl Study {
+    /// Jobs of the whole study (samples × variants).
+    pub fn job_count(&self) -> u64 {
+        self.samples * self.variants.len() as u64
+    }
+
+    /// (sample, variant) of a job.
+    pub fn job_place(&self, job: u64) -> (u64, usize) {
+        let variants = self.variants.len() as u64;
+        (job / variants, (job % variants) as usize)
+    }
+
+    /// The numbers drawn for sample `sample` (before any variant's `set`), one per variable:
+    /// numeric variables by inversion from the sample's stream, the roughness seed derived
+    /// from the study seed and the sample index.
+    pub fn draw(&self, sample: u64) -> Vec<InputValue> {
+        let distributions: Vec<Distribution> = self.variables.iter().filter_map(|v| v.distribution).collect();
+        let mut numbers = draw_variables(&distributions, self.seed, sample).into_iter();
+        self.variables
+            .iter()
+            .map(|variable| match variable.distribution {
+                Some(_) => InputValue::Number(numbers.next().unwrap_or(f64::NAN)),
+                None => InputValue::Seed(derived_seed(derived_seed(self.seed, 1), sample)),
+            })
+            .collect()
+    }
+
+    /// The scenario of job `job` and the inputs it uses (one per variable).
+    pub fn job_scenario(&self, job: u64) -> Result<(Scenario, Vec<InputValue>), StudyError> {
+        let (sample, variant_index) = self.job_place(job);
+        let variant = &self.variants[variant_index];
+        let fail = |message: String| StudyError::Value { sample, variant: variant.name.clone(), message };
+        let mut inputs = self.draw(sample);
+        let mut scenario = self.scenario.clone();
+        let mut changes: Vec<(Target, InputValue)> =
+            self.variables.iter().zip(&inputs).map(|(v, value)| (v.target, *value)).collect();
+        for (target, value) in &variant.set {
+            let value = if *target == Target::RoughnessSeed {
+                InputValue::Seed(*value as u64)
+            } else {
+                InputValue::Number(*value)
+            };
+            match self.variables.iter().position(|v| same_place(v.target, *target)) {
+                Some(k) => {
+                    inputs[k] = value;
+                    changes[k].1 = value;
+                }
+                None => changes.push((*target, value)),
+            }
+        }
+        if variant.without_bumps {
+            scenario.road.bumps.clear();
+            scenario.shortest_bump = None;
+        }
+        if variant.without_roughness {
+            scenario.road.roughness = None;
+        }
+        for (k, (target, value)) in changes.iter().enumerate() {
+            let used = apply(&mut scenario, *target, *value).map_err(fail)?;
+            if !used && k < inputs.len() {
+                inputs[k] = InputValue::Unused;
+            }
+        }
+        Ok((scenario, inputs))
+    }
+
+    /// Runs job `job` on the prepared bridge.
+    pub fn run_job(&self, bridge: &PreparedBridge, job: u64) -> Result<JobOutcome, StudyError> {
+        let (scenario, inputs) = self.job_scenario(job)?;
+        let outcome = run_transit(bridge, &scenario, &mut |_, _| {}).map_err(|error| {
+            let (sample, variant) = self.job_place(job);
+            StudyError::Run { sample, variant: self.variants[variant].name.clone(), error: Box::new(error) }
+        })?;
+        Ok(JobOutcome { job, inputs, summary: outcome.summary })
+    }
+
+    /// The header of `samples.csv` (with its line break).
+    pub fn csv_header(&self) -> String {
+        let mut columns = vec!["sample".to_string(), "variant".to_string()];
+        columns.extend(self.variables.iter().map(|v| v.name.clone()));
+        for output in &self.scenario.outputs {
+            for what in ["dif", "impact_factor", "max_dynamic"] {
+                columns.push(output_column(&output.name, what));
+            }
+        }
+        for vehicle in &self.scenario.vehicles {
+            for tyre in vehicle.model.tyre_names() {
+                columns.push(wheel_column(&vehicle.name, &tyre));
+            }
+        }
+        columns.join(",") + "\n"
+    }
+
+    /// The first fields of job `job`'s row: sample, variant and the inputs (as written by
+    /// [`Study::csv_row`]); used to check rows when resuming.
+    pub fn row_prefix(&self, job: u64, inputs: &[InputValue]) -> String {
+        let (sample, variant) = self.job_place(job);
+        let mut fields = vec![sample.to_string(), self.variants[variant].name.clone()];
+        fields.extend(inputs.iter().map(|v| v.to_string()));
+        fields.join(",")
+    }
+
+    /// The inputs job `job` uses, without running it.
+    pub fn job_inputs(&self, job: u64) -> Result<Vec<InputValue>, StudyError> {
+        self.job_scenario(job).map(|(_, inputs)| inputs)
+    }
+
+    /// The row of `samples.csv` of a job (with its line break). Numbers are written in Rust's
+    /// shortest form that reads back to the same f64, so the summary computed from the file is
+    /// the one computed from memory; a missing value is an empty field.
+    pub fn csv_row(&self, outcome: &JobOutcome) -> String {
+        let number = |value: Option<f64>| value.map(|v| format!("{v}")).unwrap_or_default();
+        let mut fields = vec![self.row_prefix(outcome.job, &outcome.inputs)];
+        for output in &self.scenario.outputs {
+            let summary = outcome.summary.outputs.get(&output.name);
+            fields.push(number(summary.and_then(|s| s.dif)));
+            fields.push(number(summary.and_then(|s| s.impact_factor)));
+            fields.push(number(summary.map(|s| s.max_dynamic)));
+        }
+        for wheel in &outcome.summary.wheels {
+            fields.push(number(wheel.dlc));
+        }
+        fields.join(",") + "\n"
+    }
+
+    /// Checks the rows of a `samples.csv` text against this study for jobs starting at
+    /// `first_job`: the header, then each complete line (ending in a line break) must have the
+    /// right number of fields and the sample, variant and inputs of its job. Returns the byte
+    /// length of the valid part (header and good rows) and the number of good rows. A last line
+    /// without a line break (torn by an interruption) is not counted; any other bad line is an
+    /// error.
+    pub fn check_rows(&self, text: &str, first_job: u64) -> Result<(usize, u64), StudyError> {
+        let header = self.csv_header();
+        if !text.starts_with(&header) {
+            let found = text.lines().next().unwrap_or("");
+            return Err(StudyError::Rows {
+                line: 1,
+                message: format!("the header is not this study's (found `{found}`, expected `{}`)", header.trim_end()),
+            });
+        }
+        let columns = header.split(',').count();
+        let mut length = header.len();
+        let mut rows = 0u64;
+        for (number, line) in text[header.len()..].split_inclusive('\n').enumerate() {
+            let Some(line) = line.strip_suffix('\n') else { break };
+            let job = first_job + rows;
+            let fail = |message: String| StudyError::Rows { line: number + 2, message };
+            if line.split(',').count() != columns {
+                return Err(fail(format!("{} fields, expected {columns}", line.split(',').count())));
+            }
+            let inputs = self.job_inputs(job).map_err(|error| fail(error.to_string()))?;
+            let prefix = self.row_prefix(job, &inputs);
+            if !line.starts_with(&prefix) || line.as_bytes().get(prefix.len()) != Some(&b',') {
+                return Err(fail(format!("expected job {job} starting `{prefix}`: the rows are not this study's")));
+            }
+            length += line.len() + 1;
+            rows += 1;
+        }
+        Ok((length, rows))
+    }
+}
+
+/// Applies a value to the scenario; `Ok(false)` if the target no longer exists in it (a
+/// removed bump or roughness).
+fn apply(scenario: &mut Scenario, target: Target, value: InputValue) -> Result<bool, String> {
+    let number = match value {
+        InputValue::Number(number) => number,
+        InputValue::Seed(seed) => seed as f64,
+        InputValue::Unused => return Ok(false),
+    };
+    match target {
+        Target::SpeedKmh { vehicle } => {
+            if !(number.is_finite() && number > 0.0) {
+                return Err(format!("speed {number} km/h is not positive"));
+            }
+            scenario.vehicles[vehicle].speed = SpeedProfile::Constant(number / 3.6);
+        }
+        Target::LateralOffset { vehicle } => {
+            if !number.is_finite() {
+                return Err(format!("lateral offset {number} m is not finite"));
+            }
+            scenario.vehicles[vehicle].lateral_offset = number;
+        }
+        Target::AxleWeightFactor { vehicle, scale_springs } => {
+            if !(number.is_finite() && number > 0.0) {
+                return Err(format!("axle weight factor {number} is not positive"));
+            }
+            scale_vehicle(&mut scenario.vehicles[vehicle].model, number, scale_springs)?;
+        }
+        Target::BumpHeight { bump } => {
+            let Some(found) = scenario.road.bumps.get_mut(bump) else { return Ok(false) };
+            if !number.is_finite() {
+                return Err(format!("bump height {number} m is not finite"));
+            }
+            match &mut found.shape {
+                BumpShape::HalfSine { height_m, .. }
+                | BumpShape::Rectangular { height_m, .. }
+                | BumpShape::Ramp { height_m, .. }
+                | BumpShape::Step { height_m } => *height_m = number,
+                _ => return Err("a tabulated bump has no single height".into()),
+            }
+        }
+        Target::RoughnessSeed => {
+            let InputValue::Seed(seed) = value else { return Err("a road seed must be an integer".into()) };
+            match &mut scenario.road.roughness {
+                Some((_, old, _)) => *old = seed,
+                None => return Ok(false),
+            }
+        }
+    }
+    Ok(true)
+}
+
+/// Scales a vehicle's masses (and so its static loads) by `factor`, and its suspension and tyre
+/// springs too if `scale_springs` (keeping the static deflections and the bounce frequencies).
+fn scale_vehicle(model: &mut VehicleModel, factor: f64, scale_springs: bool) -> Result<(), String> {
+    match model {
+        VehicleModel::MovingForce(load) => *load *= factor,
+        VehicleModel::SprungMass { mass, stiffness, .. } => {
+            *mass *= factor;
+            if scale_springs {
+                *stiffness *= factor;
+            }
+        }
+        VehicleModel::Multibody { vehicle, assembled } => {
+            let mut scaled = (**vehicle).clone();
+            for body in &mut scaled.bodies {
+                body.mass_kg *= factor;
+                for rotation in [&mut body.roll, &mut body.pitch] {
+                    if let Rotation::Inertia(inertia) = rotation {
+                        *inertia *= factor;
+                    }
+                }
+            }
+            if scale_springs {
+                for suspension in &mut scaled.suspensions {
+                    suspension.stiffness_n_per_m *= factor;
+                }
+                for tyre in &mut scaled.tyres {
+                    tyre.stiffness_n_per_m *= factor;
+                }
+            }
+            **assembled = assemble(&scaled).map_err(|error| error.to_string())?;
+            **vehicle = scaled;
+        }
+    }
+    Ok(())
+}
+
+// ---------------------------------------------------------------------------------------------
+// The summary.
+
+/// Count, mean, standard deviation (n − 1), smallest and largest of a set of values.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct BasicStatistics {
+    /// Values.
+    pub count: usize,
+    /// Mean.
+    pub mean: Option<f64>,
+    /// Standard deviation (divisor n − 1).
+    pub std: Option<f64>,
+    /// Smallest.
+    pub min: Option<f64>,
+    /// Largest.
+    pub max: Option<f64>,
+}
+
+fn basic(values: &[f64]) -> BasicStatistics {
+    let mut running = hashi_core::stats::RunningStatistics::new();
+    for value in values {
+        running.push(*value);
+    }
+    BasicStatistics {
+        count: values.len(),
+        mean: running.mean(),
+        std: running.std(),
+        min: values.iter().copied().reduce(f64::min),
+        max: values.iter().copied().reduce(f64::max),
+    }
+}
+
+/// One point of the convergence of the running mean and standard deviation.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ConvergencePoint {
+    /// Samples so far.
+    pub count: usize,
+    /// Running mean.
+    pub mean: f64,
+    /// Running standard deviation (n − 1), from 2 samples.
+    pub std: Option<f64>,
+}
+
+/// A target index and how β compares with it.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TargetSummary {
+    /// Where it comes from.
+    pub source: String,
+    /// `serviceability`, `fatigue` or `ultimate`.
+    pub limit_state: String,
+    /// Lower end.
+    pub beta_low: f64,
+    /// Upper end.
+    pub beta_high: f64,
+    /// Reference period (years).
+    pub reference_period_years: f64,
+    /// `meets`, `within_range` or `below`.
+    pub verdict: String,
+}
+
+/// Exceedance of one code value under one fitted distribution.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CodeAssessmentSummary {
+    /// The code.
+    pub code: String,
+    /// Its impact factor.
+    pub code_value: f64,
+    /// P(metric > code value) per passage (eqs. 4.3-4.5).
+    pub exceedance_probability: f64,
+    /// β = −Φ⁻¹(P); `null` in JSON when P = 0 (β = +∞) or 1.
+    pub reliability_index: f64,
+    /// N × P, if traffic was given (per day).
+    pub expected_exceedances_per_day: Option<f64>,
+    /// β against the targets.
+    pub targets: Vec<TargetSummary>,
+}
+
+/// A fitted distribution, its goodness of fit and the code exceedances under it.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FitSummary {
+    /// `normal`, `lognormal` or `extreme_type_i`.
+    pub distribution: String,
+    /// Its parameters (mean/std, mu_ln/sigma_ln, location/scale).
+    pub parameters: BTreeMap<String, f64>,
+    /// Estimation method.
+    pub method: String,
+    /// Kolmogorov-Smirnov statistic D.
+    pub ks_statistic: Option<f64>,
+    /// Its p-value (parameters estimated from the same samples: optimistic).
+    pub ks_p_value: Option<f64>,
+    /// Correlation of the points on the matching probability paper.
+    pub probability_paper_correlation: Option<f64>,
+    /// Per code value.
+    pub codes: Vec<CodeAssessmentSummary>,
+    /// Why the fit failed, if it did.
+    pub error: Option<String>,
+}
+
+/// The statistics of one output in one variant.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct OutputStatistics {
+    /// The assessed metric (`impact_factor` or `dif_increment`).
+    pub metric: String,
+    /// Its statistics.
+    pub statistics: BasicStatistics,
+    /// DIF statistics.
+    pub dif: BasicStatistics,
+    /// Largest dynamic value statistics (m).
+    pub max_dynamic: BasicStatistics,
+    /// Running mean and std of the metric (at most about 200 points).
+    pub convergence: Vec<ConvergencePoint>,
+    /// Histogram edges of the metric.
+    pub histogram_edges: Vec<f64>,
+    /// Histogram counts.
+    pub histogram_counts: Vec<usize>,
+    /// Fits.
+    pub fits: Vec<FitSummary>,
+}
+
+/// One variant's results.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct VariantSummary {
+    /// Name.
+    pub name: String,
+    /// Rows.
+    pub samples: usize,
+    /// Inputs used, per variable.
+    pub inputs: BTreeMap<String, BasicStatistics>,
+    /// Per assessed output.
+    pub outputs: BTreeMap<String, OutputStatistics>,
+    /// DLC per tyre.
+    pub wheels: BTreeMap<String, BasicStatistics>,
+}
+
+/// A code value as reported.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CodeValueSummary {
+    /// Code.
+    pub code: String,
+    /// Impact factor.
+    pub value: f64,
+}
+
+/// `summary.json`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct StudySummary {
+    /// Title.
+    pub title: String,
+    /// Study file.
+    pub study: String,
+    /// Hashi version.
+    pub hashi_version: String,
+    /// Seed.
+    pub seed: u64,
+    /// Samples per variant requested.
+    pub samples: u64,
+    /// Rows read.
+    pub rows: usize,
+    /// Loaded length for the codes (m).
+    pub span_m: f64,
+    /// The code values.
+    pub code_values: Vec<CodeValueSummary>,
+    /// Passages per day, if traffic was given.
+    pub vehicles_per_day: Option<f64>,
+    /// Per variant, in the study's order.
+    pub variants: Vec<VariantSummary>,
+}
+
+fn limit_state_name(state: LimitState) -> &'static str {
+    match state {
+        LimitState::Serviceability => "serviceability",
+        LimitState::Fatigue => "fatigue",
+        LimitState::Ultimate => "ultimate",
+    }
+}
+
+fn parameters(distribution: &Distribution) -> BTreeMap<String, f64> {
+    let pairs: Vec<(&str, f64)> = match *distribution {
+        Distribution::Normal { mean, std } => vec![("mean", mean), ("std", std)],
+        Distribution::Lognormal { mu_ln, sigma_ln } => vec![("mu_ln", mu_ln), ("sigma_ln", sigma_ln)],
+        Distribution::ExtremeTypeI { location, scale } => {
+            vec![("location", location), ("scale", scale), ("alpha", 1.0 / scale)]
+        }
+        _ => Vec::new(),
+    };
+    let mut map: BTreeMap<String, f64> = pairs.into_iter().map(|(k, v)| (k.to_string(), v)).collect();
+    map.insert("mean_of_fit".into(), distribution.mean());
+    map.insert("std_of_fit".into(), distribution.std());
+    map
+}
+
+fn fit_summary(name: &str, values: &[f64], assessment: &Assessment) -> FitSummary {
+    let fitted = match name {
+        "normal" => fit_normal(values),
+        "lognormal" => fit_lognormal(values),
+        _ => fit_extreme_type_i(values, FitMethod::MaximumLikelihood)
+            .or_else(|_| fit_extreme_type_i(values, FitMethod::Moments)),
+    };
+    let empty = |error: String| FitSummary {
+        distribution: name.into(),
+        parameters: BTreeMap::new(),
+        method: String::new(),
+        ks_statistic: None,
+        ks_p_value: None,
+        probability_paper_correlation: None,
+        codes: Vec::new(),
+        error: Some(error),
+    };
+    let fit = match fitted {
+        Ok(fit) => fit,
+        Err(error) => return empty(error.to_string()),
+    };
+    let goodness = goodness_of_fit(values, &fit.distribution).ok();
+    let mut codes = Vec::new();
+    for code in &assessment.codes {
+        match assess_code_value(&fit.distribution, code.value, assessment.vehicles_per_day, &assessment.targets) {
+            Ok(result) => codes.push(CodeAssessmentSummary {
+                code: code.code.clone(),
+                code_value: code.value,
+                exceedance_probability: result.exceedance_probability,
+                reliability_index: result.reliability_index,
+                expected_exceedances_per_day: result.expected_exceedances_per_day,
+                targets: result
+                    .targets
+                    .iter()
+                    .map(|t| TargetSummary {
+                        source: t.target.source.to_string(),
+                        limit_state: limit_state_name(t.target.limit_state).to_string(),
+                        beta_low: t.target.beta_low,
+                        beta_high: t.target.beta_high,
+                        reference_period_years: t.target.reference_period_years,
+                        verdict: match t.verdict {
+                            TargetVerdict::Meets => "meets",
+                            TargetVerdict::WithinRange => "within_range",
+                            TargetVerdict::Below => "below",
+                        }
+                        .to_string(),
+                    })
+                    .collect(),
+            }),
+            Err(error) => return empty(error.to_string()),
+        }
+    }
+    FitSummary {
+        distribution: name.into(),
+        parameters: parameters(&fit.distribution),
+        method: format!("{:?}", fit.method),
+        ks_statistic: goodness.map(|g| g.kolmogorov_smirnov.statistic),
+        ks_p_value: goodness.map(|g| g.kolmogorov_smirnov.p_value),
+        probability_paper_correlation: goodness.and_then(|g| g.probability_paper_correlation),
+        codes,
+        error: None,
+    }
+}
+
+fn convergence(values: &[f64]) -> Vec<ConvergencePoint> {
+    let step = values.len().div_ceil(200).max(1);
+    let mut running = hashi_core::stats::RunningStatistics::new();
+    let mut points = Vec::new();
+    for (index, value) in values.iter().enumerate() {
+        running.push(*value);
+        let count = index + 1;
+        if count % step == 0 || count == values.len() {
+            points.push(ConvergencePoint { count, mean: running.mean().unwrap_or(f64::NAN), std: running.std() });
+        }
+    }
+    points
+}
+
+impl Study {
+    /// `summary.json` of the rows of a `samples.csv` text (header included), per variant and
+    /// assessed output: statistics, convergence, histogram, the three fits with their
+    /// goodness of fit, and per fit the exceedance of each code value with β and the expected
+    /// exceedances per day. Computed from the file, so a resumed or merged study gives the
+    /// same summary as one run.
+    pub fn summarize(&self, text: &str) -> Result<StudySummary, StudyError> {
+        let mut lines = text.lines();
+        let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+        let column = |name: &str| header.iter().position(|h| *h == name);
+        let rows: Vec<Vec<&str>> = lines.map(|line| line.split(',').collect()).collect();
+        let values = |rows: &[&Vec<&str>], name: &str| -> Result<Vec<f64>, StudyError> {
+            let Some(k) = column(name) else { return Ok(Vec::new()) };
+            let mut out = Vec::new();
+            for (index, row) in rows.iter().enumerate() {
+                match row.get(k) {
+                    Some(field) if !field.is_empty() => {
+                        out.push(field.parse::<f64>().map_err(|_| StudyError::Rows {
+                            line: index + 2,
+                            message: format!("`{field}` in column `{name}` is not a number"),
+                        })?)
+                    }
+                    _ => {}
+                }
+            }
+            Ok(out)
+        };
+        let mut variants = Vec::new();
+        for variant in &self.variants {
+            let mine: Vec<&Vec<&str>> = rows.iter().filter(|row| row.get(1) == Some(&variant.name.as_str())).collect();
+            let mut inputs = BTreeMap::new();
+            for variable in &self.variables {
+                inputs.insert(variable.name.clone(), basic(&values(&mine, &variable.name)?));
+            }
+            let mut outputs = BTreeMap::new();
+            for output in &self.assessment.outputs {
+                let metric_values: Vec<f64> = match self.assessment.metric {
+                    Metric::ImpactFactor => values(&mine, &output_column(output, "impact_factor"))?,
+                    Metric::DifIncrement => {
+                        values(&mine, &output_column(output, "dif"))?.into_iter().map(|d| d - 1.0).collect()
+                    }
+                };
+                let (edges, counts) = match histogram(
+                    &metric_values,
+                    (metric_values.len() as f64).sqrt().ceil().clamp(5.0, 50.0) as usize,
+                ) {
+                    Ok(h) => (h.edges, h.counts),
+                    Err(_) => (Vec::new(), Vec::new()),
+                };
+                let fits = ["normal", "lognormal", "extreme_type_i"]
+                    .iter()
+                    .map(|name| fit_summary(name, &metric_values, &self.assessment))
+                    .collect();
+                outputs.insert(
+                    output.clone(),
+                    OutputStatistics {
+                        metric: self.assessment.metric.name().to_string(),
+                        statistics: basic(&metric_values),
+                        dif: basic(&values(&mine, &output_column(output, "dif"))?),
+                        max_dynamic: basic(&values(&mine, &output_column(output, "max_dynamic"))?),
+                        convergence: convergence(&metric_values),
+                        histogram_edges: edges,
+                        histogram_counts: counts,
+                        fits,
+                    },
+                );
+            }
+            let mut wheels = BTreeMap::new();
+            for vehicle in &self.scenario.vehicles {
+                for tyre in vehicle.model.tyre_names() {
+                    let name = wheel_column(&vehicle.name, &tyre);
+                    wheels.insert(name.clone(), basic(&values(&mine, &name)?));
+                }
+            }
+            variants.push(VariantSummary { name: variant.name.clone(), samples: mine.len(), inputs, outputs, wheels });
+        }
+        Ok(StudySummary {
+            title: self.title.clone(),
+            study: self.path.display().to_string(),
+            hashi_version: env!("CARGO_PKG_VERSION").to_string(),
+            seed: self.seed,
+            samples: self.samples,
+            rows: rows.len(),
+            span_m: self.assessment.span_m,
+            code_values: self
+                .assessment
+                .codes
+                .iter()
+                .map(|c| CodeValueSummary { code: c.code.clone(), value: c.value })
+                .collect(),
+            vehicles_per_day: self.assessment.vehicles_per_day,
+            variants,
+        })
+    }
+}
