@@ -3,6 +3,7 @@
 
 mod mcs;
 mod modes;
+mod road;
 mod run;
 mod spectrum;
 mod vehicle;
@@ -23,6 +24,8 @@ enum Command {
     Mcs(mcs::McsArguments),
     /// Natural modes of a bridge model: frequencies, labels, damping and solver checks.
     Modes(modes::ModesArguments),
+    /// Road profiles: `generate` a random one, `analyse` one (RMS, ISO 8608 class, IRI).
+    Road(road::RoadArguments),
     /// A coupled vehicle-bridge transit: histories, DIF and impact factors, wheel loads, DLC.
     Run(run::RunArguments),
     /// Spectrum of a signal in a time-history CSV: dominant frequency, RMS, VL, OAL, 1/3-octave levels.
@@ -36,6 +39,7 @@ fn main() -> std::process::ExitCode {
     let result = match arguments.command {
         Command::Mcs(arguments) => mcs::run(&arguments),
         Command::Modes(arguments) => modes::run(&arguments),
+        Command::Road(arguments) => road::run(&arguments),
         Command::Run(arguments) => run::run(&arguments),
         Command::Spectrum(arguments) => spectrum::run(&arguments),
         Command::Vehicle(arguments) => vehicle::run(&arguments),

@@ -148,3 +148,37 @@ fn run_teaching_example_writes_summary_and_histories() {
     assert!(message.contains("outputs[0].x_m") && message.contains("off the deck"), "{message}");
     std::fs::remove_file(bad).unwrap();
 }
+
+/// `hashi road generate` then `hashi road analyse`: a 1 km class-C profile (ISO 8608, Gd(n0) =
+/// 256e-6 m³ at the class centre) is classified C on both tracks, its fitted Gd(n0) is within
+/// a factor √2 of the centre (half the class width in the log: a wrong class would fail), and
+/// its IRI is finite and positive.
+#[test]
+fn road_generate_then_analyse_recovers_the_iso_class() {
+    let file = std::env::temp_dir().join(format!("hashi-cli-road-{}.csv", std::process::id()));
+    let output = hashi(&[
+        "road",
+        "generate",
+        "--class",
+        "C",
+        "--length",
+        "1000",
+        "--spacing",
+        "0.05",
+        "--seed",
+        "3",
+        "--out",
+        file.to_str().unwrap(),
+    ]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let output = hashi(&["road", "analyse", file.to_str().unwrap(), "--json"]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    for track in json["tracks"].as_array().unwrap() {
+        assert_eq!(track["iso_class"], "C");
+        let gd = track["gd_n0_m3"].as_f64().unwrap();
+        assert!(gd > 256e-6 / 2f64.sqrt() && gd < 256e-6 * 2f64.sqrt(), "{gd}");
+        assert!(track["iri_m_per_km"].as_f64().unwrap() > 0.0);
+    }
+    std::fs::remove_file(file).unwrap();
+}

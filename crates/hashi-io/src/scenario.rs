@@ -985,7 +985,7 @@ impl Scenario {
                 let band = FrequencyBand::new(0.011, 2.83_f64.min(0.5 / road.spacing))
                     .map_err(|error| self.error("road.spacing_m", error.to_string()))?;
                 let parameters = RoughnessParameters {
-                    spectrum: spectrum.clone(),
+                    spectrum: *spectrum,
                     band,
                     method: SynthesisMethod::InverseFft { amplitudes: Amplitudes::Rayleigh },
                     tracks: *tracks,
