@@ -24,7 +24,7 @@ pub struct RunArguments {
 pub fn run(arguments: &RunArguments) -> Result<()> {
     let scenario = load_scenario(&arguments.scenario)?;
     let file = arguments.scenario.display().to_string();
-    let bridge = prepare_bridge(&scenario).with_context(|| format!("{file}"))?;
+    let bridge = prepare_bridge(&scenario).with_context(|| file.clone())?;
     let bar = indicatif::ProgressBar::new(0);
     if !std::io::IsTerminal::is_terminal(&std::io::stderr()) {
         bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
@@ -39,7 +39,7 @@ pub fn run(arguments: &RunArguments) -> Result<()> {
             bar.set_position(step as u64);
         }
     })
-    .with_context(|| format!("{file}"))?;
+    .with_context(|| file.clone())?;
     bar.finish_and_clear();
 
     let stem = arguments.scenario.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "run".into());

@@ -5,7 +5,7 @@
 
 use faer::sparse::{SparseColMat, Triplet};
 
-use super::beam::{Matrix12, beam_global_matrices};
+use super::beam::beam_global_matrices;
 use super::dofmap::DofMap;
 use super::error::{Entity, ModelError};
 use super::model::{Dof, Model, NodeId};
@@ -52,15 +52,52 @@ impl Collector<'_> {
         }
     }
 
-    fn add12(&mut self, nodes: [NodeId; 2], matrix: &Matrix12) {
-        self.add(&nodes, matrix.as_slice(), 12);
-    }
-
     fn finish(self) -> Result<SparseColMat<usize, f64>, LinalgError> {
         let n = self.dofs.equation_count();
         SparseColMat::try_new_from_triplets(n, n, &self.triplets)
             .map_err(|error| LinalgError::Structure(format!("{error:?}")))
     }
+}
+
+/// A callback receiving an element's nodes and global stiffness and mass (column-major).
+type ElementVisitor<'a> = dyn FnMut(&[NodeId], &[f64], Option<&[f64]>) + 'a;
+
+/// Calls `visit(nodes, stiffness, mass)` for every element's global matrices (column-major,
+/// 6 DOFs per node in `nodes` order; `mass` is `None` for massless elements). Point masses and
+/// ground springs are one-node elements.
+fn visit_elements(model: &Model, visit: &mut ElementVisitor<'_>) -> Result<(), ModelError> {
+    for (index, beam) in model.beams.iter().enumerate() {
+        let (k, m) = beam_global_matrices(model, beam)
+            .ok_or(ModelError::OrientationParallelToAxis { entity: Entity::Beam(index) })?;
+        visit(&beam.nodes, k.as_slice(), Some(m.as_slice()));
+    }
+    for (index, shell) in model.shells.iter().enumerate() {
+        let positions = super::shell::shell_positions(model, shell);
+        let (k, m) = super::shell::shell_global_matrices(&positions, &shell.section, shell.mass)
+            .map_err(|error| super::shell::geometry_error(index, error))?;
+        visit(shell.nodes.as_slice(), k.as_slice(), Some(m.as_slice()));
+    }
+    for (index, spring) in model.springs.iter().enumerate() {
+        let k = spring_global_stiffness(spring)
+            .ok_or(ModelError::OrientationParallelToAxis { entity: Entity::Spring(index) })?;
+        visit(&spring.nodes, k.as_slice(), None);
+    }
+    for spring in &model.ground_springs {
+        let mut k = [0.0; 36];
+        for dof in 0..6 {
+            k[dof + 6 * dof] = spring.stiffness[dof];
+        }
+        visit(&[spring.node], &k, None);
+    }
+    for point in &model.point_masses {
+        let mut m = [0.0; 36];
+        for dof in 0..3 {
+            m[dof + 6 * dof] = point.mass;
+            m[(dof + 3) + 6 * (dof + 3)] = point.rotary_inertia[dof];
+        }
+        visit(&[point.node], &[0.0; 36], Some(&m));
+    }
+    Ok(())
 }
 
 /// Validates `model`, builds its [`DofMap`] and assembles K and M.
@@ -69,41 +106,62 @@ pub fn assemble(model: &Model) -> Result<AssembledSystem, ModelError> {
     let dofs = DofMap::new(model)?;
     let mut stiffness = Collector { dofs: &dofs, triplets: Vec::new() };
     let mut mass = Collector { dofs: &dofs, triplets: Vec::new() };
-    for (index, beam) in model.beams.iter().enumerate() {
-        let (k, m) = beam_global_matrices(model, beam)
-            .ok_or(ModelError::OrientationParallelToAxis { entity: Entity::Beam(index) })?;
-        stiffness.add12(beam.nodes, &k);
-        mass.add12(beam.nodes, &m);
-    }
-    for (index, shell) in model.shells.iter().enumerate() {
-        let positions = super::shell::shell_positions(model, shell);
-        let (k, m) = super::shell::shell_global_matrices(&positions, &shell.section, shell.mass)
-            .map_err(|error| super::shell::geometry_error(index, error))?;
-        let nodes = shell.nodes.as_slice();
-        stiffness.add(nodes, k.as_slice(), k.nrows());
-        mass.add(nodes, m.as_slice(), m.nrows());
-    }
-    for (index, spring) in model.springs.iter().enumerate() {
-        let k = spring_global_stiffness(spring)
-            .ok_or(ModelError::OrientationParallelToAxis { entity: Entity::Spring(index) })?;
-        stiffness.add12(spring.nodes, &k);
-    }
-    for spring in &model.ground_springs {
-        let mut k = [0.0; 36];
-        for dof in 0..6 {
-            k[dof + 6 * dof] = spring.stiffness[dof];
+    visit_elements(model, &mut |nodes, k, m| {
+        let size = 6 * nodes.len();
+        stiffness.add(nodes, k, size);
+        if let Some(m) = m {
+            mass.add(nodes, m, size);
         }
-        stiffness.add(&[spring.node], &k, 6);
-    }
-    for point in &model.point_masses {
-        let mut m = [0.0; 36];
-        for dof in 0..3 {
-            m[dof + 6 * dof] = point.mass;
-            m[(dof + 3) + 6 * (dof + 3)] = point.rotary_inertia[dof];
-        }
-        mass.add(&[point.node], &m, 6);
-    }
+    })?;
     let stiffness = stiffness.finish()?;
     let mass = mass.finish()?;
     Ok(AssembledSystem { dofs, stiffness, mass })
+}
+
+/// The rows of the unconstrained K and M belonging to one restrained DOF, over the free
+/// equations: the reaction there (N or N m, on the structure, along the global axis) is
+/// R = kᵀ D + mᵀ D'' − F, with D the equations' displacements and F the external load applied
+/// directly at that DOF.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RestraintRow {
+    /// (equation, K entry), duplicates summed.
+    pub stiffness: Vec<(usize, f64)>,
+    /// (equation, M entry), duplicates summed.
+    pub mass: Vec<(usize, f64)>,
+}
+
+/// The [`RestraintRow`] of DOF `dof` of `node`, which must be fixed by a [`super::Support`]
+/// (otherwise [`ModelError::NotRestrained`]).
+pub fn restraint_row(model: &Model, dofs: &DofMap, node: NodeId, dof: Dof) -> Result<RestraintRow, ModelError> {
+    let fixed = model.supports.iter().any(|support| support.node == node && support.fixed.contains(dof));
+    if !fixed || !dofs.expansion(node, dof).is_empty() {
+        return Err(ModelError::NotRestrained { node, dof });
+    }
+    let mut stiffness = std::collections::BTreeMap::<usize, f64>::new();
+    let mut mass = std::collections::BTreeMap::<usize, f64>::new();
+    visit_elements(model, &mut |nodes, k, m| {
+        let size = 6 * nodes.len();
+        for (position, element_node) in nodes.iter().enumerate() {
+            if *element_node != node {
+                continue;
+            }
+            let row = 6 * position + dof.index();
+            for column in 0..size {
+                let expansion = dofs.expansion(nodes[column / 6], Dof::ALL[column % 6]);
+                for (equation, coefficient) in expansion {
+                    let value = k[row + size * column];
+                    if value != 0.0 {
+                        *stiffness.entry(*equation).or_default() += coefficient * value;
+                    }
+                    if let Some(m) = m {
+                        let value = m[row + size * column];
+                        if value != 0.0 {
+                            *mass.entry(*equation).or_default() += coefficient * value;
+                        }
+                    }
+                }
+            }
+        }
+    })?;
+    Ok(RestraintRow { stiffness: stiffness.into_iter().collect(), mass: mass.into_iter().collect() })
 }

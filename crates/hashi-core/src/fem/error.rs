@@ -175,6 +175,14 @@ pub enum ModelError {
         /// Number of DOFs found singular in all.
         singular_count: usize,
     },
+    /// A reaction was asked at a DOF that no support fixes.
+    #[error("node {node} DOF {dof} is not fixed by a support, so it has no reaction")]
+    NotRestrained {
+        /// The node.
+        node: NodeId,
+        /// The DOF.
+        dof: Dof,
+    },
     /// A shell whose (projected) area is zero or negligible.
     #[error("shell {shell} has zero area ({area:e} m²)")]
     ZeroAreaShell {

@@ -19,7 +19,7 @@ pub mod shell;
 mod spring;
 mod statics;
 
-pub use assembly::{AssembledSystem, assemble};
+pub use assembly::{AssembledSystem, RestraintRow, assemble, restraint_row};
 pub use beam::{
     BeamSection, Matrix12 as NalgebraMatrix12, beam_global_matrices, beam_local_mass, beam_local_stiffness,
     beam_rotation, offset_transform,
