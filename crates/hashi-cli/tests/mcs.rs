@@ -1,0 +1,342 @@
+//! `hashi mcs`: bit-identical results for 1 and 2 threads, a study killed half-way and resumed,
+//! shards merged, and located errors in bad study files.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::OnceLock;
+use std::time::{Duration, Instant};
+
+const SCENARIO: &str = r#"
+title = "test: sprung mass on a rough road with a bump"
+[bridge.continuous_beam]
+spans_m = [30.0]
+elements_per_span = 20
+supports = [{ kind = "pin" }, { kind = "roller" }]
+[bridge.continuous_beam.section]
+youngs_modulus_pa = 2.1e11
+shear_modulus_pa = 8.1e10
+area_m2 = 0.1
+second_moment_vertical_m4 = 0.02
+second_moment_lateral_m4 = 0.05
+torsion_constant_m4 = 0.01
+mass_per_length_kg_per_m = 800.0
+rotary_inertia_kg_m2_per_m = 120.0
+[modes]
+up_to_hz = 40.0
+[damping]
+uniform = 0.02
+[[vehicles]]
+name = "sprung mass"
+speed_kmh = 72.0
+start_m = -2.0
+model = { kind = "sprung_mass", mass_kg = 5000.0, stiffness_n_per_m = 2.0e6, damping_n_s_per_m = 2.0e4 }
+[road]
+spacing_m = 0.05
+roughness = { iso_class = "B", seed = 1, tracks = "identical" }
+bumps = [{ shape = "half_sine", start_m = 10.0, height_m = 0.02, length_m = 1.0 }]
+[analysis]
+time_step_s = 0.002
+run_out_s = 0.2
+[[outputs]]
+name = "midspan"
+x_m = 15.0
+[[outputs]]
+name = "quarter"
+x_m = 7.5
+"#;
+
+fn study_text(samples: u64) -> String {
+    format!(
+        r#"
+title = "test study"
+scenario = "scenario.toml"
+samples = {samples}
+seed = 42
+[[variables]]
+name = "speed_kmh"
+target = "vehicles[0].speed_kmh"
+distribution = {{ kind = "truncated_normal", mean = 72.0, std = 8.0, lower = 40.0, upper = 100.0 }}
+[[variables]]
+name = "offset_m"
+target = "vehicles[0].lateral_offset_m"
+distribution = {{ kind = "normal", mean = 0.0, std = 0.2 }}
+[[variables]]
+name = "weight_factor"
+target = "vehicles[0].axle_weight_factor"
+distribution = {{ kind = "lognormal", mean = 1.0, std = 0.1 }}
+scale_springs = true
+[[variables]]
+name = "bump_m"
+target = "road.bumps[0].height_m"
+distribution = {{ kind = "extreme_type_i", mean = 0.02, std = 0.005 }}
+[[variables]]
+name = "road_seed"
+target = "road.roughness.seed"
+[[variants]]
+name = "random"
+[[variants]]
+name = "40 kmh smooth"
+set = {{ "vehicles[0].speed_kmh" = 40.0 }}
+without_bumps = true
+without_roughness = true
+[assessment]
+span_m = 30.0
+codes = ["aashto", "din1072", "jshb", "ohbdc", "lrfd_other"]
+traffic = {{ vehicles_per_hour_per_lane = 862.0, heavy_fraction = 0.2, class_fraction = 0.3 }}
+"#
+    )
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let directory = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("mcs").join(name);
+    let _ = std::fs::remove_dir_all(&directory);
+    std::fs::create_dir_all(&directory).unwrap();
+    directory
+}
+
+/// A folder with the scenario and a study of `samples` samples (2 variants).
+fn study_folder(name: &str, samples: u64) -> PathBuf {
+    let directory = scratch(name);
+    std::fs::write(directory.join("scenario.toml"), SCENARIO).unwrap();
+    std::fs::write(directory.join("study.toml"), study_text(samples)).unwrap();
+    directory
+}
+
+fn hashi(arguments: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_hashi")).args(arguments).output().unwrap()
+}
+
+fn run_ok(arguments: &[&str]) -> Output {
+    let output = hashi(arguments);
+    assert!(output.status.success(), "hashi {arguments:?} failed:\n{}", String::from_utf8_lossy(&output.stderr));
+    output
+}
+
+fn read(path: &Path) -> String {
+    std::fs::read_to_string(path).unwrap_or_else(|error| panic!("{}: {error}", path.display()))
+}
+
+fn text(path: &Path) -> &str {
+    path.to_str().unwrap()
+}
+
+const SAMPLES: u64 = 8;
+
+/// The reference: the 8-sample study on 1 thread.
+fn reference() -> &'static (String, String) {
+    static REFERENCE: OnceLock<(String, String)> = OnceLock::new();
+    REFERENCE.get_or_init(|| {
+        let directory = study_folder("reference", SAMPLES);
+        let out = directory.join("out");
+        run_ok(&["mcs", text(&directory.join("study.toml")), "--out", text(&out), "--threads", "1"]);
+        (read(&out.join("samples.csv")), read(&out.join("summary.json")))
+    })
+}
+
+#[test]
+fn the_study_writes_one_row_per_job_in_order_with_a_summary() {
+    let (samples, summary) = reference();
+    let lines: Vec<&str> = samples.lines().collect();
+    assert_eq!(lines.len() as u64, 1 + 2 * SAMPLES);
+    assert!(lines[0].starts_with("sample,variant,speed_kmh,offset_m,weight_factor,bump_m,road_seed,midspan_dif,"));
+    for (job, line) in lines[1..].iter().enumerate() {
+        let fields: Vec<&str> = line.split(',').collect();
+        assert_eq!(fields[0], (job / 2).to_string());
+        assert_eq!(fields[1], if job % 2 == 0 { "random" } else { "40 kmh smooth" });
+        if job % 2 == 1 {
+            // The variant fixes the speed, removes bump and roughness, keeps offset and weight.
+            let random: Vec<&str> = lines[job].split(',').collect();
+            assert_eq!(fields[2], "40");
+            assert_eq!((fields[3], fields[4]), (random[3], random[4]));
+            assert_eq!((fields[5], fields[6]), ("", ""));
+        }
+    }
+    // A new road profile per sample.
+    let seeds: std::collections::BTreeSet<&str> =
+        lines[1..].iter().step_by(2).map(|line| line.split(',').nth(6).unwrap()).collect();
+    assert_eq!(seeds.len() as u64, SAMPLES);
+    let summary: serde_json::Value = serde_json::from_str(summary).unwrap();
+    assert_eq!(summary["rows"], 2 * SAMPLES);
+    let variant = &summary["variants"][0];
+    assert_eq!(variant["samples"], SAMPLES);
+    let midspan = &variant["outputs"]["midspan"];
+    assert_eq!(midspan["statistics"]["count"], SAMPLES);
+    assert_eq!(midspan["convergence"].as_array().unwrap().len() as u64, SAMPLES);
+    let fits = midspan["fits"].as_array().unwrap();
+    assert_eq!(fits.len(), 3);
+    for fit in fits {
+        assert!(fit["error"].is_null(), "{fit}");
+        assert!(fit["ks_statistic"].as_f64().unwrap() > 0.0);
+        let codes = fit["codes"].as_array().unwrap();
+        assert_eq!(codes.len(), 5);
+        for code in codes {
+            let p = code["exceedance_probability"].as_f64().unwrap();
+            assert!((0.0..=1.0).contains(&p));
+            let per_day = code["expected_exceedances_per_day"].as_f64().unwrap();
+            assert!((per_day - p * 862.0 * 24.0 * 0.2 * 0.3).abs() <= 1e-9 * per_day.max(1.0));
+            assert_eq!(code["targets"].as_array().unwrap().len(), 3);
+        }
+    }
+    // The mean in the summary is the mean of the impact-factor column.
+    let header: Vec<&str> = lines[0].split(',').collect();
+    let column = header.iter().position(|h| *h == "midspan_impact_factor").unwrap();
+    let values: Vec<f64> =
+        lines[1..].iter().step_by(2).map(|line| line.split(',').nth(column).unwrap().parse().unwrap()).collect();
+    let mean = values.iter().sum::<f64>() / values.len() as f64;
+    let reported = midspan["statistics"]["mean"].as_f64().unwrap();
+    assert!((reported - mean).abs() <= 1e-12 * mean.abs(), "{reported} vs {mean}");
+}
+
+#[test]
+fn one_and_two_threads_give_byte_identical_files() {
+    let (samples, summary) = reference();
+    let directory = study_folder("two-threads", SAMPLES);
+    let out = directory.join("out");
+    run_ok(&["mcs", text(&directory.join("study.toml")), "--out", text(&out), "--threads", "2"]);
+    assert_eq!(&read(&out.join("samples.csv")), samples);
+    // The summary names the study file, which is in another folder here.
+    let strip = |s: &str| s.lines().filter(|l| !l.contains("\"study\":")).collect::<Vec<_>>().join("\n");
+    assert_eq!(strip(&read(&out.join("summary.json"))), strip(summary));
+}
+
+#[test]
+fn a_study_killed_half_way_resumes_without_losing_or_repeating_samples() {
+    // A longer study, so that it is still running when it is killed.
+    let samples = 120;
+    let directory = study_folder("killed", samples);
+    let study = directory.join("study.toml");
+    let out = directory.join("out");
+    let csv = out.join("samples.csv");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_hashi"))
+        .args(["mcs", text(&study), "--out", text(&out), "--threads", "2"])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    loop {
+        let rows = std::fs::read_to_string(&csv).map(|t| t.lines().count().saturating_sub(1)).unwrap_or(0);
+        if rows >= 6 {
+            break;
+        }
+        assert!(child.try_wait().unwrap().is_none(), "the study ended before it could be killed");
+        assert!(start.elapsed() < Duration::from_secs(300), "no rows after 300 s");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let killed = read(&csv);
+    let rows_at_kill = killed.lines().count() - 1;
+    assert!((rows_at_kill as u64) < 2 * samples, "the study finished before the kill ({rows_at_kill} rows)");
+    // A torn last line, as if the kill had come in the middle of a write.
+    let mut torn = killed.clone();
+    if torn.ends_with('\n') {
+        torn.push_str(&format!("{},random,7", rows_at_kill / 2));
+    }
+    std::fs::write(&csv, &torn).unwrap();
+    // Without --resume the folder is not overwritten.
+    let refused = hashi(&["mcs", text(&study), "--out", text(&out)]);
+    assert!(!refused.status.success());
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("--resume"));
+
+    run_ok(&["mcs", text(&study), "--out", text(&out), "--threads", "2", "--resume"]);
+    let resumed = read(&csv);
+    // The rows kept are the rows written before the kill.
+    assert!(resumed.starts_with(killed.rsplit_once('\n').map_or("", |(kept, _)| kept)));
+
+    let whole = directory.join("whole");
+    run_ok(&["mcs", text(&study), "--out", text(&whole), "--threads", "2"]);
+    let expected = read(&whole.join("samples.csv"));
+    assert_eq!(resumed.lines().count() as u64, 1 + 2 * samples);
+    assert_eq!(resumed, expected, "the resumed study differs from one run");
+    assert_eq!(read(&out.join("summary.json")), read(&whole.join("summary.json")));
+    // Resuming a finished study changes nothing.
+    run_ok(&["mcs", text(&study), "--out", text(&out), "--resume"]);
+    assert_eq!(read(&csv), expected);
+}
+
+#[test]
+fn shards_merged_equal_one_run() {
+    let (samples, summary) = reference();
+    let directory = study_folder("shards", SAMPLES);
+    let study = directory.join("study.toml");
+    let parts: Vec<PathBuf> = (1..=3).map(|i| directory.join(format!("part{i}"))).collect();
+    for (i, part) in parts.iter().enumerate() {
+        run_ok(&["mcs", text(&study), "--out", text(part), "--shard", &format!("{}/3", i + 1), "--threads", "1"]);
+        assert!(!part.join("summary.json").exists());
+    }
+    let merged = directory.join("merged");
+    // Merge refuses an incomplete set of shards.
+    let missing = hashi(&["mcs", "merge", text(&parts[0]), text(&parts[2]), "--out", text(&merged)]);
+    assert!(!missing.status.success());
+    run_ok(&["mcs", "merge", text(&parts[2]), text(&parts[0]), text(&parts[1]), "--out", text(&merged)]);
+    assert_eq!(&read(&merged.join("samples.csv")), samples);
+    let strip = |s: &str| s.lines().filter(|l| !l.contains("\"study\":")).collect::<Vec<_>>().join("\n");
+    assert_eq!(strip(&read(&merged.join("summary.json"))), strip(summary));
+}
+
+#[test]
+fn resume_refuses_rows_of_another_study() {
+    let directory = study_folder("other-seed", 2);
+    let study = directory.join("study.toml");
+    let out = directory.join("out");
+    run_ok(&["mcs", text(&study), "--out", text(&out)]);
+    // Same header, another seed: the rows' inputs are not this study's.
+    std::fs::write(&study, study_text(2).replace("seed = 42", "seed = 43")).unwrap();
+    std::fs::remove_file(out.join("shard.json")).unwrap();
+    let output = hashi(&["mcs", text(&study), "--out", text(&out), "--resume"]);
+    assert!(!output.status.success());
+    let message = String::from_utf8_lossy(&output.stderr);
+    assert!(message.contains("samples.csv line 2") && message.contains("not this study's"), "{message}");
+}
+
+#[test]
+fn bad_study_files_give_located_errors() {
+    let cases = [
+        (
+            "target = \"vehicles[0].speed_kmh\"",
+            "target = \"vehicles[3].speed_kmh\"",
+            "variables[0].target",
+            "vehicle 3",
+        ),
+        (
+            "kind = \"truncated_normal\", mean = 72.0, std = 8.0, lower = 40.0",
+            "kind = \"normal\", mean = 72.0, std = 8.0, lower = 40.0",
+            "",
+            "unknown field",
+        ),
+        (
+            "kind = \"truncated_normal\", mean = 72.0, std = 8.0, lower = 40.0, upper = 100.0",
+            "kind = \"normal\", mean = 72.0, std = 8.0",
+            "variables[0].distribution",
+            "must stay positive",
+        ),
+        (
+            "kind = \"normal\", mean = 0.0, std = 0.2",
+            "kind = \"normal\", mean = 0.0, std = -0.2",
+            "variables[1].distribution",
+            "",
+        ),
+        ("\"lrfd_other\"", "\"eurocode\"", "assessment.codes[4]", "eurocode"),
+        ("samples = 3", "samples = 0", "samples", "at least 1"),
+    ];
+    for (index, (from, to, field, message)) in cases.iter().enumerate() {
+        let directory = study_folder(&format!("bad-{index}"), 3);
+        let study = directory.join("study.toml");
+        let source = read(&study);
+        assert!(source.contains(from), "case {index}: `{from}` not in the study");
+        let changed = source.replacen(from, to, 1);
+        std::fs::write(&study, &changed).unwrap();
+        let output = hashi(&["mcs", text(&study), "--out", text(&directory.join("out"))]);
+        assert!(!output.status.success(), "case {index}");
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        // file:line:column, on the line that was changed.
+        let line = changed.lines().position(|l| l.contains(to)).unwrap() + 1;
+        assert!(stderr.contains(&format!("study.toml:{line}:")), "case {index}: no line {line} in {stderr}");
+        if !field.is_empty() {
+            assert!(stderr.contains(&format!("field `{field}`")), "case {index}: {stderr}");
+        }
+        assert!(stderr.contains(message), "case {index}: {stderr}");
+    }
+}

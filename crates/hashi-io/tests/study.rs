@@ -1,0 +1,176 @@
+//! Study files: the inputs drawn reproduce the requested means and standard deviations, the
+//! axle weight factor scales the static loads, and variants replace draws.
+#![allow(clippy::unwrap_used)]
+
+use std::path::PathBuf;
+
+use hashi_io::scenario::VehicleModel;
+use hashi_io::study::{InputValue, Study, Target, parse_study};
+
+const SCENARIO: &str = r#"
+[bridge.continuous_beam]
+spans_m = [20.0]
+elements_per_span = 10
+supports = [{ kind = "pin" }, { kind = "roller" }]
+[bridge.continuous_beam.section]
+youngs_modulus_pa = 2.1e11
+shear_modulus_pa = 8.1e10
+area_m2 = 0.1
+second_moment_vertical_m4 = 0.02
+second_moment_lateral_m4 = 0.05
+torsion_constant_m4 = 0.01
+mass_per_length_kg_per_m = 800.0
+rotary_inertia_kg_m2_per_m = 120.0
+[[vehicles]]
+name = "truck"
+speed_kmh = 60.0
+model = { kind = "preset", name = "kim2003-three-axle" }
+[road]
+roughness = { iso_class = "A", seed = 1 }
+bumps = [{ shape = "half_sine", start_m = 0.0, height_m = 0.02, length_m = 1.0 }]
+[[outputs]]
+name = "midspan"
+x_m = 10.0
+"#;
+
+const STUDY: &str = r#"
+scenario = "scenario.toml"
+samples = 10
+seed = 7
+[[variables]]
+target = "vehicles[0].speed_kmh"
+distribution = { kind = "truncated_normal", mean = 60.0, std = 15.0, lower = 30.0, upper = 100.0 }
+[[variables]]
+target = "vehicles[0].lateral_offset_m"
+distribution = { kind = "normal", mean = 0.0, std = 0.2 }
+[[variables]]
+target = "vehicles[0].axle_weight_factor"
+distribution = { kind = "lognormal", mean = 1.0, std = 0.15 }
+[[variables]]
+target = "road.bumps[0].height_m"
+distribution = { kind = "extreme_type_i", mean = 0.02, std = 0.008 }
+[[variables]]
+target = "road.roughness.seed"
+[[variants]]
+name = "random"
+[[variants]]
+name = "heavy and slow"
+set = { "vehicles[0].speed_kmh" = 40.0, "vehicles[0].axle_weight_factor" = 1.25 }
+"#;
+
+fn study(text: &str) -> Study {
+    let directory = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("study-io");
+    std::fs::create_dir_all(&directory).unwrap();
+    std::fs::write(directory.join("scenario.toml"), SCENARIO).unwrap();
+    let path = directory.join("study.toml");
+    std::fs::write(&path, text).unwrap();
+    parse_study(&path, text).unwrap()
+}
+
+/// Sampled inputs reproduce the distributions' means and standard deviations within 4.5
+/// standard errors (n = 20,000): SE(mean) = σ/√n, SE(std) = σ √((κ − 1)/(4n)) with κ the
+/// kurtosis (3 for the normal and, as an upper bound, the truncated normal; 5.4 for the extreme
+/// type I; e^{4s²} + 2e^{3s²} + 3e^{2s²} − 3 for the lognormal with s = σ_ln). A mistake of a few
+/// percent in a mean or a deviation fails.
+#[test]
+fn sampled_inputs_reproduce_the_requested_means_and_deviations() {
+    let study = study(STUDY);
+    let n = 20_000u64;
+    let mut columns = vec![Vec::new(); study.variables.len()];
+    let mut seeds = std::collections::BTreeSet::new();
+    for sample in 0..n {
+        for (k, value) in study.draw(sample).into_iter().enumerate() {
+            match value {
+                InputValue::Number(x) => columns[k].push(x),
+                InputValue::Seed(seed) => {
+                    seeds.insert(seed);
+                }
+                InputValue::Unused => panic!("unused in draw"),
+            }
+        }
+    }
+    assert_eq!(seeds.len() as u64, n, "every sample has its own road profile");
+    let sigma_ln = (1.0 + 0.15f64.powi(2)).ln().sqrt();
+    let s2 = sigma_ln * sigma_ln;
+    let lognormal_kurtosis = (4.0 * s2).exp() + 2.0 * (3.0 * s2).exp() + 3.0 * (2.0 * s2).exp() - 3.0;
+    let kurtosis = [3.0, 3.0, lognormal_kurtosis, 5.4];
+    for (k, variable) in study.variables.iter().enumerate().take(4) {
+        let distribution = variable.distribution.unwrap();
+        let values = &columns[k];
+        let count = values.len() as f64;
+        let mean = values.iter().sum::<f64>() / count;
+        let std = (values.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (count - 1.0)).sqrt();
+        let (mu, sigma) = (distribution.mean(), distribution.std());
+        let se_mean = sigma / count.sqrt();
+        let se_std = sigma * ((kurtosis[k] - 1.0) / (4.0 * count)).sqrt();
+        assert!((mean - mu).abs() < 4.5 * se_mean, "{}: mean {mean} vs {mu} (SE {se_mean})", variable.name);
+        assert!((std - sigma).abs() < 4.5 * se_std, "{}: std {std} vs {sigma} (SE {se_std})", variable.name);
+    }
+    // The requested values themselves (the truncated normal's moments are the truncated ones).
+    let lognormal = study.variables[2].distribution.unwrap();
+    assert!((lognormal.mean() - 1.0).abs() < 1e-12 && (lognormal.std() - 0.15).abs() < 1e-12);
+    let gumbel = study.variables[3].distribution.unwrap();
+    assert!((gumbel.mean() - 0.02).abs() < 1e-12 && (gumbel.std() - 0.008).abs() < 1e-12);
+    let truncated = study.variables[0].distribution.unwrap();
+    assert!(columns[0].iter().all(|v| (30.0..=100.0).contains(v)));
+    assert!(truncated.mean() > 60.0 && truncated.std() < 15.0);
+}
+
+#[test]
+fn the_axle_weight_factor_scales_the_static_loads_and_variants_replace_draws() {
+    let study = study(STUDY);
+    assert_eq!(study.variables[2].target, Target::AxleWeightFactor { vehicle: 0, scale_springs: false });
+    let static_loads = |model: &VehicleModel| match model {
+        VehicleModel::Multibody { assembled, .. } => {
+            assembled.tyres.iter().map(|t| t.static_load_n).collect::<Vec<f64>>()
+        }
+        _ => panic!("a multibody vehicle"),
+    };
+    let base = static_loads(&study.scenario.vehicles[0].model);
+    // Job 3 = sample 1, variant 1 (heavy and slow).
+    let (random, random_inputs) = study.job_scenario(2).unwrap();
+    let (heavy, heavy_inputs) = study.job_scenario(3).unwrap();
+    let drawn = study.draw(1);
+    assert_eq!(random_inputs, drawn);
+    let InputValue::Number(factor) = drawn[2] else { panic!() };
+    for (scaled, original) in static_loads(&random.vehicles[0].model).iter().zip(&base) {
+        assert!((scaled / original - factor).abs() < 1e-9, "{scaled} / {original} vs {factor}");
+    }
+    for (scaled, original) in static_loads(&heavy.vehicles[0].model).iter().zip(&base) {
+        assert!((scaled / original - 1.25).abs() < 1e-9);
+    }
+    assert_eq!(heavy_inputs[0], InputValue::Number(40.0));
+    assert_eq!(heavy_inputs[2], InputValue::Number(1.25));
+    assert_eq!(heavy_inputs[1], drawn[1], "common random numbers across variants");
+    assert_eq!(heavy.vehicles[0].speed.speed(0.0), 40.0 / 3.6);
+    let InputValue::Number(offset) = drawn[1] else { panic!() };
+    assert_eq!(random.vehicles[0].lateral_offset, offset);
+    let InputValue::Seed(seed) = drawn[4] else { panic!() };
+    assert_eq!(random.road.roughness.as_ref().unwrap().1, seed);
+    let InputValue::Number(height) = drawn[3] else { panic!() };
+    let bump_height = match random.road.bumps[0].shape {
+        hashi_core::road::BumpShape::HalfSine { height_m, .. } => height_m,
+        _ => panic!(),
+    };
+    assert_eq!(bump_height, height);
+}
+
+#[test]
+fn unknown_targets_and_missing_distributions_are_located() {
+    let bad = STUDY.replace("target = \"road.bumps[0].height_m\"", "target = \"road.bumps[0].width_m\"");
+    let directory = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("study-io-bad");
+    std::fs::create_dir_all(&directory).unwrap();
+    std::fs::write(directory.join("scenario.toml"), SCENARIO).unwrap();
+    let path = directory.join("study.toml");
+    let error = parse_study(&path, &bad).unwrap_err();
+    let line = bad.lines().position(|l| l.contains("width_m")).unwrap() + 1;
+    assert_eq!(error.line, Some(line));
+    assert_eq!(error.field.as_deref(), Some("variables[3].target"));
+    let bad = STUDY.replace("distribution = { kind = \"normal\", mean = 0.0, std = 0.2 }\n", "");
+    let error = parse_study(&path, &bad).unwrap_err();
+    assert_eq!(error.field.as_deref(), Some("variables[1].target"));
+    assert!(error.message.contains("needs a `distribution`"), "{}", error.message);
+    let bad = STUDY.replace("\"vehicles[0].axle_weight_factor\" = 1.25", "\"vehicles[0].axle_weight_factor\" = -1.0");
+    let error = parse_study(&path, &bad).unwrap_err();
+    assert_eq!(error.field.as_deref(), Some("variants[1].set"));
+}
