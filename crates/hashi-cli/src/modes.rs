@@ -50,8 +50,8 @@ pub fn run(arguments: &ModesArguments) -> Result<()> {
         None => model.method,
     };
     let file = arguments.file.display();
-    check_connectivity(&model.bridge.model).with_context(|| format!("{file}: the generated model"))?;
-    let system = assemble(&model.bridge.model).with_context(|| format!("{file}: the generated model"))?;
+    check_connectivity(model.bridge.model()).with_context(|| format!("{file}: the generated model"))?;
+    let system = assemble(model.bridge.model()).with_context(|| format!("{file}: the generated model"))?;
     if let Some(directory) = &arguments.export_matrices {
         std::fs::create_dir_all(directory).with_context(|| format!("cannot create {}", directory.display()))?;
         let comment = format!(

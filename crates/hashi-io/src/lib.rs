@@ -3,6 +3,7 @@
 //! atomically (to a temporary name, then renamed).
 
 pub mod error;
+pub mod girder_input;
 pub mod history_csv;
 pub mod locate;
 pub mod model_file;

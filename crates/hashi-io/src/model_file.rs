@@ -31,9 +31,9 @@
 
 use std::path::Path;
 
-use hashi_core::bridges::{BeamBridge, BeamSupport, ContinuousBeam};
+use hashi_core::bridges::{BeamBridge, BeamSupport, ContinuousBeam, GirderBridgeModel};
 use hashi_core::eigen::{EigenMethod, ModeSelection};
-use hashi_core::fem::{BeamSection, MassKind};
+use hashi_core::fem::{BeamSection, MassKind, Model};
 use hashi_core::modal::ModalDamping;
 use serde::Deserialize;
 
@@ -56,12 +56,16 @@ pub struct ModelFile {
     pub damping: Option<DampingInput>,
 }
 
-/// The bridge: one generator.
+/// The bridge: one generator (`continuous_beam` or `girder_bridge`).
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BridgeInput {
     /// A continuous beam along x.
-    pub continuous_beam: ContinuousBeamInput,
+    #[serde(default)]
+    pub continuous_beam: Option<ContinuousBeamInput>,
+    /// A steel plate-girder bridge with a concrete deck (see [`crate::girder_input`]).
+    #[serde(default)]
+    pub girder_bridge: Option<crate::girder_input::GirderBridgeInput>,
 }
 
 /// A continuous beam as written.
@@ -195,13 +199,32 @@ fn default_rayleigh_modes() -> [usize; 2] {
     [1, 2]
 }
 
+/// A generated bridge of either kind.
+#[derive(Clone, Debug)]
+pub enum GeneratedBridge {
+    /// From `[bridge.continuous_beam]`.
+    Beam(Box<BeamBridge>),
+    /// From `[bridge.girder_bridge]`.
+    Girder(Box<GirderBridgeModel>),
+}
+
+impl GeneratedBridge {
+    /// The finite-element model.
+    pub fn model(&self) -> &Model {
+        match self {
+            GeneratedBridge::Beam(bridge) => &bridge.model,
+            GeneratedBridge::Girder(bridge) => &bridge.model,
+        }
+    }
+}
+
 /// A validated model file.
 #[derive(Clone, Debug)]
 pub struct ValidatedModel {
     /// Title.
     pub title: String,
     /// The generated bridge.
-    pub bridge: BeamBridge,
+    pub bridge: GeneratedBridge,
     /// Modes to compute (`None` if the file does not say).
     pub selection: Option<ModeSelection>,
     /// Method.
@@ -257,21 +280,53 @@ pub fn parse_model_file(path: &Path, source: &str) -> Result<ValidatedModel, Inp
         }
     })?;
     let context = Context { file: path, source };
-    let (bridge, selection, damping) = validate_bridge(&context, &file.bridge, &file.modes, file.damping.as_ref())?;
+    let (bridge, selection, damping) =
+        validate_model_bridge(&context, &file.bridge, &file.modes, file.damping.as_ref())?;
     Ok(ValidatedModel { title: file.title, bridge, selection, method: file.modes.method.into(), damping })
 }
 
 /// The validated bridge part of a file: the generated bridge, the mode selection and damping.
 pub(crate) type BridgeParts = (BeamBridge, Option<ModeSelection>, Option<ModalDamping>);
 
-/// Validates `[bridge]`, `[modes]` and `[damping]` (shared by model files and scenarios).
+/// Validates `[bridge]` (either generator), `[modes]` and `[damping]` of a model file.
+pub(crate) fn validate_model_bridge(
+    context: &Context<'_>,
+    bridge: &BridgeInput,
+    modes: &ModesInput,
+    damping: Option<&DampingInput>,
+) -> Result<(GeneratedBridge, Option<ModeSelection>, Option<ModalDamping>), InputError> {
+    match (&bridge.continuous_beam, &bridge.girder_bridge) {
+        (Some(_), Some(_)) => {
+            Err(context.error("bridge", "give one generator: `continuous_beam` or `girder_bridge`, not both"))
+        }
+        (None, Some(girder)) => {
+            let generated = crate::girder_input::validate_girder_bridge(context, girder)?;
+            let (selection, damping) = validate_modes_and_damping(context, modes, damping)?;
+            Ok((GeneratedBridge::Girder(Box::new(generated)), selection, damping))
+        }
+        _ => {
+            let (beam, selection, damping) = validate_bridge(context, bridge, modes, damping)?;
+            Ok((GeneratedBridge::Beam(Box::new(beam)), selection, damping))
+        }
+    }
+}
+
+/// Validates `[bridge]`, `[modes]` and `[damping]` (shared by model files and scenarios); the
+/// bridge must be a `continuous_beam`.
 pub(crate) fn validate_bridge(
     context: &Context<'_>,
     bridge: &BridgeInput,
     modes: &ModesInput,
     damping: Option<&DampingInput>,
 ) -> Result<BridgeParts, InputError> {
-    let beam = &bridge.continuous_beam;
+    let Some(beam) = &bridge.continuous_beam else {
+        let message = if bridge.girder_bridge.is_some() {
+            "`girder_bridge` is not supported here yet (only by `hashi modes`): give `[bridge.continuous_beam]`"
+        } else {
+            "missing `[bridge.continuous_beam]`"
+        };
+        return Err(context.error("bridge", message));
+    };
     let base = "bridge.continuous_beam";
     let section = &beam.section;
     for (key, value, allow_zero) in [
@@ -333,7 +388,16 @@ pub(crate) fn validate_bridge(
         let field = error.field.replacen("spans", "spans_m", 1);
         context.error(&format!("{base}.{field}"), error.message)
     })?;
+    let (selection, damping) = validate_modes_and_damping(context, modes, damping)?;
+    Ok((bridge, selection, damping))
+}
 
+/// Validates `[modes]` and `[damping]`.
+fn validate_modes_and_damping(
+    context: &Context<'_>,
+    modes: &ModesInput,
+    damping: Option<&DampingInput>,
+) -> Result<(Option<ModeSelection>, Option<ModalDamping>), InputError> {
     let selection = match (modes.count, modes.up_to_hz) {
         (Some(_), Some(_)) => return Err(context.error("modes", "give either `count` or `up_to_hz`, not both")),
         (Some(0), None) => return Err(context.error("modes.count", "must be at least 1")),
@@ -371,5 +435,5 @@ pub(crate) fn validate_bridge(
         }
         Some(_) => return Err(context.error("damping", "give `rayleigh` or `uniform`")),
     };
-    Ok((bridge, selection, damping))
+    Ok((selection, damping))
 }
