@@ -8,10 +8,10 @@ mod common;
 use hashi_core::analytical::{SimplySupportedBeam, SprungMassCrossing};
 use hashi_core::bridges::BeamSupport;
 use hashi_core::eigen::{EigenOptions, ModeSelection, solve_eigen};
-use hashi_core::fem::{Dof, MassKind, assemble};
+use hashi_core::fem::{Dof, MassKind, assemble, restraint_row};
 use hashi_core::interaction::{
-    BeamDeck, Deck, Direction, ModalProperties, Scheme, SpeedProfile, StepSolver, TransitError, TransitOptions,
-    TransitVehicle, Traveller, simulate,
+    BeamDeck, Deck, Direction, ModalProperties, ReactionOutput, Scheme, SpeedProfile, StepSolver, TransitError,
+    TransitOptions, TransitVehicle, Traveller, simulate,
 };
 use hashi_core::road::{Bump, BumpShape, BumpTracks, Profile, Surface};
 use nalgebra::{DMatrix, DVector};
@@ -677,4 +677,125 @@ fn mode_truncation_converges_for_displacements_and_accelerations() {
     for pair in acceleration_errors.windows(2) {
         assert!(pair[1] < pair[0], "acceleration errors {acceleration_errors:?}");
     }
+}
+
+/// Roark (8th ed.), Table 8.1 case 1e, reactions: a unit downward load at a on a simply
+/// supported span L gives the left reaction R_A = 1 − a/L (up positive). Goal: the reaction's
+/// influence line by reciprocity (one static solve with the restrained DOF's row of K) plus the
+/// share the support takes directly, at the support itself (a = 0: R_A = 1, all of it direct),
+/// inside the first element, at nodes and at mid-span. Tolerance 1e-9 (round-off).
+#[test]
+fn roark_reaction_influence_line_is_the_lever_rule() {
+    let generated =
+        common::beam_bridge(vec![SPAN], 60, vec![BeamSupport::Pin, BeamSupport::Roller], MassKind::Consistent)
+            .build()
+            .unwrap();
+    let system = assemble(&generated.model).unwrap();
+    let options = EigenOptions { selection: ModeSelection::Lowest(4), ..Default::default() };
+    let solution = solve_eigen(system.stiffness.as_ref(), system.mass.as_ref(), &options).unwrap();
+    let positions: Vec<f64> = generated.axis_nodes.iter().map(|n| generated.model.position(*n)[0]).collect();
+    let deck = BeamDeck::new(&generated.axis_nodes, &positions, &system.dofs, solution.shapes.as_ref());
+    let factor = hashi_core::interaction::stiffness_factor(&system).unwrap();
+    let row = restraint_row(&generated.model, &system.dofs, generated.axis_nodes[0], Dof::TranslationZ).unwrap();
+    let reaction = ReactionOutput::new(&row, &factor, solution.shapes.as_ref(), Some((0, 0)));
+    for a in [0.0, 0.2, 0.5, 3.0, 7.25, 15.0, 29.9, 30.0] {
+        let computed = reaction.unit_load_response(&deck, a, 0.0);
+        assert!((computed - (1.0 - a / SPAN)).abs() < 1e-9, "a = {a}: {computed}");
+    }
+    // A free DOF has no reaction.
+    let error = restraint_row(&generated.model, &system.dofs, generated.axis_nodes[5], Dof::TranslationZ);
+    assert!(error.is_err());
+}
+
+/// Equilibrium of the whole span during a transit (Newton's second law, vertically): the two
+/// dynamic reactions carry the wheel loads on the deck plus the bridge's inertia,
+/// R_A + R_B = Σ P_j + Σ (M D'')_z, the inertia from the modal accelerations (free rows tᵀ M φ
+/// and the supports' own mass rows). The reactions come from the influence lines (exact
+/// statics, direct shares at the supports) and the mode-acceleration correction; the identity
+/// then holds for any truncation because the modal damping is internal (see ReactionOutput),
+/// so the tolerance is round-off: 1e-9 of the gross weight. (Derivation: Σ_s k_s·φ_i =
+/// −ω_i² tᵀ M φ_i since a vertical translation is a rigid-body mode.) The 8-DOF truck at
+/// 20 m/s over the bumpy road, modes below 150 Hz; also checks that the part due to the
+/// bridge's inertia is a real part of the reaction (more than 0.5 % of the weight).
+#[test]
+fn dynamic_reactions_balance_the_wheel_loads_and_the_bridge_inertia() {
+    let generated =
+        common::beam_bridge(vec![SPAN], 60, vec![BeamSupport::Pin, BeamSupport::Roller], MassKind::Consistent)
+            .build()
+            .unwrap();
+    let system = assemble(&generated.model).unwrap();
+    let options = EigenOptions { selection: ModeSelection::UpToFrequency(150.0), ..Default::default() };
+    let solution = solve_eigen(system.stiffness.as_ref(), system.mass.as_ref(), &options).unwrap();
+    let positions: Vec<f64> = generated.axis_nodes.iter().map(|n| generated.model.position(*n)[0]).collect();
+    let deck = BeamDeck::new(&generated.axis_nodes, &positions, &system.dofs, solution.shapes.as_ref());
+    let modal = ModalProperties {
+        circular_frequencies: solution.circular_frequencies(),
+        damping_ratios: vec![0.02; solution.count()],
+    };
+    let factor = hashi_core::interaction::stiffness_factor(&system).unwrap();
+    let road = bumpy_road();
+    let traffic = [Traveller::constant(three_axle_truck(), -0.5, 20.0, 0.0)];
+    let options = TransitOptions { time_step: 1e-3, steps: 1900, ..Default::default() };
+    let result = simulate(&deck, &modal, Some(&road), &traffic, &options).unwrap();
+    let last = generated.axis_nodes.len() - 1;
+    let mut total = vec![0.0; result.times.len()];
+    let mut support_inertia_rows = Vec::new();
+    let mut inertia_part: f64 = 0.0;
+    for (index, node) in [(0, generated.axis_nodes[0]), (last, generated.axis_nodes[last])] {
+        let row = restraint_row(&generated.model, &system.dofs, node, Dof::TranslationZ).unwrap();
+        let reaction = ReactionOutput::new(&row, &factor, solution.shapes.as_ref(), Some((index, 0)));
+        let quasi_static = reaction.quasi_static_history(&deck, &traffic, &result);
+        let dynamic = reaction.dynamic_history(&modal, &result, &quasi_static);
+        for (step, value) in dynamic.iter().enumerate() {
+            total[step] += value;
+            inertia_part = inertia_part.max((value - quasi_static[step]).abs());
+        }
+        support_inertia_rows.push(row.mass);
+    }
+    // Σ (M D'')_z over all rows: t = unit vertical translation on the free equations.
+    let mut t = vec![0.0; system.dofs.equation_count()];
+    for node in &generated.axis_nodes {
+        for (equation, coefficient) in system.dofs.expansion(*node, Dof::TranslationZ) {
+            t[*equation] += coefficient;
+        }
+    }
+    let m = solution.count();
+    let modal_inertia: Vec<f64> = (0..m)
+        .map(|mode| {
+            let mut value = 0.0;
+            for (column, row_index, entry) in system.mass.triplet_iter().map(|e| (e.col, e.row, *e.val)) {
+                value += t[row_index] * entry * solution.shapes[(column, mode)];
+            }
+            for row in &support_inertia_rows {
+                value += row.iter().map(|(eq, entry)| entry * solution.shapes[(*eq, mode)]).sum::<f64>();
+            }
+            value
+        })
+        .collect();
+    let weight: f64 = traffic[0].vehicle.tyres.iter().map(|tyre| tyre.static_load).sum();
+    let tyres = traffic[0].vehicle.tyres.len();
+    let mut worst: f64 = 0.0;
+    for step in 0..result.times.len() {
+        let time = result.times[step];
+        let on_deck: f64 = traffic[0]
+            .vehicle
+            .tyres
+            .iter()
+            .enumerate()
+            .filter(|(_, tyre)| {
+                let x = traffic[0].tyre_position(tyre, time).0;
+                (0.0..=SPAN).contains(&x)
+            })
+            .map(|(j, _)| result.wheel_loads[0][step * tyres + j])
+            .sum();
+        let inertia: f64 = (0..m).map(|i| modal_inertia[i] * result.modal_accelerations[step * m + i]).sum();
+        worst = worst.max((total[step] - on_deck - inertia).abs());
+    }
+    println!(
+        "equilibrium residual {:.2e} of the weight; largest inertia part of a reaction {:.2e} of the weight",
+        worst / weight,
+        inertia_part / weight
+    );
+    assert!(worst < 1e-9 * weight);
+    assert!(inertia_part > 5e-3 * weight);
 }

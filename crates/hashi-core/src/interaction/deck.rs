@@ -113,6 +113,26 @@ impl BeamDeck {
     }
 }
 
+impl BeamDeck {
+    /// The weight with which a force at (x, y) loads axis node `node` (index in the axis-node
+    /// list) directly: component 0 is its uz (the Hermite function N₁ or N₃ of the element
+    /// holding x), component 2 its twist θx (y times the linear twist function, m). Zero when x
+    /// is not in an element next to that node. Used for the load a support takes directly.
+    pub fn nodal_weight(&self, x: f64, y: f64, node: usize, component: usize) -> f64 {
+        let Some((element, xi, h)) = self.locate(x) else {
+            return 0.0;
+        };
+        let n = hermite(xi, h).0;
+        match (component, node) {
+            (0, k) if k == element => n[0],
+            (0, k) if k == element + 1 => n[2],
+            (2, k) if k == element => y * (1.0 - xi),
+            (2, k) if k == element + 1 => y * xi,
+            _ => 0.0,
+        }
+    }
+}
+
 /// Cubic Hermite shape functions on an element of length h at ξ, and their x-derivatives.
 fn hermite(xi: f64, h: f64) -> ([f64; 4], [f64; 4]) {
     let (xi2, xi3) = (xi * xi, xi * xi * xi);

@@ -24,7 +24,7 @@ mod traffic;
 mod transit;
 
 pub use deck::{BeamDeck, Deck};
-pub use statics::{InfluenceField, stiffness_factor};
+pub use statics::{InfluenceField, ReactionOutput, stiffness_factor};
 pub use traffic::{Direction, SpeedProfile, TransitTyre, TransitVehicle, Traveller, critical_headway};
 pub use transit::{
     ModalProperties, Scheme, StepSolver, TransitError, TransitOptions, TransitResult, simulate, simulate_with_progress,

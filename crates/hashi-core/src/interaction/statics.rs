@@ -6,7 +6,8 @@ use faer::Mat;
 
 use super::deck::BeamDeck;
 use super::traffic::Traveller;
-use crate::fem::AssembledSystem;
+use super::transit::{ModalProperties, TransitResult};
+use crate::fem::{AssembledSystem, RestraintRow};
 use crate::linalg::{LinalgError, SparseFactor};
 
 /// The influence field u = K⁻¹ ψ_out of a deck output (m/N over the model's equations): a unit
@@ -34,23 +35,125 @@ impl InfluenceField {
 
     /// The static output history (m) under the static wheel loads of `traffic` at `times` (s).
     pub fn static_history(&self, deck: &BeamDeck, traffic: &[Traveller], times: &[f64]) -> Vec<f64> {
-        times
+        load_history(traffic, times, &|vehicle, tyre, _| traffic[vehicle].vehicle.tyres[tyre].static_load, &|x, y| {
+            self.unit_load_response(deck, x, y)
+        })
+    }
+}
+
+/// Σ over tyres of load(vehicle, tyre, step) × unit(x, y) at the tyre's position, per time.
+fn load_history(
+    traffic: &[Traveller],
+    times: &[f64],
+    load: &dyn Fn(usize, usize, usize) -> f64,
+    unit: &dyn Fn(f64, f64) -> f64,
+) -> Vec<f64> {
+    times
+        .iter()
+        .enumerate()
+        .map(|(step, time)| {
+            let mut total = 0.0;
+            for (v, traveller) in traffic.iter().enumerate() {
+                for (t, tyre) in traveller.vehicle.tyres.iter().enumerate() {
+                    let (x, y) = traveller.tyre_position(tyre, *time);
+                    let response = unit(x, y);
+                    if response != 0.0 {
+                        total += load(v, t, step) * response;
+                    }
+                }
+            }
+            total
+        })
+        .collect()
+}
+
+/// A support reaction R (N or N m, the force of the support on the bridge along a global axis,
+/// positive along the axis: an upward vertical reaction is positive) as a transit output.
+///
+/// Static and quasi-static parts by reciprocity: one static solve u = K⁻¹ k (k the
+/// restrained DOF's row of K) gives R under a unit downward force at (x, y) as −ψᵀu plus the
+/// share the support takes directly. The dynamic reaction by the mode-acceleration method
+/// (exact static part, fast-converging modal inertia part):
+/// R(t) = Σ_j P_j(t) h_R(x_j) − Σ_i r_i a''_i/ω_i² + Σ_i m_i a''_i,
+/// with r_i = k·φ_i and m_i = m·φ_i (m the DOF's row of M). The modal damping is taken as
+/// internal to the structure (within each mode proportional to stiffness, so the supports carry
+/// its forces; no dashpots to ground): its terms cancel, and the reactions balance the wheel
+/// loads and the bridge's inertia exactly, Σ R = Σ P_j + Σ (M D'')_z. The part due to the
+/// bridge's inertia is R − Σ_j P_j h_R(x_j) (shared/spec/coupled-equations.md, "Reactions").
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReactionOutput {
+    influence: Vec<f64>,
+    direct: Option<(usize, usize)>,
+    modal_stiffness: Vec<f64>,
+    modal_mass: Vec<f64>,
+}
+
+impl ReactionOutput {
+    /// From the restrained DOF's rows, the stiffness factor, the mass-normalised mode shapes
+    /// (equations × modes) and, if the restrained DOF belongs to a deck axis node, that node's
+    /// index and component (0 = uz, 2 = θx) for the load it takes directly.
+    pub fn new(
+        row: &RestraintRow,
+        factor: &SparseFactor,
+        shapes: faer::MatRef<'_, f64>,
+        direct: Option<(usize, usize)>,
+    ) -> ReactionOutput {
+        let influence = InfluenceField::new(factor, &row.stiffness).field;
+        let project = |terms: &[(usize, f64)], mode: usize| -> f64 {
+            terms.iter().map(|(equation, value)| value * shapes[(*equation, mode)]).sum()
+        };
+        ReactionOutput {
+            influence,
+            direct,
+            modal_stiffness: (0..shapes.ncols()).map(|mode| project(&row.stiffness, mode)).collect(),
+            modal_mass: (0..shapes.ncols()).map(|mode| project(&row.mass, mode)).collect(),
+        }
+    }
+
+    /// R (N) under a unit downward force at (x, y).
+    pub fn unit_load_response(&self, deck: &BeamDeck, x: f64, y: f64) -> f64 {
+        let Some(terms) = deck.distribution(x, y) else {
+            return 0.0;
+        };
+        let through_structure = -terms.iter().map(|(eq, c)| c * self.influence[*eq]).sum::<f64>();
+        let direct = self.direct.map_or(0.0, |(node, component)| deck.nodal_weight(x, y, node, component));
+        through_structure + direct
+    }
+
+    /// R under the static wheel loads W_j, at `times`.
+    pub fn static_history(&self, deck: &BeamDeck, traffic: &[Traveller], times: &[f64]) -> Vec<f64> {
+        load_history(traffic, times, &|vehicle, tyre, _| traffic[vehicle].vehicle.tyres[tyre].static_load, &|x, y| {
+            self.unit_load_response(deck, x, y)
+        })
+    }
+
+    /// R under the transit's wheel loads P_j(t) applied statically.
+    pub fn quasi_static_history(&self, deck: &BeamDeck, traffic: &[Traveller], result: &TransitResult) -> Vec<f64> {
+        let load = |vehicle: usize, tyre: usize, step: usize| {
+            let tyres = traffic[vehicle].vehicle.tyres.len();
+            result.wheel_loads[vehicle][step * tyres + tyre]
+        };
+        load_history(traffic, &result.times, &load, &|x, y| self.unit_load_response(deck, x, y))
+    }
+
+    /// The dynamic reaction R(t) by the mode-acceleration method, given the quasi-static one.
+    pub fn dynamic_history(&self, modal: &ModalProperties, result: &TransitResult, quasi_static: &[f64]) -> Vec<f64> {
+        // With the damping of mode i taken as internal (stiffness-proportional within the mode,
+        // c·φ_i = (2 h_i/ω_i) k·φ_i), the damping terms of D and of the support's own damping
+        // force cancel, leaving only the inertia correction.
+        let m = result.modes;
+        quasi_static
             .iter()
-            .map(|time| {
-                traffic
-                    .iter()
-                    .map(|traveller| {
-                        traveller
-                            .vehicle
-                            .tyres
-                            .iter()
-                            .map(|tyre| {
-                                let (x, y) = traveller.tyre_position(tyre, *time);
-                                tyre.static_load * self.unit_load_response(deck, x, y)
-                            })
-                            .sum::<f64>()
-                    })
-                    .sum()
+            .enumerate()
+            .map(|(step, qs)| {
+                let mut value = *qs;
+                for i in 0..m {
+                    let omega = modal.circular_frequencies[i];
+                    let acceleration = result.modal_accelerations[step * m + i];
+                    value -= self.modal_stiffness[i] * acceleration / (omega * omega);
+                    value += self.modal_mass[i] * acceleration;
+                }
+                value
             })
             .collect()
     }
