@@ -1,4 +1,4 @@
-//! `hashi mcs STUDY [--out DIR] [--threads N] [--resume] [--shard i/N] [--json]` and
+//! `hashi mcs STUDY [--out DIR] [--threads N] [--resume | --overwrite] [--shard i/N] [--json]` and
 //! `hashi mcs merge DIR... --out DIR [--json]`: Monte Carlo studies.
 //!
 //! The output folder holds `samples.csv` (one row per job, appended in job order as the jobs
@@ -46,8 +46,11 @@ struct StudyArguments {
     #[arg(long, default_value_t = 0)]
     threads: usize,
     /// Continue an interrupted study in its output folder.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "overwrite")]
     resume: bool,
+    /// Start afresh, replacing the output folder's samples.csv.
+    #[arg(long)]
+    overwrite: bool,
     /// Run only slice i of N (1-based) of the study's jobs; combine with `hashi mcs merge`.
     #[arg(long)]
     shard: Option<String>,
@@ -174,10 +177,17 @@ fn run_study(arguments: &StudyArguments) -> Result<()> {
         file.set_len(length as u64)?;
         done = rows;
     } else {
-        if csv_path.exists() {
-            bail!("{} exists: pass --resume to continue it, or remove it (or use another --out)", csv_path.display());
+        if csv_path.exists() && !arguments.overwrite {
+            bail!(
+                "{} exists: pass --resume to continue it or --overwrite to replace it (or use another --out)",
+                csv_path.display()
+            );
         }
         std::fs::write(&csv_path, study.csv_header())?;
+        let stale = directory.join("summary.json");
+        if stale.exists() {
+            std::fs::remove_file(&stale).with_context(|| format!("cannot remove {}", stale.display()))?;
+        }
     }
     write_atomically(&record_path, serde_json::to_string_pretty(&record)?.as_bytes())?;
 

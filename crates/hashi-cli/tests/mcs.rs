@@ -186,6 +186,30 @@ fn the_study_writes_one_row_per_job_in_order_with_a_summary() {
     let mean = values.iter().sum::<f64>() / values.len() as f64;
     let reported = midspan["statistics"]["mean"].as_f64().unwrap();
     assert!((reported - mean).abs() <= 1e-12 * mean.abs(), "{reported} vs {mean}");
+    // Exceedance probabilities and indices against direct evaluations of eqs. 4.3 and 4.5 with
+    // the reported parameters; the normal fit is the sample mean and deviation.
+    let normal = &fits[0];
+    let (mu, sigma) = (normal["parameters"]["mean"].as_f64().unwrap(), normal["parameters"]["std"].as_f64().unwrap());
+    assert!((mu - mean).abs() <= 1e-12 * mean.abs());
+    let std = (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (values.len() as f64 - 1.0)).sqrt();
+    assert!((sigma - std).abs() <= 1e-12 * std);
+    let gumbel = &fits[2];
+    let (u, scale) =
+        (gumbel["parameters"]["location"].as_f64().unwrap(), gumbel["parameters"]["scale"].as_f64().unwrap());
+    for k in 0..5 {
+        let code = &normal["codes"][k];
+        let value = code["code_value"].as_f64().unwrap();
+        let p = hashi_core::stats::standard_normal_survival((value - mu) / sigma);
+        let reported = code["exceedance_probability"].as_f64().unwrap();
+        assert!((reported - p).abs() <= 1e-12 * p.max(1e-300), "normal, code {k}: {reported} vs {p}");
+        if let Some(beta) = code["reliability_index"].as_f64() {
+            assert!((beta - (value - mu) / sigma).abs() < 1e-8, "normal, code {k}: beta {beta}");
+        }
+        let code = &gumbel["codes"][k];
+        let p = 1.0 - (-(-(value - u) / scale).exp()).exp();
+        let reported = code["exceedance_probability"].as_f64().unwrap();
+        assert!((reported - p).abs() <= 1e-9 * p + 1e-15, "Gumbel, code {k}: {reported} vs {p}");
+    }
 }
 
 #[test]

@@ -836,7 +836,7 @@ impl Study {
         let mut columns = vec!["sample".to_string(), "variant".to_string()];
         columns.extend(self.variables.iter().map(|v| v.name.clone()));
         for output in &self.scenario.outputs {
-            for what in ["dif", "impact_factor", "max_dynamic"] {
+            for what in ["dif", "impact_factor", "dynamic_extreme", "static_extreme"] {
                 columns.push(output_column(&output.name, what));
             }
         }
@@ -872,7 +872,16 @@ impl Study {
             let summary = outcome.summary.outputs.get(&output.name);
             fields.push(number(summary.and_then(|s| s.dif)));
             fields.push(number(summary.and_then(|s| s.impact_factor)));
-            fields.push(number(summary.map(|s| s.max_dynamic)));
+            // In the direction of the static extreme (displacements), else the larger in size.
+            let extreme = summary.map(|s| {
+                s.dynamic_extreme.unwrap_or(if s.max_dynamic.abs() >= s.min_dynamic.abs() {
+                    s.max_dynamic
+                } else {
+                    s.min_dynamic
+                })
+            });
+            fields.push(number(extreme));
+            fields.push(number(summary.and_then(|s| s.static_extreme)));
         }
         for wheel in &outcome.summary.wheels {
             fields.push(number(wheel.dlc));
@@ -1111,8 +1120,10 @@ pub struct OutputStatistics {
     pub statistics: BasicStatistics,
     /// DIF statistics.
     pub dif: BasicStatistics,
-    /// Largest dynamic value statistics (m).
-    pub max_dynamic: BasicStatistics,
+    /// Statistics of the dynamic extreme, in the direction of the static one (m, up positive).
+    pub dynamic_extreme: BasicStatistics,
+    /// Statistics of the static extreme (m, up positive).
+    pub static_extreme: BasicStatistics,
     /// Running mean and std of the metric (at most about 200 points).
     pub convergence: Vec<ConvergencePoint>,
     /// Histogram edges of the metric.
@@ -1332,7 +1343,8 @@ impl Study {
                         metric: self.assessment.metric.name().to_string(),
                         statistics: basic(&metric_values),
                         dif: basic(&values(&mine, &output_column(output, "dif"))?),
-                        max_dynamic: basic(&values(&mine, &output_column(output, "max_dynamic"))?),
+                        dynamic_extreme: basic(&values(&mine, &output_column(output, "dynamic_extreme"))?),
+                        static_extreme: basic(&values(&mine, &output_column(output, "static_extreme"))?),
                         convergence: convergence(&metric_values),
                         histogram_edges: edges,
                         histogram_counts: counts,
