@@ -49,6 +49,12 @@
 //! x_m = 15.0
 //! y_m = 0.0
 //! quantity = "displacement"         # or "velocity", "acceleration" (vertical, deck point)
+//!
+//! [[outputs]]
+//! name = "left_bearing"
+//! quantity = "reaction"             # N, force of the support on the bridge, up positive
+//! support = 0                       # bearing line, 0 at x = 0
+//! direction = "vertical"            # or "lateral", "longitudinal"
 //! ```
 
 use std::path::{Path, PathBuf};
@@ -59,6 +65,7 @@ use crate::error::InputError;
 use crate::model_file::{BridgeInput, Context, DampingInput, ModesInput, validate_bridge};
 use hashi_core::bridges::BeamBridge;
 use hashi_core::eigen::ModeSelection;
+use hashi_core::fem::Dof;
 use hashi_core::interaction::{
     Direction, Scheme, SpeedProfile, StepSolver, TransitVehicle, Traveller, critical_headway,
 };
@@ -358,14 +365,18 @@ fn default_iterations() -> usize {
 pub struct OutputInput {
     /// Name (a CSV column and a key of the summary).
     pub name: String,
-    /// x of the deck point (m).
-    pub x_m: f64,
+    /// x of the deck point (m); not used by reactions.
+    pub x_m: Option<f64>,
     /// y of the deck point (m).
     #[serde(default)]
     pub y_m: f64,
-    /// `displacement`, `velocity` or `acceleration` (vertical).
+    /// `displacement`, `velocity` or `acceleration` (vertical, at a deck point), or `reaction`.
     #[serde(default = "default_quantity")]
     pub quantity: String,
+    /// For reactions: the bearing line, 0 for the first (x = 0).
+    pub support: Option<usize>,
+    /// For reactions: `vertical` (default), `lateral` or `longitudinal`.
+    pub direction: Option<String>,
 }
 
 fn default_quantity() -> String {
@@ -483,6 +494,8 @@ pub enum Quantity {
     Velocity,
     /// Vertical acceleration (m/s²).
     Acceleration,
+    /// A support reaction (N, the force of the support on the bridge, + along the axis).
+    Reaction,
 }
 
 /// A validated output.
@@ -496,6 +509,8 @@ pub struct ScenarioOutput {
     pub y: f64,
     /// Quantity.
     pub quantity: Quantity,
+    /// For reactions: the bearing line (index) and the global DOF.
+    pub support: Option<(usize, Dof)>,
 }
 
 /// A validated road: synthesised over the range the traffic needs by [`RoadSpec::surface`].
@@ -882,26 +897,57 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
     let (first, last) = (bridge.support_positions[0], bridge_end);
     for (index, output) in file.outputs.iter().enumerate() {
         let field = |name: &str| format!("outputs[{index}].{name}");
-        if !(output.x_m >= first && output.x_m <= last) {
-            return Err(context.error(&field("x_m"), format!("{} m is off the deck ({first} to {last} m)", output.x_m)));
-        }
-        if !output.y_m.is_finite() {
-            return Err(context.error(&field("y_m"), "must be a finite number"));
-        }
         let quantity = match output.quantity.as_str() {
             "displacement" => Quantity::Displacement,
             "velocity" => Quantity::Velocity,
             "acceleration" => Quantity::Acceleration,
+            "reaction" => Quantity::Reaction,
             other => {
-                return Err(
-                    context.error(&field("quantity"), format!("`{other}`: use displacement, velocity or acceleration"))
-                );
+                return Err(context.error(
+                    &field("quantity"),
+                    format!("`{other}`: use displacement, velocity, acceleration or reaction"),
+                ));
             }
         };
+        let (x, support) = if quantity == Quantity::Reaction {
+            let lines = bridge.support_positions.len();
+            let support = output.support.ok_or_else(|| {
+                context.error(&field("quantity"), format!("a reaction needs `support` (0 to {})", lines - 1))
+            })?;
+            if support >= lines {
+                return Err(context.error(
+                    &field("support"),
+                    format!("the bridge has {lines} bearing lines, numbered 0 to {}", lines - 1),
+                ));
+            }
+            let dof = match output.direction.as_deref().unwrap_or("vertical") {
+                "vertical" => Dof::TranslationZ,
+                "lateral" => Dof::TranslationY,
+                "longitudinal" => Dof::TranslationX,
+                other => {
+                    return Err(
+                        context.error(&field("direction"), format!("`{other}`: use vertical, lateral or longitudinal"))
+                    );
+                }
+            };
+            (bridge.support_positions[support], Some((support, dof)))
+        } else {
+            let x = output.x_m.ok_or_else(|| context.error(&field("name"), "a deck output needs `x_m`"))?;
+            if !(x >= first && x <= last) {
+                return Err(context.error(&field("x_m"), format!("{x} m is off the deck ({first} to {last} m)")));
+            }
+            if output.support.is_some() || output.direction.is_some() {
+                return Err(context.error(&field("name"), "`support` and `direction` are for reactions"));
+            }
+            (x, None)
+        };
+        if !output.y_m.is_finite() {
+            return Err(context.error(&field("y_m"), "must be a finite number"));
+        }
         if outputs.iter().any(|o: &ScenarioOutput| o.name == output.name) {
             return Err(context.error(&field("name"), format!("the name `{}` is used twice", output.name)));
         }
-        outputs.push(ScenarioOutput { name: output.name.clone(), x: output.x_m, y: output.y_m, quantity });
+        outputs.push(ScenarioOutput { name: output.name.clone(), x, y: output.y_m, quantity, support });
     }
     Ok(Scenario {
         path: path.to_path_buf(),

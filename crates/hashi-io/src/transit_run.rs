@@ -6,9 +6,9 @@
 use std::collections::BTreeMap;
 
 use hashi_core::eigen::{EigenError, EigenOptions, EigenSolution, solve_eigen};
-use hashi_core::fem::{AssembledSystem, ModelError, assemble, check_connectivity, check_stiffness};
+use hashi_core::fem::{AssembledSystem, Dof, ModelError, assemble, check_connectivity, check_stiffness, restraint_row};
 use hashi_core::interaction::{
-    BeamDeck, Deck, InfluenceField, ModalProperties, TransitError, TransitOptions, TransitResult,
+    BeamDeck, Deck, InfluenceField, ModalProperties, ReactionOutput, TransitError, TransitOptions, TransitResult,
     simulate_with_progress, stiffness_factor,
 };
 use hashi_core::linalg::{LinalgError, SparseFactor};
@@ -141,6 +141,12 @@ pub struct OutputSummary {
     /// Dominant frequency (Hz).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub dominant_frequency_hz: Option<f64>,
+    /// Reactions: RMS of the part due to the bridge's inertia (N).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub inertia_rms: Option<f64>,
+    /// Reactions: largest |part due to the bridge's inertia| (N).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub inertia_max_abs: Option<f64>,
 }
 
 /// Summary of one tyre.
@@ -292,11 +298,17 @@ pub fn run_transit(
     let m = bridge.modes.count();
     let (mut phi, mut slope) = (vec![0.0; m], vec![0.0; m]);
     for output in &scenario.outputs {
+        if let Some((support, dof)) = output.support {
+            let (dynamic, summary) = reaction_output(bridge, scenario, &traffic, &result, support, dof, sample_rate)?;
+            columns.extend(dynamic.into_iter().map(|(suffix, values)| (format!("{}{suffix}", output.name), values)));
+            outputs.insert(output.name.clone(), summary);
+            continue;
+        }
         deck.modal_vectors(output.x, output.y, &mut phi, &mut slope);
         let derivative = match output.quantity {
             Quantity::Displacement => 0,
             Quantity::Velocity => 1,
-            Quantity::Acceleration => 2,
+            Quantity::Acceleration | Quantity::Reaction => 2,
         };
         let dynamic = result.superpose(&phi, derivative);
         columns.push((output.name.clone(), dynamic.clone()));
@@ -342,7 +354,7 @@ pub fn run_transit(
                     Err(error) => warnings.push(format!("output `{}`: no vibration levels ({error})", output.name)),
                 }
             }
-            Quantity::Velocity => {}
+            Quantity::Velocity | Quantity::Reaction => {}
         }
         outputs.insert(output.name.clone(), summary);
     }
@@ -399,4 +411,66 @@ pub fn run_transit(
         warnings,
     };
     Ok(RunOutcome { summary, times: result.times.clone(), columns, result })
+}
+
+/// The histories (total, static, quasi-static, inertia part; column suffixes) and summary of a
+/// reaction output at bearing line `support` in direction `dof`.
+fn reaction_output(
+    bridge: &PreparedBridge,
+    scenario: &Scenario,
+    traffic: &[hashi_core::interaction::Traveller],
+    result: &TransitResult,
+    support: usize,
+    dof: Dof,
+    sample_rate: f64,
+) -> Result<(Vec<(&'static str, Vec<f64>)>, OutputSummary), RunError> {
+    let model = &scenario.bridge.model;
+    let node = scenario.bridge.support_nodes[support];
+    let fixed_here = model.supports.iter().any(|s| s.node == node && s.fixed.contains(dof));
+    // A fixed DOF of the axis node, or the ground node of an elastomeric bearing.
+    let (restrained, direct) = if fixed_here {
+        let axis = scenario.bridge.axis_nodes.iter().position(|n| *n == node);
+        (node, axis.filter(|_| dof == Dof::TranslationZ).map(|index| (index, 0)))
+    } else {
+        let ground = model
+            .springs
+            .iter()
+            .filter_map(|spring| match spring.nodes {
+                [a, b] if b == node => Some(a),
+                [a, b] if a == node => Some(b),
+                _ => None,
+            })
+            .find(|candidate| model.supports.iter().any(|s| s.node == *candidate && s.fixed.contains(dof)));
+        match ground {
+            Some(ground) => (ground, None),
+            None => return Err(ModelError::NotRestrained { node, dof }.into()),
+        }
+    };
+    let row = restraint_row(model, &bridge.system.dofs, restrained, dof)?;
+    let reaction = ReactionOutput::new(&row, &bridge.factor, bridge.modes.shapes.as_ref(), direct);
+    let static_history = reaction.static_history(&bridge.deck, traffic, &result.times);
+    let quasi_static = reaction.quasi_static_history(&bridge.deck, traffic, result);
+    let dynamic = reaction.dynamic_history(&bridge.modal, result, &quasi_static);
+    let inertia: Vec<f64> = dynamic.iter().zip(&quasi_static).map(|(d, q)| d - q).collect();
+    let mut summary = OutputSummary {
+        quantity: "reaction".into(),
+        x_m: scenario.bridge.support_positions[support],
+        y_m: 0.0,
+        max_dynamic: dynamic.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        min_dynamic: dynamic.iter().copied().fold(f64::INFINITY, f64::min),
+        inertia_rms: Some(root_mean_square(&inertia)),
+        inertia_max_abs: Some(inertia.iter().map(|v| v.abs()).fold(0.0, f64::max)),
+        ..Default::default()
+    };
+    if let Ok(metrics) = impact(&dynamic, &static_history, sample_rate, MajorPeriod::Dominant) {
+        summary.static_extreme = Some(metrics.static_extreme);
+        summary.dynamic_extreme = Some(metrics.dynamic_extreme);
+        summary.dif = Some(metrics.dynamic_increment_factor);
+        summary.dif_increment_ratio = Some(metrics.increment_ratio);
+        summary.impact_factor = Some(metrics.impact_factor);
+    }
+    Ok((
+        vec![("", dynamic), ("_static", static_history), ("_quasi_static", quasi_static), ("_inertia", inertia)],
+        summary,
+    ))
 }
