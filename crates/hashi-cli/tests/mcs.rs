@@ -44,6 +44,10 @@ x_m = 15.0
 [[outputs]]
 name = "quarter"
 x_m = 7.5
+[[outputs]]
+name = "entrance_bearing"
+quantity = "reaction"
+support = 0
 "#;
 
 fn study_text(samples: u64) -> String {
@@ -161,6 +165,9 @@ fn the_study_writes_one_row_per_job_in_order_with_a_summary() {
     let variant = &summary["variants"][0];
     assert_eq!(variant["samples"], SAMPLES);
     let midspan = &variant["outputs"]["midspan"];
+    // Reactions have impact factors and are assessed too (all three outputs by default).
+    assert_eq!(variant["outputs"].as_object().unwrap().len(), 3);
+    assert_eq!(variant["outputs"]["entrance_bearing"]["statistics"]["count"], SAMPLES);
     assert_eq!(midspan["statistics"]["count"], SAMPLES);
     assert_eq!(midspan["convergence"].as_array().unwrap().len() as u64, SAMPLES);
     let fits = midspan["fits"].as_array().unwrap();

@@ -3,6 +3,13 @@
 //! traffic). Also the pieces the runner needs: one sample's scenario and inputs, its row of
 //! `samples.csv`, and `summary.json` computed from the rows.
 //!
+//! `samples.csv` columns: `sample`, `variant`, one per variable (the value used; empty if the
+//! variant removed its target), then per scenario output `<name>_dif` (DIF = 1 + ΔY/|Y_st|),
+//! `<name>_impact_factor` (Y_dyn/Y_st − 1), `<name>_dynamic_extreme` (m, m/s, m/s² or N, up
+//! positive; for displacements and reactions in the direction of the static extreme) and
+//! `<name>_static_extreme` (m or N), then per tyre `<vehicle>_<tyre>_dlc`. An empty field is
+//! a value that does not exist (e.g. the DIF of an acceleration).
+//!
 //! ```toml
 //! title = "Deck impact factors"
 //! scenario = "my-scenario.toml"     # relative to this file
@@ -33,7 +40,7 @@
 //! without_bumps = true              # also: without_roughness = true
 //!
 //! [assessment]
-//! outputs = ["P1", "P2"]            # displacement outputs of the scenario (default: all of them)
+//! outputs = ["P1", "P2"]            # displacement or reaction outputs (default: all of them)
 //! metric = "impact_factor"          # or "dif_increment" (DIF − 1)
 //! span_m = 2.65                     # the loaded length for the codes (m)
 //! codes = ["aashto", "din1072", "jshb", "ohbdc"]   # also lrfd_deck_joints, lrfd_fatigue,
@@ -182,7 +189,7 @@ pub struct VariantInput {
 #[derive(Clone, Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AssessmentInput {
-    /// Displacement outputs to assess (default: all).
+    /// Displacement or reaction outputs to assess (default: all).
     pub outputs: Option<Vec<String>>,
     /// `impact_factor` (default) or `dif_increment`.
     pub metric: Option<String>,
@@ -301,7 +308,7 @@ pub struct CodeValue {
 /// A validated assessment.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Assessment {
-    /// Output names (displacement outputs).
+    /// Output names (displacement or reaction outputs, which have impact factors).
     pub outputs: Vec<String>,
     /// What is compared.
     pub metric: Metric,
@@ -635,8 +642,12 @@ pub fn parse_study(path: &Path, source: &str) -> Result<Study, InputError> {
 }
 
 fn assessment(context: &Context<'_>, input: &AssessmentInput, scenario: &Scenario) -> Result<Assessment, InputError> {
-    let displacement: Vec<&str> =
-        scenario.outputs.iter().filter(|o| o.quantity == Quantity::Displacement).map(|o| o.name.as_str()).collect();
+    let displacement: Vec<&str> = scenario
+        .outputs
+        .iter()
+        .filter(|o| matches!(o.quantity, Quantity::Displacement | Quantity::Reaction))
+        .map(|o| o.name.as_str())
+        .collect();
     let outputs: Vec<String> = match &input.outputs {
         None => displacement.iter().map(|s| s.to_string()).collect(),
         Some(names) => {
@@ -645,7 +656,7 @@ fn assessment(context: &Context<'_>, input: &AssessmentInput, scenario: &Scenari
                     return Err(context.error(
                         &format!("assessment.outputs[{index}]"),
                         format!(
-                            "`{name}` is not a displacement output of the scenario (those are: {})",
+                            "`{name}` is not a displacement or reaction output of the scenario (those are: {})",
                             displacement.join(", ")
                         ),
                     ));
@@ -655,7 +666,9 @@ fn assessment(context: &Context<'_>, input: &AssessmentInput, scenario: &Scenari
         }
     };
     if outputs.is_empty() {
-        return Err(context.error("assessment.outputs", "the scenario has no displacement output to assess"));
+        return Err(
+            context.error("assessment.outputs", "the scenario has no displacement or reaction output to assess")
+        );
     }
     let metric = match input.metric.as_deref() {
         None | Some("impact_factor") => Metric::ImpactFactor,
@@ -1120,9 +1133,9 @@ pub struct OutputStatistics {
     pub statistics: BasicStatistics,
     /// DIF statistics.
     pub dif: BasicStatistics,
-    /// Statistics of the dynamic extreme, in the direction of the static one (m, up positive).
+    /// Statistics of the dynamic extreme, in the direction of the static one (m or N).
     pub dynamic_extreme: BasicStatistics,
-    /// Statistics of the static extreme (m, up positive).
+    /// Statistics of the static extreme (m or N).
     pub static_extreme: BasicStatistics,
     /// Running mean and std of the metric (at most about 200 points).
     pub convergence: Vec<ConvergencePoint>,
