@@ -216,6 +216,32 @@ impl GeneratedBridge {
             GeneratedBridge::Girder(bridge) => &bridge.model,
         }
     }
+
+    /// x (m) of each bearing line.
+    pub fn support_positions(&self) -> &[f64] {
+        match self {
+            GeneratedBridge::Beam(bridge) => &bridge.support_positions,
+            GeneratedBridge::Girder(bridge) => &bridge.support_positions,
+        }
+    }
+
+    /// The x range (m) of the deck tyres run on.
+    pub fn deck_x_range(&self) -> (f64, f64) {
+        match self {
+            GeneratedBridge::Beam(bridge) => {
+                (bridge.support_positions[0], *bridge.support_positions.last().unwrap_or(&0.0))
+            }
+            GeneratedBridge::Girder(bridge) => (bridge.deck_x_range[0], bridge.deck_x_range[1]),
+        }
+    }
+
+    /// Number of bearings on each bearing line (1 for a beam, one per girder otherwise).
+    pub fn bearings_per_line(&self) -> usize {
+        match self {
+            GeneratedBridge::Beam(_) => 1,
+            GeneratedBridge::Girder(bridge) => bridge.girder_positions.len(),
+        }
+    }
 }
 
 /// A validated model file.

@@ -51,9 +51,16 @@
 //! quantity = "displacement"         # or "velocity", "acceleration" (vertical, deck point)
 //!
 //! [[outputs]]
+//! name = "V3"                       # a named point of a girder bridge (its node)
+//! point = "V3"
+//! quantity = "acceleration"
+//! direction = "vertical"            # or "lateral", "longitudinal"
+//!
+//! [[outputs]]
 //! name = "left_bearing"
 //! quantity = "reaction"             # N, force of the support on the bridge, up positive
 //! support = 0                       # bearing line, 0 at x = 0
+//! girder = 0                        # girder bridges: the bearing under girder 0 (lowest y)
 //! direction = "vertical"            # or "lateral", "longitudinal"
 //! ```
 
@@ -62,10 +69,9 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 
 use crate::error::InputError;
-use crate::model_file::{BridgeInput, Context, DampingInput, ModesInput, validate_bridge};
-use hashi_core::bridges::BeamBridge;
+use crate::model_file::{BridgeInput, Context, DampingInput, GeneratedBridge, ModesInput, validate_model_bridge};
 use hashi_core::eigen::ModeSelection;
-use hashi_core::fem::Dof;
+use hashi_core::fem::{Dof, NodeId};
 use hashi_core::interaction::{
     Direction, Scheme, SpeedProfile, StepSolver, TransitVehicle, Traveller, critical_headway,
 };
@@ -377,6 +383,11 @@ pub struct OutputInput {
     pub support: Option<usize>,
     /// For reactions: `vertical` (default), `lateral` or `longitudinal`.
     pub direction: Option<String>,
+    /// For reactions on girder bridges: the girder (0 for the one at the lowest y).
+    pub girder: Option<usize>,
+    /// A named output point of the bridge (e.g. the source's `V3`, `H1`) instead of a deck
+    /// point; its `direction` (vertical default, lateral, longitudinal) is a global axis.
+    pub point: Option<String>,
 }
 
 fn default_quantity() -> String {
@@ -509,8 +520,21 @@ pub struct ScenarioOutput {
     pub y: f64,
     /// Quantity.
     pub quantity: Quantity,
-    /// For reactions: the bearing line (index) and the global DOF.
-    pub support: Option<(usize, Dof)>,
+    /// For reactions: where and in which direction.
+    pub support: Option<ReactionAt>,
+    /// For named points: the node and the global direction.
+    pub node: Option<(NodeId, Dof)>,
+}
+
+/// The bearing and direction of a reaction output.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ReactionAt {
+    /// Bearing line (0 at the start of the bridge).
+    pub line: usize,
+    /// Bearing on the line (girder index, from the lowest y; 0 for a beam).
+    pub girder: usize,
+    /// The global direction.
+    pub dof: Dof,
 }
 
 /// A validated road: synthesised over the range the traffic needs by [`RoadSpec::surface`].
@@ -531,8 +555,8 @@ pub struct Scenario {
     pub path: PathBuf,
     /// Title.
     pub title: String,
-    /// The bridge.
-    pub bridge: BeamBridge,
+    /// The bridge (a continuous beam or a girder bridge).
+    pub bridge: GeneratedBridge,
     /// Modes to retain (default: all below 30 Hz).
     pub selection: ModeSelection,
     /// Damping (default: 2 % in every mode).
@@ -684,7 +708,8 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
         }
     })?;
     let context = Context { file: path, source };
-    let (bridge, selection, damping) = validate_bridge(&context, &file.bridge, &file.modes, file.damping.as_ref())?;
+    let (bridge, selection, damping) =
+        validate_model_bridge(&context, &file.bridge, &file.modes, file.damping.as_ref())?;
     if file.vehicles.is_empty() {
         return Err(context.error("vehicles", "at least one [[vehicles]] entry is needed"));
     }
@@ -892,9 +917,8 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
         bumps.push(bump_value);
     }
 
-    let bridge_end = *bridge.support_positions.last().unwrap_or(&0.0);
     let mut outputs = Vec::new();
-    let (first, last) = (bridge.support_positions[0], bridge_end);
+    let (first, last) = bridge.deck_x_range();
     for (index, output) in file.outputs.iter().enumerate() {
         let field = |name: &str| format!("outputs[{index}].{name}");
         let quantity = match output.quantity.as_str() {
@@ -909,8 +933,10 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
                 ));
             }
         };
+        let mut node_output = None;
+        let mut point_y = None;
         let (x, support) = if quantity == Quantity::Reaction {
-            let lines = bridge.support_positions.len();
+            let lines = bridge.support_positions().len();
             let support = output.support.ok_or_else(|| {
                 context.error(&field("quantity"), format!("a reaction needs `support` (0 to {})", lines - 1))
             })?;
@@ -930,14 +956,43 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
                     );
                 }
             };
-            (bridge.support_positions[support], Some((support, dof)))
+            let bearings = bridge.bearings_per_line();
+            let girder = output.girder.unwrap_or(0);
+            if girder >= bearings {
+                return Err(context.error(
+                    &field("girder"),
+                    format!("each bearing line has {bearings} bearings, numbered 0 to {}", bearings - 1),
+                ));
+            }
+            (bridge.support_positions()[support], Some(ReactionAt { line: support, girder, dof }))
+        } else if let Some(point) = &output.point {
+            let GeneratedBridge::Girder(girder) = &bridge else {
+                return Err(context.error(&field("point"), "named points exist on girder bridges only; give x_m"));
+            };
+            if output.x_m.is_some() {
+                return Err(context.error(&field("point"), "give `point` or `x_m`, not both"));
+            }
+            let node = girder.output_point(point).ok_or_else(|| {
+                let names: Vec<&str> = girder.output_points.keys().map(String::as_str).collect();
+                context
+                    .error(&field("point"), format!("no output point `{point}`; the bridge has {}", names.join(", ")))
+            })?;
+            let dof = direction_dof(&context, &field("direction"), output.direction.as_deref())?;
+            if quantity == Quantity::Reaction || output.support.is_some() || output.girder.is_some() {
+                return Err(context.error(&field("point"), "a named point has no reaction; use `support`"));
+            }
+            node_output = Some((node, dof));
+            point_y = Some(girder.model.position(node)[1]);
+            (girder.model.position(node)[0], None)
         } else {
-            let x = output.x_m.ok_or_else(|| context.error(&field("name"), "a deck output needs `x_m`"))?;
+            let x = output.x_m.ok_or_else(|| context.error(&field("name"), "a deck output needs `x_m` or `point`"))?;
             if !(x >= first && x <= last) {
                 return Err(context.error(&field("x_m"), format!("{x} m is off the deck ({first} to {last} m)")));
             }
-            if output.support.is_some() || output.direction.is_some() {
-                return Err(context.error(&field("name"), "`support` and `direction` are for reactions"));
+            if output.support.is_some() || output.direction.is_some() || output.girder.is_some() {
+                return Err(
+                    context.error(&field("name"), "`support`, `girder` and `direction` are for reactions and points")
+                );
             }
             (x, None)
         };
@@ -947,7 +1002,8 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
         if outputs.iter().any(|o: &ScenarioOutput| o.name == output.name) {
             return Err(context.error(&field("name"), format!("the name `{}` is used twice", output.name)));
         }
-        outputs.push(ScenarioOutput { name: output.name.clone(), x, y: output.y_m, quantity, support });
+        let y = point_y.unwrap_or(output.y_m);
+        outputs.push(ScenarioOutput { name: output.name.clone(), x, y, quantity, support, node: node_output });
     }
     Ok(Scenario {
         path: path.to_path_buf(),
@@ -966,6 +1022,15 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
         outputs,
         shortest_bump,
     })
+}
+
+fn direction_dof(context: &Context<'_>, field: &str, direction: Option<&str>) -> Result<Dof, InputError> {
+    match direction.unwrap_or("vertical") {
+        "vertical" => Ok(Dof::TranslationZ),
+        "lateral" => Ok(Dof::TranslationY),
+        "longitudinal" => Ok(Dof::TranslationX),
+        other => Err(context.error(field, format!("`{other}`: use vertical, lateral or longitudinal"))),
+    }
 }
 
 impl Scenario {

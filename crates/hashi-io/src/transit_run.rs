@@ -6,10 +6,12 @@
 use std::collections::BTreeMap;
 
 use hashi_core::eigen::{EigenError, EigenOptions, EigenSolution, solve_eigen};
-use hashi_core::fem::{AssembledSystem, Dof, ModelError, assemble, check_connectivity, check_stiffness, restraint_row};
+use hashi_core::fem::{
+    AssembledSystem, Dof, ModelError, NodeId, assemble, check_connectivity, check_stiffness, restraint_row,
+};
 use hashi_core::interaction::{
-    BeamDeck, Deck, InfluenceField, ModalProperties, ReactionOutput, TransitError, TransitOptions, TransitResult,
-    simulate_with_progress, stiffness_factor,
+    BeamDeck, Deck, GridDeck, InfluenceField, ModalProperties, ReactionOutput, TransitError, TransitOptions,
+    TransitResult, simulate_with_progress, stiffness_factor,
 };
 use hashi_core::linalg::{LinalgError, SparseFactor};
 use hashi_core::metrics::{MajorPeriod, dynamic_load_coefficient, impact};
@@ -20,7 +22,8 @@ use hashi_core::signal::{
 use serde::Serialize;
 
 use crate::error::InputError;
-use crate::scenario::{Quantity, Scenario};
+use crate::model_file::GeneratedBridge;
+use crate::scenario::{Quantity, ReactionAt, Scenario};
 
 /// Why a run failed.
 #[derive(Debug, thiserror::Error)]
@@ -54,8 +57,8 @@ pub struct PreparedBridge {
     pub system: AssembledSystem,
     /// The retained modes.
     pub modes: EigenSolution,
-    /// The deck seen through the modes.
-    pub deck: BeamDeck,
+    /// The deck seen through the modes (a beam axis or a plate grid).
+    pub deck: Box<dyn Deck>,
     /// Modal frequencies and damping ratios.
     pub modal: ModalProperties,
     /// Cholesky factor of K for static counterparts.
@@ -68,7 +71,7 @@ pub struct PreparedBridge {
 
 /// Assembles, checks and analyses the scenario's bridge.
 pub fn prepare_bridge(scenario: &Scenario) -> Result<PreparedBridge, RunError> {
-    let model = &scenario.bridge.model;
+    let model = scenario.bridge.model();
     check_connectivity(model)?;
     let system = assemble(model)?;
     check_stiffness(&system)?;
@@ -85,8 +88,22 @@ pub fn prepare_bridge(scenario: &Scenario) -> Result<PreparedBridge, RunError> {
         field: Some("damping".into()),
         message: error.to_string(),
     })?;
-    let positions: Vec<f64> = scenario.bridge.axis_nodes.iter().map(|n| model.position(*n)[0]).collect();
-    let deck = BeamDeck::new(&scenario.bridge.axis_nodes, &positions, &system.dofs, modes.shapes.as_ref());
+    let deck: Box<dyn Deck> = match &scenario.bridge {
+        GeneratedBridge::Beam(beam) => {
+            let positions: Vec<f64> = beam.axis_nodes.iter().map(|n| model.position(*n)[0]).collect();
+            Box::new(BeamDeck::new(&beam.axis_nodes, &positions, &system.dofs, modes.shapes.as_ref()))
+        }
+        GeneratedBridge::Girder(girder) => Box::new(
+            GridDeck::new(
+                &girder.x_stations,
+                &girder.y_stations,
+                &girder.deck_nodes,
+                &system.dofs,
+                modes.shapes.as_ref(),
+            )
+            .with_carriageway(girder.carriageway[0], girder.carriageway[1]),
+        ),
+    };
     let periods: Vec<f64> = omega.iter().map(|w| 2.0 * std::f64::consts::PI / w).collect();
     let highest_hz = omega.iter().copied().fold(0.0, f64::max) / (2.0 * std::f64::consts::PI);
     let factor = stiffness_factor(&system)?;
@@ -241,7 +258,7 @@ pub fn run_transit(
     scenario: &Scenario,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<RunOutcome, RunError> {
-    let deck = &bridge.deck;
+    let deck: &dyn Deck = &*bridge.deck;
     let traffic = scenario.traffic(deck.extent_x(), &bridge.periods)?;
     let highest_hz = bridge.highest_hz;
     let fastest = scenario.vehicles.iter().map(|v| v.speed.speed(0.0)).fold(0.0, f64::max);
@@ -298,13 +315,23 @@ pub fn run_transit(
     let m = bridge.modes.count();
     let (mut phi, mut slope) = (vec![0.0; m], vec![0.0; m]);
     for output in &scenario.outputs {
-        if let Some((support, dof)) = output.support {
-            let (dynamic, summary) = reaction_output(bridge, scenario, &traffic, &result, support, dof, sample_rate)?;
+        if let Some(at) = output.support {
+            let (dynamic, summary) = reaction_output(bridge, scenario, &traffic, &result, at, sample_rate)?;
             columns.extend(dynamic.into_iter().map(|(suffix, values)| (format!("{}{suffix}", output.name), values)));
             outputs.insert(output.name.clone(), summary);
             continue;
         }
-        deck.modal_vectors(output.x, output.y, &mut phi, &mut slope);
+        let node_terms = output.node.map(|(node, dof)| bridge.system.dofs.expansion(node, dof).to_vec());
+        match &node_terms {
+            Some(terms) => {
+                for (mode, value) in phi.iter_mut().enumerate() {
+                    *value = terms.iter().map(|(eq, c)| c * bridge.modes.shapes[(*eq, mode)]).sum();
+                }
+            }
+            None => {
+                deck.modal_vectors(output.x, output.y, &mut phi, &mut slope);
+            }
+        }
         let derivative = match output.quantity {
             Quantity::Displacement => 0,
             Quantity::Velocity => 1,
@@ -322,7 +349,10 @@ pub fn run_transit(
         };
         match output.quantity {
             Quantity::Displacement => {
-                let distribution = deck.distribution(output.x, output.y).unwrap_or_default();
+                let distribution = match &node_terms {
+                    Some(terms) => terms.clone(),
+                    None => deck.distribution(output.x, output.y).unwrap_or_default(),
+                };
                 let field = InfluenceField::new(&bridge.factor, &distribution);
                 let static_history = field.static_history(deck, &traffic, &result.times);
                 match impact(&dynamic, &static_history, sample_rate, MajorPeriod::Dominant) {
@@ -413,6 +443,9 @@ pub fn run_transit(
     Ok(RunOutcome { summary, times: result.times.clone(), columns, result })
 }
 
+/// Histories named by a column suffix.
+type NamedHistories = Vec<(&'static str, Vec<f64>)>;
+
 /// The histories (total, static, quasi-static, inertia part; column suffixes) and summary of a
 /// reaction output at bearing line `support` in direction `dof`.
 fn reaction_output(
@@ -420,16 +453,19 @@ fn reaction_output(
     scenario: &Scenario,
     traffic: &[hashi_core::interaction::Traveller],
     result: &TransitResult,
-    support: usize,
-    dof: Dof,
+    at: ReactionAt,
     sample_rate: f64,
-) -> Result<(Vec<(&'static str, Vec<f64>)>, OutputSummary), RunError> {
-    let model = &scenario.bridge.model;
-    let node = scenario.bridge.support_nodes[support];
+) -> Result<(NamedHistories, OutputSummary), RunError> {
+    let model = scenario.bridge.model();
+    let (support, dof) = (at.line, at.dof);
+    let (node, axis_nodes): (NodeId, &[NodeId]) = match &scenario.bridge {
+        GeneratedBridge::Beam(beam) => (beam.support_nodes[support], &beam.axis_nodes),
+        GeneratedBridge::Girder(girder) => (girder.bearing_nodes[support][at.girder], &[]),
+    };
     let fixed_here = model.supports.iter().any(|s| s.node == node && s.fixed.contains(dof));
     // A fixed DOF of the axis node, or the ground node of an elastomeric bearing.
     let (restrained, direct) = if fixed_here {
-        let axis = scenario.bridge.axis_nodes.iter().position(|n| *n == node);
+        let axis = axis_nodes.iter().position(|n| *n == node);
         (node, axis.filter(|_| dof == Dof::TranslationZ).map(|index| (index, 0)))
     } else {
         let ground = model
@@ -448,13 +484,13 @@ fn reaction_output(
     };
     let row = restraint_row(model, &bridge.system.dofs, restrained, dof)?;
     let reaction = ReactionOutput::new(&row, &bridge.factor, bridge.modes.shapes.as_ref(), direct);
-    let static_history = reaction.static_history(&bridge.deck, traffic, &result.times);
-    let quasi_static = reaction.quasi_static_history(&bridge.deck, traffic, result);
+    let static_history = reaction.static_history(&*bridge.deck, traffic, &result.times);
+    let quasi_static = reaction.quasi_static_history(&*bridge.deck, traffic, result);
     let dynamic = reaction.dynamic_history(&bridge.modal, result, &quasi_static);
     let inertia: Vec<f64> = dynamic.iter().zip(&quasi_static).map(|(d, q)| d - q).collect();
     let mut summary = OutputSummary {
         quantity: "reaction".into(),
-        x_m: scenario.bridge.support_positions[support],
+        x_m: scenario.bridge.support_positions()[support],
         y_m: 0.0,
         max_dynamic: dynamic.iter().copied().fold(f64::NEG_INFINITY, f64::max),
         min_dynamic: dynamic.iter().copied().fold(f64::INFINITY, f64::min),

@@ -20,6 +20,17 @@ pub trait Deck: Sync {
     fn extent_y(&self) -> Option<(f64, f64)> {
         None
     }
+    /// The distribution vector ψ at (x, y) (m) over the model's equations (the source's eq.
+    /// 2.16): the deck's vertical displacement there is w = Σ coefficient × D[equation]. `None`
+    /// off the deck.
+    fn distribution(&self, x: f64, y: f64) -> Option<Vec<(usize, f64)>>;
+    /// The weight with which a vertical force at (x, y) loads component `component` of deck node
+    /// `node` directly, for the share a support under that node takes without passing through
+    /// the structure (0 unless the deck's own nodes sit on supports).
+    fn direct_weight(&self, x: f64, y: f64, node: usize, component: usize) -> f64 {
+        let _ = (x, y, node, component);
+        0.0
+    }
 }
 
 /// A beam bridge along global x: the deck is the beam axis with a rigid cross-section, so a
@@ -93,7 +104,7 @@ impl BeamDeck {
 
     /// The distribution vector ψ at (x, y) (m) over the model's equations (the source's eq.
     /// 2.16): w(x, y) = Σ coefficient × D[equation]. `None` off the deck.
-    pub fn distribution(&self, x: f64, y: f64) -> Option<Vec<(usize, f64)>> {
+    fn beam_distribution(&self, x: f64, y: f64) -> Option<Vec<(usize, f64)>> {
         let (element, xi, h) = self.locate(x)?;
         let n = hermite(xi, h).0;
         let mut terms = Vec::new();
@@ -155,6 +166,14 @@ impl Deck for BeamDeck {
         self.carriageway
     }
 
+    fn distribution(&self, x: f64, y: f64) -> Option<Vec<(usize, f64)>> {
+        self.beam_distribution(x, y)
+    }
+
+    fn direct_weight(&self, x: f64, y: f64, node: usize, component: usize) -> f64 {
+        self.nodal_weight(x, y, node, component)
+    }
+
     fn modal_vectors(&self, x: f64, y: f64, phi: &mut [f64], slope: &mut [f64]) -> bool {
         let Some((element, xi, h)) = self.locate(x) else {
             return false;
@@ -170,5 +189,126 @@ impl Deck for BeamDeck {
             slope[mode] = dn[0] * wa + dn[1] * sa + dn[2] * wb + dn[3] * sb + y * (tb - ta) / h;
         }
         true
+    }
+}
+
+/// A plate deck meshed on a rectangular grid of x and y stations (the deck shells of a girder
+/// bridge): a tyre at (x, y) sees the vertical displacement interpolated bilinearly from the
+/// four corner nodes' uz, as the MITC4 element's own w; its slope ∂w/∂x is that of the bilinear
+/// field (continuous along x inside a cell, with a kink at cell edges).
+#[derive(Clone, Debug)]
+pub struct GridDeck {
+    x_stations: Vec<f64>,
+    y_stations: Vec<f64>,
+    modes: usize,
+    /// Per grid node (i × ny + j), per mode: uz.
+    vertical: Vec<f64>,
+    /// Per grid node: the expansion of uz into equations.
+    expansions: Vec<Vec<(usize, f64)>>,
+    carriageway: Option<(f64, f64)>,
+}
+
+impl GridDeck {
+    /// Builds the deck from its stations (m, increasing), the grid nodes (`nodes[i][j]` at
+    /// (x_i, y_j)), the DOF map and the mass-normalised mode shapes (equations × modes).
+    pub fn new(
+        x_stations: &[f64],
+        y_stations: &[f64],
+        nodes: &[Vec<NodeId>],
+        dofs: &DofMap,
+        shapes: faer::MatRef<'_, f64>,
+    ) -> GridDeck {
+        let modes = shapes.ncols();
+        let mut vertical = Vec::with_capacity(x_stations.len() * y_stations.len() * modes);
+        let mut expansions = Vec::with_capacity(x_stations.len() * y_stations.len());
+        for row in nodes {
+            for node in row {
+                let expansion = dofs.expansion(*node, Dof::TranslationZ).to_vec();
+                for mode in 0..modes {
+                    vertical.push(expansion.iter().map(|(equation, c)| c * shapes[(*equation, mode)]).sum());
+                }
+                expansions.push(expansion);
+            }
+        }
+        GridDeck {
+            x_stations: x_stations.to_vec(),
+            y_stations: y_stations.to_vec(),
+            modes,
+            vertical,
+            expansions,
+            carriageway: None,
+        }
+    }
+
+    /// Limits the y range (m) tyres may use (see [`BeamDeck::with_carriageway`]).
+    pub fn with_carriageway(mut self, lower: f64, upper: f64) -> GridDeck {
+        self.carriageway = Some((lower, upper));
+        self
+    }
+
+    /// The four corner nodes (grid indices), their bilinear weights and x-derivatives at (x, y).
+    fn locate(&self, x: f64, y: f64) -> Option<([usize; 4], [f64; 4], [f64; 4])> {
+        let cell = |stations: &[f64], value: f64| -> Option<(usize, f64, f64)> {
+            let (first, last) = (stations[0], stations[stations.len() - 1]);
+            if stations.len() < 2 || !(value >= first && value <= last) {
+                return None;
+            }
+            let index = match stations.partition_point(|s| *s <= value) {
+                0 => 0,
+                k => (k - 1).min(stations.len() - 2),
+            };
+            let h = stations[index + 1] - stations[index];
+            Some((index, (value - stations[index]) / h, h))
+        };
+        let (i, xi, hx) = cell(&self.x_stations, x)?;
+        let (j, eta, _) = cell(&self.y_stations, y)?;
+        let ny = self.y_stations.len();
+        let nodes = [i * ny + j, (i + 1) * ny + j, (i + 1) * ny + j + 1, i * ny + j + 1];
+        let weights = [(1.0 - xi) * (1.0 - eta), xi * (1.0 - eta), xi * eta, (1.0 - xi) * eta];
+        let slopes = [-(1.0 - eta) / hx, (1.0 - eta) / hx, eta / hx, -eta / hx];
+        Some((nodes, weights, slopes))
+    }
+}
+
+impl Deck for GridDeck {
+    fn mode_count(&self) -> usize {
+        self.modes
+    }
+
+    fn extent_x(&self) -> (f64, f64) {
+        (self.x_stations[0], self.x_stations[self.x_stations.len() - 1])
+    }
+
+    fn extent_y(&self) -> Option<(f64, f64)> {
+        Some(self.carriageway.unwrap_or((self.y_stations[0], self.y_stations[self.y_stations.len() - 1])))
+    }
+
+    fn modal_vectors(&self, x: f64, y: f64, phi: &mut [f64], slope: &mut [f64]) -> bool {
+        let Some((nodes, weights, slopes)) = self.locate(x, y) else {
+            return false;
+        };
+        for mode in 0..self.modes {
+            let mut value = 0.0;
+            let mut derivative = 0.0;
+            for k in 0..4 {
+                let w = self.vertical[nodes[k] * self.modes + mode];
+                value += weights[k] * w;
+                derivative += slopes[k] * w;
+            }
+            phi[mode] = value;
+            slope[mode] = derivative;
+        }
+        true
+    }
+
+    fn distribution(&self, x: f64, y: f64) -> Option<Vec<(usize, f64)>> {
+        let (nodes, weights, _) = self.locate(x, y)?;
+        let mut terms = Vec::new();
+        for (node, weight) in nodes.iter().zip(weights) {
+            for (equation, coefficient) in &self.expansions[*node] {
+                terms.push((*equation, weight * coefficient));
+            }
+        }
+        Some(terms)
     }
 }

@@ -23,7 +23,7 @@ mod statics;
 mod traffic;
 mod transit;
 
-pub use deck::{BeamDeck, Deck};
+pub use deck::{BeamDeck, Deck, GridDeck};
 pub use statics::{InfluenceField, ReactionOutput, stiffness_factor};
 pub use traffic::{Direction, SpeedProfile, TransitTyre, TransitVehicle, Traveller, critical_headway};
 pub use transit::{

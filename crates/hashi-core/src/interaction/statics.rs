@@ -4,7 +4,7 @@
 
 use faer::Mat;
 
-use super::deck::BeamDeck;
+use super::deck::Deck;
 use super::traffic::Traveller;
 use super::transit::{ModalProperties, TransitResult};
 use crate::fem::{AssembledSystem, RestraintRow};
@@ -29,12 +29,12 @@ impl InfluenceField {
     }
 
     /// The output (m) under a unit downward force at (x, y); 0 off the deck.
-    pub fn unit_load_response(&self, deck: &BeamDeck, x: f64, y: f64) -> f64 {
+    pub fn unit_load_response(&self, deck: &dyn Deck, x: f64, y: f64) -> f64 {
         deck.distribution(x, y).map_or(0.0, |terms| -terms.iter().map(|(eq, c)| c * self.field[*eq]).sum::<f64>())
     }
 
     /// The static output history (m) under the static wheel loads of `traffic` at `times` (s).
-    pub fn static_history(&self, deck: &BeamDeck, traffic: &[Traveller], times: &[f64]) -> Vec<f64> {
+    pub fn static_history(&self, deck: &dyn Deck, traffic: &[Traveller], times: &[f64]) -> Vec<f64> {
         load_history(traffic, times, &|vehicle, tyre, _| traffic[vehicle].vehicle.tyres[tyre].static_load, &|x, y| {
             self.unit_load_response(deck, x, y)
         })
@@ -111,24 +111,24 @@ impl ReactionOutput {
     }
 
     /// R (N) under a unit downward force at (x, y).
-    pub fn unit_load_response(&self, deck: &BeamDeck, x: f64, y: f64) -> f64 {
+    pub fn unit_load_response(&self, deck: &dyn Deck, x: f64, y: f64) -> f64 {
         let Some(terms) = deck.distribution(x, y) else {
             return 0.0;
         };
         let through_structure = -terms.iter().map(|(eq, c)| c * self.influence[*eq]).sum::<f64>();
-        let direct = self.direct.map_or(0.0, |(node, component)| deck.nodal_weight(x, y, node, component));
+        let direct = self.direct.map_or(0.0, |(node, component)| deck.direct_weight(x, y, node, component));
         through_structure + direct
     }
 
     /// R under the static wheel loads W_j, at `times`.
-    pub fn static_history(&self, deck: &BeamDeck, traffic: &[Traveller], times: &[f64]) -> Vec<f64> {
+    pub fn static_history(&self, deck: &dyn Deck, traffic: &[Traveller], times: &[f64]) -> Vec<f64> {
         load_history(traffic, times, &|vehicle, tyre, _| traffic[vehicle].vehicle.tyres[tyre].static_load, &|x, y| {
             self.unit_load_response(deck, x, y)
         })
     }
 
     /// R under the transit's wheel loads P_j(t) applied statically.
-    pub fn quasi_static_history(&self, deck: &BeamDeck, traffic: &[Traveller], result: &TransitResult) -> Vec<f64> {
+    pub fn quasi_static_history(&self, deck: &dyn Deck, traffic: &[Traveller], result: &TransitResult) -> Vec<f64> {
         let load = |vehicle: usize, tyre: usize, step: usize| {
             let tyres = traffic[vehicle].vehicle.tyres.len();
             result.wheel_loads[vehicle][step * tyres + tyre]
