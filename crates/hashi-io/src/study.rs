@@ -679,7 +679,7 @@ fn assessment(context: &Context<'_>, input: &AssessmentInput, scenario: &Scenari
     };
     let span_m = match input.span_m {
         None => {
-            let supports = &scenario.bridge.support_positions;
+            let supports = scenario.bridge.support_positions();
             supports.windows(2).map(|w| w[1] - w[0]).fold(0.0, f64::max)
         }
         Some(span) if span.is_finite() && span > 0.0 => span,
