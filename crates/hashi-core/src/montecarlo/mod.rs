@@ -204,8 +204,12 @@ impl Shard {
 
     /// The contiguous slice of `total` jobs of this shard: jobs ⌊(i−1) J / N⌋ to ⌊i J / N⌋
     /// (exclusive). The shards of a study cover every job exactly once, in order, so their rows
-    /// concatenated in shard order are the rows of one run.
+    /// concatenated in shard order are the rows of one run. A shard outside 1..=count (built
+    /// by hand, not by [`Shard::parse`]) has no jobs.
     pub fn jobs(&self, total: u64) -> Range<u64> {
+        if self.count == 0 || self.index == 0 || self.index > self.count {
+            return 0..0;
+        }
         let part = |k: u64| ((u128::from(k) * u128::from(total)) / u128::from(self.count)) as u64;
         part(self.index - 1)..part(self.index)
     }
@@ -288,6 +292,8 @@ mod tests {
             }
         }
         assert_eq!(Shard::parse("2/3"), Ok(Shard { index: 2, count: 3 }));
+        assert_eq!(Shard { index: 0, count: 0 }.jobs(10), 0..0);
+        assert_eq!(Shard { index: 4, count: 3 }.jobs(10), 0..0);
         for bad in ["0/3", "4/3", "1/0", "a/2", "3", ""] {
             assert!(Shard::parse(bad).is_err(), "{bad}");
         }
