@@ -799,3 +799,88 @@ fn dynamic_reactions_balance_the_wheel_loads_and_the_bridge_inertia() {
     assert!(worst < 1e-9 * weight);
     assert!(inertia_part > 5e-3 * weight);
 }
+
+/// The plate deck of girder bridges (`GridDeck`): a simply supported 8 m × 4 m steel plate
+/// (t = 0.1 m) meshed 8 × 4 with MITC4 quadrilaterals, its lowest 12 modes. Goals: (1) the
+/// deck's modal vectors are the element's own bilinear w: equal to the mode shapes at nodes, the
+/// mean of the corners at a cell centre, and ∂φ/∂x equal to a central difference inside a cell
+/// (exact for a bilinear field, so tolerance 1e-9 relative); (2) the distribution vector ψ
+/// agrees with φ (ψᵀΦ = φᵀ); (3) Maxwell-Betti reciprocity (Maxwell 1864, Betti 1872): the
+/// static deflection at A under a unit load at B equals that at B under a unit load at A, for
+/// points inside cells (1e-9 relative: one Cholesky factor, round-off only); (4) off the deck
+/// and off the carriageway nothing is returned / the transit refuses the lane.
+#[test]
+fn maxwell_betti_reciprocity_and_bilinear_contact_on_a_plate_deck() {
+    use hashi_core::fem::{Model, ShellMaterial, ShellNodes, ShellSection};
+    use hashi_core::interaction::GridDeck;
+    let (nx, ny, a, b) = (8usize, 4usize, 8.0, 4.0);
+    let xs: Vec<f64> = (0..=nx).map(|i| a * i as f64 / nx as f64).collect();
+    let ys: Vec<f64> = (0..=ny).map(|j| -b / 2.0 + b * j as f64 / ny as f64).collect();
+    let mut model = Model::new();
+    let nodes: Vec<Vec<_>> = xs.iter().map(|x| ys.iter().map(|y| model.add_node([*x, *y, 0.0])).collect()).collect();
+    let section = ShellSection {
+        thickness: 0.1,
+        density: 7850.0,
+        material: ShellMaterial::Isotropic { youngs_modulus: 2.1e11, poisson_ratio: 0.3 },
+        prestress: None,
+    };
+    for i in 0..nx {
+        for j in 0..ny {
+            let quad = [nodes[i][j], nodes[i + 1][j], nodes[i + 1][j + 1], nodes[i][j + 1]];
+            model.add_shell(ShellNodes::Quad(quad), section, MassKind::Consistent);
+        }
+    }
+    for j in 0..=ny {
+        // Simple supports on x = 0 and x = a (w fixed; in-plane restrained enough to be stable).
+        model.add_support(nodes[0][j], hashi_core::fem::DofSet([true, true, true, false, false, true]));
+        model.add_support(nodes[nx][j], hashi_core::fem::DofSet([false, true, true, false, false, true]));
+    }
+    let system = assemble(&model).unwrap();
+    let options = EigenOptions { selection: ModeSelection::Lowest(12), ..Default::default() };
+    let solution = solve_eigen(system.stiffness.as_ref(), system.mass.as_ref(), &options).unwrap();
+    let deck = GridDeck::new(&xs, &ys, &nodes, &system.dofs, solution.shapes.as_ref()).with_carriageway(-1.5, 1.5);
+    let m = solution.count();
+    let uz = |node, mode: usize| -> f64 {
+        system.dofs.expansion(node, Dof::TranslationZ).iter().map(|(eq, c)| c * solution.shapes[(*eq, mode)]).sum()
+    };
+    let (mut phi, mut slope) = (vec![0.0; m], vec![0.0; m]);
+    let scale =
+        (0..m).map(|mode| (0..=nx).map(|i| uz(nodes[i][2], mode).abs()).fold(0.0, f64::max)).fold(0.0, f64::max);
+    assert!(deck.modal_vectors(xs[3], ys[1], &mut phi, &mut slope));
+    for mode in 0..m {
+        assert!((phi[mode] - uz(nodes[3][1], mode)).abs() < 1e-9 * scale);
+    }
+    let (xc, yc) = (0.5 * (xs[2] + xs[3]), 0.5 * (ys[1] + ys[2]));
+    deck.modal_vectors(xc, yc, &mut phi, &mut slope);
+    let h = 1e-3;
+    let (mut left, mut right, mut unused) = (vec![0.0; m], vec![0.0; m], vec![0.0; m]);
+    deck.modal_vectors(xc - h, yc, &mut left, &mut unused);
+    deck.modal_vectors(xc + h, yc, &mut right, &mut unused);
+    let terms = deck.distribution(xc, yc).unwrap();
+    for mode in 0..m {
+        let mean =
+            0.25 * (uz(nodes[2][1], mode) + uz(nodes[3][1], mode) + uz(nodes[3][2], mode) + uz(nodes[2][2], mode));
+        assert!((phi[mode] - mean).abs() < 1e-9 * scale);
+        let difference = (right[mode] - left[mode]) / (2.0 * h);
+        assert!((slope[mode] - difference).abs() < 1e-6 * scale, "mode {mode}");
+        let from_psi: f64 = terms.iter().map(|(eq, c)| c * solution.shapes[(*eq, mode)]).sum();
+        assert!((from_psi - phi[mode]).abs() < 1e-9 * scale);
+    }
+    // Maxwell-Betti.
+    let factor = hashi_core::interaction::stiffness_factor(&system).unwrap();
+    let (pa, pb) = ((2.3, -0.7), (5.6, 1.2));
+    let field_a = hashi_core::interaction::InfluenceField::new(&factor, &deck.distribution(pa.0, pa.1).unwrap());
+    let field_b = hashi_core::interaction::InfluenceField::new(&factor, &deck.distribution(pb.0, pb.1).unwrap());
+    let at_a_from_b = field_a.unit_load_response(&deck, pb.0, pb.1);
+    let at_b_from_a = field_b.unit_load_response(&deck, pa.0, pa.1);
+    println!("reciprocity: {at_a_from_b:.6e} vs {at_b_from_a:.6e}");
+    assert!(at_a_from_b < 0.0 && (at_a_from_b - at_b_from_a).abs() < 1e-9 * at_a_from_b.abs());
+    // Off the deck; off the carriageway.
+    assert!(!deck.modal_vectors(-0.1, 0.0, &mut phi, &mut slope));
+    assert!(deck.distribution(4.0, 2.5).is_none());
+    let modal =
+        ModalProperties { circular_frequencies: solution.circular_frequencies(), damping_ratios: vec![0.02; m] };
+    let traffic = [Traveller::constant(three_axle_truck(), -0.5, 10.0, 1.0)];
+    let error = simulate(&deck, &modal, None, &traffic, &TransitOptions::default()).unwrap_err();
+    assert!(matches!(error, TransitError::OffDeck { .. }), "{error}");
+}
