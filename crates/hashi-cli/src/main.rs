@@ -5,6 +5,7 @@ mod mcs;
 mod modes;
 mod road;
 mod run;
+mod schema;
 mod spectrum;
 mod vehicle;
 
@@ -28,6 +29,8 @@ enum Command {
     Road(road::RoadArguments),
     /// A coupled vehicle-bridge transit: histories, DIF and impact factors, wheel loads, DLC.
     Run(run::RunArguments),
+    /// The scenario format: an annotated reference scenario (every key, unit and alternative).
+    Schema(schema::SchemaArguments),
     /// Spectrum of a signal in a time-history CSV: dominant frequency, RMS, VL, OAL, 1/3-octave levels.
     Spectrum(spectrum::SpectrumArguments),
     /// A vehicle model: natural frequencies with mode labels, damping, static wheel loads.
@@ -41,6 +44,7 @@ fn main() -> std::process::ExitCode {
         Command::Modes(arguments) => modes::run(&arguments),
         Command::Road(arguments) => road::run(&arguments),
         Command::Run(arguments) => run::run(&arguments),
+        Command::Schema(arguments) => schema::run(&arguments),
         Command::Spectrum(arguments) => spectrum::run(&arguments),
         Command::Vehicle(arguments) => vehicle::run(&arguments),
     };

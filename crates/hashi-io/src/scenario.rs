@@ -1232,3 +1232,22 @@ lateral_offset_m = -1.75
         assert!(error.message.contains("mode 9"), "{error}");
     }
 }
+
+/// The annotated reference scenario (`docs/scenario-reference.toml`), printed by `hashi schema`.
+pub const SCENARIO_REFERENCE: &str = include_str!("../../../docs/scenario-reference.toml");
+
+#[cfg(test)]
+mod reference_tests {
+    #![allow(clippy::unwrap_used)]
+
+    /// The published reference is a valid scenario, so the documentation cannot fall out of
+    /// date with the parser (a renamed or removed key fails here).
+    #[test]
+    fn the_reference_scenario_parses() {
+        let scenario =
+            super::parse_scenario(std::path::Path::new("docs/scenario-reference.toml"), super::SCENARIO_REFERENCE)
+                .unwrap_or_else(|error| panic!("{error}"));
+        assert_eq!(scenario.vehicles.len(), 2);
+        assert_eq!(scenario.outputs.len(), 3);
+    }
+}
