@@ -77,8 +77,9 @@ use hashi_core::interaction::{
 };
 use hashi_core::modal::ModalDamping;
 use hashi_core::road::{
-    Amplitudes, Bump, BumpShape, BumpTracks, FrequencyBand, IsoClass, Profile, RoadSpectrum, RoughnessParameters,
-    SpectralAlpha, Surface, SynthesisMethod, TrackCorrelation, generate_roughness,
+    Amplitudes, Bump, BumpShape, BumpTracks, CsvProfileOptions, ElevationUnit, FrequencyBand, IsoClass, Profile,
+    RoadSpectrum, RoughnessParameters, SpectralAlpha, Surface, SynthesisMethod, TrackCorrelation, generate_roughness,
+    parse_profile_csv,
 };
 use hashi_core::vehicle::{AssembledVehicle, Vehicle};
 
@@ -217,9 +218,30 @@ pub struct RoadInput {
     pub spacing_m: f64,
     /// Random roughness.
     pub roughness: Option<RoughnessInput>,
+    /// A measured profile instead of random roughness.
+    pub profile: Option<ProfileInput>,
     /// Bumps.
     #[serde(default)]
     pub bumps: Vec<BumpInput>,
+}
+
+/// A measured road profile as written: a CSV file (header, then x in m in the scenario's axes
+/// and one elevation column per track: left, then right; one column is used for both tracks).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ProfileInput {
+    /// The CSV file, relative to the scenario file.
+    pub path: String,
+    /// Elevations in millimetres (default metres).
+    #[serde(default)]
+    pub millimetres: bool,
+    /// Largest allowed gap between positions (m, default 1).
+    #[serde(default = "default_gap")]
+    pub max_gap_m: f64,
+}
+
+fn default_gap() -> f64 {
+    1.0
 }
 
 fn default_spacing() -> f64 {
@@ -228,7 +250,7 @@ fn default_spacing() -> f64 {
 
 impl Default for RoadInput {
     fn default() -> Self {
-        RoadInput { spacing_m: default_spacing(), roughness: None, bumps: Vec::new() }
+        RoadInput { spacing_m: default_spacing(), roughness: None, profile: None, bumps: Vec::new() }
     }
 }
 
@@ -544,6 +566,8 @@ pub struct RoadSpec {
     pub spacing: f64,
     /// Spectrum, seed and track correlation of the roughness, if any.
     pub roughness: Option<(RoadSpectrum, u64, TrackCorrelation)>,
+    /// A measured profile (two tracks, resampled to `spacing`), if given instead.
+    pub measured: Option<Profile>,
     /// Bumps.
     pub bumps: Vec<Bump>,
 }
@@ -849,6 +873,13 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
     if !(road.spacing_m.is_finite() && road.spacing_m > 0.0) {
         return Err(context.error("road.spacing_m", "must be positive"));
     }
+    let measured = match &road.profile {
+        None => None,
+        Some(_) if road.roughness.is_some() => {
+            return Err(context.error("road.profile", "give `roughness` or `profile`, not both"));
+        }
+        Some(input) => Some(measured_profile(&context, input, road.spacing_m)?),
+    };
     let roughness = match &road.roughness {
         None => None,
         Some(roughness) => {
@@ -1012,7 +1043,7 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
         selection: selection.unwrap_or(ModeSelection::UpToFrequency(30.0)),
         damping: damping.unwrap_or(ModalDamping::Uniform(0.02)),
         vehicles,
-        road: RoadSpec { spacing: road.spacing_m, roughness, bumps },
+        road: RoadSpec { spacing: road.spacing_m, roughness, measured, bumps },
         time_step: analysis.time_step_s,
         approach,
         run_out,
@@ -1022,6 +1053,29 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
         outputs,
         shortest_bump,
     })
+}
+
+/// Reads, checks and resamples a measured profile; errors name the CSV file and its line.
+fn measured_profile(context: &Context<'_>, input: &ProfileInput, spacing: f64) -> Result<Profile, InputError> {
+    let path = context.file.parent().unwrap_or(Path::new(".")).join(&input.path);
+    let located = |message: String| InputError { file: path.clone(), line: None, column: None, field: None, message };
+    let text = std::fs::read_to_string(&path).map_err(|error| located(format!("cannot read the file: {error}")))?;
+    if !(input.max_gap_m.is_finite() && input.max_gap_m > 0.0) {
+        return Err(context.error("road.profile.max_gap_m", "must be positive"));
+    }
+    let options = CsvProfileOptions {
+        max_gap_m: input.max_gap_m,
+        elevation_unit: if input.millimetres { ElevationUnit::Millimetre } else { ElevationUnit::Metre },
+    };
+    let measured = parse_profile_csv(&text, &options).map_err(|error| located(error.to_string()))?;
+    let resampled = measured.resample(spacing).map_err(|error| located(error.to_string()))?;
+    let tracks = resampled.tracks();
+    let (left, right) = match tracks.len() {
+        1 => (tracks[0].clone(), tracks[0].clone()),
+        _ => (tracks[0].clone(), tracks[1].clone()),
+    };
+    Profile::new(resampled.start_x_m(), spacing, vec!["left".into(), "right".into()], vec![left, right])
+        .map_err(|error| located(error.to_string()))
 }
 
 fn direction_dof(context: &Context<'_>, field: &str, direction: Option<&str>) -> Result<Dof, InputError> {
@@ -1088,11 +1142,25 @@ impl Scenario {
     /// over that range from the seed, so the same scenario always gives the same profile.
     pub fn road_surface(&self, lower: f64, upper: f64) -> Result<Surface, InputError> {
         let road = &self.road;
-        let profile = match &road.roughness {
-            None => {
+        let profile = match (&road.measured, &road.roughness) {
+            (Some(measured), _) => {
+                if measured.start_x_m() > lower || measured.end_x_m() < upper {
+                    return Err(self.error(
+                        "road.profile",
+                        format!(
+                            "the measured profile covers x = {:.2} to {:.2} m but the traffic needs {lower:.2} to {upper:.2} m \
+                             (extend the profile, or shorten the approach and run-out)",
+                            measured.start_x_m(),
+                            measured.end_x_m()
+                        ),
+                    ));
+                }
+                measured.clone()
+            }
+            (None, None) => {
                 Profile::flat(lower, upper, road.spacing, 2).map_err(|error| self.error("road", error.to_string()))?
             }
-            Some((spectrum, seed, tracks)) => {
+            (None, Some((spectrum, seed, tracks))) => {
                 let band = FrequencyBand::new(0.011, 2.83_f64.min(0.5 / road.spacing))
                     .map_err(|error| self.error("road.spacing_m", error.to_string()))?;
                 let parameters = RoughnessParameters {
@@ -1195,6 +1263,36 @@ lateral_offset_m = -1.75
         assert!((front(3, 0.0) - 40.0).abs() < 1e-9);
         assert!((front(3, 1.0) - 30.0).abs() < 1e-9);
         assert_eq!(traffic[3].direction, Direction::Decreasing);
+    }
+
+    /// A measured profile (CSV: x, left, right in mm) is resampled to the road spacing and
+    /// read back exactly at its samples and linearly between them (a linear ramp is exact at
+    /// any x); bumps add to it; a traffic range beyond the profile is a clear error.
+    #[test]
+    fn a_measured_profile_is_resampled_and_used() {
+        let csv = std::env::temp_dir().join(format!("hashi-profile-{}.csv", std::process::id()));
+        let mut text = String::from("x_m,left_mm,right_mm\n");
+        for i in 0..=200 {
+            let x = -40.0 + 0.5 * i as f64;
+            text.push_str(&format!("{x},{},{}\n", 0.1 * x, -0.2 * x));
+        }
+        std::fs::write(&csv, text).unwrap();
+        let scenario = parse(&format!(
+            "[[vehicles]]\nname = \"f\"\nspeed_kmh = 36.0\nmodel = {{ kind = \"moving_force\", load_n = 1.0 }}\n\
+             [road]\nspacing_m = 0.1\nprofile = {{ path = \"{}\", millimetres = true }}\n\
+             bumps = [{{ shape = \"step\", start_m = 20.0, height_m = 0.01, track = \"left\" }}]\n",
+            csv.display()
+        ))
+        .unwrap();
+        let surface = scenario.road_surface(-30.0, 50.0).unwrap();
+        for x in [-30.0, -12.34, 0.0, 7.77, 19.9] {
+            assert!((surface.elevation(0, x).unwrap() - 1e-4 * x).abs() < 1e-12, "{x}");
+            assert!((surface.elevation(1, x).unwrap() + 2e-4 * x).abs() < 1e-12, "{x}");
+        }
+        assert!((surface.elevation(0, 30.0).unwrap() - (3e-3 + 0.01)).abs() < 1e-12);
+        let error = scenario.road_surface(-30.0, 70.0).unwrap_err();
+        assert!(error.message.contains("covers x = -40.00 to 60.00 m"), "{error}");
+        std::fs::remove_file(csv).unwrap();
     }
 
     /// Bad input names the field and its line: an unknown preset (listing the presets), an
