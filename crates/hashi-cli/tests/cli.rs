@@ -182,3 +182,36 @@ fn road_generate_then_analyse_recovers_the_iso_class() {
     }
     std::fs::remove_file(file).unwrap();
 }
+
+/// Bad input of `hashi run` (issue 5): a time step too large for the retained modes is run but
+/// warned about, with the advice; an unknown named output point is an error naming the point,
+/// the field and its line, and listing the points that exist.
+#[test]
+fn run_warns_about_a_coarse_time_step_and_rejects_an_unknown_point() {
+    let example = std::fs::read_to_string(repository_root().join("examples/teaching-sprung-mass-beam.toml")).unwrap();
+    let coarse = std::env::temp_dir().join(format!("hashi-cli-coarse-{}.toml", std::process::id()));
+    std::fs::write(&coarse, example.replace("time_step_s = 0.0002", "time_step_s = 0.01")).unwrap();
+    let directory = std::env::temp_dir().join(format!("hashi-cli-coarse-out-{}", std::process::id()));
+    let output = hashi(&["run", coarse.to_str().unwrap(), "--json", "--out", directory.to_str().unwrap()]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    let warnings = json["warnings"].as_array().unwrap();
+    assert!(
+        warnings
+            .iter()
+            .any(|w| w.as_str().unwrap().contains("time step 0.01 s") && w.as_str().unwrap().contains("use at most")),
+        "{warnings:?}"
+    );
+    std::fs::remove_file(coarse).unwrap();
+    std::fs::remove_dir_all(directory).unwrap();
+
+    let example = std::fs::read_to_string(repository_root().join("examples/kim2003-ch5-veh-ex-transit.toml")).unwrap();
+    let bad = repository_root().join(format!("target/hashi-cli-point-{}.toml", std::process::id()));
+    std::fs::write(&bad, example.replacen("point = \"V2\"", "point = \"V9\"", 1)).unwrap();
+    let output = hashi(&["run", bad.to_str().unwrap()]);
+    assert!(!output.status.success());
+    let message = String::from_utf8_lossy(&output.stderr);
+    assert!(message.contains("no output point `V9`") && message.contains("outputs[1].point"), "{message}");
+    assert!(message.contains("V1") && message.contains("H4"), "{message}");
+    std::fs::remove_file(bad).unwrap();
+}
