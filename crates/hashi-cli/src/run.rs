@@ -24,7 +24,10 @@ pub struct RunArguments {
 pub fn run(arguments: &RunArguments) -> Result<()> {
     let scenario = load_scenario(&arguments.scenario)?;
     let file = arguments.scenario.display().to_string();
+    let started = std::time::Instant::now();
     let bridge = prepare_bridge(&scenario).with_context(|| file.clone())?;
+    let prepare_seconds = started.elapsed().as_secs_f64();
+    let started = std::time::Instant::now();
     let bar = indicatif::ProgressBar::new(0);
     if !std::io::IsTerminal::is_terminal(&std::io::stderr()) {
         bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
@@ -41,6 +44,7 @@ pub fn run(arguments: &RunArguments) -> Result<()> {
     })
     .with_context(|| file.clone())?;
     bar.finish_and_clear();
+    let transit_seconds = started.elapsed().as_secs_f64();
 
     let stem = arguments.scenario.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "run".into());
     let directory = arguments.out.clone().unwrap_or_else(|| PathBuf::from("out").join(stem));
@@ -66,6 +70,9 @@ pub fn run(arguments: &RunArguments) -> Result<()> {
         for warning in &summary.warnings {
             println!("warning: {warning}");
         }
+        println!(
+            "bridge (assembly, checks, modes, static factor) {prepare_seconds:.3} s; transit and outputs {transit_seconds:.3} s"
+        );
         println!("wrote {}/summary.json and histories.csv", directory.display());
     }
     Ok(())
