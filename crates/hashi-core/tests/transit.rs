@@ -884,3 +884,40 @@ fn maxwell_betti_reciprocity_and_bilinear_contact_on_a_plate_deck() {
     let error = simulate(&deck, &modal, None, &traffic, &TransitOptions::default()).unwrap_err();
     assert!(matches!(error, TransitError::OffDeck { .. }), "{error}");
 }
+
+/// Roark (8th ed.), Table 8.1 case 1e, internal forces: a unit downward load at a on a
+/// simply supported span L = 30 m gives the mid-span bending moment M = a/2 (a ≤ L/2) or
+/// (L − a)/2, sagging positive, and the shear just left of mid-span V = −a/L (a < L/2) or
+/// 1 − a/L. Goal: the influence lines of the local end forces at end B of the element just left
+/// of mid-span (element 29 of 60, 14.5-15.0 m), including loads on that element (the fixed-end
+/// share: a = 14.6, 14.9 m), at nodes and beyond mid-span. In the element's local axes
+/// (x along the beam, z up, y = z × x), the end force on the element at B is M_y = −M_sagging
+/// and V_z = −V. Tolerance 1e-9 (round-off; the Hermite functions are exact for
+/// Euler-Bernoulli point loads).
+#[test]
+fn roark_internal_force_influence_lines_include_loads_on_the_element() {
+    let generated =
+        common::beam_bridge(vec![SPAN], 60, vec![BeamSupport::Pin, BeamSupport::Roller], MassKind::Consistent)
+            .build()
+            .unwrap();
+    let system = assemble(&generated.model).unwrap();
+    let options = EigenOptions { selection: ModeSelection::Lowest(4), ..Default::default() };
+    let solution = solve_eigen(system.stiffness.as_ref(), system.mass.as_ref(), &options).unwrap();
+    let positions: Vec<f64> = generated.axis_nodes.iter().map(|n| generated.model.position(*n)[0]).collect();
+    let deck = BeamDeck::new(&generated.axis_nodes, &positions, &system.dofs, solution.shapes.as_ref());
+    let factor = hashi_core::interaction::stiffness_factor(&system).unwrap();
+    let output = |component: usize| {
+        let (row, rotation) =
+            hashi_core::fem::beam_end_force_row(&generated.model, &system.dofs, 29, 1, component).unwrap();
+        ReactionOutput::section_force(&row, &factor, solution.shapes.as_ref(), 29, rotation)
+    };
+    let (moment, shear) = (output(4), output(2));
+    for a in [3.0, 7.25, 14.5, 14.6, 14.9, 15.2, 22.0] {
+        let sagging = if a <= SPAN / 2.0 { a / 2.0 } else { (SPAN - a) / 2.0 };
+        let left_shear = if a < SPAN / 2.0 { -a / SPAN } else { 1.0 - a / SPAN };
+        let computed_moment = moment.unit_load_response(&deck, a, 0.0);
+        let computed_shear = shear.unit_load_response(&deck, a, 0.0);
+        assert!((computed_moment + sagging).abs() < 1e-9, "a = {a}: M_y {computed_moment}, sagging {sagging}");
+        assert!((computed_shear + left_shear).abs() < 1e-9, "a = {a}: V_z {computed_shear}, V {left_shear}");
+    }
+}

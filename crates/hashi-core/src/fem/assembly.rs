@@ -165,3 +165,38 @@ pub fn restraint_row(model: &Model, dofs: &DofMap, node: NodeId, dof: Dof) -> Re
     })?;
     Ok(RestraintRow { stiffness: stiffness.into_iter().collect(), mass: mass.into_iter().collect() })
 }
+
+/// The rows over the free equations giving local end-force component `component` (0-5: N,
+/// V_y, V_z, T, M_y, M_z) at end `end` (0 = A, 1 = B) of beam `beam` from the equations'
+/// displacements (`stiffness`) and accelerations (`mass`), without the beam's own loads (see
+/// [`beam_end_force_matrices`](super::beam_end_force_matrices)), and the row of blockdiag(R)
+/// that turns the beam's nodal loads (global) into that component.
+pub fn beam_end_force_row(
+    model: &Model,
+    dofs: &DofMap,
+    beam: usize,
+    end: usize,
+    component: usize,
+) -> Result<(RestraintRow, [f64; 12]), ModelError> {
+    let element = model.beams.get(beam).ok_or(ModelError::NodeOutOfRange {
+        entity: Entity::Beam(beam),
+        node: NodeId(usize::MAX),
+        node_count: model.node_count(),
+    })?;
+    let (k, m, r) = super::beam::beam_end_force_matrices(model, element)
+        .ok_or(ModelError::OrientationParallelToAxis { entity: Entity::Beam(beam) })?;
+    let row = 6 * end.min(1) + component.min(5);
+    let mut stiffness = std::collections::BTreeMap::<usize, f64>::new();
+    let mut mass = std::collections::BTreeMap::<usize, f64>::new();
+    for column in 0..12 {
+        for (equation, coefficient) in dofs.expansion(element.nodes[column / 6], Dof::ALL[column % 6]) {
+            *stiffness.entry(*equation).or_default() += coefficient * k[(row, column)];
+            *mass.entry(*equation).or_default() += coefficient * m[(row, column)];
+        }
+    }
+    let mut rotation_row = [0.0; 12];
+    for (column, value) in rotation_row.iter_mut().enumerate() {
+        *value = r[(row, column)];
+    }
+    Ok((RestraintRow { stiffness: stiffness.into_iter().collect(), mass: mass.into_iter().collect() }, rotation_row))
+}

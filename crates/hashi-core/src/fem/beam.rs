@@ -240,3 +240,17 @@ pub fn beam_global_matrices(model: &Model, beam: &Beam) -> Option<(Matrix12, Mat
     let m = t.transpose() * beam_local_mass(&beam.section, length, beam.mass) * t;
     Some((k, m))
 }
+
+/// The matrices giving a beam's local end forces from its nodes' global displacements and
+/// accelerations: f_local = K_l t u + M_l t ü (12 components: N, V_y, V_z, T, M_y, M_z at end A,
+/// then at end B; forces and moments acting on the element, in local axes, N and N m), with
+/// t = blockdiag(R) × offsets. Also returns the rotation blockdiag(R) (local = R global), for
+/// loads applied at the nodes. `None` if the beam is degenerate.
+pub fn beam_end_force_matrices(model: &Model, beam: &Beam) -> Option<(Matrix12, Matrix12, Matrix12)> {
+    let ends = model.end_positions(beam);
+    let rotation = beam_rotation(&ends, beam.orientation)?;
+    let length = super::model::distance(ends[0], ends[1]);
+    let r = expand_rotation(&rotation);
+    let t = r * offset_transform(&beam.offsets);
+    Some((beam_local_stiffness(&beam.section, length) * t, beam_local_mass(&beam.section, length, beam.mass) * t, r))
+}

@@ -31,6 +31,13 @@ pub trait Deck: Sync {
         let _ = (x, y, node, component);
         0.0
     }
+    /// For a deck made of beam segments: the segment holding (x, y) and the raw weights ψ of a
+    /// vertical force there on that segment's 12 nodal DOFs (ux, uy, uz, θx, θy, θz at each end,
+    /// global), before constraints; `None` elsewhere or for other decks.
+    fn element_weights(&self, x: f64, y: f64) -> Option<(usize, [f64; 12])> {
+        let _ = (x, y);
+        None
+    }
 }
 
 /// A beam bridge along global x: the deck is the beam axis with a rigid cross-section, so a
@@ -172,6 +179,19 @@ impl Deck for BeamDeck {
 
     fn direct_weight(&self, x: f64, y: f64, node: usize, component: usize) -> f64 {
         self.nodal_weight(x, y, node, component)
+    }
+
+    fn element_weights(&self, x: f64, y: f64) -> Option<(usize, [f64; 12])> {
+        let (element, xi, h) = self.locate(x)?;
+        let n = hermite(xi, h).0;
+        let mut weights = [0.0; 12];
+        weights[2] = n[0];
+        weights[3] = y * (1.0 - xi);
+        weights[4] = -n[1];
+        weights[8] = n[2];
+        weights[9] = y * xi;
+        weights[10] = -n[3];
+        Some((element, weights))
     }
 
     fn modal_vectors(&self, x: f64, y: f64, phi: &mut [f64], slope: &mut [f64]) -> bool {

@@ -83,12 +83,43 @@ fn load_history(
 #[derive(Clone, Debug, PartialEq)]
 pub struct ReactionOutput {
     influence: Vec<f64>,
-    direct: Option<(usize, usize)>,
+    direct: Direct,
     modal_stiffness: Vec<f64>,
     modal_mass: Vec<f64>,
 }
 
+/// The part of a unit load that reaches the output without passing through the structure.
+#[derive(Clone, Debug, PartialEq)]
+enum Direct {
+    None,
+    /// A support under deck node `node`, component (0 = uz, 2 = θx).
+    Support(usize, usize),
+    /// An end force of deck segment `segment`: the row of blockdiag(R) applied to the
+    /// segment's own nodal load (the fixed-end share of a load on the segment).
+    ElementEnd {
+        segment: usize,
+        rotation_row: [f64; 12],
+    },
+}
+
 impl ReactionOutput {
+    /// A section force of a beam deck as an output: the local end-force component of deck
+    /// segment `segment` whose rows are `row` (`fem::beam_end_force_row`, with its
+    /// `rotation_row`). Its influence line includes the fixed-end share of a load on the
+    /// segment itself (the Hermite functions are the exact Euler-Bernoulli fixed-end shapes);
+    /// dynamics by the same mode-acceleration method as reactions.
+    pub fn section_force(
+        row: &RestraintRow,
+        factor: &SparseFactor,
+        shapes: faer::MatRef<'_, f64>,
+        segment: usize,
+        rotation_row: [f64; 12],
+    ) -> ReactionOutput {
+        let mut output = ReactionOutput::new(row, factor, shapes, None);
+        output.direct = Direct::ElementEnd { segment, rotation_row };
+        output
+    }
+
     /// From the restrained DOF's rows, the stiffness factor, the mass-normalised mode shapes
     /// (equations × modes) and, if the restrained DOF belongs to a deck axis node, that node's
     /// index and component (0 = uz, 2 = θx) for the load it takes directly.
@@ -104,7 +135,7 @@ impl ReactionOutput {
         };
         ReactionOutput {
             influence,
-            direct,
+            direct: direct.map_or(Direct::None, |(node, component)| Direct::Support(node, component)),
             modal_stiffness: (0..shapes.ncols()).map(|mode| project(&row.stiffness, mode)).collect(),
             modal_mass: (0..shapes.ncols()).map(|mode| project(&row.mass, mode)).collect(),
         }
@@ -116,7 +147,17 @@ impl ReactionOutput {
             return 0.0;
         };
         let through_structure = -terms.iter().map(|(eq, c)| c * self.influence[*eq]).sum::<f64>();
-        let direct = self.direct.map_or(0.0, |(node, component)| deck.direct_weight(x, y, node, component));
+        let direct = match &self.direct {
+            Direct::None => 0.0,
+            Direct::Support(node, component) => deck.direct_weight(x, y, *node, *component),
+            Direct::ElementEnd { segment, rotation_row } => match deck.element_weights(x, y) {
+                // f = K t u + M t ü − R F_e with F_e = −ψ for a unit downward force.
+                Some((on, weights)) if on == *segment => {
+                    rotation_row.iter().zip(weights).map(|(r, w)| r * w).sum::<f64>()
+                }
+                _ => 0.0,
+            },
+        };
         through_structure + direct
     }
 
