@@ -529,6 +529,11 @@ pub enum Quantity {
     Acceleration,
     /// A support reaction (N, the force of the support on the bridge, + along the axis).
     Reaction,
+    /// Vertical bending moment at a section of a beam bridge (N m, sagging positive).
+    BendingMoment,
+    /// Vertical shear force at a section of a beam bridge (N, positive when the part to the
+    /// left of the section pushes the part to the right downward: V = R_A − loads to the left).
+    ShearForce,
 }
 
 /// A validated output.
@@ -546,6 +551,9 @@ pub struct ScenarioOutput {
     pub support: Option<ReactionAt>,
     /// For named points: the node and the global direction.
     pub node: Option<(NodeId, Dof)>,
+    /// For section forces of beam bridges: the beam segment and its end (0 = A, 1 = B) whose
+    /// end force gives the section force at the axis node nearest `x_m` (`x` is that node's x).
+    pub section: Option<(usize, usize)>,
 }
 
 /// The bearing and direction of a reaction output.
@@ -957,13 +965,18 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
             "velocity" => Quantity::Velocity,
             "acceleration" => Quantity::Acceleration,
             "reaction" => Quantity::Reaction,
+            "bending_moment" => Quantity::BendingMoment,
+            "shear_force" => Quantity::ShearForce,
             other => {
                 return Err(context.error(
                     &field("quantity"),
-                    format!("`{other}`: use displacement, velocity, acceleration or reaction"),
+                    format!(
+                        "`{other}`: use displacement, velocity, acceleration, reaction, bending_moment or shear_force"
+                    ),
                 ));
             }
         };
+        let mut section = None;
         let mut node_output = None;
         let mut point_y = None;
         let (x, support) = if quantity == Quantity::Reaction {
@@ -1025,7 +1038,21 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
                     context.error(&field("name"), "`support`, `girder` and `direction` are for reactions and points")
                 );
             }
-            (x, None)
+            if matches!(quantity, Quantity::BendingMoment | Quantity::ShearForce) {
+                let GeneratedBridge::Beam(beam) = &bridge else {
+                    return Err(context.error(&field("quantity"), "section forces exist on beam bridges only"));
+                };
+                let positions: Vec<f64> = beam.axis_nodes.iter().map(|n| beam.model.position(*n)[0]).collect();
+                let nearest = positions
+                    .iter()
+                    .enumerate()
+                    .min_by(|a, b| (a.1 - x).abs().total_cmp(&(b.1 - x).abs()))
+                    .map_or(0, |(index, _)| index);
+                section = Some(if nearest == 0 { (0, 0) } else { (nearest - 1, 1) });
+                (positions[nearest], None)
+            } else {
+                (x, None)
+            }
         };
         if !output.y_m.is_finite() {
             return Err(context.error(&field("y_m"), "must be a finite number"));
@@ -1034,7 +1061,7 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
             return Err(context.error(&field("name"), format!("the name `{}` is used twice", output.name)));
         }
         let y = point_y.unwrap_or(output.y_m);
-        outputs.push(ScenarioOutput { name: output.name.clone(), x, y, quantity, support, node: node_output });
+        outputs.push(ScenarioOutput { name: output.name.clone(), x, y, quantity, support, node: node_output, section });
     }
     Ok(Scenario {
         path: path.to_path_buf(),
@@ -1346,6 +1373,6 @@ mod reference_tests {
             super::parse_scenario(std::path::Path::new("docs/scenario-reference.toml"), super::SCENARIO_REFERENCE)
                 .unwrap_or_else(|error| panic!("{error}"));
         assert_eq!(scenario.vehicles.len(), 2);
-        assert_eq!(scenario.outputs.len(), 3);
+        assert_eq!(scenario.outputs.len(), 4);
     }
 }

@@ -315,6 +315,47 @@ pub fn run_transit(
     let m = bridge.modes.count();
     let (mut phi, mut slope) = (vec![0.0; m], vec![0.0; m]);
     for output in &scenario.outputs {
+        if let (Some((segment, end)), GeneratedBridge::Beam(beam)) = (output.section, &scenario.bridge) {
+            let component = if output.quantity == Quantity::BendingMoment { 4 } else { 2 };
+            // Sagging moment and left-convention shear from the local end force on the element.
+            let sign = if end == 1 { -1.0 } else { 1.0 };
+            let beam_index = beam
+                .model
+                .beams
+                .iter()
+                .position(|b| b.nodes == [beam.axis_nodes[segment], beam.axis_nodes[segment + 1]])
+                .unwrap_or(segment);
+            let (row, rotation) =
+                hashi_core::fem::beam_end_force_row(&beam.model, &bridge.system.dofs, beam_index, end, component)?;
+            let force =
+                ReactionOutput::section_force(&row, &bridge.factor, bridge.modes.shapes.as_ref(), segment, rotation);
+            let scale = |values: Vec<f64>| values.into_iter().map(|v| sign * v).collect::<Vec<f64>>();
+            let static_history = scale(force.static_history(deck, &traffic, &result.times));
+            let quasi_static_raw = force.quasi_static_history(deck, &traffic, &result);
+            let dynamic = scale(force.dynamic_history(&bridge.modal, &result, &quasi_static_raw));
+            let mut summary = OutputSummary {
+                quantity: if component == 4 { "bending_moment" } else { "shear_force" }.into(),
+                x_m: output.x,
+                y_m: 0.0,
+                max_dynamic: dynamic.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+                min_dynamic: dynamic.iter().copied().fold(f64::INFINITY, f64::min),
+                ..Default::default()
+            };
+            match impact(&dynamic, &static_history, sample_rate, MajorPeriod::Dominant) {
+                Ok(metrics) => {
+                    summary.static_extreme = Some(metrics.static_extreme);
+                    summary.dynamic_extreme = Some(metrics.dynamic_extreme);
+                    summary.dif = Some(metrics.dynamic_increment_factor);
+                    summary.dif_increment_ratio = Some(metrics.increment_ratio);
+                    summary.impact_factor = Some(metrics.impact_factor);
+                }
+                Err(error) => warnings.push(format!("output `{}`: no impact metrics ({error})", output.name)),
+            }
+            columns.push((output.name.clone(), dynamic));
+            columns.push((format!("{}_static", output.name), static_history));
+            outputs.insert(output.name.clone(), summary);
+            continue;
+        }
         if let Some(at) = output.support {
             let (dynamic, summary) = reaction_output(bridge, scenario, &traffic, &result, at, sample_rate)?;
             columns.extend(dynamic.into_iter().map(|(suffix, values)| (format!("{}{suffix}", output.name), values)));
@@ -335,7 +376,7 @@ pub fn run_transit(
         let derivative = match output.quantity {
             Quantity::Displacement => 0,
             Quantity::Velocity => 1,
-            Quantity::Acceleration | Quantity::Reaction => 2,
+            Quantity::Acceleration | Quantity::Reaction | Quantity::BendingMoment | Quantity::ShearForce => 2,
         };
         let dynamic = result.superpose(&phi, derivative);
         columns.push((output.name.clone(), dynamic.clone()));
@@ -384,7 +425,7 @@ pub fn run_transit(
                     Err(error) => warnings.push(format!("output `{}`: no vibration levels ({error})", output.name)),
                 }
             }
-            Quantity::Velocity | Quantity::Reaction => {}
+            Quantity::Velocity | Quantity::Reaction | Quantity::BendingMoment | Quantity::ShearForce => {}
         }
         outputs.insert(output.name.clone(), summary);
     }
