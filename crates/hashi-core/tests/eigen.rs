@@ -208,3 +208,61 @@ fn a_count_that_cuts_a_cluster_of_equal_eigenvalues_is_checked_below_the_cluster
         }
     }
 }
+
+/// Guyan (1965) reduction, against Blevins' closed form: the 30 m simply supported test beam
+/// (60 consistent-mass elements) condensed onto the vertical translations uz of its 59 free
+/// axis nodes (rotations, lateral, axial and torsional DOFs are slaves). Goals: the reduced
+/// model's first three frequencies are Rayleigh-Ritz upper bounds of the full FE ones, and are
+/// within 1e-3 of ω_n = (nπ/L)² √(EI/m) (the condensed rotary and rotational inertia is small
+/// for these long waves: the observed difference is 4e-7 at mode 3; the tolerance leaves room
+/// for coarser meshes of the same test).
+#[test]
+fn guyan_1965_reduction_onto_vertical_translations_keeps_the_bending_frequencies() {
+    use hashi_core::fem::{Dof, guyan_reduce};
+    let generated =
+        common::beam_bridge(vec![30.0], 60, vec![BeamSupport::Pin, BeamSupport::Roller], MassKind::Consistent)
+            .build()
+            .unwrap();
+    let system = assemble(&generated.model).unwrap();
+    let masters: Vec<usize> = generated
+        .axis_nodes
+        .iter()
+        .filter_map(|node| system.dofs.expansion(*node, Dof::TranslationZ).first().map(|(equation, _)| *equation))
+        .collect();
+    assert_eq!(masters.len(), 59);
+    let reduced = guyan_reduce(system.stiffness.as_ref(), system.mass.as_ref(), &masters).unwrap();
+    let m = masters.len();
+    let k = nalgebra::DMatrix::from_fn(m, m, |i, j| 0.5 * (reduced.stiffness[(i, j)] + reduced.stiffness[(j, i)]));
+    let mass = nalgebra::DMatrix::from_fn(m, m, |i, j| 0.5 * (reduced.mass[(i, j)] + reduced.mass[(j, i)]));
+    let l = mass.cholesky().unwrap().l();
+    let l_inverse = l.clone().try_inverse().unwrap();
+    let c = &l_inverse * k * l_inverse.transpose();
+    let mut eigenvalues: Vec<f64> = nalgebra::SymmetricEigen::new(c).eigenvalues.iter().copied().collect();
+    eigenvalues.sort_by(f64::total_cmp);
+    let full = solve_eigen(
+        system.stiffness.as_ref(),
+        system.mass.as_ref(),
+        &options(ModeSelection::Lowest(12), EigenMethod::Dense),
+    )
+    .unwrap();
+    let section = common::section();
+    let beam = hashi_core::analytical::SimplySupportedBeam {
+        length: 30.0,
+        flexural_rigidity: section.youngs_modulus * section.second_moment_y,
+        mass_per_length: section.mass_per_length,
+        damping_ratio: 0.0,
+    };
+    for n in 1..=3 {
+        let reduced_omega = eigenvalues[n - 1].sqrt();
+        let exact = beam.circular_frequency(n);
+        // The full model's vertical mode n is the one closest to the closed form.
+        let full_omega = full
+            .circular_frequencies()
+            .into_iter()
+            .min_by(|a, b| (a - exact).abs().total_cmp(&(b - exact).abs()))
+            .unwrap();
+        println!("mode {n}: Guyan {reduced_omega:.6}, full {full_omega:.6}, exact {exact:.6} rad/s");
+        assert!(reduced_omega >= full_omega * (1.0 - 1e-10), "mode {n}: not an upper bound");
+        assert!(relative(reduced_omega, exact) < 1e-3, "mode {n}");
+    }
+}

@@ -14,6 +14,7 @@ mod beam;
 mod check;
 mod dofmap;
 mod error;
+mod guyan;
 mod model;
 pub mod shell;
 mod spring;
@@ -27,6 +28,7 @@ pub use beam::{
 pub use check::{check_connectivity, check_stiffness};
 pub use dofmap::DofMap;
 pub use error::{Entity, ModelError};
+pub use guyan::{GuyanReduction, guyan_reduce};
 pub use model::{
     Beam, Dof, DofSet, GroundSpring, MassKind, Model, NodeId, PointMass, RigidLink, SpringAxes, SpringLink, Support,
     Tie,
