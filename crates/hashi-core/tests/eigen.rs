@@ -214,8 +214,8 @@ fn a_count_that_cuts_a_cluster_of_equal_eigenvalues_is_checked_below_the_cluster
 /// axis nodes (rotations, lateral, axial and torsional DOFs are slaves). Goals: the reduced
 /// model's first three frequencies are Rayleigh-Ritz upper bounds of the full FE ones, and are
 /// within 1e-3 of ω_n = (nπ/L)² √(EI/m) (the condensed rotary and rotational inertia is small
-/// for these long waves: the observed difference is 4e-7 at mode 3; the tolerance leaves room
-/// for coarser meshes of the same test).
+/// for these long waves). Tolerance 1e-5: about ten times the cubic elements' own error for
+/// mode 3, (nπh/L)⁴/720 ≈ 8.5e-7 with h = 0.5 m (measured difference 4e-7).
 #[test]
 fn guyan_1965_reduction_onto_vertical_translations_keeps_the_bending_frequencies() {
     use hashi_core::fem::{Dof, guyan_reduce};
@@ -263,6 +263,6 @@ fn guyan_1965_reduction_onto_vertical_translations_keeps_the_bending_frequencies
             .unwrap();
         println!("mode {n}: Guyan {reduced_omega:.6}, full {full_omega:.6}, exact {exact:.6} rad/s");
         assert!(reduced_omega >= full_omega * (1.0 - 1e-10), "mode {n}: not an upper bound");
-        assert!(relative(reduced_omega, exact) < 1e-3, "mode {n}");
+        assert!(relative(reduced_omega, exact) < 1e-5, "mode {n}");
     }
 }

@@ -200,20 +200,18 @@ fn sprung_mass_crossing_matches_the_runge_kutta_reference() {
     }
 }
 
-/// Second-order convergence of Newmark's average-acceleration rule: the moving-force error
-/// against the series drops by 4 per halving of Δt (α = 0.5, undamped, modes below 40 Hz so
-/// that the series and the FE modes agree to 1e-7 and time discretisation dominates).
-/// Tolerance: observed order within 0.2 of 2.
-#[test]
-fn newmark_average_acceleration_converges_at_second_order() {
+/// Largest mid-span deflection error against Frýba's series for a moving force at α = 0.5 on
+/// the undamped beam with the modes below 40 Hz, at 100, 200 and 400 steps per crossing.
+fn fryba_errors_at_100_200_400_steps(scheme: Scheme) -> Vec<f64> {
     let bridge = bridge(40.0, 0.0);
     let f1 = bridge.beam.circular_frequency(1) / (2.0 * std::f64::consts::PI);
     let speed = 0.5 * 2.0 * f1 * SPAN;
     let crossing = SPAN / speed;
-    let errors: Vec<f64> = [100, 200, 400]
+    [100, 200, 400]
         .iter()
         .map(|steps| {
-            let options = TransitOptions { time_step: crossing / *steps as f64, steps: *steps, ..Default::default() };
+            let options =
+                TransitOptions { time_step: crossing / *steps as f64, steps: *steps, scheme, ..Default::default() };
             let traffic = [Traveller::constant(TransitVehicle::moving_force(1e5), 0.0, speed, 0.0)];
             let result = simulate(&bridge.deck, &bridge.modal, None, &traffic, &options).unwrap();
             let computed = result.superpose(&bridge.midspan, 0);
@@ -228,7 +226,16 @@ fn newmark_average_acceleration_converges_at_second_order() {
                 })
                 .fold(0.0, f64::max)
         })
-        .collect();
+        .collect()
+}
+
+/// Second-order convergence of Newmark's average-acceleration rule: the moving-force error
+/// against the series drops by 4 per halving of Δt (α = 0.5, undamped, modes below 40 Hz so
+/// that the series and the FE modes agree to 1e-7 and time discretisation dominates).
+/// Tolerance: observed order within 0.2 of 2.
+#[test]
+fn newmark_average_acceleration_converges_at_second_order() {
+    let errors = fryba_errors_at_100_200_400_steps(Scheme::default());
     let orders: Vec<f64> = errors.windows(2).map(|pair| (pair[0] / pair[1]).log2()).collect();
     println!("errors {errors:?}, orders {orders:?}");
     for order in orders {
@@ -368,31 +375,8 @@ fn kim2003_iterative_scheme_agrees_with_the_direct_solve() {
 /// within 0.25 of 2 (the asymptotic range starts near 100 steps per crossing).
 #[test]
 fn hht_and_generalized_alpha_converge_at_second_order() {
-    let bridge = bridge(40.0, 0.0);
-    let f1 = bridge.beam.circular_frequency(1) / (2.0 * std::f64::consts::PI);
-    let speed = 0.5 * 2.0 * f1 * SPAN;
-    let crossing = SPAN / speed;
     for scheme in [Scheme::Hht { alpha: -0.1 }, Scheme::GeneralizedAlpha { spectral_radius: 0.8 }] {
-        let errors: Vec<f64> = [100, 200, 400]
-            .iter()
-            .map(|steps| {
-                let options =
-                    TransitOptions { time_step: crossing / *steps as f64, steps: *steps, scheme, ..Default::default() };
-                let traffic = [Traveller::constant(TransitVehicle::moving_force(1e5), 0.0, speed, 0.0)];
-                let result = simulate(&bridge.deck, &bridge.modal, None, &traffic, &options).unwrap();
-                let computed = result.superpose(&bridge.midspan, 0);
-                result
-                    .times
-                    .iter()
-                    .enumerate()
-                    .map(|(step, time)| {
-                        (-computed[step]
-                            - bridge.beam.moving_force_deflection(1e5, speed, SPAN / 2.0, *time, bridge.vertical_modes))
-                        .abs()
-                    })
-                    .fold(0.0, f64::max)
-            })
-            .collect();
+        let errors = fryba_errors_at_100_200_400_steps(scheme);
         let orders: Vec<f64> = errors.windows(2).map(|pair| (pair[0] / pair[1]).log2()).collect();
         println!("{scheme:?}: errors {errors:?}, orders {orders:?}");
         for order in orders {
@@ -406,7 +390,9 @@ fn hht_and_generalized_alpha_converge_at_second_order() {
 /// frequency multiplied by 1000 (E I × 10⁶: deflections of nanometres) and once alone on the
 /// rigid road (`vehicle::run_on_rigid_road`, an independent Newmark integration of the vehicle
 /// with the tyres in its own matrices). Goal: equal wheel-load histories. Tolerance 1e-5 of the
-/// static load: the residual bridge deflection (≈ 3e-9 m) times the tyre stiffness is ≈ 1e-4 N.
+/// static load: the stiffened beam still deflects by about P L³/(48 E I × 10⁶) ≈ 3e-8 m under
+/// the 200 kN truck, which through a tyre of about 3 MN/m is ≈ 0.1 N, 4e-6 of a 25 kN wheel load
+/// (measured: 3.4e-6).
 #[test]
 fn stiff_bridge_transit_equals_the_vehicle_on_a_rigid_road() {
     let bridge = bridge(150.0, 0.02);

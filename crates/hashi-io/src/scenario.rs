@@ -745,6 +745,10 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
     if file.vehicles.is_empty() {
         return Err(context.error("vehicles", "at least one [[vehicles]] entry is needed"));
     }
+    let approach = file.analysis.approach_m.unwrap_or(10.0);
+    if !(approach.is_finite() && approach >= 0.0) {
+        return Err(context.error("analysis.approach_m", "must be zero or positive"));
+    }
     let mut vehicles: Vec<ScenarioVehicle> = Vec::new();
     for (index, vehicle) in file.vehicles.iter().enumerate() {
         let field = |name: &str| format!("vehicles[{index}].{name}");
@@ -800,7 +804,8 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
                 };
                 Placement::Follows { leader, headway }
             }
-            (None, None, None) => Placement::EntryTime(f64::NAN),
+            // Default: the front tyre runs `approach_m` on the road first.
+            (None, None, None) => Placement::EntryTime(speed.time_to_travel(approach).unwrap_or(0.0)),
             _ => {
                 return Err(
                     context.error(&field("name"), "give at most one of `start_m`, `entry_time_s` and `follows`")
@@ -830,19 +835,6 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
     let run_out = analysis.run_out_s.unwrap_or(0.5);
     if !(run_out.is_finite() && run_out >= 0.0) {
         return Err(context.error("analysis.run_out_s", "must be zero or positive"));
-    }
-    let approach = analysis.approach_m.unwrap_or(10.0);
-    if !(approach.is_finite() && approach >= 0.0) {
-        return Err(context.error("analysis.approach_m", "must be zero or positive"));
-    }
-    let approach_time_default = approach;
-    for vehicle in &mut vehicles {
-        if let Placement::EntryTime(time) = &mut vehicle.placement
-            && time.is_nan()
-        {
-            // Default: the front tyre runs `approach_m` on the road first.
-            *time = vehicle.speed.time_to_travel(approach_time_default).unwrap_or(0.0);
-        }
     }
     let scheme = match analysis.scheme.clone().unwrap_or(SchemeInput::Newmark { beta: 0.25, gamma: 0.5 }) {
         SchemeInput::Newmark { beta, gamma } => Scheme::Newmark { beta, gamma },

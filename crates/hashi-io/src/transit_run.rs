@@ -46,6 +46,12 @@ pub enum RunError {
     /// No mode below the cut-off.
     #[error("no mode below the frequency cut-off; raise [modes]")]
     NoModes,
+    /// No beam joins the axis nodes around a section-force output.
+    #[error("no beam element of the bridge axis ends at x = {x_m} m for a section force")]
+    NoSectionElement {
+        /// The section (m).
+        x_m: f64,
+    },
     /// A vehicle stops before it has crossed.
     #[error("vehicle `{0}` stops before it has crossed the bridge")]
     VehicleStops(String),
@@ -164,6 +170,37 @@ pub struct OutputSummary {
     /// Reactions: largest |part due to the bridge's inertia| (N).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub inertia_max_abs: Option<f64>,
+}
+
+impl OutputSummary {
+    /// A summary with the extremes of `dynamic`.
+    fn new(quantity: &str, x_m: f64, y_m: f64, dynamic: &[f64]) -> OutputSummary {
+        OutputSummary {
+            quantity: quantity.into(),
+            x_m,
+            y_m,
+            max_dynamic: dynamic.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            min_dynamic: dynamic.iter().copied().fold(f64::INFINITY, f64::min),
+            ..Default::default()
+        }
+    }
+
+    /// Adds the static extreme, DIF (Fig. 4-1) and impact factor of `dynamic` against its
+    /// static counterpart.
+    fn add_impact(
+        &mut self,
+        dynamic: &[f64],
+        static_history: &[f64],
+        sample_rate: f64,
+    ) -> Result<(), hashi_core::metrics::MetricError> {
+        let metrics = impact(dynamic, static_history, sample_rate, MajorPeriod::Dominant)?;
+        self.static_extreme = Some(metrics.static_extreme);
+        self.dynamic_extreme = Some(metrics.dynamic_extreme);
+        self.dif = Some(metrics.dynamic_increment_factor);
+        self.dif_increment_ratio = Some(metrics.increment_ratio);
+        self.impact_factor = Some(metrics.impact_factor);
+        Ok(())
+    }
 }
 
 /// Summary of one tyre.
@@ -324,7 +361,7 @@ pub fn run_transit(
                 .beams
                 .iter()
                 .position(|b| b.nodes == [beam.axis_nodes[segment], beam.axis_nodes[segment + 1]])
-                .unwrap_or(segment);
+                .ok_or(RunError::NoSectionElement { x_m: output.x })?;
             let (row, rotation) =
                 hashi_core::fem::beam_end_force_row(&beam.model, &bridge.system.dofs, beam_index, end, component)?;
             let force =
@@ -333,23 +370,10 @@ pub fn run_transit(
             let static_history = scale(force.static_history(deck, &traffic, &result.times));
             let quasi_static_raw = force.quasi_static_history(deck, &traffic, &result);
             let dynamic = scale(force.dynamic_history(&bridge.modal, &result, &quasi_static_raw));
-            let mut summary = OutputSummary {
-                quantity: if component == 4 { "bending_moment" } else { "shear_force" }.into(),
-                x_m: output.x,
-                y_m: 0.0,
-                max_dynamic: dynamic.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-                min_dynamic: dynamic.iter().copied().fold(f64::INFINITY, f64::min),
-                ..Default::default()
-            };
-            match impact(&dynamic, &static_history, sample_rate, MajorPeriod::Dominant) {
-                Ok(metrics) => {
-                    summary.static_extreme = Some(metrics.static_extreme);
-                    summary.dynamic_extreme = Some(metrics.dynamic_extreme);
-                    summary.dif = Some(metrics.dynamic_increment_factor);
-                    summary.dif_increment_ratio = Some(metrics.increment_ratio);
-                    summary.impact_factor = Some(metrics.impact_factor);
-                }
-                Err(error) => warnings.push(format!("output `{}`: no impact metrics ({error})", output.name)),
+            let quantity = if component == 4 { "bending_moment" } else { "shear_force" };
+            let mut summary = OutputSummary::new(quantity, output.x, 0.0, &dynamic);
+            if let Err(error) = summary.add_impact(&dynamic, &static_history, sample_rate) {
+                warnings.push(format!("output `{}`: no impact metrics ({error})", output.name));
             }
             columns.push((output.name.clone(), dynamic));
             columns.push((format!("{}_static", output.name), static_history));
@@ -380,14 +404,8 @@ pub fn run_transit(
         };
         let dynamic = result.superpose(&phi, derivative);
         columns.push((output.name.clone(), dynamic.clone()));
-        let mut summary = OutputSummary {
-            quantity: format!("{:?}", output.quantity).to_lowercase(),
-            x_m: output.x,
-            y_m: output.y,
-            max_dynamic: dynamic.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-            min_dynamic: dynamic.iter().copied().fold(f64::INFINITY, f64::min),
-            ..Default::default()
-        };
+        let quantity = format!("{:?}", output.quantity).to_lowercase();
+        let mut summary = OutputSummary::new(&quantity, output.x, output.y, &dynamic);
         match output.quantity {
             Quantity::Displacement => {
                 let distribution = match &node_terms {
@@ -396,15 +414,8 @@ pub fn run_transit(
                 };
                 let field = InfluenceField::new(&bridge.factor, &distribution);
                 let static_history = field.static_history(deck, &traffic, &result.times);
-                match impact(&dynamic, &static_history, sample_rate, MajorPeriod::Dominant) {
-                    Ok(metrics) => {
-                        summary.static_extreme = Some(metrics.static_extreme);
-                        summary.dynamic_extreme = Some(metrics.dynamic_extreme);
-                        summary.dif = Some(metrics.dynamic_increment_factor);
-                        summary.dif_increment_ratio = Some(metrics.increment_ratio);
-                        summary.impact_factor = Some(metrics.impact_factor);
-                    }
-                    Err(error) => warnings.push(format!("output `{}`: no impact metrics ({error})", output.name)),
+                if let Err(error) = summary.add_impact(&dynamic, &static_history, sample_rate) {
+                    warnings.push(format!("output `{}`: no impact metrics ({error})", output.name));
                 }
                 columns.push((format!("{}_static", output.name), static_history));
             }
@@ -529,23 +540,11 @@ fn reaction_output(
     let quasi_static = reaction.quasi_static_history(&*bridge.deck, traffic, result);
     let dynamic = reaction.dynamic_history(&bridge.modal, result, &quasi_static);
     let inertia: Vec<f64> = dynamic.iter().zip(&quasi_static).map(|(d, q)| d - q).collect();
-    let mut summary = OutputSummary {
-        quantity: "reaction".into(),
-        x_m: scenario.bridge.support_positions()[support],
-        y_m: 0.0,
-        max_dynamic: dynamic.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-        min_dynamic: dynamic.iter().copied().fold(f64::INFINITY, f64::min),
-        inertia_rms: Some(root_mean_square(&inertia)),
-        inertia_max_abs: Some(inertia.iter().map(|v| v.abs()).fold(0.0, f64::max)),
-        ..Default::default()
-    };
-    if let Ok(metrics) = impact(&dynamic, &static_history, sample_rate, MajorPeriod::Dominant) {
-        summary.static_extreme = Some(metrics.static_extreme);
-        summary.dynamic_extreme = Some(metrics.dynamic_extreme);
-        summary.dif = Some(metrics.dynamic_increment_factor);
-        summary.dif_increment_ratio = Some(metrics.increment_ratio);
-        summary.impact_factor = Some(metrics.impact_factor);
-    }
+    let mut summary = OutputSummary::new("reaction", scenario.bridge.support_positions()[support], 0.0, &dynamic);
+    summary.inertia_rms = Some(root_mean_square(&inertia));
+    summary.inertia_max_abs = Some(inertia.iter().map(|v| v.abs()).fold(0.0, f64::max));
+    // A reaction that never departs from zero has no impact metrics; the summary then omits them.
+    let _ = summary.add_impact(&dynamic, &static_history, sample_rate);
     Ok((
         vec![("", dynamic), ("_static", static_history), ("_quasi_static", quasi_static), ("_inertia", inertia)],
         summary,

@@ -519,7 +519,7 @@ pub fn simulate_with_progress(
         }
         if let Some((lower, upper)) = deck.extent_y() {
             for (tyre_index, tyre) in vehicle.tyres.iter().enumerate() {
-                let y = traveller.lateral_offset + traveller.direction.sign() * tyre.lateral_position;
+                let y = traveller.tyre_position(tyre, 0.0).1;
                 if !(y >= lower && y <= upper) {
                     return Err(TransitError::OffDeck { vehicle: index, tyre: tyre_index, y, lower, upper });
                 }
