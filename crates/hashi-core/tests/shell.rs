@@ -215,14 +215,10 @@ enum Edges {
     Clamped,
 }
 
-/// Lowest frequency (Hz) of the square plate with `n` × `n` cells, in-plane DOFs and drilling
-/// rotations held (a pure plate problem).
-fn plate_frequency(n: usize, element: Element, mass: MassKind, edges: Edges, prestress: Option<f64>) -> f64 {
-    let mut section = isotropic(PLATE_THICKNESS, 2.1e11, 0.3, 7850.0);
-    section.prestress =
-        prestress.map(|n| MembranePrestress { force_x: n, force_y: n, force_xy: 0.0, x_axis: [1.0, 0.0, 0.0] });
-    let mut model = Model::new();
-    let grid = mesh(&mut model, n, n, element, section, mass, |s, t| [SIDE * s, SIDE * t, 0.0]);
+/// Supports the edges of the square plate meshed as `grid` ([j][i]) and holds the in-plane DOFs
+/// and the drilling rotations everywhere (a pure plate problem).
+fn support_plate_edges(model: &mut Model, grid: &[Vec<NodeId>], edges: Edges) {
+    let n = grid.len() - 1;
     for j in 0..=n {
         for i in 0..=n {
             let mut fixed = vec![Dof::TranslationX, Dof::TranslationY, Dof::RotationZ];
@@ -245,6 +241,17 @@ fn plate_frequency(n: usize, element: Element, mass: MassKind, edges: Edges, pre
             model.add_support(grid[j][i], DofSet::of(&fixed));
         }
     }
+}
+
+/// Lowest frequency (Hz) of the square plate with `n` × `n` cells, in-plane DOFs and drilling
+/// rotations held (a pure plate problem).
+fn plate_frequency(n: usize, element: Element, mass: MassKind, edges: Edges, prestress: Option<f64>) -> f64 {
+    let mut section = isotropic(PLATE_THICKNESS, 2.1e11, 0.3, 7850.0);
+    section.prestress =
+        prestress.map(|n| MembranePrestress { force_x: n, force_y: n, force_xy: 0.0, x_axis: [1.0, 0.0, 0.0] });
+    let mut model = Model::new();
+    let grid = mesh(&mut model, n, n, element, section, mass, |s, t| [SIDE * s, SIDE * t, 0.0]);
+    support_plate_edges(&mut model, &grid, edges);
     let system = assemble(&model).unwrap();
     let options =
         EigenOptions { selection: ModeSelection::Lowest(1), method: EigenMethod::Automatic, ..Default::default() };
@@ -758,5 +765,204 @@ fn macneal_harder_1985_twisted_beam() {
         );
         assert!(relative(in_plane, in_plane_reference) < 0.01, "{element:?}: in-plane {in_plane:e}");
         assert!(relative(out_of_plane, out_of_plane_reference) < 0.01, "{element:?}: out-of-plane {out_of_plane:e}");
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Stress resultants
+// ---------------------------------------------------------------------------------------------
+
+/// MacNeal & Harder (1985), Fig. 2 (the patch of the patch test above), for stress recovery.
+///
+/// Goal: the constant states imposed at all nodes (u, v from ε = (1, 1, 1)e-3 plus a rigid
+/// rotation; w with κ = (−1, −1, −1)e-3, κ_x = ∂β_x/∂x with β the normal's rotation) give, in
+/// every element, N = t C ε and M = t³/12 C κ exactly, in the patch's own axes although the
+/// patch is tilted in 3-D (the reference axis is the patch's x), and zero transverse shear; the
+/// axes turn with the reference axis: with x_r along the patch's y (and y_r along its −x), N_x
+/// and N_y swap (equal here) and N_xy, M_xy change sign.
+/// Parameters: E = 1e6 Pa, ν = 0.25, t = 0.001 m, Euler angles (0.5, −0.3, 0.9) rad.
+/// Tolerance: 1e-9 of the largest resultant (measured 1.5e-13): the field is exact for both
+/// elements, so only round-off of 6n-term products remains; the shear relative to
+/// 5/6 t G × the largest rotation (the terms that cancel in γ = ∇w + β).
+#[test]
+fn macneal_harder_1985_patch_stress_resultants_are_exact() {
+    use hashi_core::fem::shell_resultant_operator;
+    let rotation = Rotation3::from_euler_angles(0.5, -0.3, 0.9);
+    let (young, poisson, thickness) = (1.0e6, 0.25, 0.001);
+    let c = young / (1.0 - poisson * poisson);
+    let strain_resultant = |e: [f64; 3], rigidity: f64| {
+        [
+            rigidity * c * (e[0] + poisson * e[1]),
+            rigidity * c * (poisson * e[0] + e[1]),
+            rigidity * c * 0.5 * (1.0 - poisson) * e[2],
+        ]
+    };
+    let membrane = strain_resultant([1e-3; 3], thickness);
+    let moments = strain_resultant([-1e-3; 3], thickness.powi(3) / 12.0);
+    // γ = ∇w + β cancels terms of the size of the largest rotation, 1e-3 (0.24 + 0.12/2) rad:
+    // the transverse shear's round-off is relative to 5/6 t G times that.
+    let shear_scale = 5.0 / 6.0 * thickness * young / (2.0 * (1.0 + poisson)) * 3e-4;
+    let x_axis = rotation * Vector3::x();
+    let y_axis = rotation * Vector3::y();
+    for element in [Element::Quad, Element::Triangle] {
+        let (model, plane) = patch_model(element, &rotation);
+        let nodal: Vec<[f64; 6]> = plane
+            .iter()
+            .map(|[x, y]| {
+                let d = patch_field(*x, *y, true, true);
+                let u = rotation * Vector3::new(d[0], d[1], d[2]);
+                let r = rotation * Vector3::new(d[3], d[4], d[5]);
+                [u.x, u.y, u.z, r.x, r.y, r.z]
+            })
+            .collect();
+        let mut worst: f64 = 0.0;
+        for shell in &model.shells {
+            let positions: Vec<[f64; 3]> = shell.nodes.as_slice().iter().map(|n| model.position(*n)).collect();
+            let u: Vec<f64> = shell.nodes.as_slice().iter().flat_map(|n| nodal[n.0]).collect();
+            for (axis, sign) in [(x_axis, 1.0), (y_axis, -1.0)] {
+                let operator = shell_resultant_operator(&positions, &shell.section, [axis.x, axis.y, axis.z]).unwrap();
+                let r = operator.apply(&u);
+                let expected_n = [membrane[0], membrane[1], sign * membrane[2]];
+                let expected_m = [moments[0], moments[1], sign * moments[2]];
+                for i in 0..3 {
+                    worst = worst.max((r.membrane_forces[i] - expected_n[i]).abs() / membrane[0]);
+                    worst = worst.max((r.bending_moments[i] - expected_m[i]).abs() / moments[0].abs());
+                }
+                if let Some(q) = r.transverse_shear {
+                    worst = worst.max(q[0].abs().max(q[1].abs()) / shear_scale);
+                }
+            }
+        }
+        println!("{element:?}: largest relative resultant error {worst:e}");
+        assert!(worst < 1e-9, "{element:?}: {worst:e}");
+    }
+}
+
+/// Navier's solution of the uniformly loaded simply supported square plate (Timoshenko &
+/// Woinowsky-Krieger, *Theory of Plates and Shells*, 1959, §30, Table 8: centre M_x = 0.0479
+/// q a², w = 0.00406 q a⁴ / D for ν = 0.3), against the resultants recovered at element centres.
+///
+/// ```text
+///   y ^      q (uniform, downward)
+///     +-----+-----+-----+-----+      ss on all edges (hard), n × n cells, n = 8, 16, 32
+///     |     |     |     |     |      centre cells: M_x, M_y      corner cell: M_xy
+///     +-----+--[c]+[c]--+-----+      edge-middle cell: Q_x (quadrilaterals)
+///     |     |  [c]+[c]  |     |
+///     +-----+-----+-----+-----+--> x     a = 1 m
+/// ```
+/// Goal: the bending moments at the four centre cells, the twisting moment at the corner cell and
+/// (quadrilateral) the transverse shear at the cell by the middle of edge x = 0, each compared
+/// with the series at the cell's own centroid, converge at second order (moments) or at least
+/// first order (shear), for the quadrilateral and the triangle; the series reproduces Table 8.
+/// Parameters: a = 1 m, t = 2 mm, E = 2.1e11 Pa, ν = 0.3, q = 1000 Pa; loads lumped at the nodes
+/// (q × tributary area, the consistent load of a bilinear w on a rectangle).
+/// Tolerances: the series (odd m, n ≤ 399 for moments, ≤ 3999 for shear) differs from its
+/// half-length sum by < 1e-5 (moments) and < 2e-3 (shear) of the value, below the
+/// discretisation errors asserted; Table 8 is given to three digits (±0.5 in the last).
+/// Errors are relative to the centre moment (shear: to the exact shear there). Measured
+/// (8, 16, 32): moments quadrilateral 1.0e-2, 2.6e-3, 6.4e-4 and triangle 4.5e-2, 1.2e-2,
+/// 2.9e-3, rates 1.96-2.03, asserted 2 ± 0.1 and the 32 × 32 error < 4e-3; twist at the corner
+/// cell 2.6e-2 → 3.4e-3 (quadrilateral) and 1.6e-2 → 1.5e-3 (triangle), rates 1.40-1.80
+/// (the cell closes in on the corner, where the twist is largest and its gradient steepest),
+/// asserted > 1.3 and < 4e-3; shear (quadrilateral) 8.0e-3, 2.0e-3, 5.0e-4, rates 1.97-2.04,
+/// asserted > 1.8 and < 1e-3.
+#[test]
+fn timoshenko_1959_navier_plate_moments_and_shear_converge() {
+    use hashi_core::analytical::NavierPlate;
+    use hashi_core::fem::shell_resultant_operator;
+    let (young, poisson, thickness, load) = (2.1e11, 0.3, PLATE_THICKNESS, 1000.0);
+    let rigidity = young * thickness.powi(3) / (12.0 * (1.0 - poisson * poisson));
+    let plate = NavierPlate { length_x: SIDE, length_y: SIDE, rigidity, poisson_ratio: poisson, load };
+    let centre = plate.response(0.5, 0.5, 399);
+    let qa2 = load * SIDE * SIDE;
+    println!(
+        "Navier centre: M_x = {} q a², w = {} q a⁴/D",
+        centre.moments[0] / qa2,
+        centre.deflection * rigidity / (qa2 * SIDE * SIDE)
+    );
+    assert!((centre.moments[0] / qa2 - 0.0479).abs() < 5e-5);
+    assert!((centre.deflection * rigidity / (qa2 * SIDE * SIDE) - 0.00406).abs() < 5e-6);
+    let half = plate.response(0.5, 0.5, 199);
+    assert!(relative(half.moments[0], centre.moments[0]) < 1e-5);
+
+    for element in [Element::Quad, Element::Triangle] {
+        let mut moment_errors = Vec::new();
+        let mut twist_errors = Vec::new();
+        let mut shear_errors = Vec::new();
+        for n in [8usize, 16, 32] {
+            let section = isotropic(thickness, young, poisson, 7850.0);
+            let mut model = Model::new();
+            let grid = mesh(&mut model, n, n, element, section, MassKind::Lumped, |s, t| [SIDE * s, SIDE * t, 0.0]);
+            support_plate_edges(&mut model, &grid, Edges::SimplySupported);
+            let h = SIDE / n as f64;
+            let loads: Vec<NodalLoad> = (0..=n)
+                .flat_map(|j| (0..=n).map(move |i| (i, j)))
+                .map(|(i, j)| {
+                    let share = |k: usize| if k == 0 || k == n { 0.5 } else { 1.0 };
+                    NodalLoad {
+                        node: grid[j][i],
+                        components: [0.0, 0.0, -load * h * h * share(i) * share(j), 0.0, 0.0, 0.0],
+                    }
+                })
+                .collect();
+            let system = assemble(&model).unwrap();
+            let solution = solve_static(&system, &[loads]).unwrap().remove(0);
+            // Shells of cell (i, j): one quadrilateral, or two triangles.
+            let per_cell = if element == Element::Quad { 1 } else { 2 };
+            let cell_shells = |i: usize, j: usize| (0..per_cell).map(move |k| (j * n + i) * per_cell + k);
+            let resultants = |shell: usize| {
+                let s = &model.shells[shell];
+                let positions: Vec<[f64; 3]> = s.nodes.as_slice().iter().map(|node| model.position(*node)).collect();
+                let u: Vec<f64> = s.nodes.as_slice().iter().flat_map(|node| solution.displacements[node.0]).collect();
+                let centroid = [0, 1].map(|c| positions.iter().map(|p| p[c]).sum::<f64>() / positions.len() as f64);
+                (shell_resultant_operator(&positions, &s.section, [1.0, 0.0, 0.0]).unwrap().apply(&u), centroid)
+            };
+            let (mut moment, mut twist, mut shear) = (0.0f64, 0.0f64, 0.0f64);
+            for (i, j) in [(n / 2 - 1, n / 2 - 1), (n / 2, n / 2 - 1), (n / 2 - 1, n / 2), (n / 2, n / 2)] {
+                for shell in cell_shells(i, j) {
+                    let (r, [x, y]) = resultants(shell);
+                    let exact = plate.response(x, y, 399);
+                    // Hashi's M = ∫σ z dz with z up is minus Timoshenko's sagging-positive M.
+                    moment = moment.max((r.bending_moments[0] + exact.moments[0]).abs() / centre.moments[0]);
+                    moment = moment.max((r.bending_moments[1] + exact.moments[1]).abs() / centre.moments[0]);
+                }
+            }
+            for shell in cell_shells(0, 0) {
+                let (r, [x, y]) = resultants(shell);
+                let exact = plate.response(x, y, 399);
+                twist = twist.max((r.bending_moments[2] - exact.moments[2]).abs() / centre.moments[0]);
+            }
+            if element == Element::Quad {
+                for shell in cell_shells(0, n / 2) {
+                    let (r, [x, y]) = resultants(shell);
+                    let exact = plate.response(x, y, 3999);
+                    let coarse = plate.response(x, y, 1999);
+                    assert!(relative(coarse.shear_forces[0], exact.shear_forces[0]) < 2e-3);
+                    // Q along the normal (up) is minus Timoshenko's Q (along the load).
+                    let q = r.transverse_shear.unwrap();
+                    shear = shear.max((q[0] + exact.shear_forces[0]).abs() / exact.shear_forces[0].abs());
+                }
+            }
+            moment_errors.push(moment);
+            twist_errors.push(twist);
+            shear_errors.push(shear);
+        }
+        println!("{element:?}: moment errors {moment_errors:?} rates {:?}", rates(&moment_errors));
+        println!("{element:?}: twist errors {twist_errors:?} rates {:?}", rates(&twist_errors));
+        println!("{element:?}: shear errors {shear_errors:?} rates {:?}", rates(&shear_errors));
+        for rate in rates(&moment_errors) {
+            assert!((rate - 2.0).abs() < 0.1, "{element:?}: moment errors {moment_errors:?}");
+        }
+        assert!(moment_errors[2] < 4e-3, "{element:?}: moment errors {moment_errors:?}");
+        for rate in rates(&twist_errors) {
+            assert!(rate > 1.3, "{element:?}: twist errors {twist_errors:?}");
+        }
+        assert!(twist_errors[2] < 4e-3, "{element:?}: twist errors {twist_errors:?}");
+        if element == Element::Quad {
+            for rate in rates(&shear_errors) {
+                assert!(rate > 1.8, "shear errors {shear_errors:?}");
+            }
+            assert!(shear_errors[2] < 1e-3, "shear errors {shear_errors:?}");
+        }
     }
 }

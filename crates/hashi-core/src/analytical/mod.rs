@@ -363,3 +363,65 @@ impl SprungMassCrossing {
         history
     }
 }
+
+/// A simply supported rectangular Kirchhoff plate under a uniform load, by Navier's double
+/// series (Timoshenko & Woinowsky-Krieger, *Theory of Plates and Shells*, 2nd ed., 1959, §30,
+/// eqs. 131-134): w = Σ W_mn sin(αx) sin(βy) over odd m, n, α = mπ/a, β = nπ/b,
+/// W_mn = 16 q / (π⁶ D m n (m²/a² + n²/b²)²).
+///
+/// Signs are Timoshenko's: the deflection w (m) is positive along the load, the bending
+/// moments M_x = −D (w,xx + ν w,yy) (N m/m) are positive when sagging, the twisting moment is
+/// returned as D (1 − ν) w,xy (N m/m) and the shear forces Q_x = −D ∂(∇²w)/∂x (N/m).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NavierPlate {
+    /// Side a along x (m).
+    pub length_x: f64,
+    /// Side b along y (m).
+    pub length_y: f64,
+    /// Flexural rigidity D = E t³ / (12 (1 − ν²)) (N m).
+    pub rigidity: f64,
+    /// Poisson's ratio ν.
+    pub poisson_ratio: f64,
+    /// Uniform load q (Pa).
+    pub load: f64,
+}
+
+/// Navier's series values at a point: deflection (m), (M_x, M_y, D (1 − ν) w,xy) in N m/m and
+/// (Q_x, Q_y) in N/m, with the signs of [`NavierPlate`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NavierPlateResponse {
+    /// Deflection along the load (m).
+    pub deflection: f64,
+    /// (M_x, M_y, D (1 − ν) w,xy) (N m/m).
+    pub moments: [f64; 3],
+    /// (Q_x, Q_y) (N/m).
+    pub shear_forces: [f64; 2],
+}
+
+impl NavierPlate {
+    /// The series summed over odd m, n ≤ `highest_term` at (x, y) (m). The deflection and the
+    /// moments converge fast (truncation ~ highest_term⁻² for the moments); the shear forces
+    /// slowly (~ highest_term⁻¹): compare two term counts to bound the truncation.
+    pub fn response(&self, x: f64, y: f64, highest_term: usize) -> NavierPlateResponse {
+        let (a, b, d, nu) = (self.length_x, self.length_y, self.rigidity, self.poisson_ratio);
+        let mut out = NavierPlateResponse { deflection: 0.0, moments: [0.0; 3], shear_forces: [0.0; 2] };
+        for m in (1..=highest_term).step_by(2) {
+            let alpha = m as f64 * PI / a;
+            let (sx, cx) = (alpha * x).sin_cos();
+            for n in (1..=highest_term).step_by(2) {
+                let beta = n as f64 * PI / b;
+                let (sy, cy) = (beta * y).sin_cos();
+                let k2 = alpha * alpha + beta * beta;
+                // W_mn = 16 q / (π⁶ D m n (m²/a² + n²/b²)²) = 16 q / (π² D m n k2²).
+                let w = 16.0 * self.load / (PI * PI * d * (m * n) as f64 * k2 * k2);
+                out.deflection += w * sx * sy;
+                out.moments[0] += d * w * (alpha * alpha + nu * beta * beta) * sx * sy;
+                out.moments[1] += d * w * (nu * alpha * alpha + beta * beta) * sx * sy;
+                out.moments[2] += d * (1.0 - nu) * w * alpha * beta * cx * cy;
+                out.shear_forces[0] += d * w * alpha * k2 * cx * sy;
+                out.shear_forces[1] += d * w * beta * k2 * sx * cy;
+            }
+        }
+        out
+    }
+}

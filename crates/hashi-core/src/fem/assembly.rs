@@ -200,3 +200,33 @@ pub fn beam_end_force_row(
     }
     Ok((RestraintRow { stiffness: stiffness.into_iter().collect(), mass: mass.into_iter().collect() }, rotation_row))
 }
+
+/// The resultant `resultant` (N/m or N m/m; signs and axes in [`super::shell::ShellResultant`])
+/// at the centre of shell `shell` as a row over the free equations: value = rowᵀ D. Returned as
+/// a [`RestraintRow`] with only its `stiffness` part (the resultant has no inertia term), so
+/// that the reaction machinery (influence fields, mode-acceleration dynamics) serves it.
+/// The reference axis x_r is the projection of `reference_axis` (global) on the shell's plane.
+pub fn shell_resultant_row(
+    model: &Model,
+    dofs: &DofMap,
+    shell: usize,
+    resultant: super::shell::ShellResultant,
+    reference_axis: [f64; 3],
+) -> Result<RestraintRow, ModelError> {
+    let element = model
+        .shells
+        .get(shell)
+        .ok_or(ModelError::NoSuchElement { entity: Entity::Shell(shell), count: model.shells.len() })?;
+    let positions = super::shell::shell_positions(model, element);
+    let operator = super::shell::shell_resultant_operator(&positions, &element.section, reference_axis)
+        .map_err(|error| super::shell::geometry_error(shell, error))?;
+    let row = operator.row(resultant).ok_or(ModelError::NoTransverseShear { shell })?;
+    let mut stiffness = std::collections::BTreeMap::<usize, f64>::new();
+    for (column, coefficient) in row.iter().enumerate() {
+        let node = element.nodes.as_slice()[column / 6];
+        for (equation, weight) in dofs.expansion(node, Dof::ALL[column % 6]) {
+            *stiffness.entry(*equation).or_default() += weight * coefficient;
+        }
+    }
+    Ok(RestraintRow { stiffness: stiffness.into_iter().filter(|(_, value)| *value != 0.0).collect(), mass: Vec::new() })
+}

@@ -229,6 +229,20 @@ pub enum ModelError {
         /// What is wrong.
         reason: &'static str,
     },
+    /// An element index beyond those of the model.
+    #[error("{entity} does not exist (the model has {count} of its kind)")]
+    NoSuchElement {
+        /// The missing element.
+        entity: Entity,
+        /// How many elements of that kind the model has.
+        count: usize,
+    },
+    /// A transverse shear force was asked of a triangle (a Kirchhoff DKT plate has none).
+    #[error("shell {shell} is a triangle (DKT, a Kirchhoff plate): it has no transverse shear force")]
+    NoTransverseShear {
+        /// The shell.
+        shell: usize,
+    },
     /// The model has no free DOF.
     #[error("the model has no free degree of freedom")]
     NoFreeDof,

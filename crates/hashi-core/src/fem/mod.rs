@@ -20,7 +20,7 @@ pub mod shell;
 mod spring;
 mod statics;
 
-pub use assembly::{AssembledSystem, RestraintRow, assemble, beam_end_force_row, restraint_row};
+pub use assembly::{AssembledSystem, RestraintRow, assemble, beam_end_force_row, restraint_row, shell_resultant_row};
 pub use beam::{
     BeamSection, Matrix12 as NalgebraMatrix12, beam_end_force_matrices, beam_global_matrices, beam_local_mass,
     beam_local_stiffness, beam_rotation, offset_transform,
@@ -33,6 +33,9 @@ pub use model::{
     Beam, Dof, DofSet, GroundSpring, MassKind, Model, NodeId, PointMass, RigidLink, SpringAxes, SpringLink, Support,
     Tie,
 };
-pub use shell::{MembranePrestress, Shell, ShellMaterial, ShellNodes, ShellSection, shell_global_matrices};
+pub use shell::{
+    MembranePrestress, ResultantOperator, Shell, ShellMaterial, ShellNodes, ShellResultant, ShellResultants,
+    ShellSection, shell_global_matrices, shell_resultant_operator,
+};
 pub use spring::spring_global_stiffness;
 pub use statics::{NodalLoad, StaticSolution, solve_static};

@@ -31,6 +31,7 @@
 
 mod material;
 mod quad;
+mod resultants;
 mod triangle;
 
 use nalgebra::{DMatrix, Matrix3, SMatrix, Vector3};
@@ -42,6 +43,7 @@ pub use quad::{
     quad_geometric_stiffness, quad_local_mass, quad_local_stiffness, quad_membrane_stiffness, quad_plate_stiffness,
     quad_shape_product,
 };
+pub use resultants::{ResultantOperator, ShellResultant, ShellResultants, shell_resultant_operator};
 pub use triangle::{
     triangle_area, triangle_geometric_stiffness, triangle_local_mass, triangle_local_stiffness,
     triangle_membrane_stiffness, triangle_plate_stiffness, triangle_shape_product,

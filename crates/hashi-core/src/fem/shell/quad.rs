@@ -100,43 +100,55 @@ pub(super) fn allman_edge(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
     [dy / 8.0, -dx / 8.0]
 }
 
+/// Rows ∂u/∂x, ∂u/∂y, ∂v/∂x, ∂v/∂y (12-vectors over (u, v, θz) per node) of the Allman-type
+/// field at a point; `edges` are the Allman coefficients of the four edges.
+fn membrane_gradients(p: &Point, edges: &[[f64; 2]; 4]) -> [SMatrix<f64, 1, 12>; 4] {
+    let mut rows = [SMatrix::<f64, 1, 12>::zeros(); 4];
+    for i in 0..4 {
+        rows[0][3 * i] = p.dx[i];
+        rows[1][3 * i] = p.dy[i];
+        rows[2][3 * i + 1] = p.dx[i];
+        rows[3][3 * i + 1] = p.dy[i];
+    }
+    for (k, [_, bubble_xi, bubble_eta]) in bubbles(p.xi, p.eta).into_iter().enumerate() {
+        let d = p.inverse * Vector2::new(bubble_xi, bubble_eta);
+        let (i, j) = (k, (k + 1) % 4);
+        for (sign, node) in [(-1.0, i), (1.0, j)] {
+            rows[0][3 * node + 2] += sign * d[0] * edges[k][0];
+            rows[1][3 * node + 2] += sign * d[1] * edges[k][0];
+            rows[2][3 * node + 2] += sign * d[0] * edges[k][1];
+            rows[3][3 * node + 2] += sign * d[1] * edges[k][1];
+        }
+    }
+    rows
+}
+
+/// Membrane strains (εx, εy, γxy) from the gradient rows.
+fn membrane_strain([ux, _, _, vy]: &[SMatrix<f64, 1, 12>; 4], uy_plus_vx: SMatrix<f64, 1, 12>) -> SMatrix<f64, 3, 12> {
+    let mut b = SMatrix::<f64, 3, 12>::zeros();
+    b.set_row(0, ux);
+    b.set_row(1, vy);
+    b.set_row(2, &uy_plus_vx);
+    b
+}
+
+fn allman_edges(xy: &[[f64; 2]; 4]) -> [[f64; 2]; 4] {
+    std::array::from_fn(|k| allman_edge(xy[k], xy[(k + 1) % 4]))
+}
+
 /// Membrane stiffness (12 × 12) over (u, v, θz) per node, N/m and N units: Allman-type field
 /// u = Σ Nᵢ uᵢ + Σₖ Mₖ (lₖ/8)(θⱼ − θᵢ) nₖ, 3 × 3 Gauss, plus the penalty γ t ∫ (θz − ω)² dA
 /// with ω = ½ (∂v/∂x − ∂u/∂y), 2 × 2 Gauss.
 pub fn quad_membrane_stiffness(xy: &[[f64; 2]; 4], rigidities: &ShellRigidities) -> SMatrix<f64, 12, 12> {
-    let edges: [[f64; 2]; 4] = std::array::from_fn(|k| allman_edge(xy[k], xy[(k + 1) % 4]));
-    // Rows: ∂u/∂x, ∂u/∂y, ∂v/∂x, ∂v/∂y as 12-vectors over (u, v, θz) per node.
-    let gradients = |p: &Point| -> [SMatrix<f64, 1, 12>; 4] {
-        let mut rows = [SMatrix::<f64, 1, 12>::zeros(); 4];
-        for i in 0..4 {
-            rows[0][3 * i] = p.dx[i];
-            rows[1][3 * i] = p.dy[i];
-            rows[2][3 * i + 1] = p.dx[i];
-            rows[3][3 * i + 1] = p.dy[i];
-        }
-        for (k, [_, bubble_xi, bubble_eta]) in bubbles(p.xi, p.eta).into_iter().enumerate() {
-            let d = p.inverse * Vector2::new(bubble_xi, bubble_eta);
-            let (i, j) = (k, (k + 1) % 4);
-            for (sign, node) in [(-1.0, i), (1.0, j)] {
-                rows[0][3 * node + 2] += sign * d[0] * edges[k][0];
-                rows[1][3 * node + 2] += sign * d[1] * edges[k][0];
-                rows[2][3 * node + 2] += sign * d[0] * edges[k][1];
-                rows[3][3 * node + 2] += sign * d[1] * edges[k][1];
-            }
-        }
-        rows
-    };
+    let edges = allman_edges(xy);
     let mut k = SMatrix::<f64, 12, 12>::zeros();
     for p in gauss_3x3(xy) {
-        let [ux, uy, vx, vy] = gradients(&p);
-        let mut b = SMatrix::<f64, 3, 12>::zeros();
-        b.set_row(0, &ux);
-        b.set_row(1, &vy);
-        b.set_row(2, &(uy + vx));
+        let rows = membrane_gradients(&p, &edges);
+        let b = membrane_strain(&rows, rows[1] + rows[2]);
         k += b.transpose() * rigidities.membrane * b * p.weight;
     }
     for p in gauss_2x2(xy) {
-        let [_, uy, vx, _] = gradients(&p);
+        let [_, uy, vx, _] = membrane_gradients(&p, &edges);
         let mut penalty = (vx - uy) * 0.5;
         for i in 0..4 {
             penalty[3 * i + 2] -= p.n[i];
@@ -172,30 +184,54 @@ fn curvature(dx: &[f64; 4], dy: &[f64; 4]) -> SMatrix<f64, 3, 12> {
     b
 }
 
-/// Plate stiffness (12 × 12) over (w, θx, θy) per node: bending (2 × 2 Gauss) and MITC4
-/// assumed transverse shear: γ_ξ tied at the mid-points of edges η = ∓1, γ_η at ξ = ∓1,
-/// interpolated linearly across, then γ_cart = J⁻¹ (γ_ξ, γ_η) (Dvorkin & Bathe 1984).
-pub fn quad_plate_stiffness(xy: &[[f64; 2]; 4], rigidities: &ShellRigidities) -> SMatrix<f64, 12, 12> {
+/// The MITC4 covariant transverse shears tied at the edge mid-points: B (γ_ξ on edge 0→1,
+/// η = −1), D (γ_ξ on edge 3→2, η = +1), A (γ_η on edge 0→3, ξ = −1), C (γ_η on edge 1→2, ξ = +1).
+fn mitc_tied_shears(xy: &[[f64; 2]; 4]) -> [SMatrix<f64, 1, 12>; 4] {
     let mut tied = [SMatrix::<f64, 1, 12>::zeros(); 4];
-    // B: γ_ξ on edge 0→1 (η = −1); D: γ_ξ on edge 3→2 (η = +1);
-    // A: γ_η on edge 0→3 (ξ = −1); C: γ_η on edge 1→2 (ξ = +1).
     edge_shear(&mut tied[0], 0, 1, xy[0], xy[1], 0.5);
     edge_shear(&mut tied[1], 3, 2, xy[3], xy[2], 0.5);
     edge_shear(&mut tied[2], 0, 3, xy[0], xy[3], 0.5);
     edge_shear(&mut tied[3], 1, 2, xy[1], xy[2], 0.5);
+    tied
+}
+
+/// Cartesian transverse shear strains (γxz, γyz) at a point from the tied values, interpolated
+/// linearly across (γ_ξ in η, γ_η in ξ), γ_cart = J⁻¹ (γ_ξ, γ_η).
+fn mitc_shear(tied: &[SMatrix<f64, 1, 12>; 4], p: &Point) -> SMatrix<f64, 2, 12> {
+    let gamma_xi = tied[0] * (0.5 * (1.0 - p.eta)) + tied[1] * (0.5 * (1.0 + p.eta));
+    let gamma_eta = tied[2] * (0.5 * (1.0 - p.xi)) + tied[3] * (0.5 * (1.0 + p.xi));
+    let mut natural = SMatrix::<f64, 2, 12>::zeros();
+    natural.set_row(0, &gamma_xi);
+    natural.set_row(1, &gamma_eta);
+    p.inverse * natural
+}
+
+/// Plate stiffness (12 × 12) over (w, θx, θy) per node: bending (2 × 2 Gauss) and MITC4
+/// assumed transverse shear: γ_ξ tied at the mid-points of edges η = ∓1, γ_η at ξ = ∓1,
+/// interpolated linearly across, then γ_cart = J⁻¹ (γ_ξ, γ_η) (Dvorkin & Bathe 1984).
+pub fn quad_plate_stiffness(xy: &[[f64; 2]; 4], rigidities: &ShellRigidities) -> SMatrix<f64, 12, 12> {
+    let tied = mitc_tied_shears(xy);
     let mut k = SMatrix::<f64, 12, 12>::zeros();
     for p in gauss_2x2(xy) {
         let b = curvature(&p.dx, &p.dy);
         k += b.transpose() * rigidities.bending * b * p.weight;
-        let gamma_xi = tied[0] * (0.5 * (1.0 - p.eta)) + tied[1] * (0.5 * (1.0 + p.eta));
-        let gamma_eta = tied[2] * (0.5 * (1.0 - p.xi)) + tied[3] * (0.5 * (1.0 + p.xi));
-        let mut natural = SMatrix::<f64, 2, 12>::zeros();
-        natural.set_row(0, &gamma_xi);
-        natural.set_row(1, &gamma_eta);
-        let shear = p.inverse * natural;
+        let shear = mitc_shear(&tied, &p);
         k += shear.transpose() * rigidities.shear * shear * p.weight;
     }
     k
+}
+
+/// The strain operators of the quadrilateral at its centre (ξ = η = 0), over its local DOFs:
+/// membrane strains (εx, εy, γxy) over (u, v, θz) per node, curvatures (κx, κy, κxy) and MITC4
+/// transverse shears (γxz, γyz) over (w, θx, θy) per node. The centre is where the gradients
+/// of a bilinear field are superconvergent on rectangular elements.
+pub(super) fn quad_centre_strains(
+    xy: &[[f64; 2]; 4],
+) -> (SMatrix<f64, 3, 12>, SMatrix<f64, 3, 12>, SMatrix<f64, 2, 12>) {
+    let p = point(xy, 0.0, 0.0, 1.0);
+    let rows = membrane_gradients(&p, &allman_edges(xy));
+    let membrane = membrane_strain(&rows, rows[1] + rows[2]);
+    (membrane, curvature(&p.dx, &p.dy), mitc_shear(&mitc_tied_shears(xy), &p))
 }
 
 /// Geometric stiffness (4 × 4, over w per node, N/m) of a uniform membrane prestress N (N/m):
