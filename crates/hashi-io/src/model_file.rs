@@ -56,7 +56,7 @@ pub struct ModelFile {
     pub damping: Option<DampingInput>,
 }
 
-/// The bridge: one generator (`continuous_beam` or `girder_bridge`).
+/// The bridge: one generator (`continuous_beam`, `girder_bridge` or `mesh`).
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BridgeInput {
@@ -66,6 +66,9 @@ pub struct BridgeInput {
     /// A steel plate-girder bridge with a concrete deck (see [`crate::girder_input`]).
     #[serde(default)]
     pub girder_bridge: Option<crate::girder_input::GirderBridgeInput>,
+    /// A bridge from a Gmsh mesh (see [`crate::gmsh`]).
+    #[serde(default)]
+    pub mesh: Option<crate::gmsh::MeshBridgeInput>,
 }
 
 /// A continuous beam as written.
@@ -206,6 +209,8 @@ pub enum GeneratedBridge {
     Beam(Box<BeamBridge>),
     /// From `[bridge.girder_bridge]`.
     Girder(Box<GirderBridgeModel>),
+    /// From `[bridge.mesh]`.
+    Mesh(Box<crate::gmsh::MeshBridge>),
 }
 
 impl GeneratedBridge {
@@ -214,6 +219,7 @@ impl GeneratedBridge {
         match self {
             GeneratedBridge::Beam(bridge) => &bridge.model,
             GeneratedBridge::Girder(bridge) => &bridge.model,
+            GeneratedBridge::Mesh(bridge) => &bridge.model,
         }
     }
 
@@ -222,6 +228,7 @@ impl GeneratedBridge {
         match self {
             GeneratedBridge::Beam(bridge) => &bridge.support_positions,
             GeneratedBridge::Girder(bridge) => &bridge.support_positions,
+            GeneratedBridge::Mesh(bridge) => &bridge.support_positions,
         }
     }
 
@@ -232,13 +239,15 @@ impl GeneratedBridge {
                 (bridge.support_positions[0], *bridge.support_positions.last().unwrap_or(&0.0))
             }
             GeneratedBridge::Girder(bridge) => (bridge.deck_x_range[0], bridge.deck_x_range[1]),
+            GeneratedBridge::Mesh(bridge) => (bridge.deck_x_range[0], bridge.deck_x_range[1]),
         }
     }
 
-    /// Number of bearings on each bearing line (1 for a beam, one per girder otherwise).
+    /// Number of bearings on each bearing line (1 for a beam and for a mesh's support group, one
+    /// per girder otherwise).
     pub fn bearings_per_line(&self) -> usize {
         match self {
-            GeneratedBridge::Beam(_) => 1,
+            GeneratedBridge::Beam(_) | GeneratedBridge::Mesh(_) => 1,
             GeneratedBridge::Girder(bridge) => bridge.girder_positions.len(),
         }
     }
@@ -321,6 +330,14 @@ pub(crate) fn validate_model_bridge(
     modes: &ModesInput,
     damping: Option<&DampingInput>,
 ) -> Result<(GeneratedBridge, Option<ModeSelection>, Option<ModalDamping>), InputError> {
+    if let Some(mesh) = &bridge.mesh {
+        if bridge.continuous_beam.is_some() || bridge.girder_bridge.is_some() {
+            return Err(context.error("bridge", "give one generator: `continuous_beam`, `girder_bridge` or `mesh`"));
+        }
+        let generated = crate::gmsh::validate_mesh_bridge(context, mesh)?;
+        let (selection, damping) = validate_modes_and_damping(context, modes, damping)?;
+        return Ok((GeneratedBridge::Mesh(Box::new(generated)), selection, damping));
+    }
     match (&bridge.continuous_beam, &bridge.girder_bridge) {
         (Some(_), Some(_)) => {
             Err(context.error("bridge", "give one generator: `continuous_beam` or `girder_bridge`, not both"))

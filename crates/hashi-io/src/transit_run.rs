@@ -10,7 +10,7 @@ use hashi_core::fem::{
     AssembledSystem, Dof, ModelError, NodeId, assemble, check_connectivity, check_stiffness, restraint_row,
 };
 use hashi_core::interaction::{
-    BeamDeck, Deck, GridDeck, InfluenceField, ModalProperties, ReactionOutput, TransitError, TransitOptions,
+    BeamDeck, Deck, GridDeck, InfluenceField, MeshDeck, ModalProperties, ReactionOutput, TransitError, TransitOptions,
     TransitResult, simulate_with_progress, stiffness_factor,
 };
 use hashi_core::linalg::{LinalgError, SparseFactor};
@@ -109,6 +109,24 @@ pub fn prepare_bridge(scenario: &Scenario) -> Result<PreparedBridge, RunError> {
             )
             .with_carriageway(girder.carriageway[0], girder.carriageway[1]),
         ),
+        GeneratedBridge::Mesh(mesh) => {
+            let mesh_error = |message: String| InputError {
+                file: scenario.path.clone(),
+                line: None,
+                column: None,
+                field: Some("bridge.mesh.deck_group".into()),
+                message,
+            };
+            if mesh.deck_shells.is_empty() {
+                return Err(mesh_error("a transit needs `deck_group`: the shells tyres run on".into()).into());
+            }
+            let deck = MeshDeck::new(model, &mesh.deck_shells, &system.dofs, modes.shapes.as_ref())
+                .map_err(|error| mesh_error(error.to_string()))?;
+            match mesh.carriageway {
+                Some([lower, upper]) => Box::new(deck.with_carriageway(lower, upper)),
+                None => Box::new(deck),
+            }
+        }
     };
     let periods: Vec<f64> = omega.iter().map(|w| 2.0 * std::f64::consts::PI / w).collect();
     let highest_hz = omega.iter().copied().fold(0.0, f64::max) / (2.0 * std::f64::consts::PI);
@@ -513,6 +531,16 @@ fn reaction_output(
     let (node, axis_nodes): (NodeId, &[NodeId]) = match &scenario.bridge {
         GeneratedBridge::Beam(beam) => (beam.support_nodes[support], &beam.axis_nodes),
         GeneratedBridge::Girder(girder) => (girder.bearing_nodes[support][at.girder], &[]),
+        GeneratedBridge::Mesh(_) => {
+            return Err(InputError {
+                file: scenario.path.clone(),
+                line: None,
+                column: None,
+                field: Some("outputs".into()),
+                message: "reactions of a mesh bridge's support groups are not available yet".into(),
+            }
+            .into());
+        }
     };
     let fixed_here = model.supports.iter().any(|s| s.node == node && s.fixed.contains(dof));
     // A fixed DOF of the axis node, or the ground node of an elastomeric bearing.

@@ -30,6 +30,22 @@ pub fn beam_frequency_hz(beta_l: f64, length: f64, flexural_rigidity: f64, mass_
     beta_l * beta_l / (2.0 * PI * length * length) * (flexural_rigidity / mass_per_length).sqrt()
 }
 
+/// Natural frequency (Hz) of mode (m, n) of a simply supported rectangular Kirchhoff plate
+/// a × b (m) with flexural rigidity D = E t³ / (12 (1 − ν²)) (N m) and mass per area ρ t
+/// (kg/m²): f = (π / 2) ((m/a)² + (n/b)²) √(D / ρt) (Leissa, *Vibration of Plates*, NASA SP-160,
+/// 1969, eq. 4.20, the Navier solution).
+pub fn simply_supported_plate_frequency_hz(
+    m: usize,
+    n: usize,
+    side_a: f64,
+    side_b: f64,
+    flexural_rigidity: f64,
+    mass_per_area: f64,
+) -> f64 {
+    let (m, n) = (m as f64, n as f64);
+    0.5 * PI * ((m / side_a).powi(2) + (n / side_b).powi(2)) * (flexural_rigidity / mass_per_area).sqrt()
+}
+
 /// β L of the simply supported beam, mode `n` ≥ 1: n π (Blevins, *Formulas for Natural
 /// Frequency and Mode Shape*, 1979, Table 8-1, case "pinned-pinned").
 pub fn simply_supported_beta_l(n: usize) -> f64 {

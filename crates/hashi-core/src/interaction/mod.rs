@@ -19,11 +19,13 @@
 //! Woodbury identity: O(modes × tyres²) per step, no factorisation of the coupled system.
 
 mod deck;
+mod mesh_deck;
 mod statics;
 mod traffic;
 mod transit;
 
 pub use deck::{BeamDeck, Deck, GridDeck};
+pub use mesh_deck::{MeshDeck, MeshDeckError};
 pub use statics::{InfluenceField, ReactionOutput, stiffness_factor};
 pub use traffic::{Direction, SpeedProfile, TransitTyre, TransitVehicle, Traveller, critical_headway};
 pub use transit::{
