@@ -4,7 +4,7 @@
 //! ```toml
 //! [bridge.girder_bridge]
 //! spans_m = [40.4]
-//! fidelity = "plane"                      # the only fidelity so far
+//! fidelity = "plane"                      # or "full" (webs, flanges, cross-beam webs, parapets as shells)
 //! mass = "consistent"                     # or "lumped"
 //! carriageway_y_m = [-4.0, 4.0]           # optional; the whole deck if absent
 //! bearings = [{ kind = "pin" }, { kind = "roller" }]
@@ -12,7 +12,7 @@
 //! #                rotational_nm_per_rad = [krx, kry, krz] }   (per bearing, global axes)
 //! steel = { youngs_modulus_pa = 2.06e11, poisson_ratio = 0.3, density_kg_per_m3 = 7850.0 }
 //! concrete = { youngs_modulus_pa = 2.94e10, poisson_ratio = 0.2, density_kg_per_m3 = 2500.0 }
-//! mesh = { element_length_m = 2.0, element_width_m = 0.7 }
+//! mesh = { element_length_m = 2.0, element_width_m = 0.7, web_elements = 4 }   # web_elements: full only
 //!
 //! [bridge.girder_bridge.deck]
 //! width_m = 8.6
@@ -24,6 +24,7 @@
 //! [bridge.girder_bridge.girders]
 //! positions_y_m = [-2.65, 0.0, 2.65]
 //! additional_mass_kg_per_m = 0.0
+//! stiffeners = { width_m = 0.18, thickness_m = 0.016 }    # optional: pairs at bearings and cross beams
 //! sections = [{ web_height_m = 2.0, web_thickness_m = 0.011, top_flange_width_m = 0.4,
 //!               top_flange_thickness_m = 0.022, bottom_flange_width_m = 0.5,
 //!               bottom_flange_thickness_m = 0.03 }]       # one, or one per span
@@ -38,6 +39,22 @@
 //! rectangle = { width_m = 0.3, height_m = 0.9 }   # or mass_only_kg_per_m = 50.0,
 //!                                                 # or beam = { ...section..., centroid_height_m }
 //!
+//! [[bridge.girder_bridge.brackets]]              # optional: beams under the cantilevers
+//! positions_x_m = [0.0, 20.2, 40.4]              # stations (usually the cross beams')
+//! tips_y_m = [-4.3, 4.3]                          # beyond the outer girders, on the deck
+//! top_below_deck_m = 0.0
+//! section = { web_height_m = 0.5, ... }
+//!
+//! [[bridge.girder_bridge.stringers]]             # optional: eccentric beams along x
+//! y_m = 0.0
+//! top_below_deck_m = 0.0
+//! section = { web_height_m = 0.4, ... }
+//!
+//! [bridge.girder_bridge.end_blocks]              # optional: RC blocks round cross beams
+//! kind = "wg"          # "wo" (none), "wr" (ends and piers), "wg" (ends, between the girders),
+//!                      # "wb" (ends, up to the brackets' tips)
+//! thickness_m = 0.5
+//!
 //! [[bridge.girder_bridge.output_points]]
 //! name = "V2"
 //! x_m = 26.5
@@ -46,8 +63,9 @@
 //! ```
 
 use hashi_core::bridges::{
-    Bearing, CrossBeams, Deck, EndThickening, Fidelity, GirderBridge, GirderBridgeModel, Girders, Material,
-    MeshDensity, OutputPoint, Pavement, PlateGirderSection, Rail, RailSection,
+    Bearing, Brackets, CrossBeams, Deck, EndBlockKind, EndBlocks, EndThickening, Fidelity, GirderBridge,
+    GirderBridgeModel, Girders, Material, MeshDensity, OutputPoint, Pavement, PlateGirderSection, Rail, RailSection,
+    Stiffeners, Stringer,
 };
 use hashi_core::fem::{BeamSection, MassKind};
 use serde::Deserialize;
@@ -87,6 +105,14 @@ pub struct GirderBridgeInput {
     /// Rails and parapets.
     #[serde(default)]
     pub rails: Vec<RailInput>,
+    /// Bracket groups under the cantilevers.
+    #[serde(default)]
+    pub brackets: Vec<BracketsInput>,
+    /// Longitudinal stringers.
+    #[serde(default)]
+    pub stringers: Vec<StringerInput>,
+    /// RC blocks round the end (and pier) cross beams; none if absent.
+    pub end_blocks: Option<EndBlocksInput>,
     /// Named output points.
     #[serde(default)]
     pub output_points: Vec<OutputPointInput>,
@@ -99,6 +125,71 @@ pub enum FidelityInput {
     /// Deck shells, eccentric beams.
     #[default]
     Plane,
+    /// Shells for the deck, webs, flanges, cross-beam webs, parapets and blocks.
+    Full,
+}
+
+/// A bracket group as written.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BracketsInput {
+    /// Stations x (m).
+    pub positions_x_m: Vec<f64>,
+    /// Tip y of each bracket (m), beyond an outer girder.
+    pub tips_y_m: Vec<f64>,
+    /// Section.
+    pub section: PlateSectionInput,
+    /// Deck soffit to the top of the bracket (m).
+    #[serde(default)]
+    pub top_below_deck_m: f64,
+    /// Added mass per length (kg/m).
+    #[serde(default)]
+    pub additional_mass_kg_per_m: f64,
+}
+
+/// A stringer as written.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StringerInput {
+    /// y (m).
+    pub y_m: f64,
+    /// Section.
+    pub section: PlateSectionInput,
+    /// Deck soffit to the top of the stringer (m).
+    #[serde(default)]
+    pub top_below_deck_m: f64,
+    /// Added mass per length (kg/m).
+    #[serde(default)]
+    pub additional_mass_kg_per_m: f64,
+}
+
+/// Which cross beams RC blocks encase, by the source's names (with descriptive aliases).
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EndBlockKindInput {
+    /// No blocks.
+    #[serde(alias = "none")]
+    Wo,
+    /// End and pier cross beams, between the girders.
+    #[serde(alias = "ends_and_piers")]
+    Wr,
+    /// End cross beams, between the girders.
+    #[serde(alias = "between_girders")]
+    Wg,
+    /// End cross beams and brackets, up to the brackets' tips.
+    #[serde(alias = "up_to_brackets")]
+    Wb,
+}
+
+/// End blocks as written.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EndBlocksInput {
+    /// Which cross beams.
+    pub kind: EndBlockKindInput,
+    /// Thickness along the bridge (m); needed unless `kind = "wo"`.
+    #[serde(default)]
+    pub thickness_m: f64,
 }
 
 /// A material as written.
@@ -121,6 +212,13 @@ pub struct MeshInput {
     pub element_length_m: f64,
     /// Largest element width along y (m).
     pub element_width_m: f64,
+    /// Full fidelity: elements over the girder web's depth (at least).
+    #[serde(default = "default_web_elements")]
+    pub web_elements: usize,
+}
+
+fn default_web_elements() -> usize {
+    MeshDensity::DEFAULT_WEB_ELEMENTS
 }
 
 /// The deck as written.
@@ -171,6 +269,18 @@ pub struct GirdersInput {
     /// Added mass per length (kg/m).
     #[serde(default)]
     pub additional_mass_kg_per_m: f64,
+    /// Web stiffener pairs at bearing lines and cross beams.
+    pub stiffeners: Option<StiffenersInput>,
+}
+
+/// A stiffener pair as written.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StiffenersInput {
+    /// Width of each plate out from the web (m).
+    pub width_m: f64,
+    /// Thickness of each plate (m).
+    pub thickness_m: f64,
 }
 
 /// A plate I-section as written (m).
@@ -307,6 +417,7 @@ fn file_field(field: &str) -> String {
             | "element_length"
             | "element_width"
             | "top_below_deck"
+            | "tips_y"
             | "centroid_height" => {
                 if in_rail && index == 1 && (name == "width" || name == "height") {
                     parts.push("rectangle".to_string());
@@ -396,6 +507,10 @@ pub(crate) fn validate_girder_bridge(
             positions_y: input.girders.positions_y_m.clone(),
             sections: input.girders.sections.iter().map(|s| (*s).into()).collect(),
             additional_mass_per_length: input.girders.additional_mass_kg_per_m,
+            stiffeners: input
+                .girders
+                .stiffeners
+                .map(|stiffeners| Stiffeners { width: stiffeners.width_m, thickness: stiffeners.thickness_m }),
         },
         cross_beams: input
             .cross_beams
@@ -410,13 +525,50 @@ pub(crate) fn validate_girder_bridge(
         rails,
         bearings,
         carriageway: input.carriageway_y_m,
-        mesh: MeshDensity { element_length: input.mesh.element_length_m, element_width: input.mesh.element_width_m },
+        brackets: input
+            .brackets
+            .iter()
+            .map(|group| Brackets {
+                positions_x: group.positions_x_m.clone(),
+                tips_y: group.tips_y_m.clone(),
+                section: group.section.into(),
+                top_below_deck: group.top_below_deck_m,
+                additional_mass_per_length: group.additional_mass_kg_per_m,
+            })
+            .collect(),
+        stringers: input
+            .stringers
+            .iter()
+            .map(|stringer| Stringer {
+                y: stringer.y_m,
+                section: stringer.section.into(),
+                top_below_deck: stringer.top_below_deck_m,
+                additional_mass_per_length: stringer.additional_mass_kg_per_m,
+            })
+            .collect(),
+        end_blocks: input.end_blocks.map_or(EndBlocks { kind: EndBlockKind::None, thickness: 0.0 }, |blocks| {
+            EndBlocks {
+                kind: match blocks.kind {
+                    EndBlockKindInput::Wo => EndBlockKind::None,
+                    EndBlockKindInput::Wr => EndBlockKind::EndsAndPiers,
+                    EndBlockKindInput::Wg => EndBlockKind::BetweenGirders,
+                    EndBlockKindInput::Wb => EndBlockKind::UpToBrackets,
+                },
+                thickness: blocks.thickness_m,
+            }
+        }),
+        mesh: MeshDensity {
+            element_length: input.mesh.element_length_m,
+            element_width: input.mesh.element_width_m,
+            web_elements: input.mesh.web_elements,
+        },
         mass: match input.mass {
             MassInput::Consistent => MassKind::Consistent,
             MassInput::Lumped => MassKind::Lumped,
         },
         fidelity: match input.fidelity {
             FidelityInput::Plane => Fidelity::Plane,
+            FidelityInput::Full => Fidelity::Full,
         },
         output_points: input
             .output_points

@@ -14,7 +14,7 @@
 //! optional diagonals), simply supported along its two ends; used for benchmarks and as a
 //! grillage-analogy deck model.
 //!
-//! [`GirderBridge`] (in `girder.rs`): steel plate girders under a concrete deck of flat shells,
+//! [`GirderBridge`] (in `girder/`): steel plate girders under a concrete deck of flat shells,
 //! with cross beams, rails and bearings per girder; see its module documentation.
 //!
 //! Pins and rollers restrain the twist rx: a bearing line of a real bridge has two or more
@@ -23,8 +23,9 @@
 mod girder;
 
 pub use girder::{
-    Bearing, CrossBeams, Deck, EndThickening, Fidelity, GirderBridge, GirderBridgeModel, Girders, Material,
-    MeshDensity, OutputPoint, Pavement, PlateGirderSection, Rail, RailSection,
+    Bearing, Brackets, CrossBeams, Deck, EndBlockKind, EndBlocks, EndThickening, Fidelity, GirderBridge,
+    GirderBridgeModel, Girders, Material, MeshDensity, OutputPoint, Pavement, PlateGirderSection, Rail, RailSection,
+    Stiffeners, Stringer,
 };
 
 use crate::fem::{BeamSection, DofSet, MassKind, Model, NodeId, SpringAxes, SpringLink};

@@ -35,6 +35,8 @@
 
 use std::collections::BTreeMap;
 
+mod full;
+
 use super::{GeneratorError, invalid};
 use crate::fem::{
     BeamSection, DofSet, MassKind, Model, NodeId, PointMass, RigidLink, ShellMaterial, ShellNodes, ShellSection,
@@ -220,8 +222,34 @@ pub struct Girders {
     pub positions_y: Vec<f64>,
     /// One section for all spans, or one per span.
     pub sections: Vec<PlateGirderSection>,
-    /// Mass per length added to each girder (kg/m): stiffeners, bracing, bolts.
+    /// Mass per length added to each girder (kg/m): intermediate stiffeners, bracing, bolts.
     pub additional_mass_per_length: f64,
+    /// Vertical web stiffeners at every bearing line and cross-beam station, if any.
+    pub stiffeners: Option<Stiffeners>,
+}
+
+/// A pair of vertical stiffener plates, one on each side of a girder's web, over the clear web
+/// height (bearing stiffeners and cross-beam connection plates).
+///
+/// Full fidelity: a beam along the web's node column from the top to the bottom flange, with
+/// the pair's section (area 2 b t; out-of-plane second moment t (2 b + t_w)³ / 12 about the
+/// web's mid-plane; in-plane 2 b t³ / 12; J = 2 b t³ / 3), its mass scaled to the clear web
+/// height; it keeps the web from racking at supports and cross beams. Plane fidelity: the
+/// girder is a beam whose section does not distort, so only the mass counts, lumped at the
+/// girder's deck node of the station.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Stiffeners {
+    /// Width of each plate, out from the web (m).
+    pub width: f64,
+    /// Thickness of each plate (m).
+    pub thickness: f64,
+}
+
+impl Stiffeners {
+    /// Mass (kg) of one pair over the clear web height `web_height` (m) in steel of `density` (kg/m³).
+    pub fn mass(&self, web_height: f64, density: f64) -> f64 {
+        2.0 * self.width * self.thickness * web_height * density
+    }
 }
 
 /// A group of cross beams with one section, spanning from the first to the last girder.
@@ -290,15 +318,94 @@ pub enum Fidelity {
     /// Deck shells with girders, cross beams and rails as eccentric beams (the source's "3-D plane").
     #[default]
     Plane,
+    /// Deck, girder webs and flanges, cross-beam webs, rectangular parapets and end blocks as
+    /// shells; cross-beam flanges, brackets and stringers as beams (the source's "full 3-D").
+    Full,
 }
 
-/// Largest element sizes of the deck mesh.
+/// Element sizes of the mesh.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MeshDensity {
     /// Largest element length along x (m).
     pub element_length: f64,
     /// Largest element width along y (m).
     pub element_width: f64,
+    /// Full fidelity: the girder web is divided into at least this many elements over its
+    /// depth (more where the levels of cross-beam flanges or bracket soffits add node rows).
+    /// Ignored by the plane fidelity. [`MeshDensity::DEFAULT_WEB_ELEMENTS`] is a sensible value.
+    pub web_elements: usize,
+}
+
+impl MeshDensity {
+    /// Default number of web elements over the depth (4: the first bending and torsion modes of
+    /// a plate girder need no more; local web-panel modes need more).
+    pub const DEFAULT_WEB_ELEMENTS: usize = 4;
+}
+
+/// Brackets under a cantilever deck: steel beams from the outer girder on their side to a tip,
+/// at each of the given stations, joined to the deck nodes by rigid offsets down to their
+/// centroid (both fidelities).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Brackets {
+    /// Stations x (m), 0 ≤ x ≤ length; usually the cross-beam stations.
+    pub positions_x: Vec<f64>,
+    /// Tip positions y (m), each beyond an outer girder (y < y of G1 or y > y of the last
+    /// girder) and on the deck; one bracket per tip and station, from the nearest outer girder.
+    pub tips_y: Vec<f64>,
+    /// Section by plates (steel), uniform over the bracket's length.
+    pub section: PlateGirderSection,
+    /// Distance from the deck's soffit down to the top of the bracket's top flange (m, ≥ 0).
+    pub top_below_deck: f64,
+    /// Mass per length added to each bracket (kg/m).
+    pub additional_mass_per_length: f64,
+}
+
+/// A longitudinal stringer under the deck along the whole bridge: a steel beam at `y`, joined
+/// to the deck nodes of its line by rigid offsets down to its centroid (both fidelities).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Stringer {
+    /// Transverse position y (m), on the deck and clear of the girders' top flanges.
+    pub y: f64,
+    /// Section by plates (steel).
+    pub section: PlateGirderSection,
+    /// Distance from the deck's soffit down to the top of the stringer's top flange (m, ≥ 0).
+    pub top_below_deck: f64,
+    /// Mass per length added (kg/m).
+    pub additional_mass_per_length: f64,
+}
+
+/// Where reinforced-concrete blocks encase cross beams (Kim 2003 sections 5.x and 6.x).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum EndBlockKind {
+    /// No blocks (the source's WO).
+    #[default]
+    None,
+    /// The end cross beams and the cross beams over the piers, between the outer girders (the
+    /// source's WR, chapter 5).
+    EndsAndPiers,
+    /// The end cross beams, between the outer girders (the source's WG, chapter 6).
+    BetweenGirders,
+    /// The end cross beams between the outer girders, and the end brackets up to their tips
+    /// (the source's WB, chapter 6); needs brackets at both ends.
+    UpToBrackets,
+}
+
+/// Reinforced-concrete blocks encasing cross beams at bearing lines, joined to the deck.
+///
+/// Each block is a concrete wall in the cross beam's plane (x = the cross beam's station), of
+/// thickness `thickness` along x, from the deck's soffit down to the bottom of the cross beam
+/// (between the girders) or of the bracket (under a cantilever). Its mass is that of the
+/// concrete, ρ_c (thickness × height − area of the encased steel section) per length. Plane
+/// fidelity: an eccentric rectangular concrete beam (thickness × height) along y on the deck
+/// nodes; full fidelity: concrete shells of that thickness from the deck's mid-surface down to
+/// the web node row nearest the block's bottom, on the nodes of the girder webs, the cross-beam
+/// web and the deck (so the block is joined to all three).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EndBlocks {
+    /// Which cross beams are encased.
+    pub kind: EndBlockKind,
+    /// Thickness along the bridge (m), e.g. 0.5.
+    pub thickness: f64,
 }
 
 /// A named output point: the deck node nearest to (x, y), or a node `height` above it (m, up
@@ -332,6 +439,12 @@ pub struct GirderBridge {
     pub cross_beams: Vec<CrossBeams>,
     /// Guard rails and parapets.
     pub rails: Vec<Rail>,
+    /// Brackets under the cantilevers, by groups of one section.
+    pub brackets: Vec<Brackets>,
+    /// Longitudinal stringers under the deck.
+    pub stringers: Vec<Stringer>,
+    /// Reinforced-concrete blocks round the end (and pier) cross beams.
+    pub end_blocks: EndBlocks,
     /// One bearing kind per bearing line (spans + 1 entries), applied under every girder.
     pub bearings: Vec<Bearing>,
     /// Transverse range [y_min, y_max] (m) of the carriageway (paved, trafficked); the whole deck
@@ -357,6 +470,8 @@ pub struct GirderBridge {
 pub struct GirderBridgeModel {
     /// The finite-element model.
     pub model: Model,
+    /// The fidelity it was built with.
+    pub fidelity: Fidelity,
     /// Grid lines of the deck mesh along x (m), increasing.
     pub x_stations: Vec<f64>,
     /// Grid lines of the deck mesh along y (m), increasing.
@@ -514,6 +629,10 @@ impl GirderBridge {
             section.validate(&format!("girders.sections[{index}]"))?;
         }
         non_negative("girders.additional_mass_per_length", girders.additional_mass_per_length)?;
+        if let Some(stiffeners) = girders.stiffeners {
+            positive("girders.stiffeners.width", stiffeners.width)?;
+            positive("girders.stiffeners.thickness", stiffeners.thickness)?;
+        }
         let flange_half_width =
             girders.sections.iter().map(|s| s.top_flange_width.max(s.bottom_flange_width) / 2.0).fold(0.0, f64::max);
         for (index, y) in girders.positions_y.iter().enumerate() {
@@ -638,8 +757,15 @@ impl GirderBridge {
                 ),
             ));
         }
+        self.validate_members(length, half_width)?;
         positive("mesh.element_length", self.mesh.element_length)?;
         positive("mesh.element_width", self.mesh.element_width)?;
+        if !(1..=64).contains(&self.mesh.web_elements) {
+            return Err(invalid(
+                "mesh.web_elements",
+                format!("must be 1 to 64 elements over the web's depth, got {}", self.mesh.web_elements),
+            ));
+        }
         let cells = (length / self.mesh.element_length) * (self.deck.width / self.mesh.element_width);
         if cells > 2.0e6 {
             return Err(invalid("mesh", format!("about {cells:.0} deck elements: the mesh is too fine")));
@@ -671,7 +797,6 @@ impl GirderBridge {
     /// Validates the parameters and builds the model.
     pub fn build(&self) -> Result<GirderBridgeModel, GeneratorError> {
         self.validate()?;
-        let Fidelity::Plane = self.fidelity;
         let length = self.length();
         let half_width = self.deck.width / 2.0;
         let thickness = self.deck.thickness;
@@ -689,6 +814,9 @@ impl GirderBridge {
         for group in &self.cross_beams {
             x_breaks.extend(&group.positions_x);
         }
+        for group in &self.brackets {
+            x_breaks.extend(&group.positions_x);
+        }
         if let Some(thickening) = self.deck.end_thickening {
             x_breaks.push(thickening.length);
             x_breaks.push(length - thickening.length);
@@ -697,6 +825,18 @@ impl GirderBridge {
         let mut y_breaks = vec![-half_width, half_width, carriageway[0], carriageway[1]];
         y_breaks.extend(&self.girders.positions_y);
         y_breaks.extend(self.rails.iter().map(|rail| rail.y));
+        y_breaks.extend(self.stringers.iter().map(|stringer| stringer.y));
+        for group in &self.brackets {
+            y_breaks.extend(&group.tips_y);
+        }
+        if self.fidelity == Fidelity::Full {
+            // The top flange's edges are deck lines: the flange is tied to the deck over its width.
+            let half_flange = self.girders.sections[0].top_flange_width / 2.0;
+            for y in &self.girders.positions_y {
+                y_breaks.push(y - half_flange);
+                y_breaks.push(y + half_flange);
+            }
+        }
         let y_stations = stations(y_breaks, self.mesh.element_width, 1e-6 * self.deck.width);
         let (nx, ny) = (x_stations.len(), y_stations.len());
 
@@ -732,117 +872,60 @@ impl GirderBridge {
             }
         }
 
-        // Girders.
-        let span_of = |x: f64| -> usize {
-            support_positions.windows(2).position(|pair| x < pair[1]).unwrap_or(self.spans.len() - 1)
-        };
         let girder_lines: Vec<usize> = self.girders.positions_y.iter().map(|y| nearest(&y_stations, *y)).collect();
-        let mut girder_nodes = Vec::new();
-        for &line in &girder_lines {
-            for i in 0..nx - 1 {
-                let span = span_of(0.5 * (x_stations[i] + x_stations[i + 1]));
-                let plates = self.girder_section(span);
-                let section = plates.beam_section(&self.steel, self.girders.additional_mass_per_length);
-                let offset = [0.0, 0.0, -(thickness / 2.0 + plates.centroid_depth())];
-                self.add_eccentric_beam(&mut model, [deck_nodes[i][line], deck_nodes[i + 1][line]], section, offset);
-            }
-            girder_nodes.push((0..nx).map(|i| deck_nodes[i][line]).collect::<Vec<_>>());
-        }
+        let girder_nodes: Vec<Vec<NodeId>> =
+            girder_lines.iter().map(|&line| (0..nx).map(|i| deck_nodes[i][line]).collect()).collect();
+        let mut mesh = Mesh {
+            bridge: self,
+            model,
+            x_stations,
+            y_stations,
+            deck_nodes,
+            girder_lines,
+            support_positions,
+            vertical_lines: BTreeMap::new(),
+        };
 
-        // Cross beams.
-        let (first, last) = (girder_lines[0], girder_lines[girder_lines.len() - 1]);
-        for group in &self.cross_beams {
-            let section = group.section.beam_section(&self.steel, group.additional_mass_per_length);
-            let offset = [0.0, 0.0, -(thickness / 2.0 + group.top_below_deck + group.section.centroid_depth())];
-            for x in &group.positions_x {
-                let i = nearest(&x_stations, *x);
-                for j in first..last {
-                    self.add_eccentric_beam(&mut model, [deck_nodes[i][j], deck_nodes[i][j + 1]], section, offset);
-                }
+        // Girders, cross beams and rectangular rails by fidelity; the bearings' leaders.
+        let bearing_leaders = match self.fidelity {
+            Fidelity::Plane => {
+                mesh.plane_girders();
+                mesh.plane_stiffeners();
+                mesh.plane_cross_beams();
+                mesh.rails(false);
+                mesh.plane_end_blocks();
+                mesh.plane_bearing_leaders()
             }
-        }
-
-        // Rails.
-        for rail in &self.rails {
-            let j = nearest(&y_stations, rail.y);
-            let beam = match rail.section {
-                RailSection::Rectangle { width, height } => {
-                    let (long, short) = if width > height { (width, height) } else { (height, width) };
-                    let ratio = short / long;
-                    let torsion = long * short.powi(3) * (1.0 / 3.0 - 0.21 * ratio * (1.0 - ratio.powi(4) / 12.0));
-                    let area = width * height;
-                    let section = BeamSection {
-                        youngs_modulus: self.concrete.youngs_modulus,
-                        shear_modulus: self.concrete.shear_modulus(),
-                        area,
-                        second_moment_y: width * height.powi(3) / 12.0,
-                        second_moment_z: height * width.powi(3) / 12.0,
-                        torsion_constant: torsion,
-                        mass_per_length: self.concrete.density * area,
-                        rotary_inertia_per_length: self.concrete.density * area * (width * width + height * height)
-                            / 12.0,
-                    };
-                    Some((section, thickness / 2.0 + height / 2.0))
-                }
-                RailSection::Beam { section, centroid_height } => Some((section, centroid_height)),
-                RailSection::MassOnly { mass_per_length } => {
-                    for i in 0..nx {
-                        let left = if i > 0 { x_stations[i] - x_stations[i - 1] } else { 0.0 };
-                        let right = if i + 1 < nx { x_stations[i + 1] - x_stations[i] } else { 0.0 };
-                        model.point_masses.push(PointMass {
-                            node: deck_nodes[i][j],
-                            mass: mass_per_length * 0.5 * (left + right),
-                            rotary_inertia: [0.0; 3],
-                        });
-                    }
-                    None
-                }
-            };
-            if let Some((section, height)) = beam {
-                for i in 0..nx - 1 {
-                    self.add_eccentric_beam(
-                        &mut model,
-                        [deck_nodes[i][j], deck_nodes[i + 1][j]],
-                        section,
-                        [0.0, 0.0, height],
-                    );
-                }
+            Fidelity::Full => {
+                let mut frame = full::WebFrame::new(&mesh);
+                frame.girders(&mut mesh);
+                frame.cross_beams(&mut mesh);
+                frame.rails(&mut mesh);
+                mesh.rails(true);
+                frame.end_blocks(&mut mesh);
+                frame.bearing_leaders(&mut mesh)
             }
-        }
+        };
+        mesh.brackets();
+        mesh.stringers();
 
-        // Bearings: a bottom-flange node leading a rigid link to the girder's deck node.
+        // Bearings: a node under the bottom flange leading a rigid link to the girder.
         let mut bearing_nodes = Vec::new();
-        for (line, (bearing, x)) in self.bearings.iter().zip(&support_positions).enumerate() {
-            let i = nearest(&x_stations, *x);
-            let span = line.min(self.spans.len() - 1);
-            let depth = thickness / 2.0 + self.girder_section(span).depth();
+        for (bearing, leaders) in self.bearings.iter().zip(bearing_leaders) {
             let mut nodes = Vec::new();
-            for (&j, y) in girder_lines.iter().zip(&self.girders.positions_y) {
-                let bottom = model.add_node([x_stations[i], *y, -depth]);
-                model.rigid_links.push(RigidLink { leader: bottom, follower: deck_nodes[i][j] });
-                match bearing {
-                    Bearing::Pin => {
-                        model.add_support(bottom, DofSet::TRANSLATIONS);
-                    }
-                    Bearing::Roller => {
-                        model.add_support(bottom, DofSet([false, true, true, false, false, false]));
-                    }
-                    Bearing::Elastomeric { stiffness } => {
-                        let ground = model.add_node(model.position(bottom));
-                        model.add_support(ground, DofSet::ALL);
-                        model.springs.push(SpringLink {
-                            nodes: [ground, bottom],
-                            stiffness: *stiffness,
-                            axes: SpringAxes::Global,
-                        });
-                    }
-                }
+            for (position, follower) in leaders {
+                let bottom = mesh.model.add_node(position);
+                mesh.model.rigid_links.push(RigidLink { leader: bottom, follower });
+                add_bearing(&mut mesh.model, bottom, bearing);
                 nodes.push(bottom);
             }
             bearing_nodes.push(nodes);
         }
 
         // Output points.
+        let Mesh {
+            mut model, x_stations, y_stations, deck_nodes, girder_lines, support_positions, vertical_lines, ..
+        } = mesh;
         let mut output_points = BTreeMap::new();
         let centre = nearest(&y_stations, 0.0);
         for (span, mid) in mid_spans.iter().enumerate() {
@@ -862,9 +945,13 @@ impl GirderBridge {
             }
         }
         for (index, point) in self.output_points.iter().enumerate() {
-            let deck = deck_nodes[nearest(&x_stations, point.x)][nearest(&y_stations, point.y)];
+            let (i, j) = (nearest(&x_stations, point.x), nearest(&y_stations, point.y));
+            let deck = deck_nodes[i][j];
             let node = if point.height == 0.0 {
                 deck
+            } else if let Some(node) = vertical_lines.get(&(i, j)).and_then(|line| nearest_on_line(line, point.height))
+            {
+                node
             } else {
                 let [x, y, _] = model.position(deck);
                 let node = model.add_node([x, y, point.height]);
@@ -881,6 +968,7 @@ impl GirderBridge {
 
         Ok(GirderBridgeModel {
             model,
+            fidelity: self.fidelity,
             x_stations,
             y_stations,
             deck_nodes,
@@ -896,8 +984,454 @@ impl GirderBridge {
         })
     }
 
-    fn add_eccentric_beam(&self, model: &mut Model, nodes: [NodeId; 2], section: BeamSection, offset: [f64; 3]) {
-        let index = model.add_beam(nodes, section, [0.0, 0.0, 1.0], self.mass);
-        model.beams[index].offsets = [offset, offset];
+    /// Checks brackets, stringers, end blocks and the full fidelity's restrictions.
+    fn validate_members(&self, length: f64, half_width: f64) -> Result<(), GeneratorError> {
+        let positions_y = &self.girders.positions_y;
+        let (first, last) = (positions_y[0], positions_y[positions_y.len() - 1]);
+        if self.fidelity == Fidelity::Full {
+            let width = self.girders.sections[0].top_flange_width;
+            for (index, section) in self.girders.sections.iter().enumerate() {
+                if section.top_flange_width != width {
+                    return Err(invalid(
+                        format!("girders.sections[{index}].top_flange_width"),
+                        format!(
+                            "the full fidelity ties the top flange's edges to deck grid lines, so all sections need the same top flange width ({width} m), got {}",
+                            section.top_flange_width
+                        ),
+                    ));
+                }
+            }
+            let shallowest = self.girders.sections.iter().map(PlateGirderSection::depth).fold(f64::INFINITY, f64::min);
+            for (group, beams) in self.cross_beams.iter().enumerate() {
+                let bottom = beams.top_below_deck + beams.section.depth();
+                if bottom > shallowest {
+                    return Err(invalid(
+                        format!("cross_beams[{group}].top_below_deck"),
+                        format!(
+                            "the cross beam reaches {bottom} m below the deck's soffit, deeper than the girders ({shallowest} m): in the full fidelity it hangs from the girder webs"
+                        ),
+                    ));
+                }
+            }
+        }
+        for (group, brackets) in self.brackets.iter().enumerate() {
+            let base = format!("brackets[{group}]");
+            brackets.section.validate(&format!("{base}.section"))?;
+            non_negative(&format!("{base}.top_below_deck"), brackets.top_below_deck)?;
+            non_negative(&format!("{base}.additional_mass_per_length"), brackets.additional_mass_per_length)?;
+            if brackets.positions_x.is_empty() {
+                return Err(invalid(format!("{base}.positions_x"), "give at least one station"));
+            }
+            for (index, x) in brackets.positions_x.iter().enumerate() {
+                if !(x.is_finite() && *x >= 0.0 && *x <= length) {
+                    return Err(invalid(
+                        format!("{base}.positions_x[{index}]"),
+                        format!("must lie on the bridge, 0 to {length} m, got {x}"),
+                    ));
+                }
+            }
+            if brackets.tips_y.is_empty() {
+                return Err(invalid(format!("{base}.tips_y"), "give at least one tip"));
+            }
+            for (index, tip) in brackets.tips_y.iter().enumerate() {
+                let field = format!("{base}.tips_y[{index}]");
+                if !(tip.is_finite() && tip.abs() <= half_width) {
+                    return Err(invalid(
+                        field,
+                        format!("the bracket's tip at y = {tip} m lies outside the deck (edges at ±{half_width} m)"),
+                    ));
+                }
+                if *tip > first && *tip < last || *tip == first || *tip == last {
+                    return Err(invalid(
+                        field,
+                        format!(
+                            "the bracket's tip at y = {tip} m is not on a cantilever: it must lie beyond the outer girders (y < {first} m or y > {last} m)"
+                        ),
+                    ));
+                }
+            }
+        }
+        let flange_half_width = self
+            .girders
+            .sections
+            .iter()
+            .map(|s| s.top_flange_width.max(s.bottom_flange_width) / 2.0)
+            .fold(0.0, f64::max);
+        for (index, stringer) in self.stringers.iter().enumerate() {
+            let base = format!("stringers[{index}]");
+            stringer.section.validate(&format!("{base}.section"))?;
+            non_negative(&format!("{base}.top_below_deck"), stringer.top_below_deck)?;
+            non_negative(&format!("{base}.additional_mass_per_length"), stringer.additional_mass_per_length)?;
+            if !(stringer.y.is_finite() && stringer.y.abs() <= half_width) {
+                return Err(invalid(
+                    format!("{base}.y"),
+                    format!("must lie on the deck (±{half_width} m), got {}", stringer.y),
+                ));
+            }
+            if let Some(girder) = positions_y.iter().position(|y| (y - stringer.y).abs() < flange_half_width) {
+                return Err(invalid(
+                    format!("{base}.y"),
+                    format!(
+                        "the stringer at y = {} m lies under the flange of girder G{} (y = {} m)",
+                        stringer.y,
+                        girder + 1,
+                        positions_y[girder]
+                    ),
+                ));
+            }
+        }
+        let blocks = self.end_blocks;
+        if blocks.kind != EndBlockKind::None {
+            positive("end_blocks.thickness", blocks.thickness)?;
+            let tolerance = 1e-6 * length;
+            for x in self.block_stations() {
+                if self.cross_beam_at(x, tolerance).is_none() {
+                    return Err(invalid(
+                        "end_blocks",
+                        format!(
+                            "the block at x = {x} m needs a cross beam there to encase (none is listed at that station)"
+                        ),
+                    ));
+                }
+                if blocks.kind == EndBlockKind::UpToBrackets
+                    && self.farthest_brackets_at(x, tolerance).iter().all(Option::is_none)
+                {
+                    return Err(invalid(
+                        "end_blocks.kind",
+                        format!("blocks up to the brackets (WB) need brackets at x = {x} m, and there are none there"),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The index of the span holding station `x` (m); a station on a bearing line belongs to the
+    /// span on its left (the first span for x = 0).
+    fn span_at(&self, x: f64) -> usize {
+        let mut start = 0.0;
+        for (index, span) in self.spans.iter().enumerate() {
+            start += span;
+            if x <= start + 1e-9 * self.length() {
+                return index;
+            }
+        }
+        self.spans.len() - 1
+    }
+
+    /// The first cross-beam group with a beam at `x` (m), within `tolerance`.
+    fn cross_beam_at(&self, x: f64, tolerance: f64) -> Option<&CrossBeams> {
+        self.cross_beams.iter().find(|group| group.positions_x.iter().any(|p| (p - x).abs() <= tolerance))
+    }
+
+    /// The bracket reaching farthest on each side (index 0: y below G1, 1: y above the last
+    /// girder) at station `x` (m): (tip y, group).
+    fn farthest_brackets_at(&self, x: f64, tolerance: f64) -> [Option<(f64, &Brackets)>; 2] {
+        let first = self.girders.positions_y[0];
+        let mut result: [Option<(f64, &Brackets)>; 2] = [None, None];
+        for group in &self.brackets {
+            if !group.positions_x.iter().any(|p| (p - x).abs() <= tolerance) {
+                continue;
+            }
+            for &tip in &group.tips_y {
+                let side = usize::from(tip > first);
+                let farther = match result[side] {
+                    None => true,
+                    Some((best, _)) => tip.abs() > best.abs(),
+                };
+                if farther {
+                    result[side] = Some((tip, group));
+                }
+            }
+        }
+        result
+    }
+
+    /// The x stations (m) of the web stiffeners: bearing lines and cross beams, merged within
+    /// `tolerance`, increasing.
+    fn stiffener_stations(&self, tolerance: f64) -> Vec<f64> {
+        let mut stations = vec![0.0];
+        let mut start = 0.0;
+        for span in &self.spans {
+            start += span;
+            stations.push(start);
+        }
+        for group in &self.cross_beams {
+            stations.extend(&group.positions_x);
+        }
+        stations.sort_by(f64::total_cmp);
+        stations.dedup_by(|a, b| (*a - *b).abs() <= tolerance);
+        stations
+    }
+
+    /// The x stations (m) of the encased cross beams.
+    fn block_stations(&self) -> Vec<f64> {
+        let length = self.length();
+        match self.end_blocks.kind {
+            EndBlockKind::None => Vec::new(),
+            EndBlockKind::BetweenGirders | EndBlockKind::UpToBrackets => vec![0.0, length],
+            EndBlockKind::EndsAndPiers => {
+                let mut positions = vec![0.0];
+                let mut start = 0.0;
+                for span in &self.spans {
+                    start += span;
+                    positions.push(start);
+                }
+                positions
+            }
+        }
+    }
+}
+
+/// Restrains `node` as `bearing` says: a pin fixes ux, uy, uz; a roller uy, uz; an elastomeric
+/// bearing is a six-direction spring link to a new fixed ground node at the same point.
+fn add_bearing(model: &mut Model, node: NodeId, bearing: &Bearing) {
+    match bearing {
+        Bearing::Pin => {
+            model.add_support(node, DofSet::TRANSLATIONS);
+        }
+        Bearing::Roller => {
+            model.add_support(node, DofSet([false, true, true, false, false, false]));
+        }
+        Bearing::Elastomeric { stiffness } => {
+            let ground = model.add_node(model.position(node));
+            model.add_support(ground, DofSet::ALL);
+            model.springs.push(SpringLink { nodes: [ground, node], stiffness: *stiffness, axes: SpringAxes::Global });
+        }
+    }
+}
+
+/// The node of `line` ((z m, node) pairs) nearest to `height` (m), if `height` lies within the
+/// line's extent widened by half its largest node spacing.
+fn nearest_on_line(line: &[(f64, NodeId)], height: f64) -> Option<NodeId> {
+    if line.len() < 2 {
+        return None;
+    }
+    let mut sorted = line.to_vec();
+    sorted.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let gap = sorted.windows(2).map(|pair| pair[1].0 - pair[0].0).fold(0.0, f64::max);
+    let (low, high) = (sorted[0].0 - gap / 2.0, sorted[sorted.len() - 1].0 + gap / 2.0);
+    if !(height >= low && height <= high) {
+        return None;
+    }
+    sorted.iter().min_by(|a, b| (a.0 - height).abs().total_cmp(&(b.0 - height).abs())).map(|(_, node)| *node)
+}
+
+/// A solid rectangle `width` (m, horizontal, across the beam) × `height` (m, vertical) of
+/// `material`, with `mass_per_length` (kg/m) and the rotary inertia of the solid rectangle.
+fn rectangle_section(material: &Material, width: f64, height: f64, mass_per_length: f64) -> BeamSection {
+    let (long, short) = if width > height { (width, height) } else { (height, width) };
+    let ratio = short / long;
+    let torsion = long * short.powi(3) * (1.0 / 3.0 - 0.21 * ratio * (1.0 - ratio.powi(4) / 12.0));
+    let area = width * height;
+    BeamSection {
+        youngs_modulus: material.youngs_modulus,
+        shear_modulus: material.shear_modulus(),
+        area,
+        second_moment_y: width * height.powi(3) / 12.0,
+        second_moment_z: height * width.powi(3) / 12.0,
+        torsion_constant: torsion,
+        mass_per_length,
+        rotary_inertia_per_length: mass_per_length * (width * width + height * height) / 12.0,
+    }
+}
+
+/// The model under construction and its deck grid.
+struct Mesh<'a> {
+    bridge: &'a GirderBridge,
+    model: Model,
+    x_stations: Vec<f64>,
+    y_stations: Vec<f64>,
+    deck_nodes: Vec<Vec<NodeId>>,
+    girder_lines: Vec<usize>,
+    support_positions: Vec<f64>,
+    /// Full fidelity: the nodes on the vertical line through deck node (i, j), as (z m, node),
+    /// the deck node included (for output points with a height).
+    vertical_lines: BTreeMap<(usize, usize), Vec<(f64, NodeId)>>,
+}
+
+impl Mesh<'_> {
+    fn add_eccentric_beam(&mut self, nodes: [NodeId; 2], section: BeamSection, offset: [f64; 3]) {
+        let index = self.model.add_beam(nodes, section, [0.0, 0.0, 1.0], self.bridge.mass);
+        self.model.beams[index].offsets = [offset, offset];
+    }
+
+    fn x_tolerance(&self) -> f64 {
+        1e-6 * self.bridge.length()
+    }
+
+    fn plane_girders(&mut self) {
+        let bridge = self.bridge;
+        let thickness = bridge.deck.thickness;
+        for line in self.girder_lines.clone() {
+            for i in 0..self.x_stations.len() - 1 {
+                let plates = bridge.girder_section(bridge.span_at(0.5 * (self.x_stations[i] + self.x_stations[i + 1])));
+                let section = plates.beam_section(&bridge.steel, bridge.girders.additional_mass_per_length);
+                let offset = [0.0, 0.0, -(thickness / 2.0 + plates.centroid_depth())];
+                self.add_eccentric_beam([self.deck_nodes[i][line], self.deck_nodes[i + 1][line]], section, offset);
+            }
+        }
+    }
+
+    /// Plane fidelity: the stiffeners' mass at the girders' deck nodes.
+    fn plane_stiffeners(&mut self) {
+        let bridge = self.bridge;
+        let Some(stiffeners) = bridge.girders.stiffeners else {
+            return;
+        };
+        for x in bridge.stiffener_stations(self.x_tolerance()) {
+            let i = nearest(&self.x_stations, x);
+            let web_height = bridge.girder_section(bridge.span_at(self.x_stations[i])).web_height;
+            for &line in &self.girder_lines {
+                self.model.point_masses.push(PointMass {
+                    node: self.deck_nodes[i][line],
+                    mass: stiffeners.mass(web_height, bridge.steel.density),
+                    rotary_inertia: [0.0; 3],
+                });
+            }
+        }
+    }
+
+    fn plane_cross_beams(&mut self) {
+        let bridge = self.bridge;
+        let thickness = bridge.deck.thickness;
+        let (first, last) = (self.girder_lines[0], self.girder_lines[self.girder_lines.len() - 1]);
+        for group in &bridge.cross_beams {
+            let section = group.section.beam_section(&bridge.steel, group.additional_mass_per_length);
+            let offset = [0.0, 0.0, -(thickness / 2.0 + group.top_below_deck + group.section.centroid_depth())];
+            for x in &group.positions_x {
+                let i = nearest(&self.x_stations, *x);
+                for j in first..last {
+                    self.add_eccentric_beam([self.deck_nodes[i][j], self.deck_nodes[i][j + 1]], section, offset);
+                }
+            }
+        }
+    }
+
+    /// Rails as beams or masses; rectangles too unless `skip_rectangles` (full fidelity makes
+    /// them shells).
+    fn rails(&mut self, skip_rectangles: bool) {
+        let bridge = self.bridge;
+        let thickness = bridge.deck.thickness;
+        let nx = self.x_stations.len();
+        for rail in &bridge.rails {
+            let j = nearest(&self.y_stations, rail.y);
+            let beam = match rail.section {
+                RailSection::Rectangle { .. } if skip_rectangles => None,
+                RailSection::Rectangle { width, height } => Some((
+                    rectangle_section(&bridge.concrete, width, height, bridge.concrete.density * width * height),
+                    thickness / 2.0 + height / 2.0,
+                )),
+                RailSection::Beam { section, centroid_height } => Some((section, centroid_height)),
+                RailSection::MassOnly { mass_per_length } => {
+                    for i in 0..nx {
+                        let left = if i > 0 { self.x_stations[i] - self.x_stations[i - 1] } else { 0.0 };
+                        let right = if i + 1 < nx { self.x_stations[i + 1] - self.x_stations[i] } else { 0.0 };
+                        self.model.point_masses.push(PointMass {
+                            node: self.deck_nodes[i][j],
+                            mass: mass_per_length * 0.5 * (left + right),
+                            rotary_inertia: [0.0; 3],
+                        });
+                    }
+                    None
+                }
+            };
+            if let Some((section, height)) = beam {
+                for i in 0..nx - 1 {
+                    self.add_eccentric_beam(
+                        [self.deck_nodes[i][j], self.deck_nodes[i + 1][j]],
+                        section,
+                        [0.0, 0.0, height],
+                    );
+                }
+            }
+        }
+    }
+
+    fn brackets(&mut self) {
+        let bridge = self.bridge;
+        let thickness = bridge.deck.thickness;
+        let (first, last) = (self.girder_lines[0], self.girder_lines[self.girder_lines.len() - 1]);
+        for group in &bridge.brackets {
+            let section = group.section.beam_section(&bridge.steel, group.additional_mass_per_length);
+            let offset = [0.0, 0.0, -(thickness / 2.0 + group.top_below_deck + group.section.centroid_depth())];
+            for x in &group.positions_x {
+                let i = nearest(&self.x_stations, *x);
+                for tip in &group.tips_y {
+                    let tip_line = nearest(&self.y_stations, *tip);
+                    let range = if tip_line < first { tip_line..first } else { last..tip_line };
+                    for j in range {
+                        self.add_eccentric_beam([self.deck_nodes[i][j], self.deck_nodes[i][j + 1]], section, offset);
+                    }
+                }
+            }
+        }
+    }
+
+    fn stringers(&mut self) {
+        let bridge = self.bridge;
+        let thickness = bridge.deck.thickness;
+        for stringer in &bridge.stringers {
+            let j = nearest(&self.y_stations, stringer.y);
+            let section = stringer.section.beam_section(&bridge.steel, stringer.additional_mass_per_length);
+            let offset = [0.0, 0.0, -(thickness / 2.0 + stringer.top_below_deck + stringer.section.centroid_depth())];
+            for i in 0..self.x_stations.len() - 1 {
+                self.add_eccentric_beam([self.deck_nodes[i][j], self.deck_nodes[i + 1][j]], section, offset);
+            }
+        }
+    }
+
+    /// Plane fidelity: each block is an eccentric concrete rectangle (thickness along x ×
+    /// height) along y on the deck nodes, centroid at half its height below the soffit.
+    fn plane_end_blocks(&mut self) {
+        let bridge = self.bridge;
+        let thickness = bridge.deck.thickness;
+        let block = bridge.end_blocks;
+        let (first, last) = (self.girder_lines[0], self.girder_lines[self.girder_lines.len() - 1]);
+        for x in bridge.block_stations() {
+            let i = nearest(&self.x_stations, x);
+            let mut parts = Vec::new();
+            if let Some(group) = bridge.cross_beam_at(x, self.x_tolerance()) {
+                parts.push((first, last, group.top_below_deck + group.section.depth(), group.section.area()));
+            }
+            if block.kind == EndBlockKind::UpToBrackets {
+                for (tip, group) in bridge.farthest_brackets_at(x, self.x_tolerance()).into_iter().flatten() {
+                    let tip_line = nearest(&self.y_stations, tip);
+                    let (from, to) = if tip_line < first { (tip_line, first) } else { (last, tip_line) };
+                    parts.push((from, to, group.top_below_deck + group.section.depth(), group.section.area()));
+                }
+            }
+            for (from, to, height, encased) in parts {
+                let mass = bridge.concrete.density * (block.thickness * height - encased);
+                let section = rectangle_section(&bridge.concrete, block.thickness, height, mass);
+                for j in from..to {
+                    self.add_eccentric_beam(
+                        [self.deck_nodes[i][j], self.deck_nodes[i][j + 1]],
+                        section,
+                        [0.0, 0.0, -(thickness / 2.0 + height / 2.0)],
+                    );
+                }
+            }
+        }
+    }
+
+    /// Plane fidelity: per bearing line, per girder, the bearing's position (bottom of the
+    /// bottom flange) and the girder's deck node it carries.
+    fn plane_bearing_leaders(&self) -> Vec<Vec<([f64; 3], NodeId)>> {
+        let bridge = self.bridge;
+        self.support_positions
+            .iter()
+            .enumerate()
+            .map(|(line, x)| {
+                let i = nearest(&self.x_stations, *x);
+                let span = line.min(bridge.spans.len() - 1);
+                let depth = bridge.deck.thickness / 2.0 + bridge.girder_section(span).depth();
+                self.girder_lines
+                    .iter()
+                    .zip(&bridge.girders.positions_y)
+                    .map(|(&j, y)| ([self.x_stations[i], *y, -depth], self.deck_nodes[i][j]))
+                    .collect()
+            })
+            .collect()
     }
 }
