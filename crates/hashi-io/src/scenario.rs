@@ -71,7 +71,8 @@ use serde::Deserialize;
 use crate::error::InputError;
 use crate::model_file::{BridgeInput, Context, DampingInput, GeneratedBridge, ModesInput, validate_model_bridge};
 use hashi_core::eigen::ModeSelection;
-use hashi_core::fem::{Dof, NodeId};
+use hashi_core::fem::shell::shell_containing_point;
+use hashi_core::fem::{Dof, NodeId, ShellNodes, ShellResultant};
 use hashi_core::interaction::{
     Direction, Scheme, SpeedProfile, StepSolver, TransitVehicle, Traveller, critical_headway,
 };
@@ -398,7 +399,9 @@ pub struct OutputInput {
     /// y of the deck point (m).
     #[serde(default)]
     pub y_m: f64,
-    /// `displacement`, `velocity` or `acceleration` (vertical, at a deck point), or `reaction`.
+    /// `displacement`, `velocity` or `acceleration` (vertical, at a deck point), `reaction`,
+    /// `bending_moment` or `shear_force` (beam bridges), or a deck resultant of a girder bridge
+    /// (see [`DECK_RESULTANTS`] and [`Quantity::DeckResultant`]).
     #[serde(default = "default_quantity")]
     pub quantity: String,
     /// For reactions: the bearing line, 0 for the first (x = 0).
@@ -534,6 +537,42 @@ pub enum Quantity {
     /// Vertical shear force at a section of a beam bridge (N, positive when the part to the
     /// left of the section pushes the part to the right downward: V = R_A − loads to the left).
     ShearForce,
+    /// A stress resultant of the deck shell under a deck point of a girder bridge, at the
+    /// element's centre, in the deck's axes (x along the bridge, y across, z up): membrane
+    /// forces (N/m, tension positive); plate moments (N m/m) positive when they put the deck's
+    /// bottom face in tension (sagging), the twisting moment with the same sign change;
+    /// transverse shear (N/m, quadrilaterals only) positive upward on a face whose outward
+    /// normal is +x (or +y).
+    DeckResultant(ShellResultant),
+}
+
+/// Scenario names of the deck resultants.
+pub const DECK_RESULTANTS: [(&str, ShellResultant); 8] = [
+    ("membrane_force_x", ShellResultant::MembraneForceX),
+    ("membrane_force_y", ShellResultant::MembraneForceY),
+    ("membrane_shear_force", ShellResultant::MembraneShearForce),
+    ("plate_moment_x", ShellResultant::BendingMomentX),
+    ("plate_moment_y", ShellResultant::BendingMomentY),
+    ("twisting_moment", ShellResultant::TwistingMoment),
+    ("plate_shear_x", ShellResultant::TransverseShearX),
+    ("plate_shear_y", ShellResultant::TransverseShearY),
+];
+
+impl Quantity {
+    /// The scenario's name of the quantity.
+    pub fn name(self) -> &'static str {
+        match self {
+            Quantity::Displacement => "displacement",
+            Quantity::Velocity => "velocity",
+            Quantity::Acceleration => "acceleration",
+            Quantity::Reaction => "reaction",
+            Quantity::BendingMoment => "bending_moment",
+            Quantity::ShearForce => "shear_force",
+            Quantity::DeckResultant(resultant) => {
+                DECK_RESULTANTS.iter().find(|(_, r)| *r == resultant).map_or("deck_resultant", |(name, _)| name)
+            }
+        }
+    }
 }
 
 /// A validated output.
@@ -554,6 +593,9 @@ pub struct ScenarioOutput {
     /// For section forces of beam bridges: the beam segment and its end (0 = A, 1 = B) whose
     /// end force gives the section force at the axis node nearest `x_m` (`x` is that node's x).
     pub section: Option<(usize, usize)>,
+    /// For deck resultants: the index (into the model's shells) of the deck shell under the
+    /// point.
+    pub shell: Option<usize>,
 }
 
 /// The bearing and direction of a reaction output.
@@ -959,16 +1001,23 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
             "reaction" => Quantity::Reaction,
             "bending_moment" => Quantity::BendingMoment,
             "shear_force" => Quantity::ShearForce,
-            other => {
-                return Err(context.error(
-                    &field("quantity"),
-                    format!(
-                        "`{other}`: use displacement, velocity, acceleration, reaction, bending_moment or shear_force"
-                    ),
-                ));
-            }
+            other => match DECK_RESULTANTS.iter().find(|(name, _)| *name == other) {
+                Some((_, resultant)) => Quantity::DeckResultant(*resultant),
+                None => {
+                    let resultants: Vec<&str> = DECK_RESULTANTS.iter().map(|(name, _)| *name).collect();
+                    return Err(context.error(
+                        &field("quantity"),
+                        format!(
+                            "`{other}`: use displacement, velocity, acceleration, reaction, bending_moment, \
+                             shear_force or a deck resultant ({})",
+                            resultants.join(", ")
+                        ),
+                    ));
+                }
+            },
         };
         let mut section = None;
+        let mut shell = None;
         let mut node_output = None;
         let mut point_y = None;
         let (x, support) = if quantity == Quantity::Reaction {
@@ -1042,6 +1091,24 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
                     .map_or(0, |(index, _)| index);
                 section = Some(if nearest == 0 { (0, 0) } else { (nearest - 1, 1) });
                 (positions[nearest], None)
+            } else if let Quantity::DeckResultant(resultant) = quantity {
+                let GeneratedBridge::Girder(girder) = &bridge else {
+                    return Err(context.error(&field("quantity"), "deck resultants exist on girder bridges only"));
+                };
+                let found =
+                    shell_containing_point(&girder.model, &girder.deck_shells, x, output.y_m).ok_or_else(|| {
+                        context.error(&field("y_m"), format!("no deck shell under ({x}, {}) m", output.y_m))
+                    })?;
+                let transverse_shear =
+                    matches!(resultant, ShellResultant::TransverseShearX | ShellResultant::TransverseShearY);
+                if transverse_shear && !matches!(girder.model.shells[found].nodes, ShellNodes::Quad(_)) {
+                    return Err(context.error(
+                        &field("quantity"),
+                        "the deck shell there is a triangle (a Kirchhoff plate): it has no transverse shear",
+                    ));
+                }
+                shell = Some(found);
+                (x, None)
             } else {
                 (x, None)
             }
@@ -1053,7 +1120,16 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
             return Err(context.error(&field("name"), format!("the name `{}` is used twice", output.name)));
         }
         let y = point_y.unwrap_or(output.y_m);
-        outputs.push(ScenarioOutput { name: output.name.clone(), x, y, quantity, support, node: node_output, section });
+        outputs.push(ScenarioOutput {
+            name: output.name.clone(),
+            x,
+            y,
+            quantity,
+            support,
+            node: node_output,
+            section,
+            shell,
+        });
     }
     Ok(Scenario {
         path: path.to_path_buf(),

@@ -7,7 +7,8 @@ use std::collections::BTreeMap;
 
 use hashi_core::eigen::{EigenError, EigenOptions, EigenSolution, solve_eigen};
 use hashi_core::fem::{
-    AssembledSystem, Dof, ModelError, NodeId, assemble, check_connectivity, check_stiffness, restraint_row,
+    AssembledSystem, Dof, ModelError, NodeId, ShellResultant, assemble, check_connectivity, check_stiffness,
+    restraint_row,
 };
 use hashi_core::interaction::{
     BeamDeck, Deck, GridDeck, InfluenceField, MeshDeck, ModalProperties, ReactionOutput, TransitError, TransitOptions,
@@ -370,26 +371,51 @@ pub fn run_transit(
     let m = bridge.modes.count();
     let (mut phi, mut slope) = (vec![0.0; m], vec![0.0; m]);
     for output in &scenario.outputs {
-        if let (Some((segment, end)), GeneratedBridge::Beam(beam)) = (output.section, &scenario.bridge) {
-            let component = if output.quantity == Quantity::BendingMoment { 4 } else { 2 };
-            // Sagging moment and left-convention shear from the local end force on the element.
-            let sign = if end == 1 { -1.0 } else { 1.0 };
-            let beam_index = beam
-                .model
-                .beams
-                .iter()
-                .position(|b| b.nodes == [beam.axis_nodes[segment], beam.axis_nodes[segment + 1]])
-                .ok_or(RunError::NoSectionElement { x_m: output.x })?;
-            let (row, rotation) =
-                hashi_core::fem::beam_end_force_row(&beam.model, &bridge.system.dofs, beam_index, end, component)?;
-            let force =
-                ReactionOutput::section_force(&row, &bridge.factor, bridge.modes.shapes.as_ref(), segment, rotation);
+        // Internal forces: a row over the equations, read by the reaction machinery (exact
+        // static part by reciprocity, modal inertia correction), times a sign.
+        let internal_force = match (output.quantity, output.section, output.shell, &scenario.bridge) {
+            (_, Some((segment, end)), _, GeneratedBridge::Beam(beam)) => {
+                let component = if output.quantity == Quantity::BendingMoment { 4 } else { 2 };
+                // Sagging moment and left-convention shear from the local end force on the element.
+                let sign = if end == 1 { -1.0 } else { 1.0 };
+                let beam_index = beam
+                    .model
+                    .beams
+                    .iter()
+                    .position(|b| b.nodes == [beam.axis_nodes[segment], beam.axis_nodes[segment + 1]])
+                    .ok_or(RunError::NoSectionElement { x_m: output.x })?;
+                let (row, rotation) =
+                    hashi_core::fem::beam_end_force_row(&beam.model, &bridge.system.dofs, beam_index, end, component)?;
+                let force = ReactionOutput::section_force(
+                    &row,
+                    &bridge.factor,
+                    bridge.modes.shapes.as_ref(),
+                    segment,
+                    rotation,
+                );
+                Some((force, sign))
+            }
+            (Quantity::DeckResultant(resultant), _, Some(shell), GeneratedBridge::Girder(girder)) => {
+                let row = hashi_core::fem::shell_resultant_row(
+                    &girder.model,
+                    &bridge.system.dofs,
+                    shell,
+                    resultant,
+                    [1.0, 0.0, 0.0],
+                )?;
+                Some((
+                    ReactionOutput::new(&row, &bridge.factor, bridge.modes.shapes.as_ref(), None),
+                    deck_resultant_sign(&girder.model, shell, resultant),
+                ))
+            }
+            _ => None,
+        };
+        if let Some((force, sign)) = internal_force {
             let scale = |values: Vec<f64>| values.into_iter().map(|v| sign * v).collect::<Vec<f64>>();
             let static_history = scale(force.static_history(deck, &traffic, &result.times));
             let quasi_static_raw = force.quasi_static_history(deck, &traffic, &result);
             let dynamic = scale(force.dynamic_history(&bridge.modal, &result, &quasi_static_raw));
-            let quantity = if component == 4 { "bending_moment" } else { "shear_force" };
-            let mut summary = OutputSummary::new(quantity, output.x, 0.0, &dynamic);
+            let mut summary = OutputSummary::new(output.quantity.name(), output.x, output.y, &dynamic);
             if let Err(error) = summary.add_impact(&dynamic, &static_history, sample_rate) {
                 warnings.push(format!("output `{}`: no impact metrics ({error})", output.name));
             }
@@ -418,12 +444,15 @@ pub fn run_transit(
         let derivative = match output.quantity {
             Quantity::Displacement => 0,
             Quantity::Velocity => 1,
-            Quantity::Acceleration | Quantity::Reaction | Quantity::BendingMoment | Quantity::ShearForce => 2,
+            Quantity::Acceleration
+            | Quantity::Reaction
+            | Quantity::BendingMoment
+            | Quantity::ShearForce
+            | Quantity::DeckResultant(_) => 2,
         };
         let dynamic = result.superpose(&phi, derivative);
         columns.push((output.name.clone(), dynamic.clone()));
-        let quantity = format!("{:?}", output.quantity).to_lowercase();
-        let mut summary = OutputSummary::new(&quantity, output.x, output.y, &dynamic);
+        let mut summary = OutputSummary::new(output.quantity.name(), output.x, output.y, &dynamic);
         match output.quantity {
             Quantity::Displacement => {
                 let distribution = match &node_terms {
@@ -454,7 +483,11 @@ pub fn run_transit(
                     Err(error) => warnings.push(format!("output `{}`: no vibration levels ({error})", output.name)),
                 }
             }
-            Quantity::Velocity | Quantity::Reaction | Quantity::BendingMoment | Quantity::ShearForce => {}
+            Quantity::Velocity
+            | Quantity::Reaction
+            | Quantity::BendingMoment
+            | Quantity::ShearForce
+            | Quantity::DeckResultant(_) => {}
         }
         outputs.insert(output.name.clone(), summary);
     }
@@ -577,4 +610,19 @@ fn reaction_output(
         vec![("", dynamic), ("_static", static_history), ("_quasi_static", quasi_static), ("_inertia", inertia)],
         summary,
     ))
+}
+
+/// The sign that turns a shell resultant (moments ∫σ z dz and shear along the facet's normal n)
+/// into the deck convention of [`Quantity::DeckResultant`]: sagging-positive plate moments and
+/// upward transverse shear, whichever way the deck shell's normal points.
+fn deck_resultant_sign(model: &hashi_core::fem::Model, shell: usize, resultant: ShellResultant) -> f64 {
+    let normal_up =
+        hashi_core::fem::shell::shell_frame(&hashi_core::fem::shell::shell_positions(model, &model.shells[shell]))
+            .map_or(true, |frame| frame.rotation[(2, 2)] >= 0.0);
+    let up = if normal_up { 1.0 } else { -1.0 };
+    match resultant {
+        ShellResultant::BendingMomentX | ShellResultant::BendingMomentY | ShellResultant::TwistingMoment => -up,
+        ShellResultant::TransverseShearX | ShellResultant::TransverseShearY => up,
+        ShellResultant::MembraneForceX | ShellResultant::MembraneForceY | ShellResultant::MembraneShearForce => 1.0,
+    }
 }

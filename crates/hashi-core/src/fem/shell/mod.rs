@@ -318,6 +318,31 @@ pub fn shell_positions(model: &Model, shell: &Shell) -> Vec<[f64; 3]> {
     shell.nodes.as_slice().iter().map(|node| model.position(*node)).collect()
 }
 
+/// The first of the shells `candidates` (indices into `model.shells`) whose projection on the
+/// global x-y plane contains the point (x, y) (m), boundary included; `None` if none does.
+/// Meant for decks (facets that are not vertical); a convex projected polygon is assumed.
+pub fn shell_containing_point(model: &Model, candidates: &[usize], x: f64, y: f64) -> Option<usize> {
+    candidates.iter().copied().find(|&index| {
+        let Some(shell) = model.shells.get(index) else {
+            return false;
+        };
+        let corners: Vec<[f64; 3]> = shell_positions(model, shell);
+        let count = corners.len();
+        let area2: f64 = (0..count)
+            .map(|i| {
+                let (a, b) = (corners[i], corners[(i + 1) % count]);
+                a[0] * b[1] - b[0] * a[1]
+            })
+            .sum();
+        let scale = area2.abs().max(f64::MIN_POSITIVE);
+        (0..count).all(|i| {
+            let (a, b) = (corners[i], corners[(i + 1) % count]);
+            let cross = (b[0] - a[0]) * (y - a[1]) - (b[1] - a[1]) * (x - a[0]);
+            cross * area2.signum() >= -1e-12 * scale
+        })
+    })
+}
+
 /// Converts a geometry error of shell `index` into a [`ModelError`].
 pub(crate) fn geometry_error(index: usize, error: ShellGeometryError) -> ModelError {
     match error {
