@@ -243,6 +243,16 @@ impl GeneratedBridge {
         }
     }
 
+    /// Indices into the model's shells of the deck elements tyres run on (girder bridges, and
+    /// mesh bridges with a deck group); `None` for a beam bridge.
+    pub fn deck_shells(&self) -> Option<&[usize]> {
+        match self {
+            GeneratedBridge::Beam(_) => None,
+            GeneratedBridge::Girder(bridge) => Some(&bridge.deck_shells),
+            GeneratedBridge::Mesh(bridge) => (!bridge.deck_shells.is_empty()).then_some(bridge.deck_shells.as_slice()),
+        }
+    }
+
     /// Number of bearings on each bearing line (1 for a beam and for a mesh's support group, one
     /// per girder otherwise).
     pub fn bearings_per_line(&self) -> usize {

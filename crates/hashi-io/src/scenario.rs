@@ -537,8 +537,8 @@ pub enum Quantity {
     /// Vertical shear force at a section of a beam bridge (N, positive when the part to the
     /// left of the section pushes the part to the right downward: V = R_A − loads to the left).
     ShearForce,
-    /// A stress resultant of the deck shell under a deck point of a girder bridge, at the
-    /// element's centre, in the deck's axes (x along the bridge, y across, z up): membrane
+    /// A stress resultant of the deck shell under a deck point (girder bridges, and mesh
+    /// bridges with a deck group), at the element's centre, in the deck's axes (x along the bridge, y across, z up): membrane
     /// forces (N/m, tension positive); plate moments (N m/m) positive when they put the deck's
     /// bottom face in tension (sagging), the twisting moment with the same sign change;
     /// transverse shear (N/m, quadrilaterals only) positive upward on a face whose outward
@@ -1092,16 +1092,19 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
                 section = Some(if nearest == 0 { (0, 0) } else { (nearest - 1, 1) });
                 (positions[nearest], None)
             } else if let Quantity::DeckResultant(resultant) = quantity {
-                let GeneratedBridge::Girder(girder) = &bridge else {
-                    return Err(context.error(&field("quantity"), "deck resultants exist on girder bridges only"));
+                let Some(deck_shells) = bridge.deck_shells() else {
+                    return Err(context.error(
+                        &field("quantity"),
+                        "deck resultants need a shell deck (a girder bridge, or a mesh with a deck group)",
+                    ));
                 };
-                let found =
-                    shell_containing_point(&girder.model, &girder.deck_shells, x, output.y_m).ok_or_else(|| {
-                        context.error(&field("y_m"), format!("no deck shell under ({x}, {}) m", output.y_m))
-                    })?;
+                let model = bridge.model();
+                let found = shell_containing_point(model, deck_shells, x, output.y_m).ok_or_else(|| {
+                    context.error(&field("y_m"), format!("no deck shell under ({x}, {}) m", output.y_m))
+                })?;
                 let transverse_shear =
                     matches!(resultant, ShellResultant::TransverseShearX | ShellResultant::TransverseShearY);
-                if transverse_shear && !matches!(girder.model.shells[found].nodes, ShellNodes::Quad(_)) {
+                if transverse_shear && !matches!(model.shells[found].nodes, ShellNodes::Quad(_)) {
                     return Err(context.error(
                         &field("quantity"),
                         "the deck shell there is a triangle (a Kirchhoff plate): it has no transverse shear",

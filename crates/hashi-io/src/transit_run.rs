@@ -395,9 +395,10 @@ pub fn run_transit(
                 );
                 Some((force, sign))
             }
-            (Quantity::DeckResultant(resultant), _, Some(shell), GeneratedBridge::Girder(girder)) => {
+            (Quantity::DeckResultant(resultant), _, Some(shell), bridge_model) => {
+                let model = bridge_model.model();
                 let row = hashi_core::fem::shell_resultant_row(
-                    &girder.model,
+                    model,
                     &bridge.system.dofs,
                     shell,
                     resultant,
@@ -405,7 +406,7 @@ pub fn run_transit(
                 )?;
                 Some((
                     ReactionOutput::new(&row, &bridge.factor, bridge.modes.shapes.as_ref(), None),
-                    deck_resultant_sign(&girder.model, shell, resultant),
+                    deck_resultant_sign(model, shell, resultant),
                 ))
             }
             _ => None,
