@@ -70,6 +70,7 @@ use serde::Deserialize;
 
 use crate::error::InputError;
 use crate::model_file::{BridgeInput, Context, DampingInput, GeneratedBridge, ModesInput, validate_model_bridge};
+use hashi_core::bridges::{Fidelity, GirderBridgeModel};
 use hashi_core::eigen::ModeSelection;
 use hashi_core::fem::shell::shell_containing_point;
 use hashi_core::fem::{Dof, NodeId, ShellNodes, ShellResultant};
@@ -537,6 +538,9 @@ pub enum Quantity {
     /// Vertical shear force at a section of a beam bridge (N, positive when the part to the
     /// left of the section pushes the part to the right downward: V = R_A − loads to the left).
     ShearForce,
+    /// Axial force at a section of a beam bridge or of a girder of a plane girder bridge (N,
+    /// tension positive).
+    AxialForce,
     /// A stress resultant of the deck shell under a deck point (girder bridges, and mesh
     /// bridges with a deck group), at the element's centre, in the deck's axes (x along the bridge, y across, z up): membrane
     /// forces (N/m, tension positive); plate moments (N m/m) positive when they put the deck's
@@ -568,6 +572,7 @@ impl Quantity {
             Quantity::Reaction => "reaction",
             Quantity::BendingMoment => "bending_moment",
             Quantity::ShearForce => "shear_force",
+            Quantity::AxialForce => "axial_force",
             Quantity::DeckResultant(resultant) => {
                 DECK_RESULTANTS.iter().find(|(_, r)| *r == resultant).map_or("deck_resultant", |(name, _)| name)
             }
@@ -596,6 +601,10 @@ pub struct ScenarioOutput {
     /// For deck resultants: the index (into the model's shells) of the deck shell under the
     /// point.
     pub shell: Option<usize>,
+    /// For section forces of a girder (plane girder bridges): the girder beam element (index
+    /// into the model's beams) and its end (0 = A, 1 = B) at the girder's deck node nearest
+    /// `x_m` (`x` is that node's x).
+    pub member: Option<(usize, usize)>,
 }
 
 /// The bearing and direction of a reaction output.
@@ -1001,6 +1010,7 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
             "reaction" => Quantity::Reaction,
             "bending_moment" => Quantity::BendingMoment,
             "shear_force" => Quantity::ShearForce,
+            "axial_force" => Quantity::AxialForce,
             other => match DECK_RESULTANTS.iter().find(|(name, _)| *name == other) {
                 Some((_, resultant)) => Quantity::DeckResultant(*resultant),
                 None => {
@@ -1009,7 +1019,7 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
                         &field("quantity"),
                         format!(
                             "`{other}`: use displacement, velocity, acceleration, reaction, bending_moment, \
-                             shear_force or a deck resultant ({})",
+                             shear_force, axial_force or a deck resultant ({})",
                             resultants.join(", ")
                         ),
                     ));
@@ -1018,6 +1028,7 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
         };
         let mut section = None;
         let mut shell = None;
+        let mut member = None;
         let mut node_output = None;
         let mut point_y = None;
         let (x, support) = if quantity == Quantity::Reaction {
@@ -1074,14 +1085,25 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
             if !(x >= first && x <= last) {
                 return Err(context.error(&field("x_m"), format!("{x} m is off the deck ({first} to {last} m)")));
             }
-            if output.support.is_some() || output.direction.is_some() || output.girder.is_some() {
-                return Err(
-                    context.error(&field("name"), "`support`, `girder` and `direction` are for reactions and points")
-                );
+            let section_force =
+                matches!(quantity, Quantity::BendingMoment | Quantity::ShearForce | Quantity::AxialForce);
+            let girder_section = section_force && matches!(bridge, GeneratedBridge::Girder(_));
+            if output.support.is_some() || output.direction.is_some() || (output.girder.is_some() && !girder_section) {
+                return Err(context.error(
+                    &field("name"),
+                    "`support`, `girder` and `direction` are for reactions, points and girder section forces",
+                ));
             }
-            if matches!(quantity, Quantity::BendingMoment | Quantity::ShearForce) {
+            if let (true, GeneratedBridge::Girder(girder)) = (section_force, &bridge) {
+                let (beam, end, node_x) = girder_member(&context, &field, girder, output.girder, x)?;
+                member = Some((beam, end));
+                (node_x, None)
+            } else if section_force {
                 let GeneratedBridge::Beam(beam) = &bridge else {
-                    return Err(context.error(&field("quantity"), "section forces exist on beam bridges only"));
+                    return Err(context.error(
+                        &field("quantity"),
+                        "section forces exist on beam bridges and on the girders of plane girder bridges",
+                    ));
                 };
                 let positions: Vec<f64> = beam.axis_nodes.iter().map(|n| beam.model.position(*n)[0]).collect();
                 let nearest = positions
@@ -1132,6 +1154,7 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
             node: node_output,
             section,
             shell,
+            member,
         });
     }
     Ok(Scenario {
@@ -1174,6 +1197,42 @@ fn measured_profile(context: &Context<'_>, input: &ProfileInput, spacing: f64) -
     };
     Profile::new(resampled.start_x_m(), spacing, vec!["left".into(), "right".into()], vec![left, right])
         .map_err(|error| located(error.to_string()))
+}
+
+/// The girder beam element and end at girder `girder`'s deck node nearest `x` (m): the element
+/// to the left of the node (its end B), or for the first node the element to its right (end A);
+/// also the node's x (m).
+fn girder_member(
+    context: &Context<'_>,
+    field: &dyn Fn(&str) -> String,
+    bridge: &GirderBridgeModel,
+    girder: Option<usize>,
+    x: f64,
+) -> Result<(usize, usize, f64), InputError> {
+    let count = bridge.girder_nodes.len();
+    let girder = girder.ok_or_else(|| {
+        context.error(&field("girder"), format!("a girder section force needs `girder` (0 to {})", count - 1))
+    })?;
+    let nodes = bridge.girder_nodes.get(girder).ok_or_else(|| {
+        context.error(&field("girder"), format!("the bridge has {count} girders, numbered 0 to {}", count - 1))
+    })?;
+    if bridge.fidelity != Fidelity::Plane {
+        return Err(context.error(
+            &field("quantity"),
+            "girder section forces need the plane fidelity (in the full model the girders are shells)",
+        ));
+    }
+    let positions: Vec<f64> = nodes.iter().map(|node| bridge.model.position(*node)[0]).collect();
+    let nearest = positions
+        .iter()
+        .enumerate()
+        .min_by(|a, b| (a.1 - x).abs().total_cmp(&(b.1 - x).abs()))
+        .map_or(0, |(index, _)| index);
+    let (pair, end) = if nearest == 0 { ([nodes[0], nodes[1]], 0) } else { ([nodes[nearest - 1], nodes[nearest]], 1) };
+    let beam = bridge.model.beams.iter().position(|beam| beam.nodes == pair).ok_or_else(|| {
+        context.error(&field("x_m"), format!("no girder element ends at x = {} m", positions[nearest]))
+    })?;
+    Ok((beam, end, positions[nearest]))
 }
 
 fn direction_dof(context: &Context<'_>, field: &str, direction: Option<&str>) -> Result<Dof, InputError> {

@@ -374,10 +374,8 @@ pub fn run_transit(
         // Internal forces: a row over the equations, read by the reaction machinery (exact
         // static part by reciprocity, modal inertia correction), times a sign.
         let internal_force = match (output.quantity, output.section, output.shell, &scenario.bridge) {
-            (_, Some((segment, end)), _, GeneratedBridge::Beam(beam)) => {
-                let component = if output.quantity == Quantity::BendingMoment { 4 } else { 2 };
-                // Sagging moment and left-convention shear from the local end force on the element.
-                let sign = if end == 1 { -1.0 } else { 1.0 };
+            (quantity, Some((segment, end)), _, GeneratedBridge::Beam(beam)) => {
+                let (component, sign) = section_component(quantity, end);
                 let beam_index = beam
                     .model
                     .beams
@@ -394,6 +392,20 @@ pub fn run_transit(
                     rotation,
                 );
                 Some((force, sign))
+            }
+            (quantity, _, _, GeneratedBridge::Girder(girder)) if output.member.is_some() => {
+                let (beam_index, end) = output.member.unwrap_or_default();
+                let (component, sign) = section_component(quantity, end);
+                // Tyre loads reach the girder's deck nodes only: no load acts inside the element,
+                // so its end force is K_e u_e + M_e ü_e without a fixed-end share.
+                let (row, _) = hashi_core::fem::beam_end_force_row(
+                    &girder.model,
+                    &bridge.system.dofs,
+                    beam_index,
+                    end,
+                    component,
+                )?;
+                Some((ReactionOutput::new(&row, &bridge.factor, bridge.modes.shapes.as_ref(), None), sign))
             }
             (Quantity::DeckResultant(resultant), _, Some(shell), bridge_model) => {
                 let model = bridge_model.model();
@@ -449,6 +461,7 @@ pub fn run_transit(
             | Quantity::Reaction
             | Quantity::BendingMoment
             | Quantity::ShearForce
+            | Quantity::AxialForce
             | Quantity::DeckResultant(_) => 2,
         };
         let dynamic = result.superpose(&phi, derivative);
@@ -488,6 +501,7 @@ pub fn run_transit(
             | Quantity::Reaction
             | Quantity::BendingMoment
             | Quantity::ShearForce
+            | Quantity::AxialForce
             | Quantity::DeckResultant(_) => {}
         }
         outputs.insert(output.name.clone(), summary);
@@ -625,5 +639,17 @@ fn deck_resultant_sign(model: &hashi_core::fem::Model, shell: usize, resultant: 
         ShellResultant::BendingMomentX | ShellResultant::BendingMomentY | ShellResultant::TwistingMoment => -up,
         ShellResultant::TransverseShearX | ShellResultant::TransverseShearY => up,
         ShellResultant::MembraneForceX | ShellResultant::MembraneForceY | ShellResultant::MembraneShearForce => 1.0,
+    }
+}
+
+/// The local end-force component (0 = axial, 2 = vertical shear, 4 = vertical moment) of a
+/// section force and the sign that turns the end force on the element into the section-force
+/// convention of [`Quantity`]: sagging moment, V = R_A − loads to the left, tension positive.
+fn section_component(quantity: Quantity, end: usize) -> (usize, f64) {
+    let at_end_b = end == 1;
+    match quantity {
+        Quantity::AxialForce => (0, if at_end_b { 1.0 } else { -1.0 }),
+        Quantity::ShearForce => (2, if at_end_b { -1.0 } else { 1.0 }),
+        _ => (4, if at_end_b { -1.0 } else { 1.0 }),
     }
 }

@@ -23,7 +23,7 @@ mod statics;
 pub use assembly::{AssembledSystem, RestraintRow, assemble, beam_end_force_row, restraint_row, shell_resultant_row};
 pub use beam::{
     BeamSection, Matrix12 as NalgebraMatrix12, beam_end_force_matrices, beam_global_matrices, beam_local_mass,
-    beam_local_stiffness, beam_rotation, offset_transform,
+    beam_local_stiffness, beam_rotation, expand_rotation, offset_transform,
 };
 pub use check::{check_connectivity, check_stiffness};
 pub use dofmap::DofMap;
