@@ -1,4 +1,4 @@
-//! `hashi modes FILE [--count N | --up-to HZ] [--json] [--export-matrices DIR]`.
+//! `hashi modes FILE [--count N | --up-to HZ] [--json] [--export-matrices DIR] [--vtk DIR]`.
 
 use std::path::PathBuf;
 
@@ -29,6 +29,10 @@ pub struct ModesArguments {
     /// Also write the constrained stiffness and mass as DIR/K.mtx and DIR/M.mtx (Matrix Market).
     #[arg(long, value_name = "DIR")]
     export_matrices: Option<PathBuf>,
+    /// Also write the mode shapes for ParaView: DIR/modes.pvd, one DIR/mode_NNNN.vtu per mode,
+    /// DIR/groups.json (the element groups of the `group` cell data).
+    #[arg(long, value_name = "DIR")]
+    vtk: Option<PathBuf>,
 }
 
 /// Runs `hashi modes`.
@@ -75,6 +79,17 @@ pub fn run(arguments: &ModesArguments) -> Result<()> {
     let options = EigenOptions { selection, method, ..Default::default() };
     let solution = solve_eigen(system.stiffness.as_ref(), system.mass.as_ref(), &options)?;
     let frequencies = solution.frequencies_hz();
+    if let Some(directory) = &arguments.vtk {
+        let written = hashi_io::vtk::write_modes(
+            directory,
+            &model.bridge,
+            &model.title,
+            &system.dofs,
+            solution.shapes.as_ref(),
+            &frequencies,
+        )?;
+        eprintln!("wrote {} mode shapes: {}", written.grids.len(), written.collection.display());
+    }
     let labels: Vec<String> = (0..solution.count())
         .map(|mode| {
             let shape: Vec<f64> = (0..solution.shapes.nrows()).map(|row| solution.shapes[(row, mode)]).collect();

@@ -12,6 +12,7 @@ pub mod scenario;
 pub mod study;
 pub mod transit_run;
 pub mod vehicle_file;
+pub mod vtk;
 pub mod writers;
 
 pub use error::InputError;

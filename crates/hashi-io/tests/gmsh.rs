@@ -338,3 +338,27 @@ fn missing_or_mismatched_groups_give_located_errors() {
     let text = error_text(&source);
     assert!(text.contains("deck_group") && text.contains("`deck`"), "{text}");
 }
+
+/// Goal: the `[bridge.mesh]` block documented in `docs/scenario-reference.toml` (its `#| `
+/// lines) is a valid model file, so the reference cannot fall out of date.
+#[test]
+fn the_documented_mesh_block_parses() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/scenario-reference.toml");
+    let reference = std::fs::read_to_string(&path).expect("reference");
+    let block: String = reference
+        .lines()
+        .filter_map(|line| line.strip_prefix("#| ").or_else(|| (line == "#|").then_some("")))
+        .map(|line| format!("{line}\n"))
+        .collect();
+    assert!(block.contains("[bridge.mesh]"));
+    match parse_model_file(&path, &block) {
+        Ok(ValidatedModel { bridge: GeneratedBridge::Mesh(mesh), .. }) => {
+            assert!(!mesh.deck_shells.is_empty());
+            assert_eq!(mesh.support_nodes.len(), 2);
+            assert!(mesh.output_point("centre").is_some());
+            assert_eq!(mesh.model.point_masses.len(), 1);
+        }
+        Ok(_) => panic!("not a mesh bridge"),
+        Err(error) => panic!("{error}\n{block}"),
+    }
+}
