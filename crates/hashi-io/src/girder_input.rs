@@ -582,6 +582,93 @@ pub(crate) fn validate_girder_bridge(
 #[cfg(test)]
 mod tests {
     use super::file_field;
+    use crate::model_file::parse_model_file;
+
+    /// A small full-fidelity bridge with brackets, a stringer and WB blocks.
+    const FULL: &str = r#"
+[bridge.girder_bridge]
+spans_m = [12.0]
+fidelity = "full"
+bearings = [{ kind = "pin" }, { kind = "roller" }]
+steel = { youngs_modulus_pa = 2.0e11, poisson_ratio = 0.3, density_kg_per_m3 = 7850.0 }
+concrete = { youngs_modulus_pa = 3.0e10, poisson_ratio = 0.2, density_kg_per_m3 = 2500.0 }
+mesh = { element_length_m = 3.0, element_width_m = 1.0, web_elements = 3 }
+
+[bridge.girder_bridge.deck]
+width_m = 8.0
+thickness_m = 0.2
+
+[bridge.girder_bridge.girders]
+positions_y_m = [-2.0, 2.0]
+stiffeners = { width_m = 0.15, thickness_m = 0.012 }
+sections = [{ web_height_m = 1.0, web_thickness_m = 0.01, top_flange_width_m = 0.3, top_flange_thickness_m = 0.02, bottom_flange_width_m = 0.3, bottom_flange_thickness_m = 0.02 }]
+
+[[bridge.girder_bridge.cross_beams]]
+positions_x_m = [0.0, 6.0, 12.0]
+top_below_deck_m = 0.1
+section = { web_height_m = 0.5, web_thickness_m = 0.008, top_flange_width_m = 0.2, top_flange_thickness_m = 0.01, bottom_flange_width_m = 0.2, bottom_flange_thickness_m = 0.01 }
+
+[[bridge.girder_bridge.brackets]]
+positions_x_m = [0.0, 6.0, 12.0]
+tips_y_m = [-3.5, 3.5]
+section = { web_height_m = 0.3, web_thickness_m = 0.008, top_flange_width_m = 0.15, top_flange_thickness_m = 0.01, bottom_flange_width_m = 0.15, bottom_flange_thickness_m = 0.01 }
+
+[[bridge.girder_bridge.stringers]]
+y_m = 0.0
+section = { web_height_m = 0.3, web_thickness_m = 0.008, top_flange_width_m = 0.15, top_flange_thickness_m = 0.01, bottom_flange_width_m = 0.15, bottom_flange_thickness_m = 0.01 }
+
+[bridge.girder_bridge.end_blocks]
+kind = "wb"
+thickness_m = 0.5
+
+[modes]
+count = 4
+"#;
+
+    fn error_of(source: &str) -> crate::error::InputError {
+        match parse_model_file(std::path::Path::new("bridge.toml"), source) {
+            Ok(_) => panic!("the file should be refused"),
+            Err(error) => error,
+        }
+    }
+
+    #[test]
+    fn full_fidelity_file_with_brackets_stringer_and_blocks_builds() {
+        let model =
+            parse_model_file(std::path::Path::new("bridge.toml"), FULL).unwrap_or_else(|error| panic!("{error}"));
+        assert!(model.bridge.model().shells.len() > 100);
+    }
+
+    /// Each bad value is refused with its field and line: overlapping girders, a bracket tip
+    /// outside the deck, WB blocks with no brackets, a non-positive block thickness, zero web
+    /// elements, an unknown block kind.
+    #[test]
+    fn bad_members_are_located() {
+        let cases = [
+            (
+                "positions_y_m = [-2.0, 2.0]",
+                "positions_y_m = [-0.1, 0.1]",
+                "bridge.girder_bridge.girders.positions_y_m[1]",
+            ),
+            ("tips_y_m = [-3.5, 3.5]", "tips_y_m = [-3.5, 4.5]", "bridge.girder_bridge.brackets[0].tips_y_m[1]"),
+            ("thickness_m = 0.5", "thickness_m = 0.0", "bridge.girder_bridge.end_blocks.thickness_m"),
+            ("thickness_m = 0.5", "thickness_m = -0.5", "bridge.girder_bridge.end_blocks.thickness_m"),
+            ("web_elements = 3", "web_elements = 0", "bridge.girder_bridge.mesh.web_elements"),
+        ];
+        for (old, new, field) in cases {
+            let error = error_of(&FULL.replacen(old, new, 1));
+            assert_eq!(error.field.as_deref(), Some(field), "{error}");
+            assert!(error.line.is_some(), "{error}");
+        }
+        let start = FULL.find("[[bridge.girder_bridge.brackets]]").unwrap_or(0);
+        let end = FULL.find("[[bridge.girder_bridge.stringers]]").unwrap_or(0);
+        let no_brackets = format!("{}{}", &FULL[..start], &FULL[end..]);
+        let error = error_of(&no_brackets);
+        assert_eq!(error.field.as_deref(), Some("bridge.girder_bridge.end_blocks.kind"), "{error}");
+        assert!(error.line.is_some() && error.message.contains("brackets"), "{error}");
+        let error = error_of(&FULL.replacen("kind = \"wb\"", "kind = \"wz\"", 1));
+        assert!(error.line.is_some(), "{error}");
+    }
 
     #[test]
     fn generator_fields_map_to_file_fields() {

@@ -24,6 +24,21 @@
 //!   between its bottom flange and the deck). A pin fixes its ux, uy, uz; a roller fixes uy, uz;
 //!   an elastomeric bearing is a six-direction [`SpringLink`] (global axes) to a fixed ground
 //!   node at the same point (the source's double node, eq. 2.1-2.3).
+//! - Brackets and stringers (both fidelities): beams along y from the outer girder's deck line to
+//!   the bracket's tip at each of its stations, and along x on the stringer's deck line, on rigid
+//!   offsets down to their centroids (composite with the deck).
+//! - End blocks ([`EndBlocks`]): eccentric concrete rectangles along y on the deck nodes of the
+//!   encased cross beam's station.
+//!
+//! # Fidelity "full" (the source's "full 3-D" model)
+//!
+//! The same deck grid (plus the top flanges' edge lines), with the girders' webs and flanges,
+//! the cross beams' webs, rectangular parapets and end blocks as shells and the cross-beam
+//! flanges and web stiffeners as beams; see the `full` module documentation (in `full.rs`).
+//! Bearings sit under the bottom flange's web node. Output points with a height resolve to the
+//! nearest node on the vertical line through their deck node (girder web and flanges, parapet
+//! wall) when the height lies within that line; otherwise, as in the plane fidelity, to a node
+//! rigidly linked to the deck node.
 //!
 //! # Mass
 //!
@@ -31,7 +46,10 @@
 //! area are added to the shells' density (ρ' = ρ_c + m_added / t), which also scales their small
 //! rotary inertia ρ' t³ / 12. Girders and cross beams carry ρ_s A plus any additional mass per
 //! length, and the rotary inertia ρ_s (I_y + I_z) about their centroid. Thickening at the ends
-//! keeps the deck's mid-surface at z = 0 (the girder offsets use the nominal thickness).
+//! keeps the deck's mid-surface at z = 0 (the girder offsets use the nominal thickness). Both
+//! fidelities carry the same total mass: shells standing for plates (webs, parapets, blocks)
+//! have their density scaled to the real plate's height; stiffeners are lumped at the girders'
+//! deck nodes in the plane fidelity.
 
 use std::collections::BTreeMap;
 
