@@ -273,13 +273,6 @@ fn bending_and_torsion(
     for mode in 0..solution.count() {
         let shape: Vec<f64> = (0..solution.shapes.nrows()).map(|row| solution.shapes[(row, mode)]).collect();
         let ([g1, g2], largest) = girder_deflections(generated, system, &shape);
-        if std::env::var_os("GIRDER_DEBUG").is_some() {
-            eprintln!(
-                "mode {mode}: {:.4} Hz, G1 {g1:.3e}, G2 {g2:.3e}, largest {largest:.3e}, label {:?}",
-                solution.frequencies_hz()[mode],
-                label_mode(system, &shape)
-            );
-        }
         if (g1.abs() + g2.abs()) / 2.0 < 0.3 * largest || energy_shares(system, &shape)[2] < 0.5 {
             continue;
         }
@@ -664,4 +657,67 @@ fn girder_bridge_members_bad_input_names_the_field() {
         "girders.sections[1].top_flange_width"
     );
     assert_eq!(field(&|b| b.cross_beams[0].top_below_deck = 1.5), "cross_beams[0].top_below_deck");
+}
+
+/// Source: Kim (2003) chapter 5, "WR": the end cross beams and the cross beam over the pier
+/// encased in RC blocks linked to the deck.
+/// Goal: on a two-span bridge whose girder sections change at the pier (bottom flange 35 → 45
+/// mm in span 2), both fidelities build without mechanism, WR blocks sit at the three bearing
+/// lines and add exactly their concrete's mass (hand sum ρ_c (thickness × height − encased
+/// steel area) × 5 m at each line), and the full model's mass equals the plane model's but for
+/// the documented trapezoids and sloping bottom flanges next to the pier (−1.51 kg, computed
+/// below).
+/// Parameters: `every_member` with 2 × 12 m spans (cross beams, brackets and stiffeners every
+/// 6 m), pin / roller / roller, 0.5 m blocks. Tolerance 1e-9 (exact sums).
+#[test]
+fn kim2003_ch5_wr_blocks_at_ends_and_pier_with_sections_per_span() {
+    let mut masses = Vec::new();
+    for fidelity in [Fidelity::Plane, Fidelity::Full] {
+        let mut bridge = every_member(24.0, fidelity);
+        bridge.spans = vec![12.0, 12.0];
+        bridge.bearings = vec![Bearing::Pin, Bearing::Roller, Bearing::Roller];
+        let mut second = plate_girder();
+        second.bottom_flange_thickness = 0.045;
+        bridge.girders.sections = vec![plate_girder(), second];
+        let without = bridge.build().unwrap().model.total_mass();
+        bridge.end_blocks = EndBlocks { kind: EndBlockKind::EndsAndPiers, thickness: 0.5 };
+        let generated = bridge.build().unwrap();
+        check_connectivity(&generated.model).unwrap();
+        let system = assemble(&generated.model).unwrap();
+        check_stiffness(&system).unwrap();
+        let with = generated.model.total_mass();
+        let block = 0.5 * (0.2 + cross_beam_section().depth()) - cross_beam_section().area();
+        let expected = 3.0 * 5.0 * CONCRETE.density * block;
+        eprintln!("{fidelity:?}: WR blocks add {:.3} kg, hand sum {expected:.3} kg", with - without);
+        assert!(relative(with - without, expected) < 1e-9, "{fidelity:?}: {} kg vs {expected} kg", with - without);
+        masses.push(with);
+    }
+    // The full model's pier station takes span 1's geometry, so the two span-2 web elements
+    // next to it (2 m long, one per girder) are trapezoids whose left edge is (bf₁ − bf₂) / 2
+    // shorter than the right one while their density is scaled to span 2's panel height.
+    let (first, second) = (plate_girder(), {
+        let mut second = plate_girder();
+        second.bottom_flange_thickness = 0.045;
+        second
+    });
+    let panel = second.top_flange_thickness / 2.0 + second.web_height + second.bottom_flange_thickness / 2.0;
+    let web_mass_per_length = STEEL.density * second.web_thickness * second.web_height + 120.0;
+    let trapezoid =
+        2.0 * web_mass_per_length / panel * 2.0 * (first.bottom_flange_thickness - second.bottom_flange_thickness)
+            / 4.0;
+    // Their bottom flanges slope by (bf₂ − bf₁) / 2 over the 2 m, so are longer by the secant.
+    let drop = (second.bottom_flange_thickness - first.bottom_flange_thickness) / 2.0;
+    let slope = 2.0
+        * STEEL.density
+        * second.bottom_flange_width
+        * second.bottom_flange_thickness
+        * ((4.0 + drop * drop).sqrt() - 2.0);
+    let difference = masses[1] - masses[0];
+    eprintln!("full − plane mass {difference:.5} kg, trapezoids {trapezoid:.5} kg, sloping flanges {slope:.5} kg");
+    assert!(
+        (difference - trapezoid - slope).abs() < 1e-9 * masses[0],
+        "plane {} kg vs full {} kg",
+        masses[0],
+        masses[1]
+    );
 }
