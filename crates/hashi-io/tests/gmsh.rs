@@ -362,3 +362,30 @@ fn the_documented_mesh_block_parses() {
         Err(error) => panic!("{error}\n{block}"),
     }
 }
+
+/// Goal: an `orthotropic` shell group with isotropic constants (E₁ = E₂ = E, ν₁₂ = ν,
+/// G₁₂ = G₁₃ = G₂₃ = E / (2 (1 + ν))) gives the isotropic plate, so the orthotropic input is
+/// mapped field by field.
+/// Parameters: the 8 × 8 Gmsh plate of the Leissa test, material axis 1 along x.
+/// Tolerance: 1e-10 relative on the lowest four frequencies (the same constitutive matrices up
+/// to round-off).
+#[test]
+fn orthotropic_input_with_isotropic_constants_is_the_isotropic_plate() {
+    let isotropic = plate_source("plate_quads_8.msh", "consistent");
+    let shear = STEEL_E / (2.0 * (1.0 + STEEL_NU));
+    let orthotropic = isotropic.replace(
+        &format!(
+            "material = {{ youngs_modulus_pa = {STEEL_E}, poisson_ratio = {STEEL_NU}, density_kg_per_m3 = {STEEL_RHO} }}"
+        ),
+        &format!(
+            "orthotropic = {{ youngs_modulus_1_pa = {STEEL_E}, youngs_modulus_2_pa = {STEEL_E}, poisson_ratio_12 = {STEEL_NU}, \
+             shear_modulus_12_pa = {shear}, shear_modulus_13_pa = {shear}, shear_modulus_23_pa = {shear}, \
+             axis_1 = [1.0, 0.0, 0.0], density_kg_per_m3 = {STEEL_RHO} }}"
+        ),
+    );
+    assert_ne!(isotropic, orthotropic);
+    let (a, b) = (frequencies(&mesh_model(&isotropic), 4), frequencies(&mesh_model(&orthotropic), 4));
+    for (x, y) in a.iter().zip(&b) {
+        assert!((x - y).abs() < 1e-10 * x, "isotropic {a:?} vs orthotropic {b:?}");
+    }
+}
