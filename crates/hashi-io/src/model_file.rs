@@ -1,4 +1,6 @@
 //! The bridge model file (TOML): a bridge generator, the modes to compute and the damping.
+//! The generators are `[bridge.continuous_beam]` (below), `[bridge.girder_bridge]` (see
+//! [`crate::girder_input`]) and `[bridge.mesh]`, a bridge from a Gmsh mesh (see [`crate::gmsh`]).
 //!
 //! ```toml
 //! title = "Simply supported girder"

@@ -389,3 +389,36 @@ fn orthotropic_input_with_isotropic_constants_is_the_isotropic_plate() {
         assert!((x - y).abs() < 1e-10 * x, "isotropic {a:?} vs orthotropic {b:?}");
     }
 }
+
+/// Goal: a truncated or corrupted file is an error, never a panic (mshio is a pre-release
+/// parser; our header check runs first). Every prefix of the binary and ASCII beam files, and
+/// every single-byte corruption of the ASCII one's first 600 bytes, is read without panicking;
+/// a prefix is accepted only if it ends with a complete section (`$End…`).
+#[test]
+fn truncated_and_corrupted_files_are_errors_not_panics() {
+    for file in ["beam_lines_sparse_binary.msh", "beam_lines_sparse.msh"] {
+        let bytes = std::fs::read(data(file)).expect("file");
+        for length in 0..bytes.len() {
+            let prefix = &bytes[..length];
+            // A prefix that ends with a complete section is a valid (smaller) mesh; any other
+            // must be refused.
+            let result = hashi_io::gmsh::parse_gmsh(Path::new(file), prefix);
+            if result.is_ok() {
+                let text = String::from_utf8_lossy(prefix);
+                let last_line = text.trim_end().rsplit('\n').next().unwrap_or("");
+                assert!(
+                    last_line.starts_with("$End"),
+                    "{file}: a {length}-byte prefix ending `{last_line}` was accepted"
+                );
+            }
+        }
+    }
+    let bytes = std::fs::read(data("beam_lines_sparse.msh")).expect("file");
+    for position in 0..600.min(bytes.len()) {
+        for replacement in [b'x', b'9', b' ', b'\n', b'-'] {
+            let mut corrupted = bytes.clone();
+            corrupted[position] = replacement;
+            let _ = hashi_io::gmsh::parse_gmsh(Path::new("corrupted.msh"), &corrupted);
+        }
+    }
+}
