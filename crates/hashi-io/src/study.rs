@@ -27,6 +27,10 @@
 //! distribution = { kind = "lognormal", mean = 1.0, std = 0.1 }
 //! scale_springs = false                      # true: suspension and tyre springs scale too
 //! [[variables]]
+//! target = "vehicles[0].axles[1].weight_factor"  # one axle (or rigid axle group), front first:
+//! distribution = { kind = "lognormal", mean = 1.0, std = 0.15 }  # a payload over it (statics
+//!                                            # checked), scale_springs as above
+//! [[variables]]
 //! target = "road.bumps[0].height_m"          # m
 //! distribution = { kind = "extreme_type_i", mean = 0.01, std = 0.005 }
 //! [[variables]]
@@ -71,7 +75,7 @@ use hashi_core::stats::{
     assess_code_value, code_impact_factor, derived_seed, draw_variables, eurocode_expansion_joint_factor,
     fit_extreme_type_i, fit_lognormal, fit_normal, goodness_of_fit, histogram,
 };
-use hashi_core::vehicle::{Rotation, assemble};
+use hashi_core::vehicle::{Rotation, assemble, scale_axle_load};
 use serde::{Deserialize, Serialize};
 
 use crate::error::InputError;
@@ -242,6 +246,17 @@ pub enum Target {
         /// Vehicle index.
         vehicle: usize,
         /// Scale the suspension and tyre springs by the same factor.
+        scale_springs: bool,
+    },
+    /// A factor on the static load of one axle (or rigid axle group) of a vehicle, as a payload
+    /// on the body over it ([`hashi_core::vehicle::scale_axle_load`]); a moving force or sprung
+    /// mass has one axle, the whole vehicle.
+    AxleLoadFactor {
+        /// Vehicle index.
+        vehicle: usize,
+        /// Axle index: the vehicle's axle bodies in order, front first (0-based).
+        axle: usize,
+        /// Scale that axle's suspension and tyre springs by the same factor.
         scale_springs: bool,
     },
     /// The height of a bump (m).
@@ -432,7 +447,10 @@ fn parse_target(text: &str, scale_springs: bool) -> Option<Target> {
             ".speed_kmh" => Some(Target::SpeedKmh { vehicle }),
             ".lateral_offset_m" => Some(Target::LateralOffset { vehicle }),
             ".axle_weight_factor" => Some(Target::AxleWeightFactor { vehicle, scale_springs }),
-            _ => None,
+            _ => {
+                let (axle, rest) = parse_index(field.strip_prefix(".axles[")?)?;
+                (rest == ".weight_factor").then_some(Target::AxleLoadFactor { vehicle, axle, scale_springs })
+            }
         };
     }
     if let Some(rest) = text.strip_prefix("road.bumps[") {
@@ -443,11 +461,14 @@ fn parse_target(text: &str, scale_springs: bool) -> Option<Target> {
 }
 
 const TARGETS: &str = "vehicles[i].speed_kmh, vehicles[i].lateral_offset_m, vehicles[i].axle_weight_factor, \
-                       road.bumps[i].height_m, road.roughness.seed";
+                       vehicles[i].axles[a].weight_factor, road.bumps[i].height_m, road.roughness.seed";
 
 fn same_place(a: Target, b: Target) -> bool {
     match (a, b) {
         (Target::AxleWeightFactor { vehicle: x, .. }, Target::AxleWeightFactor { vehicle: y, .. }) => x == y,
+        (Target::AxleLoadFactor { vehicle: x, axle: a, .. }, Target::AxleLoadFactor { vehicle: y, axle: b, .. }) => {
+            x == y && a == b
+        }
         _ => a == b,
     }
 }
@@ -460,6 +481,21 @@ fn check_target(context: &Context<'_>, field: &str, target: Target, scenario: &S
             if vehicle >= vehicles {
                 return Err(context.error(field, format!("vehicle {vehicle}: the scenario has {vehicles} vehicles")));
             }
+        }
+        Target::AxleLoadFactor { vehicle, axle, scale_springs } => {
+            let Some(found) = scenario.vehicles.get(vehicle) else {
+                return Err(context.error(field, format!("vehicle {vehicle}: the scenario has {vehicles} vehicles")));
+            };
+            let axles = axle_bodies(&found.model);
+            if axle >= axles.len() {
+                return Err(context.error(
+                    field,
+                    format!("vehicle {vehicle} has {} axles, numbered 0 to {}", axles.len(), axles.len() - 1),
+                ));
+            }
+            // A trial change with a factor of 1.1 tells at once whether the body can take it.
+            let mut trial = found.model.clone();
+            scale_axle(&mut trial, axle, 1.1, scale_springs).map_err(|reason| context.error(field, reason))?;
         }
         Target::BumpHeight { bump } => match scenario.road.bumps.get(bump) {
             None => {
@@ -483,7 +519,7 @@ fn check_target(context: &Context<'_>, field: &str, target: Target, scenario: &S
 
 /// Whether a target needs strictly positive values.
 fn needs_positive(target: Target) -> bool {
-    matches!(target, Target::SpeedKmh { .. } | Target::AxleWeightFactor { .. })
+    matches!(target, Target::SpeedKmh { .. } | Target::AxleWeightFactor { .. } | Target::AxleLoadFactor { .. })
 }
 
 fn distribution(context: &Context<'_>, field: &str, input: &DistributionInput) -> Result<Distribution, InputError> {
@@ -553,8 +589,8 @@ pub fn parse_study(path: &Path, source: &str) -> Result<Study, InputError> {
         if variables.iter().any(|v| same_place(v.target, target)) {
             return Err(context.error(&field("target"), format!("`{}` has two variables", input.target)));
         }
-        if input.scale_springs && !matches!(target, Target::AxleWeightFactor { .. }) {
-            return Err(context.error(&field("scale_springs"), "only for `axle_weight_factor`"));
+        if input.scale_springs && !matches!(target, Target::AxleWeightFactor { .. } | Target::AxleLoadFactor { .. }) {
+            return Err(context.error(&field("scale_springs"), "only for axle weight factors"));
         }
         let distribution = match (target, &input.distribution) {
             (Target::RoughnessSeed, None) => None,
@@ -598,7 +634,7 @@ pub fn parse_study(path: &Path, source: &str) -> Result<Study, InputError> {
                 .ok_or_else(|| context.error(&field("set"), format!("`{key}` is not a target; targets: {TARGETS}")))?;
             // A fixed axle weight factor scales the springs as its variable says.
             let target = match (target, variables.iter().find(|v| same_place(v.target, target))) {
-                (Target::AxleWeightFactor { .. }, Some(variable)) => variable.target,
+                (Target::AxleWeightFactor { .. } | Target::AxleLoadFactor { .. }, Some(variable)) => variable.target,
                 _ => target,
             };
             check_target(&context, &field("set"), target, &scenario)?;
@@ -966,6 +1002,12 @@ fn apply(scenario: &mut Scenario, target: Target, value: InputValue) -> Result<b
             }
             scale_vehicle(&mut scenario.vehicles[vehicle].model, number, scale_springs)?;
         }
+        Target::AxleLoadFactor { vehicle, axle, scale_springs } => {
+            if !(number.is_finite() && number > 0.0) {
+                return Err(format!("axle weight factor {number} is not positive"));
+            }
+            scale_axle(&mut scenario.vehicles[vehicle].model, axle, number, scale_springs)?;
+        }
         Target::BumpHeight { bump } => {
             let Some(found) = scenario.road.bumps.get_mut(bump) else { return Ok(false) };
             if !number.is_finite() {
@@ -988,6 +1030,31 @@ fn apply(scenario: &mut Scenario, target: Target, value: InputValue) -> Result<b
         }
     }
     Ok(true)
+}
+
+/// The axle bodies (indices into the vehicle's bodies) of a multibody vehicle, front first as
+/// listed; a moving force or a sprung mass counts as one axle (index 0).
+fn axle_bodies(model: &VehicleModel) -> Vec<usize> {
+    match model {
+        VehicleModel::Multibody { assembled, .. } => {
+            assembled.is_axle.iter().enumerate().filter(|(_, axle)| **axle).map(|(body, _)| body).collect()
+        }
+        VehicleModel::MovingForce(_) | VehicleModel::SprungMass { .. } => vec![0],
+    }
+}
+
+/// Scales the static load of axle `axle` (see [`Target::AxleLoadFactor`]) by `factor`.
+fn scale_axle(model: &mut VehicleModel, axle: usize, factor: f64, scale_springs: bool) -> Result<(), String> {
+    let body = *axle_bodies(model).get(axle).ok_or_else(|| format!("the vehicle has no axle {axle}"))?;
+    match model {
+        VehicleModel::Multibody { vehicle, assembled } => {
+            let changed = scale_axle_load(vehicle, body, factor, scale_springs).map_err(|error| error.to_string())?;
+            **assembled = assemble(&changed).map_err(|error| error.to_string())?;
+            **vehicle = changed;
+            Ok(())
+        }
+        VehicleModel::MovingForce(_) | VehicleModel::SprungMass { .. } => scale_vehicle(model, factor, scale_springs),
+    }
 }
 
 /// Scales a vehicle's masses (and so its static loads) by `factor`, and its suspension and tyre

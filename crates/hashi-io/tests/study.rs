@@ -174,3 +174,48 @@ fn unknown_targets_and_missing_distributions_are_located() {
     let error = parse_study(&path, &bad).unwrap_err();
     assert_eq!(error.field.as_deref(), Some("variants[1].set"));
 }
+
+/// Per-axle weights (lever rule, as in `hashi_core::vehicle::scale_axle_load`): a lognormal
+/// factor on axle 1 (the rear tandem of the three-axle preset) scales that axle's tyre loads by
+/// the drawn value and leaves the front axle's unchanged, for every sample (to 1e-9: exact
+/// statics after re-assembly); an axle index beyond the vehicle's is a located error.
+#[test]
+fn per_axle_weight_factors_scale_only_their_axle() {
+    let text = r#"
+scenario = "scenario.toml"
+samples = 5
+seed = 11
+[[variables]]
+target = "vehicles[0].axles[1].weight_factor"
+distribution = { kind = "lognormal", mean = 1.0, std = 0.2 }
+scale_springs = true
+"#;
+    let study = study(text);
+    assert_eq!(study.variables[0].target, Target::AxleLoadFactor { vehicle: 0, axle: 1, scale_springs: true });
+    let tyres = |model: &VehicleModel| match model {
+        VehicleModel::Multibody { assembled, .. } => {
+            assembled.tyres.iter().map(|t| (t.body, t.static_load_n)).collect::<Vec<(usize, f64)>>()
+        }
+        _ => panic!("a multibody vehicle"),
+    };
+    let base = tyres(&study.scenario.vehicles[0].model);
+    let axle_bodies: Vec<usize> = {
+        let mut bodies: Vec<usize> = base.iter().map(|(body, _)| *body).collect();
+        bodies.dedup();
+        bodies
+    };
+    assert_eq!(axle_bodies.len(), 2);
+    for job in 0..study.job_count() {
+        let (scenario, inputs) = study.job_scenario(job).unwrap();
+        let InputValue::Number(factor) = inputs[0] else { panic!() };
+        for ((body, scaled), (_, original)) in tyres(&scenario.vehicles[0].model).iter().zip(&base) {
+            let expected = if *body == axle_bodies[1] { factor * original } else { *original };
+            assert!((scaled - expected).abs() < 1e-9 * original, "job {job}: {scaled} vs {expected}");
+        }
+    }
+    let directory = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("study-io");
+    let bad = text.replace("axles[1]", "axles[2]");
+    let error = parse_study(&directory.join("study.toml"), &bad).unwrap_err();
+    assert_eq!(error.field.as_deref(), Some("variables[0].target"));
+    assert!(error.message.contains("has 2 axles"), "{}", error.message);
+}

@@ -107,6 +107,16 @@ pub enum VehicleError {
         /// Why.
         reason: String,
     },
+    /// An axle-load change that a payload over the axle cannot make alone (the body carrying
+    /// the axle rests on more supports than statics determines, or the axle is not suspended
+    /// from one body).
+    #[error("axle `{axle}`: {reason}")]
+    AxleLoadNotAdjustable {
+        /// The axle body's name.
+        axle: String,
+        /// Why.
+        reason: String,
+    },
     /// A vector of the wrong length (initial state, DOF selection).
     #[error("`{name}` has {found} entries, expected {expected}")]
     WrongLength {

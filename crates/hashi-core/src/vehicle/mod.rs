@@ -33,6 +33,7 @@
 //! - No panics on user input: every function returns [`VehicleError`].
 
 pub mod assemble;
+pub mod axle_load;
 pub mod builder;
 pub mod closed_form;
 pub mod error;
@@ -43,6 +44,7 @@ pub mod presets;
 pub mod rigid_road;
 
 pub use assemble::{AssembledVehicle, Motion, TyreContact, VehicleDof, assemble};
+pub use axle_load::scale_axle_load;
 pub use builder::{AxleGroup, RigidUnit, TractorSemitrailer};
 pub use closed_form::{
     QuarterCarParameters, quarter_car_bounce_damping_ratio, quarter_car_eigenvalues, quarter_car_frequencies_hz,
