@@ -35,6 +35,10 @@
 //! distribution = { kind = "extreme_type_i", mean = 0.01, std = 0.005 }
 //! [[variables]]
 //! target = "road.roughness.seed"             # no distribution: a new profile per sample
+//! [[variables]]
+//! target = "scenario.road.bumps[0].length_m" # any numeric field of the scenario file by its
+//! distribution = { kind = "uniform", lower = 0.5, upper = 1.5 }  # path (not under bridge,
+//!                                            # modes, damping or outputs); integers round
 //!
 //! [[variants]]                      # default: one variant "base" with no change
 //! name = "random"
@@ -266,6 +270,88 @@ pub enum Target {
     },
     /// The roughness seed: a new profile per sample.
     RoughnessSeed,
+    /// Any numeric field of the scenario file by its path (`scenario.road.bumps[0].length_m`);
+    /// the index is into [`Study::scenario_fields`].
+    ScenarioField {
+        /// Index into [`Study::scenario_fields`].
+        field: usize,
+    },
+}
+
+/// A numeric field of the scenario file changed by a study (see [`Target::ScenarioField`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ScenarioField {
+    /// The path as written after `scenario.` (e.g. `road.bumps[0].length_m`).
+    pub path: String,
+    /// Whether the file holds an integer there (values are then rounded to the nearest integer).
+    pub integer: bool,
+}
+
+/// Top-level scenario tables a study may not change: they define the bridge and its modal
+/// basis, computed once per study, and the outputs, which are the columns of `samples.csv`.
+const FIXED_SCENARIO_TABLES: [&str; 4] = ["bridge", "modes", "damping", "outputs"];
+
+/// One step of a field path: a key, then any indices.
+fn path_steps(path: &str) -> Option<Vec<(String, Vec<usize>)>> {
+    path.split('.')
+        .map(|part| {
+            let (key, mut rest) = part.split_once('[').map_or((part, ""), |(key, rest)| (key, rest));
+            let mut indices = Vec::new();
+            while !rest.is_empty() {
+                let (index, after) = rest.split_once(']')?;
+                indices.push(index.parse().ok()?);
+                rest = after.strip_prefix('[').unwrap_or(after);
+                if !after.is_empty() && !after.starts_with('[') {
+                    return None;
+                }
+            }
+            (!key.is_empty()).then(|| (key.to_string(), indices))
+        })
+        .collect()
+}
+
+/// The value at `path` in a TOML table, mutably.
+fn field_at<'a>(table: &'a mut toml::Table, path: &str) -> Option<&'a mut toml::Value> {
+    let mut steps = path_steps(path)?.into_iter();
+    let (key, indices) = steps.next()?;
+    let mut value = table.get_mut(&key)?;
+    value = index_into(value, &indices)?;
+    for (key, indices) in steps {
+        value = match value {
+            toml::Value::Table(inner) => inner.get_mut(&key)?,
+            _ => return None,
+        };
+        value = index_into(value, &indices)?;
+    }
+    Some(value)
+}
+
+fn index_into<'a>(mut value: &'a mut toml::Value, indices: &[usize]) -> Option<&'a mut toml::Value> {
+    for index in indices {
+        value = match value {
+            toml::Value::Array(items) => items.get_mut(*index)?,
+            _ => return None,
+        };
+    }
+    Some(value)
+}
+
+/// Validates a `scenario.` path against the base scenario's text; returns the field.
+fn scenario_field(table: &toml::Table, path: &str) -> Result<ScenarioField, String> {
+    let root = path.split(['.', '[']).next().unwrap_or("");
+    if FIXED_SCENARIO_TABLES.contains(&root) {
+        return Err(format!(
+            "`{root}` is fixed in a study: the bridge and its modes are computed once, and the outputs are the \
+             columns of samples.csv"
+        ));
+    }
+    let mut copy = table.clone();
+    match field_at(&mut copy, path) {
+        Some(toml::Value::Float(_)) => Ok(ScenarioField { path: path.to_string(), integer: false }),
+        Some(toml::Value::Integer(_)) => Ok(ScenarioField { path: path.to_string(), integer: true }),
+        Some(other) => Err(format!("`{path}` holds a {}, not a number", other.type_str())),
+        None => Err(format!("the scenario has no field `{path}` (write it in the scenario file first)")),
+    }
 }
 
 /// A validated random variable.
@@ -358,6 +444,10 @@ pub struct Study {
     pub assessment: Assessment,
     /// FNV-1a hash of the study and scenario texts (to tell shards of different studies apart).
     pub fingerprint: u64,
+    /// Scenario fields changed by path ([`Target::ScenarioField`]).
+    pub scenario_fields: Vec<ScenarioField>,
+    /// The base scenario's file and parsed text, re-validated with the path changes per job.
+    scenario_text: (PathBuf, toml::Table),
 }
 
 /// Why a sample or a summary failed.
@@ -513,6 +603,8 @@ fn check_target(context: &Context<'_>, field: &str, target: Target, scenario: &S
                 return Err(context.error(field, "the scenario's road has no roughness"));
             }
         }
+        // Checked against the scenario's text when registered.
+        Target::ScenarioField { .. } => {}
     }
     Ok(())
 }
@@ -575,6 +667,9 @@ pub fn parse_study(path: &Path, source: &str) -> Result<Study, InputError> {
     let scenario_source = std::fs::read_to_string(&scenario_path)
         .map_err(|error| context.error("scenario", format!("cannot read {}: {error}", scenario_path.display())))?;
     let scenario = load_scenario(&scenario_path)?;
+    let scenario_table: toml::Table = toml::from_str(&scenario_source)
+        .map_err(|error| context.error("scenario", format!("cannot parse {}: {error}", scenario_path.display())))?;
+    let mut scenario_fields: Vec<ScenarioField> = Vec::new();
     if file.samples == 0 {
         return Err(context.error("samples", "must be at least 1"));
     }
@@ -582,9 +677,13 @@ pub fn parse_study(path: &Path, source: &str) -> Result<Study, InputError> {
     let mut variables: Vec<StudyVariable> = Vec::new();
     for (index, input) in file.variables.iter().enumerate() {
         let field = |name: &str| format!("variables[{index}].{name}");
-        let target = parse_target(&input.target, input.scale_springs).ok_or_else(|| {
-            context.error(&field("target"), format!("`{}` is not a target; targets: {TARGETS}", input.target))
-        })?;
+        let target = match input.target.strip_prefix("scenario.") {
+            Some(path) => field_target(&mut scenario_fields, &scenario_table, path)
+                .map_err(|reason| context.error(&field("target"), reason))?,
+            None => parse_target(&input.target, input.scale_springs).ok_or_else(|| {
+                context.error(&field("target"), format!("`{}` is not a target; targets: {TARGETS}", input.target))
+            })?,
+        };
         check_target(&context, &field("target"), target, &scenario)?;
         if variables.iter().any(|v| same_place(v.target, target)) {
             return Err(context.error(&field("target"), format!("`{}` has two variables", input.target)));
@@ -630,8 +729,13 @@ pub fn parse_study(path: &Path, source: &str) -> Result<Study, InputError> {
         }
         let mut set = Vec::new();
         for (key, value) in &input.set {
-            let target = parse_target(key, false)
-                .ok_or_else(|| context.error(&field("set"), format!("`{key}` is not a target; targets: {TARGETS}")))?;
+            let target = match key.strip_prefix("scenario.") {
+                Some(path) => field_target(&mut scenario_fields, &scenario_table, path)
+                    .map_err(|reason| context.error(&field("set"), reason))?,
+                None => parse_target(key, false).ok_or_else(|| {
+                    context.error(&field("set"), format!("`{key}` is not a target; targets: {TARGETS}"))
+                })?,
+            };
             // A fixed axle weight factor scales the springs as its variable says.
             let target = match (target, variables.iter().find(|v| same_place(v.target, target))) {
                 (Target::AxleWeightFactor { .. } | Target::AxleLoadFactor { .. }, Some(variable)) => variable.target,
@@ -674,7 +778,18 @@ pub fn parse_study(path: &Path, source: &str) -> Result<Study, InputError> {
         variants,
         assessment,
         fingerprint,
+        scenario_fields,
+        scenario_text: (scenario_path, scenario_table),
     })
+}
+
+/// The target of a `scenario.` path, registering the field once.
+fn field_target(fields: &mut Vec<ScenarioField>, table: &toml::Table, path: &str) -> Result<Target, String> {
+    if let Some(field) = fields.iter().position(|f| f.path == path) {
+        return Ok(Target::ScenarioField { field });
+    }
+    fields.push(scenario_field(table, path)?);
+    Ok(Target::ScenarioField { field: fields.len() - 1 })
 }
 
 fn assessment(context: &Context<'_>, input: &AssessmentInput, scenario: &Scenario) -> Result<Assessment, InputError> {
@@ -831,6 +946,25 @@ impl Study {
             .collect()
     }
 
+    /// The base scenario re-validated from its text with numeric fields changed by path.
+    fn scenario_with_fields(&self, changes: &[(usize, f64)]) -> Result<Scenario, String> {
+        let (path, table) = &self.scenario_text;
+        let mut table = table.clone();
+        for (index, number) in changes {
+            let field = &self.scenario_fields[*index];
+            if !number.is_finite() {
+                return Err(format!("`scenario.{}` = {number} is not finite", field.path));
+            }
+            let value = field_at(&mut table, &field.path)
+                .ok_or_else(|| format!("the scenario has no field `{}`", field.path))?;
+            *value =
+                if field.integer { toml::Value::Integer(number.round() as i64) } else { toml::Value::Float(*number) };
+        }
+        let text = toml::to_string(&table).map_err(|error| error.to_string())?;
+        crate::scenario::parse_scenario(path, &text)
+            .map_err(|error| format!("the scenario with these values is not valid: {}", error.message))
+    }
+
     /// The scenario of job `job` and the inputs it uses (one per variable).
     pub fn job_scenario(&self, job: u64) -> Result<(Scenario, Vec<InputValue>), StudyError> {
         let (sample, variant_index) = self.job_place(job);
@@ -853,6 +987,16 @@ impl Study {
                 }
                 None => changes.push((*target, value)),
             }
+        }
+        let field_changes: Vec<(usize, f64)> = changes
+            .iter()
+            .filter_map(|(target, value)| match (target, value) {
+                (Target::ScenarioField { field }, InputValue::Number(number)) => Some((*field, *number)),
+                _ => None,
+            })
+            .collect();
+        if !field_changes.is_empty() {
+            scenario = self.scenario_with_fields(&field_changes).map_err(fail)?;
         }
         if variant.without_bumps {
             scenario.road.bumps.clear();
@@ -1021,6 +1165,8 @@ fn apply(scenario: &mut Scenario, target: Target, value: InputValue) -> Result<b
                 _ => return Err("a tabulated bump has no single height".into()),
             }
         }
+        // Applied before the other targets, by re-validating the scenario's text.
+        Target::ScenarioField { .. } => {}
         Target::RoughnessSeed => {
             let InputValue::Seed(seed) = value else { return Err("a road seed must be an integer".into()) };
             match &mut scenario.road.roughness {

@@ -219,3 +219,65 @@ scale_springs = true
     assert_eq!(error.field.as_deref(), Some("variables[0].target"));
     assert!(error.message.contains("has 2 axles"), "{}", error.message);
 }
+
+/// Any numeric scenario field by path: `scenario.road.bumps[0].length_m` drawn uniformly is set
+/// in each job's scenario to the drawn value exactly, and a variant may fix it (3 m) while the
+/// rest of the scenario is kept; located errors for a field the scenario file does not hold
+/// (`road.spacing_m`, defaulted), a path under `bridge` (the modal basis is computed once) and a
+/// field that is not a number (`vehicles[0].name`).
+#[test]
+fn scenario_fields_by_path_are_drawn_set_and_checked() {
+    let text = r#"
+scenario = "scenario.toml"
+samples = 4
+seed = 5
+[[variables]]
+target = "scenario.road.bumps[0].length_m"
+distribution = { kind = "uniform", lower = 0.5, upper = 1.5 }
+[[variants]]
+name = "drawn"
+[[variants]]
+name = "long bump"
+set = { "scenario.road.bumps[0].length_m" = 3.0 }
+"#;
+    let study = study(text);
+    assert_eq!(study.scenario_fields.len(), 1);
+    assert_eq!(study.scenario_fields[0].path, "road.bumps[0].length_m");
+    let bump_length = |scenario: &hashi_io::scenario::Scenario| match scenario.road.bumps[0].shape {
+        hashi_core::road::BumpShape::HalfSine { length_m, .. } => length_m,
+        _ => panic!("a half-sine bump"),
+    };
+    for job in 0..study.job_count() {
+        let (scenario, inputs) = study.job_scenario(job).unwrap();
+        let InputValue::Number(length) = inputs[0] else { panic!() };
+        if job % 2 == 0 {
+            assert!((0.5..=1.5).contains(&length));
+        } else {
+            assert_eq!(length, 3.0);
+        }
+        assert_eq!(bump_length(&scenario), length, "job {job}");
+        assert_eq!(scenario.vehicles[0].speed.speed(0.0), 60.0 / 3.6, "the rest of the scenario is kept");
+    }
+    let directory = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("study-io");
+    for (bad, message) in [
+        ("scenario.road.bumps[0].length_m\"\ndistribution", "scenario.road.spacing_m\"\ndistribution"),
+        (
+            "scenario.road.bumps[0].length_m\"\ndistribution",
+            "scenario.bridge.continuous_beam.spans_m[0]\"\ndistribution",
+        ),
+        ("scenario.road.bumps[0].length_m\"\ndistribution", "scenario.vehicles[0].name\"\ndistribution"),
+    ]
+    .map(|(from, to)| (text.replace(from, to), to.to_string()))
+    {
+        let error = parse_study(&directory.join("study.toml"), &bad).unwrap_err();
+        assert_eq!(error.field.as_deref(), Some("variables[0].target"), "{message}");
+        let expected = if message.contains("bridge") {
+            "fixed in a study"
+        } else if message.contains("name") {
+            "not a number"
+        } else {
+            "has no field"
+        };
+        assert!(error.message.contains(expected), "{}", error.message);
+    }
+}
