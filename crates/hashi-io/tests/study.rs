@@ -58,11 +58,17 @@ name = "heavy and slow"
 set = { "vehicles[0].speed_kmh" = 40.0, "vehicles[0].axle_weight_factor" = 1.25 }
 "#;
 
-fn study(text: &str) -> Study {
-    let directory = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("study-io");
+/// A directory of its own for a study text (tests run in parallel), with the scenario in it.
+fn study_directory(text: &str) -> PathBuf {
+    let hash = text.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3));
+    let directory = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("study-io-{hash:016x}"));
     std::fs::create_dir_all(&directory).unwrap();
     std::fs::write(directory.join("scenario.toml"), SCENARIO).unwrap();
-    let path = directory.join("study.toml");
+    directory
+}
+
+fn study(text: &str) -> Study {
+    let path = study_directory(text).join("study.toml");
     std::fs::write(&path, text).unwrap();
     parse_study(&path, text).unwrap()
 }
@@ -213,7 +219,7 @@ scale_springs = true
             assert!((scaled - expected).abs() < 1e-9 * original, "job {job}: {scaled} vs {expected}");
         }
     }
-    let directory = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("study-io");
+    let directory = study_directory(text);
     let bad = text.replace("axles[1]", "axles[2]");
     let error = parse_study(&directory.join("study.toml"), &bad).unwrap_err();
     assert_eq!(error.field.as_deref(), Some("variables[0].target"));
@@ -258,7 +264,7 @@ set = { "scenario.road.bumps[0].length_m" = 3.0 }
         assert_eq!(bump_length(&scenario), length, "job {job}");
         assert_eq!(scenario.vehicles[0].speed.speed(0.0), 60.0 / 3.6, "the rest of the scenario is kept");
     }
-    let directory = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("study-io");
+    let directory = study_directory(text);
     for (bad, message) in [
         ("scenario.road.bumps[0].length_m\"\ndistribution", "scenario.road.spacing_m\"\ndistribution"),
         (
