@@ -1,10 +1,11 @@
-//! `hashi modes FILE [--count N | --up-to HZ] [--json] [--export-matrices DIR] [--vtk DIR]`.
+//! `hashi modes FILE [--count N | --up-to HZ] [--json] [--export-matrices DIR] [--vtk DIR]
+//! [--reduce MASTERS]`.
 
 use std::path::PathBuf;
 
 use anyhow::{Context, Result, bail};
 use hashi_core::eigen::{EigenMethod, EigenOptions, MethodUsed, ModeSelection, solve_eigen};
-use hashi_core::fem::{assemble, check_connectivity, check_stiffness};
+use hashi_core::fem::{Dof, DofMap, NodeId, assemble, check_connectivity, check_stiffness, guyan_reduce};
 use hashi_core::modal::label_mode;
 use hashi_io::model_file::load_model_file;
 use hashi_io::writers::write_matrix_market;
@@ -33,6 +34,37 @@ pub struct ModesArguments {
     /// DIR/groups.json (the element groups of the `group` cell data).
     #[arg(long, value_name = "DIR")]
     vtk: Option<PathBuf>,
+    /// Guyan-reduce K and M onto master DOFs before the eigen-analysis (the source's approach;
+    /// frequencies are upper bounds of the full model's): `vertical` (uz of every node),
+    /// `deck-vertical` (uz of the deck nodes), `deck-translations` (ux, uy, uz of the deck nodes).
+    /// Mode shapes are expanded back to the whole model.
+    #[arg(long, value_name = "MASTERS", value_parser = ["vertical", "deck-vertical", "deck-translations"])]
+    reduce: Option<String>,
+}
+
+/// The master equations of a `--reduce` choice: a node's DOF is a master if it has an equation
+/// of its own (not eliminated by a support, a tie or a rigid link).
+fn master_equations(bridge: &hashi_io::model_file::GeneratedBridge, dofs: &DofMap, choice: &str) -> Vec<usize> {
+    let model = bridge.model();
+    let nodes: Vec<NodeId> = match choice {
+        "vertical" => (0..model.node_count()).map(NodeId).collect(),
+        _ => bridge.deck_nodes(),
+    };
+    let components: &[Dof] = match choice {
+        "deck-translations" => &[Dof::TranslationX, Dof::TranslationY, Dof::TranslationZ],
+        _ => &[Dof::TranslationZ],
+    };
+    let mut masters: Vec<usize> = nodes
+        .iter()
+        .flat_map(|node| components.iter().map(move |dof| (*node, *dof)))
+        .filter_map(|(node, dof)| match dofs.expansion(node, dof) {
+            [(equation, coefficient)] if *coefficient == 1.0 => Some(*equation),
+            _ => None,
+        })
+        .collect();
+    masters.sort_unstable();
+    masters.dedup();
+    masters
 }
 
 /// Runs `hashi modes`.
@@ -77,7 +109,25 @@ pub fn run(arguments: &ModesArguments) -> Result<()> {
     }
     check_stiffness(&system).with_context(|| format!("{file}: the generated model"))?;
     let options = EigenOptions { selection, method, ..Default::default() };
-    let solution = solve_eigen(system.stiffness.as_ref(), system.mass.as_ref(), &options)?;
+    let mut reduction = None;
+    let solution = match arguments.reduce.as_deref() {
+        None => solve_eigen(system.stiffness.as_ref(), system.mass.as_ref(), &options)?,
+        Some(choice) => {
+            let masters = master_equations(&model.bridge, &system.dofs, choice);
+            if masters.is_empty() {
+                bail!("{file}: --reduce {choice}: no master DOF has an equation of its own");
+            }
+            let reduced = guyan_reduce(system.stiffness.as_ref(), system.mass.as_ref(), &masters)
+                .with_context(|| format!("{file}: Guyan reduction onto {} masters", masters.len()))?;
+            let (stiffness, mass) = reduced.sparse_matrices()?;
+            let mut solution = solve_eigen(stiffness.as_ref(), mass.as_ref(), &options)?;
+            // Expand the shapes to every equation, u = T u_m (M-orthonormal in the full M,
+            // since Tᵀ M T is the reduced mass).
+            solution.shapes = &reduced.transformation * &solution.shapes;
+            reduction = Some((choice.to_string(), masters.len()));
+            solution
+        }
+    };
     let frequencies = solution.frequencies_hz();
     if let Some(directory) = &arguments.vtk {
         let written = hashi_io::vtk::write_modes(
@@ -123,6 +173,9 @@ pub fn run(arguments: &ModesArguments) -> Result<()> {
                 "computed_below_shift": report.sturm.computed_below,
             },
         });
+        if let Some((choice, masters)) = &reduction {
+            object["guyan_reduction"] = serde_json::json!({ "masters": choice, "master_equations": masters });
+        }
         if let Some(ratios) = &damping {
             object["damping_ratios"] = serde_json::json!(ratios);
         }
@@ -131,6 +184,9 @@ pub fn run(arguments: &ModesArguments) -> Result<()> {
     }
     println!("{}", if model.title.is_empty() { arguments.file.display().to_string() } else { model.title.clone() });
     println!("{} equations, {} modes ({method_name})", system.dofs.equation_count(), solution.count());
+    if let Some((choice, masters)) = &reduction {
+        println!("Guyan-reduced onto {masters} master equations ({choice}); frequencies are upper bounds");
+    }
     println!();
     match &damping {
         Some(_) => println!("{:>5}  {:>12}  {:>9}  motion", "mode", "frequency Hz", "damping"),

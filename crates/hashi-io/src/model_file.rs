@@ -35,7 +35,7 @@ use std::path::Path;
 
 use hashi_core::bridges::{BeamBridge, BeamSupport, ContinuousBeam, GirderBridgeModel};
 use hashi_core::eigen::{EigenMethod, ModeSelection};
-use hashi_core::fem::{BeamSection, MassKind, Model};
+use hashi_core::fem::{BeamSection, MassKind, Model, NodeId};
 use hashi_core::modal::ModalDamping;
 use serde::Deserialize;
 
@@ -243,6 +243,26 @@ impl GeneratedBridge {
             GeneratedBridge::Girder(bridge) => (bridge.deck_x_range[0], bridge.deck_x_range[1]),
             GeneratedBridge::Mesh(bridge) => (bridge.deck_x_range[0], bridge.deck_x_range[1]),
         }
+    }
+
+    /// The deck's nodes: the axis nodes of a beam bridge, the deck grid of a girder bridge, the
+    /// nodes of a mesh's deck shells (all nodes of a mesh without a deck group); sorted, distinct.
+    pub fn deck_nodes(&self) -> Vec<NodeId> {
+        let mut nodes: Vec<NodeId> = match self {
+            GeneratedBridge::Beam(bridge) => bridge.axis_nodes.clone(),
+            GeneratedBridge::Girder(bridge) => bridge.deck_nodes.iter().flatten().copied().collect(),
+            GeneratedBridge::Mesh(bridge) if bridge.deck_shells.is_empty() => {
+                (0..bridge.model.node_count()).map(NodeId).collect()
+            }
+            GeneratedBridge::Mesh(bridge) => bridge
+                .deck_shells
+                .iter()
+                .flat_map(|shell| bridge.model.shells[*shell].nodes.as_slice().to_vec())
+                .collect(),
+        };
+        nodes.sort_by_key(|node| node.0);
+        nodes.dedup();
+        nodes
     }
 
     /// Indices into the model's shells of the deck elements tyres run on (girder bridges, and

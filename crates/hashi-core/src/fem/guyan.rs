@@ -93,3 +93,28 @@ pub fn guyan_reduce(
     };
     Ok(GuyanReduction { masters: masters.to_vec(), stiffness: project(stiffness), mass: project(mass), transformation })
 }
+
+/// A sparse matrix in full symmetric storage.
+type SymmetricSparse = SparseColMat<usize, f64>;
+
+impl GuyanReduction {
+    /// The reduced stiffness and mass as (full) sparse matrices, symmetrised, for the sparse
+    /// eigen-solver.
+    pub fn sparse_matrices(&self) -> Result<(SymmetricSparse, SymmetricSparse), LinalgError> {
+        let convert = |matrix: &Mat<f64>| {
+            let m = matrix.nrows();
+            let mut triplets = Vec::with_capacity(m * m);
+            for column in 0..m {
+                for row in 0..m {
+                    let value = 0.5 * (matrix[(row, column)] + matrix[(column, row)]);
+                    if value != 0.0 {
+                        triplets.push(Triplet::new(row, column, value));
+                    }
+                }
+            }
+            SparseColMat::try_new_from_triplets(m, m, &triplets)
+                .map_err(|error| LinalgError::Structure(format!("{error:?}")))
+        };
+        Ok((convert(&self.stiffness)?, convert(&self.mass)?))
+    }
+}
