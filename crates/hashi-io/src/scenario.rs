@@ -1062,24 +1062,34 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
             }
             (bridge.support_positions()[support], Some(ReactionAt { line: support, girder, dof }))
         } else if let Some(point) = &output.point {
-            let GeneratedBridge::Girder(girder) = &bridge else {
-                return Err(context.error(&field("point"), "named points exist on girder bridges only; give x_m"));
+            let (found, names): (Option<NodeId>, Vec<&str>) = match &bridge {
+                GeneratedBridge::Girder(girder) => {
+                    (girder.output_point(point), girder.output_points.keys().map(String::as_str).collect())
+                }
+                GeneratedBridge::Mesh(mesh) => {
+                    (mesh.output_point(point), mesh.output_points.keys().map(String::as_str).collect())
+                }
+                GeneratedBridge::Beam(_) => {
+                    return Err(
+                        context.error(&field("point"), "named points exist on girder and mesh bridges only; give x_m")
+                    );
+                }
             };
             if output.x_m.is_some() {
                 return Err(context.error(&field("point"), "give `point` or `x_m`, not both"));
             }
-            let node = girder.output_point(point).ok_or_else(|| {
-                let names: Vec<&str> = girder.output_points.keys().map(String::as_str).collect();
-                context
-                    .error(&field("point"), format!("no output point `{point}`; the bridge has {}", names.join(", ")))
+            let node = found.ok_or_else(|| {
+                let listed = if names.is_empty() { "no named points".to_string() } else { names.join(", ") };
+                context.error(&field("point"), format!("no output point `{point}`; the bridge has {listed}"))
             })?;
             let dof = direction_dof(&context, &field("direction"), output.direction.as_deref())?;
             if quantity == Quantity::Reaction || output.support.is_some() || output.girder.is_some() {
                 return Err(context.error(&field("point"), "a named point has no reaction; use `support`"));
             }
             node_output = Some((node, dof));
-            point_y = Some(girder.model.position(node)[1]);
-            (girder.model.position(node)[0], None)
+            let position = bridge.model().position(node);
+            point_y = Some(position[1]);
+            (position[0], None)
         } else {
             let x = output.x_m.ok_or_else(|| context.error(&field("name"), "a deck output needs `x_m` or `point`"))?;
             if !(x >= first && x <= last) {

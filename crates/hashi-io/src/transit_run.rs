@@ -576,42 +576,62 @@ fn reaction_output(
 ) -> Result<(NamedHistories, OutputSummary), RunError> {
     let model = scenario.bridge.model();
     let (support, dof) = (at.line, at.dof);
-    let (node, axis_nodes): (NodeId, &[NodeId]) = match &scenario.bridge {
-        GeneratedBridge::Beam(beam) => (beam.support_nodes[support], &beam.axis_nodes),
-        GeneratedBridge::Girder(girder) => (girder.bearing_nodes[support][at.girder], &[]),
-        GeneratedBridge::Mesh(_) => {
-            return Err(InputError {
-                file: scenario.path.clone(),
-                line: None,
-                column: None,
-                field: Some("outputs".into()),
-                message: "reactions of a mesh bridge's support groups are not available yet".into(),
+    let (nodes, axis_nodes): (Vec<NodeId>, &[NodeId]) = match &scenario.bridge {
+        GeneratedBridge::Beam(beam) => (vec![beam.support_nodes[support]], &beam.axis_nodes),
+        GeneratedBridge::Girder(girder) => (vec![girder.bearing_nodes[support][at.girder]], &[]),
+        // A node in several support groups reports its reaction in the first of them only, so
+        // that the groups' reactions add up to the total.
+        GeneratedBridge::Mesh(mesh) => (
+            mesh.support_nodes[support]
+                .iter()
+                .filter(|node| !mesh.support_nodes[..support].iter().any(|earlier| earlier.contains(node)))
+                .copied()
+                .collect(),
+            &[],
+        ),
+    };
+    // The restrained DOFs: each node's own fixed DOF, or the ground node of a spring bearing;
+    // a mesh support group sums its nodes.
+    let mut row = hashi_core::fem::RestraintRow::default();
+    let mut direct = Vec::new();
+    for node in &nodes {
+        let fixed_here = model.supports.iter().any(|s| s.node == *node && s.fixed.contains(dof));
+        let restrained = if fixed_here {
+            match &scenario.bridge {
+                GeneratedBridge::Beam(_) => {
+                    if let Some(index) = axis_nodes.iter().position(|n| n == node) {
+                        if dof == Dof::TranslationZ {
+                            direct.push((index, 0));
+                        }
+                    }
+                }
+                // The mesh deck numbers its nodes as the model does.
+                GeneratedBridge::Mesh(_) if dof == Dof::TranslationZ => direct.push((node.0, 0)),
+                _ => {}
             }
-            .into());
-        }
-    };
-    let fixed_here = model.supports.iter().any(|s| s.node == node && s.fixed.contains(dof));
-    // A fixed DOF of the axis node, or the ground node of an elastomeric bearing.
-    let (restrained, direct) = if fixed_here {
-        let axis = axis_nodes.iter().position(|n| *n == node);
-        (node, axis.filter(|_| dof == Dof::TranslationZ).map(|index| (index, 0)))
-    } else {
-        let ground = model
-            .springs
-            .iter()
-            .filter_map(|spring| match spring.nodes {
-                [a, b] if b == node => Some(a),
-                [a, b] if a == node => Some(b),
-                _ => None,
-            })
-            .find(|candidate| model.supports.iter().any(|s| s.node == *candidate && s.fixed.contains(dof)));
-        match ground {
-            Some(ground) => (ground, None),
-            None => return Err(ModelError::NotRestrained { node, dof }.into()),
-        }
-    };
-    let row = restraint_row(model, &bridge.system.dofs, restrained, dof)?;
-    let reaction = ReactionOutput::new(&row, &bridge.factor, bridge.modes.shapes.as_ref(), direct);
+            Some(*node)
+        } else {
+            model
+                .springs
+                .iter()
+                .filter_map(|spring| match spring.nodes {
+                    [a, b] if b == *node => Some(a),
+                    [a, b] if a == *node => Some(b),
+                    _ => None,
+                })
+                .find(|candidate| model.supports.iter().any(|s| s.node == *candidate && s.fixed.contains(dof)))
+        };
+        let Some(restrained) = restrained else { continue };
+        let part = restraint_row(model, &bridge.system.dofs, restrained, dof)?;
+        row.stiffness.extend(part.stiffness);
+        row.mass.extend(part.mass);
+    }
+    if row.stiffness.is_empty() && row.mass.is_empty() {
+        let node = nodes.first().copied().unwrap_or(NodeId(0));
+        return Err(ModelError::NotRestrained { node, dof }.into());
+    }
+    let reaction =
+        ReactionOutput::new(&row, &bridge.factor, bridge.modes.shapes.as_ref(), None).with_direct_supports(direct);
     let static_history = reaction.static_history(&*bridge.deck, traffic, &result.times);
     let quasi_static = reaction.quasi_static_history(&*bridge.deck, traffic, result);
     let dynamic = reaction.dynamic_history(&bridge.modal, result, &quasi_static);

@@ -94,6 +94,8 @@ enum Direct {
     None,
     /// A support under deck node `node`, component (0 = uz, 2 = θx).
     Support(usize, usize),
+    /// Supports under several deck nodes (node, component), their direct shares summed.
+    Supports(Vec<(usize, usize)>),
     /// An end force of deck segment `segment`: the row of blockdiag(R) applied to the
     /// segment's own nodal load (the fixed-end share of a load on the segment).
     ElementEnd {
@@ -141,6 +143,14 @@ impl ReactionOutput {
         }
     }
 
+    /// The same output for a reaction summed over several restrained DOFs (a support group),
+    /// whose direct shares are those of the deck nodes `nodes` (node as the deck numbers it,
+    /// component), replacing any direct share given to [`ReactionOutput::new`].
+    pub fn with_direct_supports(mut self, nodes: Vec<(usize, usize)>) -> ReactionOutput {
+        self.direct = if nodes.is_empty() { Direct::None } else { Direct::Supports(nodes) };
+        self
+    }
+
     /// R (N) under a unit downward force at (x, y).
     pub fn unit_load_response(&self, deck: &dyn Deck, x: f64, y: f64) -> f64 {
         let Some(terms) = deck.distribution(x, y) else {
@@ -150,6 +160,9 @@ impl ReactionOutput {
         let direct = match &self.direct {
             Direct::None => 0.0,
             Direct::Support(node, component) => deck.direct_weight(x, y, *node, *component),
+            Direct::Supports(nodes) => {
+                nodes.iter().map(|(node, component)| deck.direct_weight(x, y, *node, *component)).sum()
+            }
             Direct::ElementEnd { segment, rotation_row } => match deck.element_weights(x, y) {
                 // f = K t u + M t ü − R F_e with F_e = −ψ for a unit downward force.
                 Some((on, weights)) if on == *segment => {
