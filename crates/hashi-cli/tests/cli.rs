@@ -226,38 +226,25 @@ fn run_warns_about_a_coarse_time_step_and_rejects_an_unknown_point() {
 ///   pin                   roller   beams' offsets, bearings)
 /// ```
 /// Goal: `hashi modes --reduce deck-translations` on a plane girder bridge gives each of the
-/// first eight frequencies (6.5 to 34 Hz) at or above the full model's; the first (vertical
+/// first eight frequencies (6.5 to 33 Hz; lumped mass) at or above the full model's; the first (vertical
 /// bending) within 1e-5 of it, the slaves carrying only rotary inertia; `--reduce
 /// deck-vertical` keeps that mode within 1e-3 of the full model's nearest mode (measured
-/// 8.1e-4: the deck's longitudinal inertia in bending, about 1e-3 of the kinetic energy for
+/// 8.0e-4: the deck's longitudinal inertia in bending, about 1e-3 of the kinetic energy for
 /// this 1.3 m eccentricity over 20 m, is then only condensed statically).
-/// Parameters: the internal-forces test bridge (m, Pa, kg/m³).
+/// Parameters: crates/hashi-io/tests/data/two-girder-bridge-20m.toml (m, Pa, kg/m³).
 /// Tolerance: the bound is asserted to 1e-9 relative (round-off of two eigen-solves). The
 /// first mode's excess was measured at 1e-7; Guyan's error grows with frequency (as (f/f_s)²,
-/// f_s the slaves' own frequencies) and reaches 1.3e-3 at the sixth mode (26.7 Hz), so the
+/// f_s the slaves' own frequencies) and reaches 1.1e-3 at the sixth mode (26.0 Hz), so the
 /// eight are held within 2e-3: a regression guard set from that measurement, not a derived
 /// figure.
 #[test]
 fn guyan_1965_reduced_girder_bridge_frequencies_are_upper_bounds_of_the_full_ones() {
-    let model = r#"
-title = "Guyan test bridge"
-[bridge.girder_bridge]
-spans_m = [20.0]
-fidelity = "plane"
-mass = "consistent"
-bearings = [{ kind = "pin" }, { kind = "roller" }]
-steel = { youngs_modulus_pa = 2.06e11, poisson_ratio = 0.3, density_kg_per_m3 = 7850.0 }
-concrete = { youngs_modulus_pa = 3.0e10, poisson_ratio = 0.2, density_kg_per_m3 = 2500.0 }
-mesh = { element_length_m = 1.0, element_width_m = 0.5 }
-[bridge.girder_bridge.deck]
-width_m = 6.0
-thickness_m = 0.25
-[bridge.girder_bridge.girders]
-positions_y_m = [-1.5, 1.5]
-sections = [{ web_height_m = 1.2, web_thickness_m = 0.012, top_flange_width_m = 0.4, top_flange_thickness_m = 0.025, bottom_flange_width_m = 0.5, bottom_flange_thickness_m = 0.03 }]
-"#;
+    let model = format!(
+        "title = \"Guyan test bridge\"\n{}",
+        include_str!("../../hashi-io/tests/data/two-girder-bridge-20m.toml")
+    );
     let file = repository_root().join(format!("target/hashi-cli-guyan-{}.toml", std::process::id()));
-    std::fs::write(&file, model).unwrap();
+    std::fs::write(&file, &model).unwrap();
     let frequencies = |extra: &[&str]| -> (Vec<f64>, serde_json::Value) {
         let mut arguments = vec!["modes", file.to_str().unwrap(), "--count", "8", "--json"];
         arguments.extend_from_slice(extra);

@@ -10,32 +10,16 @@ use faer::Mat;
 use hashi_core::fem::shell::{shell_frame, shell_positions};
 use hashi_core::fem::shell_resultant_operator;
 use hashi_io::model_file::GeneratedBridge;
-use hashi_io::scenario::parse_scenario;
-use hashi_io::transit_run::{prepare_bridge, run_transit};
+use hashi_io::scenario::{Scenario, parse_scenario};
+use hashi_io::transit_run::{PreparedBridge, RunOutcome, prepare_bridge, run_transit};
 
 /// A 20 m single-span two-girder bridge (deck 6 m × 0.25 m on 1.0 × 0.5 m shells) crossed by a
 /// 100 kN moving force 0.25 m off the axis at 36 km/h; outputs at the deck point (10.5, 0.25) m,
 /// the centre of a deck shell.
+/// The bridge (tests/data/two-girder-bridge-20m.toml) and, below, the traffic and outputs.
+const BRIDGE: &str = include_str!("data/two-girder-bridge-20m.toml");
+
 const SCENARIO: &str = r#"
-title = "deck resultants"
-
-[bridge.girder_bridge]
-spans_m = [20.0]
-fidelity = "plane"
-mass = "lumped"
-bearings = [{ kind = "pin" }, { kind = "roller" }]
-steel = { youngs_modulus_pa = 2.06e11, poisson_ratio = 0.3, density_kg_per_m3 = 7850.0 }
-concrete = { youngs_modulus_pa = 3.0e10, poisson_ratio = 0.2, density_kg_per_m3 = 2500.0 }
-mesh = { element_length_m = 1.0, element_width_m = 0.5 }
-
-[bridge.girder_bridge.deck]
-width_m = 6.0
-thickness_m = 0.25
-
-[bridge.girder_bridge.girders]
-positions_y_m = [-1.5, 1.5]
-sections = [{ web_height_m = 1.2, web_thickness_m = 0.012, top_flange_width_m = 0.4, top_flange_thickness_m = 0.025, bottom_flange_width_m = 0.5, bottom_flange_thickness_m = 0.03 }]
-
 [modes]
 up_to_hz = 40.0
 
@@ -86,10 +70,22 @@ girder = 1
 quantity = "axial_force"
 "#;
 
+/// The scenario (bridge + traffic and outputs), its prepared bridge and its transit.
+fn run_scenario() -> (Scenario, PreparedBridge, RunOutcome) {
+    let scenario = parse_scenario(
+        Path::new("internal-forces.toml"),
+        &format!("title = \"internal forces\"\n{BRIDGE}\n{SCENARIO}"),
+    )
+    .unwrap();
+    let bridge = prepare_bridge(&scenario).unwrap();
+    let outcome = run_transit(&bridge, &scenario, &mut |_, _| {}).unwrap();
+    (scenario, bridge, outcome)
+}
+
 /// The static solution (equations) under the moving force's static load at time `time` (s),
 /// spread by the contact's interpolation; `None` off the deck.
 fn direct_static_solution(
-    bridge: &hashi_io::transit_run::PreparedBridge,
+    bridge: &PreparedBridge,
     traveller: &hashi_core::interaction::Traveller,
     time: f64,
 ) -> Option<Vec<[f64; 6]>> {
@@ -117,9 +113,7 @@ fn direct_static_solution(
 /// remains.
 #[test]
 fn maxwell_betti_deck_resultants_static_counterpart_equals_a_direct_solve() {
-    let scenario = parse_scenario(Path::new("deck-resultants.toml"), SCENARIO).unwrap();
-    let bridge = prepare_bridge(&scenario).unwrap();
-    let outcome = run_transit(&bridge, &scenario, &mut |_, _| {}).unwrap();
+    let (scenario, bridge, outcome) = run_scenario();
     let GeneratedBridge::Girder(girder) = &scenario.bridge else { panic!("a girder bridge") };
     let traveller = &scenario.traffic(bridge.deck.extent_x(), &bridge.periods).unwrap()[0];
     let column = |name: &str| &outcome.columns.iter().find(|(n, _)| n == name).unwrap().1;
@@ -166,9 +160,8 @@ fn maxwell_betti_deck_resultants_static_counterpart_equals_a_direct_solve() {
 /// end force K_e T u_e of that element recomputed from its local stiffness, rotation and rigid
 /// offsets after a direct static solve, at every sampled position of the force; and the signs
 /// are the documented ones: sagging moment and tension (the girder lies below the composite
-/// neutral axis) govern, and the shear V = R_A − loads to the left is positive while the load
-/// is beyond the section (x > 10 m: V = R_A) and negative once it is before it... as the load
-/// travels from x = 0 it is first left of the section (V = R_A − P < 0), then right (V > 0).
+/// neutral axis) govern, and the shear V = R_A − loads to the left is negative while the load
+/// is left of the section (V = R_A − P) and positive once it is right of it (V = R_A).
 /// Parameters: the scenario above (SI units: m, N).
 /// Tolerance: 1e-10 of the largest value along the history (round-off of two solves; measured
 /// ≤ 4.6e-13).
@@ -176,9 +169,7 @@ fn maxwell_betti_deck_resultants_static_counterpart_equals_a_direct_solve() {
 fn maxwell_betti_girder_section_forces_static_counterpart_equals_a_direct_solve() {
     use hashi_core::fem::{beam_local_stiffness, beam_rotation, expand_rotation, offset_transform};
     // Local end forces = k_local R T_offsets u (the element's own building blocks).
-    let scenario = parse_scenario(Path::new("girder-forces.toml"), SCENARIO).unwrap();
-    let bridge = prepare_bridge(&scenario).unwrap();
-    let outcome = run_transit(&bridge, &scenario, &mut |_, _| {}).unwrap();
+    let (scenario, bridge, outcome) = run_scenario();
     let GeneratedBridge::Girder(girder) = &scenario.bridge else { panic!("a girder bridge") };
     let traveller = &scenario.traffic(bridge.deck.extent_x(), &bridge.periods).unwrap()[0];
     let column = |name: &str| &outcome.columns.iter().find(|(n, _)| n == name).unwrap().1;
