@@ -229,8 +229,8 @@ fn run_warns_about_a_coarse_time_step_and_rejects_an_unknown_point() {
 /// first eight frequencies (6.5 to 33 Hz; lumped mass) at or above the full model's; the first (vertical
 /// bending) within 1e-5 of it, the slaves carrying only rotary inertia; `--reduce
 /// deck-vertical` keeps that mode within 1e-3 of the full model's nearest mode (measured
-/// 8.0e-4: the deck's longitudinal inertia in bending, about 1e-3 of the kinetic energy for
-/// this 1.3 m eccentricity over 20 m, is then only condensed statically).
+/// 8.0e-4: with the in-plane DOFs as slaves, the deck's longitudinal inertia in bending is
+/// only condensed statically).
 /// Parameters: crates/hashi-io/tests/data/two-girder-bridge-20m.toml (m, Pa, kg/m³).
 /// Tolerance: the bound is asserted to 1e-9 relative (round-off of two eigen-solves). The
 /// first mode's excess was measured at 1e-7; Guyan's error grows with frequency (as (f/f_s)²,
