@@ -9,9 +9,12 @@ copy of at least 50,000 equations, in the same run.
    each solve in its own process, with its peak memory.
 3. Prints a table: times, ratios (SciPy / Hashi), peak memories, largest eigenvalue difference.
 
-Usage: python3 bench/eigen_girder_vs_scipy.py   (from the repository root)
+Usage: python3 bench/eigen_girder_vs_scipy.py [--reuse]   (from the repository root; --reuse
+keeps Hashi's figures of an earlier run and times SciPy only). A SciPy solve that takes longer
+than HASHI_BENCH_SCIPY_TIMEOUT seconds (default 1800) is reported as not finished.
 """
 import json
+import os
 import resource
 import subprocess
 import sys
@@ -42,17 +45,23 @@ def child(case, key):
     print(json.dumps({"seconds": seconds, "difference": difference, "modes": len(ours), "peak_kb": peak_kb}))
 
 
-def main():
-    subprocess.run(["cargo", "bench", "-p", "hashi-cli", "--bench", "eigen_girder"], cwd=ROOT, check=True)
+def main(reuse):
+    if not reuse:
+        subprocess.run(["cargo", "bench", "-p", "hashi-cli", "--bench", "eigen_girder"], cwd=ROOT, check=True)
+    timeout = float(os.environ.get("HASHI_BENCH_SCIPY_TIMEOUT", "1800"))
     import scipy
     rows = []
     for case in CASES:
         hashi = json.loads((DIRECTORY / case / "hashi.json").read_text())
         for key, label in [("eigenvalues_200", "200 modes"), ("eigenvalues_100hz", "up to 100 Hz")]:
-            process = subprocess.run([sys.executable, __file__, "--child", case, key], capture_output=True, text=True,
-                                     check=True)
-            result = json.loads(process.stdout.strip().splitlines()[-1])
             ours = hashi["seconds_200"] if key == "eigenvalues_200" else hashi["seconds_100hz"]
+            try:
+                process = subprocess.run([sys.executable, __file__, "--child", case, key], capture_output=True,
+                                         text=True, check=True, timeout=timeout)
+            except subprocess.TimeoutExpired:
+                print(f"{case} {label}: scipy did not finish within {timeout:.0f} s (hashi {ours:.1f} s)")
+                continue
+            result = json.loads(process.stdout.strip().splitlines()[-1])
             rows.append((case, hashi["equations"], label, result["modes"], ours, result["seconds"],
                          result["seconds"] / ours, hashi["peak_memory_kb"] / 1024,
                          result["peak_kb"] / 1024, result["difference"]))
@@ -72,4 +81,4 @@ if __name__ == "__main__":
     if len(sys.argv) == 4 and sys.argv[1] == "--child":
         child(sys.argv[2], sys.argv[3])
     else:
-        main()
+        main("--reuse" in sys.argv[1:])
