@@ -32,3 +32,28 @@ impl std::fmt::Display for InputError {
         write!(f, ": {}", self.message)
     }
 }
+
+/// Reads an input file's text; a failure names the file.
+pub fn read_input(path: &std::path::Path) -> Result<String, InputError> {
+    std::fs::read_to_string(path).map_err(|error| InputError {
+        file: path.to_path_buf(),
+        line: None,
+        column: None,
+        field: None,
+        message: format!("cannot read the file: {error}"),
+    })
+}
+
+/// Deserialises TOML text; a syntax or schema error names the file, line and column.
+pub fn parse_toml<T: serde::de::DeserializeOwned>(path: &std::path::Path, source: &str) -> Result<T, InputError> {
+    toml::from_str(source).map_err(|error| {
+        let position = error.span().map(|span| crate::locate::line_column(source, span.start));
+        InputError {
+            file: path.to_path_buf(),
+            line: position.map(|p| p.0),
+            column: position.map(|p| p.1),
+            field: None,
+            message: error.message().to_string(),
+        }
+    })
+}

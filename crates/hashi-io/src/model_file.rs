@@ -324,28 +324,13 @@ impl Context<'_> {
 
 /// Reads and validates a model file.
 pub fn load_model_file(path: &Path) -> Result<ValidatedModel, InputError> {
-    let source = std::fs::read_to_string(path).map_err(|error| InputError {
-        file: path.to_path_buf(),
-        line: None,
-        column: None,
-        field: None,
-        message: format!("cannot read the file: {error}"),
-    })?;
+    let source = crate::error::read_input(path)?;
     parse_model_file(path, &source)
 }
 
 /// Parses and validates model-file text; `path` is used in error messages.
 pub fn parse_model_file(path: &Path, source: &str) -> Result<ValidatedModel, InputError> {
-    let file: ModelFile = toml::from_str(source).map_err(|error| {
-        let position = error.span().map(|span| crate::locate::line_column(source, span.start));
-        InputError {
-            file: path.to_path_buf(),
-            line: position.map(|p| p.0),
-            column: position.map(|p| p.1),
-            field: None,
-            message: error.message().to_string(),
-        }
-    })?;
+    let file: ModelFile = crate::error::parse_toml(path, source)?;
     let context = Context { file: path, source };
     let (bridge, selection, damping) =
         validate_model_bridge(&context, &file.bridge, &file.modes, file.damping.as_ref())?;

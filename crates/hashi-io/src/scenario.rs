@@ -668,13 +668,7 @@ pub struct Scenario {
 
 /// Reads and validates a scenario file.
 pub fn load_scenario(path: &Path) -> Result<Scenario, InputError> {
-    let source = std::fs::read_to_string(path).map_err(|error| InputError {
-        file: path.to_path_buf(),
-        line: None,
-        column: None,
-        field: None,
-        message: format!("cannot read the file: {error}"),
-    })?;
+    let source = crate::error::read_input(path)?;
     parse_scenario(path, &source)
 }
 
@@ -780,16 +774,7 @@ fn vehicle_model(
 /// Parses and validates scenario text; `path` is used in error messages and to resolve
 /// vehicle files.
 pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError> {
-    let file: ScenarioFile = toml::from_str(source).map_err(|error| {
-        let position = error.span().map(|span| crate::locate::line_column(source, span.start));
-        InputError {
-            file: path.to_path_buf(),
-            line: position.map(|p| p.0),
-            column: position.map(|p| p.1),
-            field: None,
-            message: error.message().to_string(),
-        }
-    })?;
+    let file: ScenarioFile = crate::error::parse_toml(path, source)?;
     let context = Context { file: path, source };
     let (bridge, selection, damping) =
         validate_model_bridge(&context, &file.bridge, &file.modes, file.damping.as_ref())?;

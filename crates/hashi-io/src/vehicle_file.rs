@@ -230,29 +230,14 @@ impl Context<'_> {
 
 /// Reads and validates a vehicle file.
 pub fn load_vehicle_file(path: &Path) -> Result<Vehicle, InputError> {
-    let source = std::fs::read_to_string(path).map_err(|error| InputError {
-        file: path.to_path_buf(),
-        line: None,
-        column: None,
-        field: None,
-        message: format!("cannot read the file: {error}"),
-    })?;
+    let source = crate::error::read_input(path)?;
     parse_vehicle_file(path, &source)
 }
 
 /// Parses and validates vehicle-file text; `path` is used in error messages. The vehicle is
 /// assembled once to check it (statics, restraint, inertias).
 pub fn parse_vehicle_file(path: &Path, source: &str) -> Result<Vehicle, InputError> {
-    let file: VehicleFile = toml::from_str(source).map_err(|error| {
-        let position = error.span().map(|span| crate::locate::line_column(source, span.start));
-        InputError {
-            file: path.to_path_buf(),
-            line: position.map(|p| p.0),
-            column: position.map(|p| p.1),
-            field: None,
-            message: error.message().to_string(),
-        }
-    })?;
+    let file: VehicleFile = crate::error::parse_toml(path, source)?;
     let context = Context { file: path, source };
     let mut vehicle = Vehicle::new(if file.name.is_empty() {
         path.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_default()
