@@ -3,7 +3,10 @@
 //!
 //! The output folder holds `samples.csv` (one row per job, appended in job order as the jobs
 //! finish), `shard.json` (which study and which slice of its jobs the rows are) and, for a
-//! whole study, `summary.json` (computed from `samples.csv`). `--resume` checks the rows
+//! whole study, `summary.json` and the tables `convergence.csv` (running mean and standard
+//! deviation after every sample) and `probability_papers.csv` (the points on the normal,
+//! lognormal and extreme type I papers with the fitted lines), all computed from `samples.csv`
+//! and written atomically (see `hashi_io::study::Study::tables`). `--resume` checks the rows
 //! already there against the study (header, sample, variant and the inputs drawn), drops a torn
 //! last line and runs the remaining jobs. `merge` checks that the shards are of one study,
 //! complete and cover every job once, and writes the rows of one run.
@@ -13,7 +16,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, anyhow, bail};
 use hashi_core::montecarlo::{Flow, RunnerError, Shard, run_ordered};
-use hashi_io::study::{Study, load_study};
+use hashi_io::study::{Study, TABLE_FILES, load_study};
 use hashi_io::transit_run::prepare_bridge;
 use hashi_io::writers::write_atomically;
 use serde_json::json;
@@ -110,6 +113,11 @@ fn shard_record(study: &Study, shard: Shard) -> Result<serde_json::Value> {
 
 fn write_summary(study: &Study, directory: &Path, text: &str, json_output: bool) -> Result<()> {
     let summary = study.summarize(text)?;
+    let tables = study.tables(text)?;
+    for (name, contents) in TABLE_FILES.iter().zip([&tables.convergence, &tables.probability_papers]) {
+        let path = directory.join(name);
+        write_atomically(&path, contents.as_bytes()).with_context(|| format!("cannot write {}", path.display()))?;
+    }
     let rendered = serde_json::to_string_pretty(&summary)?;
     write_atomically(&directory.join("summary.json"), rendered.as_bytes())?;
     if json_output {
@@ -125,7 +133,7 @@ fn write_summary(study: &Study, directory: &Path, text: &str, json_output: bool)
                 );
             }
         }
-        println!("wrote {}/samples.csv and summary.json", directory.display());
+        println!("wrote {}/samples.csv, summary.json, {}", directory.display(), TABLE_FILES.join(", "));
     }
     Ok(())
 }
@@ -184,9 +192,11 @@ fn run_study(arguments: &StudyArguments) -> Result<()> {
             );
         }
         std::fs::write(&csv_path, study.csv_header())?;
-        let stale = directory.join("summary.json");
-        if stale.exists() {
-            std::fs::remove_file(&stale).with_context(|| format!("cannot remove {}", stale.display()))?;
+        for name in std::iter::once(&"summary.json").chain(TABLE_FILES.iter()) {
+            let stale = directory.join(name);
+            if stale.exists() {
+                std::fs::remove_file(&stale).with_context(|| format!("cannot remove {}", stale.display()))?;
+            }
         }
     }
     write_atomically(&record_path, serde_json::to_string_pretty(&record)?.as_bytes())?;

@@ -1,5 +1,5 @@
-//! `hashi mcs`: bit-identical results for 1 and 2 threads, a study killed half-way and resumed,
-//! shards merged, and located errors in bad study files.
+//! `hashi mcs`: bit-identical results (samples.csv and the result tables) for 1 and 2 threads,
+//! a study killed half-way and resumed, shards merged, and located errors in bad study files.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use std::path::{Path, PathBuf};
@@ -127,20 +127,24 @@ fn text(path: &Path) -> &str {
 
 const SAMPLES: u64 = 8;
 
-/// The reference: the 8-sample study on 1 thread.
-fn reference() -> &'static (String, String) {
-    static REFERENCE: OnceLock<(String, String)> = OnceLock::new();
+/// The result tables next to summary.json.
+const TABLES: [&str; 2] = ["convergence.csv", "probability_papers.csv"];
+
+/// The reference: the 8-sample study on 1 thread (samples.csv, summary.json, the tables).
+fn reference() -> &'static (String, String, Vec<String>) {
+    static REFERENCE: OnceLock<(String, String, Vec<String>)> = OnceLock::new();
     REFERENCE.get_or_init(|| {
         let directory = study_folder("reference", SAMPLES);
         let out = directory.join("out");
         run_ok(&["mcs", text(&directory.join("study.toml")), "--out", text(&out), "--threads", "1"]);
-        (read(&out.join("samples.csv")), read(&out.join("summary.json")))
+        let tables = TABLES.iter().map(|name| read(&out.join(name))).collect();
+        (read(&out.join("samples.csv")), read(&out.join("summary.json")), tables)
     })
 }
 
 #[test]
 fn the_study_writes_one_row_per_job_in_order_with_a_summary() {
-    let (samples, summary) = reference();
+    let (samples, summary, tables) = reference();
     let lines: Vec<&str> = samples.lines().collect();
     assert_eq!(lines.len() as u64, 1 + 2 * SAMPLES);
     assert!(lines[0].starts_with("sample,variant,speed_kmh,offset_m,weight_factor,bump_m,road_seed,midspan_dif,"));
@@ -169,7 +173,37 @@ fn the_study_writes_one_row_per_job_in_order_with_a_summary() {
     assert_eq!(variant["outputs"].as_object().unwrap().len(), 3);
     assert_eq!(variant["outputs"]["entrance_bearing"]["statistics"]["count"], SAMPLES);
     assert_eq!(midspan["statistics"]["count"], SAMPLES);
-    assert_eq!(midspan["convergence"].as_array().unwrap().len() as u64, SAMPLES);
+    // The running statistics are in convergence.csv (every sample of every variant and output),
+    // not in summary.json, which names the tables.
+    assert!(midspan.get("convergence").is_none());
+    assert_eq!(summary["tables"], serde_json::json!(TABLES));
+    assert_eq!(tables[0].lines().count() as u64, 1 + 2 * 3 * SAMPLES);
+    // The last running mean of the midspan in the random variant is the summary's mean.
+    let last = tables[0].lines().rfind(|l| l.starts_with("random,midspan,")).unwrap();
+    assert_eq!(
+        last.split(',').nth(4).unwrap().parse::<f64>().unwrap(),
+        midspan["statistics"]["mean"].as_f64().unwrap()
+    );
+    // SAMPLES points on each paper per variant and output; no lognormal paper where an impact
+    // factor is <= 0 (counted from samples.csv).
+    let header: Vec<&str> = lines[0].split(',').collect();
+    for (v, variant) in ["random", "40 kmh smooth"].iter().enumerate() {
+        for output in ["midspan", "quarter", "entrance_bearing"] {
+            let k = header.iter().position(|h| *h == format!("{output}_impact_factor")).unwrap();
+            let positive = lines[1..]
+                .iter()
+                .skip(v)
+                .step_by(2)
+                .all(|line| line.split(',').nth(k).unwrap().parse::<f64>().unwrap() > 0.0);
+            for (paper, expected) in
+                [("normal", SAMPLES), ("lognormal", if positive { SAMPLES } else { 0 }), ("extreme_type_i", SAMPLES)]
+            {
+                let prefix = format!("{variant},{output},{paper},");
+                let count = tables[1].lines().filter(|l| l.starts_with(&prefix)).count() as u64;
+                assert_eq!(count, expected, "{prefix}");
+            }
+        }
+    }
     let fits = midspan["fits"].as_array().unwrap();
     assert_eq!(fits.len(), 3);
     for fit in fits {
@@ -186,7 +220,6 @@ fn the_study_writes_one_row_per_job_in_order_with_a_summary() {
         }
     }
     // The mean in the summary is the mean of the impact-factor column.
-    let header: Vec<&str> = lines[0].split(',').collect();
     let column = header.iter().position(|h| *h == "midspan_impact_factor").unwrap();
     let values: Vec<f64> =
         lines[1..].iter().step_by(2).map(|line| line.split(',').nth(column).unwrap().parse().unwrap()).collect();
@@ -221,11 +254,14 @@ fn the_study_writes_one_row_per_job_in_order_with_a_summary() {
 
 #[test]
 fn one_and_two_threads_give_byte_identical_files() {
-    let (samples, summary) = reference();
+    let (samples, summary, tables) = reference();
     let directory = study_folder("two-threads", SAMPLES);
     let out = directory.join("out");
     run_ok(&["mcs", text(&directory.join("study.toml")), "--out", text(&out), "--threads", "2"]);
     assert_eq!(&read(&out.join("samples.csv")), samples);
+    for (name, table) in TABLES.iter().zip(tables) {
+        assert_eq!(&read(&out.join(name)), table, "{name}");
+    }
     // The summary names the study file, which is in another folder here.
     let strip = |s: &str| s.lines().filter(|l| !l.contains("\"study\":")).collect::<Vec<_>>().join("\n");
     assert_eq!(strip(&read(&out.join("summary.json"))), strip(summary));
@@ -282,6 +318,9 @@ fn a_study_killed_half_way_resumes_without_losing_or_repeating_samples() {
     assert_eq!(resumed.lines().count() as u64, 1 + 2 * samples);
     assert_eq!(resumed, expected, "the resumed study differs from one run");
     assert_eq!(read(&out.join("summary.json")), read(&whole.join("summary.json")));
+    for name in TABLES {
+        assert_eq!(read(&out.join(name)), read(&whole.join(name)), "resumed {name}");
+    }
     // Resuming a finished study changes nothing.
     run_ok(&["mcs", text(&study), "--out", text(&out), "--resume"]);
     assert_eq!(read(&csv), expected);
@@ -289,13 +328,14 @@ fn a_study_killed_half_way_resumes_without_losing_or_repeating_samples() {
 
 #[test]
 fn shards_merged_equal_one_run() {
-    let (samples, summary) = reference();
+    let (samples, summary, tables) = reference();
     let directory = study_folder("shards", SAMPLES);
     let study = directory.join("study.toml");
     let parts: Vec<PathBuf> = (1..=3).map(|i| directory.join(format!("part{i}"))).collect();
     for (i, part) in parts.iter().enumerate() {
         run_ok(&["mcs", text(&study), "--out", text(part), "--shard", &format!("{}/3", i + 1), "--threads", "1"]);
         assert!(!part.join("summary.json").exists());
+        assert!(!part.join(TABLES[0]).exists());
     }
     let merged = directory.join("merged");
     // Merge refuses an incomplete set of shards.
@@ -303,6 +343,9 @@ fn shards_merged_equal_one_run() {
     assert!(!missing.status.success());
     run_ok(&["mcs", "merge", text(&parts[2]), text(&parts[0]), text(&parts[1]), "--out", text(&merged)]);
     assert_eq!(&read(&merged.join("samples.csv")), samples);
+    for (name, table) in TABLES.iter().zip(tables) {
+        assert_eq!(&read(&merged.join(name)), table, "merged {name}");
+    }
     let strip = |s: &str| s.lines().filter(|l| !l.contains("\"study\":")).collect::<Vec<_>>().join("\n");
     assert_eq!(strip(&read(&merged.join("summary.json"))), strip(summary));
 }

@@ -48,7 +48,9 @@
 //! without_bumps = true              # also: without_roughness = true
 //!
 //! [assessment]
-//! outputs = ["P1", "P2"]            # displacement or reaction outputs (default: all of them)
+//! outputs = ["P1", "P2"]            # outputs with an impact factor: displacements, reactions,
+//!                                   # section forces, deck resultants such as plate_moment_y
+//!                                   # (default: every displacement and reaction output)
 //! metric = "impact_factor"          # or "dif_increment" (DIF − 1)
 //! span_m = 2.65                     # the loaded length for the codes (m)
 //! codes = ["aashto", "din1072", "jshb", "ohbdc"]   # also lrfd_deck_joints, lrfd_fatigue,
@@ -75,9 +77,10 @@ use hashi_core::interaction::SpeedProfile;
 use hashi_core::road::BumpShape;
 use hashi_core::stats::{
     AASHTO_LRFD_TARGETS, DesignCode, Distribution, EN1990_RC2_TARGETS, FitMethod, LimitState, LrfdComponent,
-    SOURCE_TARGETS, StatsError, TargetIndex, TargetVerdict, TrafficVolume, aashto_lrfd_dynamic_load_allowance,
-    assess_code_value, code_impact_factor, derived_seed, draw_variables, eurocode_expansion_joint_factor,
-    fit_extreme_type_i, fit_lognormal, fit_normal, goodness_of_fit, histogram,
+    ProbabilityPaper, SOURCE_TARGETS, StatsError, StraightLine, TargetIndex, TargetVerdict, TrafficVolume,
+    aashto_lrfd_dynamic_load_allowance, assess_code_value, code_impact_factor, derived_seed, draw_variables,
+    eurocode_expansion_joint_factor, fit_extreme_type_i, fit_lognormal, fit_normal, goodness_of_fit, histogram,
+    probability_paper,
 };
 use hashi_core::vehicle::{Rotation, assemble, scale_axle_load};
 use serde::{Deserialize, Serialize};
@@ -197,7 +200,7 @@ pub struct VariantInput {
 #[derive(Clone, Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AssessmentInput {
-    /// Displacement or reaction outputs to assess (default: all).
+    /// Outputs to assess: any with an impact factor (default: every displacement and reaction).
     pub outputs: Option<Vec<String>>,
     /// `impact_factor` (default) or `dif_increment`.
     pub metric: Option<String>,
@@ -409,7 +412,7 @@ pub struct CodeValue {
 /// A validated assessment.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Assessment {
-    /// Output names (displacement or reaction outputs, which have impact factors).
+    /// Output names (outputs with a static counterpart, so with impact factors).
     pub outputs: Vec<String>,
     /// What is compared.
     pub metric: Metric,
@@ -793,22 +796,40 @@ fn field_target(fields: &mut Vec<ScenarioField>, table: &toml::Table, path: &str
 }
 
 fn assessment(context: &Context<'_>, input: &AssessmentInput, scenario: &Scenario) -> Result<Assessment, InputError> {
-    let displacement: Vec<&str> = scenario
+    // Outputs with a static counterpart, so with an impact factor; by default only the
+    // displacements and reactions are assessed.
+    let assessable: Vec<&str> = scenario
         .outputs
         .iter()
-        .filter(|o| matches!(o.quantity, Quantity::Displacement | Quantity::Reaction))
+        .filter(|o| {
+            matches!(
+                o.quantity,
+                Quantity::Displacement
+                    | Quantity::Reaction
+                    | Quantity::BendingMoment
+                    | Quantity::ShearForce
+                    | Quantity::AxialForce
+                    | Quantity::DeckResultant(_)
+            )
+        })
         .map(|o| o.name.as_str())
         .collect();
     let outputs: Vec<String> = match &input.outputs {
-        None => displacement.iter().map(|s| s.to_string()).collect(),
+        None => scenario
+            .outputs
+            .iter()
+            .filter(|o| matches!(o.quantity, Quantity::Displacement | Quantity::Reaction))
+            .map(|o| o.name.clone())
+            .collect(),
         Some(names) => {
             for (index, name) in names.iter().enumerate() {
-                if !displacement.contains(&name.as_str()) {
+                if !assessable.contains(&name.as_str()) {
                     return Err(context.error(
                         &format!("assessment.outputs[{index}]"),
                         format!(
-                            "`{name}` is not a displacement or reaction output of the scenario (those are: {})",
-                            displacement.join(", ")
+                            "`{name}` is not an output of the scenario with an impact factor (displacements, \
+                             reactions, section forces and deck resultants; those are: {})",
+                            assessable.join(", ")
                         ),
                     ));
                 }
@@ -1271,17 +1292,6 @@ fn basic(values: &[f64]) -> BasicStatistics {
     }
 }
 
-/// One point of the convergence of the running mean and standard deviation.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct ConvergencePoint {
-    /// Samples so far.
-    pub count: usize,
-    /// Running mean.
-    pub mean: f64,
-    /// Running standard deviation (n − 1), from 2 samples.
-    pub std: Option<f64>,
-}
-
 /// A target index and how β compares with it.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct TargetSummary {
@@ -1350,8 +1360,6 @@ pub struct OutputStatistics {
     pub dynamic_extreme: BasicStatistics,
     /// Statistics of the static extreme (m or N).
     pub static_extreme: BasicStatistics,
-    /// Running mean and std of the metric (at most about 200 points).
-    pub convergence: Vec<ConvergencePoint>,
     /// Histogram edges of the metric.
     pub histogram_edges: Vec<f64>,
     /// Histogram counts.
@@ -1405,6 +1413,9 @@ pub struct StudySummary {
     pub code_values: Vec<CodeValueSummary>,
     /// Passages per day, if traffic was given.
     pub vehicles_per_day: Option<f64>,
+    /// The result tables written next to this file ([`TABLE_FILES`]: running statistics and
+    /// probability papers, see [`Study::tables`]); the histograms are in this file.
+    pub tables: Vec<String>,
     /// Per variant, in the study's order.
     pub variants: Vec<VariantSummary>,
 }
@@ -1433,12 +1444,7 @@ fn parameters(distribution: &Distribution) -> BTreeMap<String, f64> {
 }
 
 fn fit_summary(name: &str, values: &[f64], assessment: &Assessment) -> FitSummary {
-    let fitted = match name {
-        "normal" => fit_normal(values),
-        "lognormal" => fit_lognormal(values),
-        _ => fit_extreme_type_i(values, FitMethod::MaximumLikelihood)
-            .or_else(|_| fit_extreme_type_i(values, FitMethod::Moments)),
-    };
+    let fitted = fit_named(name, values);
     let empty = |error: String| FitSummary {
         distribution: name.into(),
         parameters: BTreeMap::new(),
@@ -1496,62 +1502,181 @@ fn fit_summary(name: &str, values: &[f64], assessment: &Assessment) -> FitSummar
     }
 }
 
-fn convergence(values: &[f64]) -> Vec<ConvergencePoint> {
-    let step = values.len().div_ceil(200).max(1);
-    let mut running = hashi_core::stats::RunningStatistics::new();
-    let mut points = Vec::new();
-    for (index, value) in values.iter().enumerate() {
-        running.push(*value);
-        let count = index + 1;
-        if count % step == 0 || count == values.len() {
-            points.push(ConvergencePoint { count, mean: running.mean().unwrap_or(f64::NAN), std: running.std() });
-        }
-    }
-    points
+/// The rows of a `samples.csv` text, split into fields.
+struct Rows<'a> {
+    header: Vec<&'a str>,
+    rows: Vec<Vec<&'a str>>,
 }
 
-impl Study {
-    /// `summary.json` of the rows of a `samples.csv` text (header included), per variant and
-    /// assessed output: statistics, convergence, histogram, the three fits with their
-    /// goodness of fit, and per fit the exceedance of each code value with β and the expected
-    /// exceedances per day. Computed from the file, so a resumed or merged study gives the
-    /// same summary as one run.
-    pub fn summarize(&self, text: &str) -> Result<StudySummary, StudyError> {
+impl<'a> Rows<'a> {
+    fn new(text: &'a str) -> Rows<'a> {
         let mut lines = text.lines();
-        let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
-        let column = |name: &str| header.iter().position(|h| *h == name);
-        let rows: Vec<Vec<&str>> = lines.map(|line| line.split(',').collect()).collect();
-        let values = |rows: &[&Vec<&str>], name: &str| -> Result<Vec<f64>, StudyError> {
-            let Some(k) = column(name) else { return Ok(Vec::new()) };
-            let mut out = Vec::new();
-            for (index, row) in rows.iter().enumerate() {
-                match row.get(k) {
-                    Some(field) if !field.is_empty() => {
-                        out.push(field.parse::<f64>().map_err(|_| StudyError::Rows {
-                            line: index + 2,
-                            message: format!("`{field}` in column `{name}` is not a number"),
-                        })?)
+        let header = lines.next().unwrap_or("").split(',').collect();
+        Rows { header, rows: lines.map(|line| line.split(',').collect()).collect() }
+    }
+
+    /// The rows of a variant, in file (sample) order.
+    fn of_variant(&self, variant: &str) -> Vec<&Vec<&'a str>> {
+        self.rows.iter().filter(|row| row.get(1) == Some(&variant)).collect()
+    }
+
+    /// The non-empty values of column `name` in `rows` (none if there is no such column).
+    fn values(&self, rows: &[&Vec<&str>], name: &str) -> Result<Vec<f64>, StudyError> {
+        let Some(k) = self.header.iter().position(|h| *h == name) else { return Ok(Vec::new()) };
+        let mut out = Vec::new();
+        for row in rows {
+            match row.get(k) {
+                Some(field) if !field.is_empty() => out.push(field.parse::<f64>().map_err(|_| {
+                    let line = self.rows.iter().position(|r| std::ptr::eq(r, *row)).map_or(0, |i| i + 2);
+                    StudyError::Rows { line, message: format!("`{field}` in column `{name}` is not a number") }
+                })?),
+                _ => {}
+            }
+        }
+        Ok(out)
+    }
+}
+
+/// The fitted distribution `name` (`normal`, `lognormal` or `extreme_type_i`) of `values`: the
+/// normal by mean and std (n − 1), the lognormal by the mean and std of ln x, the extreme type I
+/// by maximum likelihood (by moments if that fails).
+fn fit_named(name: &str, values: &[f64]) -> Result<hashi_core::stats::Fit, StatsError> {
+    match name {
+        "normal" => fit_normal(values),
+        "lognormal" => fit_lognormal(values),
+        _ => fit_extreme_type_i(values, FitMethod::MaximumLikelihood)
+            .or_else(|_| fit_extreme_type_i(values, FitMethod::Moments)),
+    }
+}
+
+/// The fitted distributions, in the order of `summary.json` and `probability_papers.csv`.
+const FITS: [&str; 3] = ["normal", "lognormal", "extreme_type_i"];
+
+/// The result tables of a study (see [`Study::tables`]): CSV texts with their header lines.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StudyTables {
+    /// `convergence.csv`.
+    pub convergence: String,
+    /// `probability_papers.csv`.
+    pub probability_papers: String,
+}
+
+/// The file names of the result tables, as referenced from `summary.json`.
+pub const TABLE_FILES: [&str; 2] = ["convergence.csv", "probability_papers.csv"];
+
+impl Study {
+    /// The assessed metric of `output` in `rows` (sample order).
+    fn metric_values(&self, table: &Rows<'_>, rows: &[&Vec<&str>], output: &str) -> Result<Vec<f64>, StudyError> {
+        Ok(match self.assessment.metric {
+            Metric::ImpactFactor => table.values(rows, &output_column(output, "impact_factor"))?,
+            Metric::DifIncrement => {
+                table.values(rows, &output_column(output, "dif"))?.into_iter().map(|d| d - 1.0).collect()
+            }
+        })
+    }
+
+    /// The result tables of the rows of a `samples.csv` text (header included), per variant (in
+    /// the study's order) and assessed output (in the assessment's order), computed from the
+    /// file like [`Study::summarize`] so that resumed and merged studies give the same bytes.
+    /// Numbers are in Rust's shortest exact form; an empty field is a value that does not exist.
+    ///
+    /// `convergence.csv`: `variant,output,metric,count,mean,std`, one line per sample (every
+    /// sample, in sample order): the running mean and standard deviation (divisor n − 1, empty
+    /// for count 1) of the metric (dimensionless) over the first `count` samples.
+    ///
+    /// `probability_papers.csv`: `variant,output,paper,rank,value,abscissa,plotting_position,
+    /// reduced_variate,fit_abscissa,regression_abscissa`, for each paper (`normal`, `lognormal`,
+    /// `extreme_type_i`) the n samples in increasing order: rank i (1-based), the value x₍ᵢ₎, its
+    /// abscissa on the paper (x, or ln x on lognormal paper), the Weibull plotting position
+    /// pᵢ = i/(n + 1), the reduced variate sᵢ (Φ⁻¹(pᵢ), or −ln(−ln pᵢ) on extreme type I paper);
+    /// `fit_abscissa` is the fitted distribution of `summary.json` (the one whose exceedance
+    /// probabilities are reported) at sᵢ, a straight line on its own paper: μ + σ s,
+    /// μ_ln + σ_ln s, u + s/α; `regression_abscissa` the least-squares line of abscissa on
+    /// reduced variate (the graphical fit). A paper the samples cannot go on (fewer than 2,
+    /// all equal, or a value ≤ 0 on lognormal paper) has no lines.
+    ///
+    /// The histograms are not repeated here: they are in `summary.json`
+    /// (`histogram_edges`, `histogram_counts` per output).
+    pub fn tables(&self, text: &str) -> Result<StudyTables, StudyError> {
+        let table = Rows::new(text);
+        let number = |value: Option<f64>| value.map(|v| format!("{v}")).unwrap_or_default();
+        let mut convergence = String::from("variant,output,metric,count,mean,std\n");
+        let mut papers = String::from(
+            "variant,output,paper,rank,value,abscissa,plotting_position,reduced_variate,fit_abscissa,regression_abscissa\n",
+        );
+        let metric = self.assessment.metric.name();
+        for variant in &self.variants {
+            let mine = table.of_variant(&variant.name);
+            for output in &self.assessment.outputs {
+                let values = self.metric_values(&table, &mine, output)?;
+                let mut running = hashi_core::stats::RunningStatistics::new();
+                for (index, value) in values.iter().enumerate() {
+                    running.push(*value);
+                    convergence.push_str(&format!(
+                        "{},{output},{metric},{},{},{}\n",
+                        variant.name,
+                        index + 1,
+                        number(running.mean()),
+                        number(running.std())
+                    ));
+                }
+                for (name, paper) in FITS.iter().zip([
+                    ProbabilityPaper::Normal,
+                    ProbabilityPaper::Lognormal,
+                    ProbabilityPaper::ExtremeTypeI,
+                ]) {
+                    let (Ok(plot), Ok(fit)) = (probability_paper(&values, paper), fit_named(name, &values)) else {
+                        continue;
+                    };
+                    let line = match fit.distribution {
+                        Distribution::Normal { mean, std } => StraightLine { intercept: mean, slope: std },
+                        Distribution::Lognormal { mu_ln, sigma_ln } => {
+                            StraightLine { intercept: mu_ln, slope: sigma_ln }
+                        }
+                        Distribution::ExtremeTypeI { location, scale } => {
+                            StraightLine { intercept: location, slope: scale }
+                        }
+                        _ => continue,
+                    };
+                    for (rank, point) in plot.points.iter().enumerate() {
+                        papers.push_str(&format!(
+                            "{},{output},{name},{},{},{},{},{},{},{}\n",
+                            variant.name,
+                            rank + 1,
+                            point.value,
+                            point.abscissa,
+                            point.plotting_position,
+                            point.reduced_variate,
+                            line.at(point.reduced_variate),
+                            plot.line.at(point.reduced_variate),
+                        ));
                     }
-                    _ => {}
                 }
             }
-            Ok(out)
-        };
+        }
+        Ok(StudyTables { convergence, probability_papers: papers })
+    }
+
+    /// `summary.json` of the rows of a `samples.csv` text (header included), per variant and
+    /// assessed output: statistics, histogram, the three fits with their goodness of fit, and
+    /// per fit the exceedance of each code value with β and the expected exceedances per day.
+    /// Computed from the file, so a resumed or merged study gives the same summary as one run.
+    /// The running statistics and the probability-paper points are in the tables of
+    /// [`Study::tables`] (named in [`StudySummary::tables`]).
+    pub fn summarize(&self, text: &str) -> Result<StudySummary, StudyError> {
+        let table = Rows::new(text);
+        let rows = &table.rows;
+        let values = |rows: &[&Vec<&str>], name: &str| table.values(rows, name);
         let mut variants = Vec::new();
         for variant in &self.variants {
-            let mine: Vec<&Vec<&str>> = rows.iter().filter(|row| row.get(1) == Some(&variant.name.as_str())).collect();
+            let mine = table.of_variant(&variant.name);
             let mut inputs = BTreeMap::new();
             for variable in &self.variables {
                 inputs.insert(variable.name.clone(), basic(&values(&mine, &variable.name)?));
             }
             let mut outputs = BTreeMap::new();
             for output in &self.assessment.outputs {
-                let metric_values: Vec<f64> = match self.assessment.metric {
-                    Metric::ImpactFactor => values(&mine, &output_column(output, "impact_factor"))?,
-                    Metric::DifIncrement => {
-                        values(&mine, &output_column(output, "dif"))?.into_iter().map(|d| d - 1.0).collect()
-                    }
-                };
+                let metric_values = self.metric_values(&table, &mine, output)?;
                 let (edges, counts) = match histogram(
                     &metric_values,
                     (metric_values.len() as f64).sqrt().ceil().clamp(5.0, 50.0) as usize,
@@ -1559,10 +1684,7 @@ impl Study {
                     Ok(h) => (h.edges, h.counts),
                     Err(_) => (Vec::new(), Vec::new()),
                 };
-                let fits = ["normal", "lognormal", "extreme_type_i"]
-                    .iter()
-                    .map(|name| fit_summary(name, &metric_values, &self.assessment))
-                    .collect();
+                let fits = FITS.iter().map(|name| fit_summary(name, &metric_values, &self.assessment)).collect();
                 outputs.insert(
                     output.clone(),
                     OutputStatistics {
@@ -1571,7 +1693,6 @@ impl Study {
                         dif: basic(&values(&mine, &output_column(output, "dif"))?),
                         dynamic_extreme: basic(&values(&mine, &output_column(output, "dynamic_extreme"))?),
                         static_extreme: basic(&values(&mine, &output_column(output, "static_extreme"))?),
-                        convergence: convergence(&metric_values),
                         histogram_edges: edges,
                         histogram_counts: counts,
                         fits,
@@ -1602,6 +1723,7 @@ impl Study {
                 .map(|c| CodeValueSummary { code: c.code.clone(), value: c.value })
                 .collect(),
             vehicles_per_day: self.assessment.vehicles_per_day,
+            tables: TABLE_FILES.iter().map(|name| name.to_string()).collect(),
             variants,
         })
     }

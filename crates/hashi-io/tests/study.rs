@@ -287,3 +287,138 @@ set = { "scenario.road.bumps[0].length_m" = 3.0 }
         assert!(error.message.contains(expected), "{}", error.message);
     }
 }
+
+/// `Study::tables` on a synthetic samples set (issue 8, results): `convergence.csv` holds the
+/// running mean and standard deviation (n − 1) after every sample, checked against a two-pass
+/// computation of each prefix; `probability_papers.csv` the sorted samples at the Weibull
+/// plotting positions i/(n + 1), with reduced variates checked by the forward CDFs
+/// (Φ(s) = p through statrs' erfc, to 1e-10 relative, the accuracy ARCHITECTURE.md states for
+/// it; −ln(−ln p) in closed form), the fitted lines against the sample
+/// moments (normal, lognormal) and against the maximum-likelihood equations of the Gumbel
+/// distribution (Ang & Tang 2007, §6.2), and the regression line against a direct least-squares
+/// fit. Tolerances: 1e-13 absolute on numbers of order 0.1-1 (Welford against two-pass sums and
+/// the inverse against the forward CDF differ by rounding only); the Gumbel equations to 1e-9
+/// (the ML fit stops at a relative step of about 1e-12 on the scale). A variant with a value ≤ 0
+/// has no lognormal paper.
+#[test]
+fn study_tables_match_a_direct_computation_on_synthetic_samples() {
+    let study = study(STUDY);
+    let header = study.csv_header();
+    let columns: Vec<&str> = header.trim_end().split(',').collect();
+    let impact = columns.iter().position(|c| *c == "midspan_impact_factor").unwrap();
+    let random: Vec<f64> = (0..13).map(|k| 0.2 + 0.07 * (1.3 * k as f64).sin() + 0.01 * k as f64).collect();
+    let slow: Vec<f64> = (0..13).map(|k| 0.05 * (0.9 * k as f64).cos() + 0.01).collect();
+    assert!(slow.iter().any(|x| *x <= 0.0));
+    let mut text = header.clone();
+    for k in 0..13 {
+        for (variant, value) in [("random", random[k]), ("heavy and slow", slow[k])] {
+            let mut fields = vec![String::new(); columns.len()];
+            fields[0] = k.to_string();
+            fields[1] = variant.to_string();
+            fields[impact] = format!("{value}");
+            text.push_str(&(fields.join(",") + "\n"));
+        }
+    }
+    let tables = study.tables(&text).unwrap();
+
+    let convergence: Vec<Vec<&str>> = tables.convergence.lines().map(|l| l.split(',').collect()).collect();
+    assert_eq!(convergence[0], ["variant", "output", "metric", "count", "mean", "std"]);
+    assert_eq!(convergence.len(), 1 + 2 * 13);
+    for (variant, values, first) in [("random", &random, 1), ("heavy and slow", &slow, 14)] {
+        for count in 1..=13 {
+            let row = &convergence[first + count - 1];
+            assert_eq!(&row[..4], [variant, "midspan", "impact_factor", &count.to_string()]);
+            let prefix = &values[..count];
+            let mean = prefix.iter().sum::<f64>() / count as f64;
+            assert!((row[4].parse::<f64>().unwrap() - mean).abs() < 1e-13, "{row:?}");
+            if count == 1 {
+                assert_eq!(row[5], "");
+            } else {
+                let std = (prefix.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (count as f64 - 1.0)).sqrt();
+                assert!((row[5].parse::<f64>().unwrap() - std).abs() < 1e-13, "{row:?}");
+            }
+        }
+    }
+
+    let papers: Vec<Vec<&str>> = tables.probability_papers.lines().map(|l| l.split(',').collect()).collect();
+    assert_eq!(
+        papers[0],
+        [
+            "variant",
+            "output",
+            "paper",
+            "rank",
+            "value",
+            "abscissa",
+            "plotting_position",
+            "reduced_variate",
+            "fit_abscissa",
+            "regression_abscissa"
+        ]
+    );
+    // 3 papers for `random`, 2 for the variant with values <= 0.
+    assert_eq!(papers.len(), 1 + 5 * 13);
+    let moments = |v: &[f64]| {
+        let mean = v.iter().sum::<f64>() / v.len() as f64;
+        (mean, (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (v.len() as f64 - 1.0)).sqrt())
+    };
+    let mut start = 1;
+    for (variant, values, names) in [
+        ("random", &random, vec!["normal", "lognormal", "extreme_type_i"]),
+        ("heavy and slow", &slow, vec!["normal", "extreme_type_i"]),
+    ] {
+        let mut sorted = values.clone();
+        sorted.sort_by(f64::total_cmp);
+        for paper in names {
+            let rows = &papers[start..start + 13];
+            start += 13;
+            let number = |row: &Vec<&str>, k: usize| row[k].parse::<f64>().unwrap();
+            let abscissae: Vec<f64> = sorted.iter().map(|x| if paper == "lognormal" { x.ln() } else { *x }).collect();
+            let (mut s, mut fit, mut regression) = (Vec::new(), Vec::new(), Vec::new());
+            for (i, row) in rows.iter().enumerate() {
+                assert_eq!(&row[..4], [variant, "midspan", paper, &(i + 1).to_string()]);
+                assert_eq!(number(row, 4), sorted[i]);
+                assert!((number(row, 5) - abscissae[i]).abs() < 1e-13);
+                let p = (i + 1) as f64 / 14.0;
+                assert_eq!(number(row, 6), p);
+                let reduced = number(row, 7);
+                if paper == "extreme_type_i" {
+                    assert!((reduced - (-(-p.ln()).ln())).abs() < 1e-13);
+                } else {
+                    let error = (hashi_core::stats::standard_normal_cdf(reduced) - p).abs();
+                    assert!(error < 1e-10 * p, "Phi(s) - p = {error:e} at p = {p}");
+                }
+                s.push(reduced);
+                fit.push(number(row, 8));
+                regression.push(number(row, 9));
+            }
+            // The regression line: least squares of abscissa on s.
+            let (ms, mx) = (s.iter().sum::<f64>() / 13.0, abscissae.iter().sum::<f64>() / 13.0);
+            let slope = s.iter().zip(&abscissae).map(|(a, b)| (a - ms) * (b - mx)).sum::<f64>()
+                / s.iter().map(|a| (a - ms).powi(2)).sum::<f64>();
+            for (k, value) in regression.iter().enumerate() {
+                assert!((value - (mx + slope * (s[k] - ms))).abs() < 1e-13, "{paper} regression");
+            }
+            // The fitted line, straight on its paper: intercept and slope from two points.
+            let fit_slope = (fit[12] - fit[0]) / (s[12] - s[0]);
+            let intercept = fit[0] - fit_slope * s[0];
+            for k in 0..13 {
+                assert!((fit[k] - (intercept + fit_slope * s[k])).abs() < 1e-13, "{paper} fit not straight");
+            }
+            if paper == "extreme_type_i" {
+                // Maximum-likelihood equations of the largest-value Gumbel (u, beta):
+                // beta = mean(x) - sum x e^(-x/beta) / sum e^(-x/beta); u = -beta ln(mean e^(-x/beta)).
+                let beta = fit_slope;
+                let weights: Vec<f64> = sorted.iter().map(|x| (-x / beta).exp()).collect();
+                let w: f64 = weights.iter().sum();
+                let xw: f64 = sorted.iter().zip(&weights).map(|(x, e)| x * e).sum();
+                let mean = sorted.iter().sum::<f64>() / 13.0;
+                assert!((beta - (mean - xw / w)).abs() < 1e-9 * beta, "{variant}: Gumbel scale {beta}");
+                assert!((intercept - (-beta * (w / 13.0).ln())).abs() < 1e-9, "{variant}: Gumbel location");
+            } else {
+                let (mean, std) = moments(&abscissae);
+                assert!((intercept - mean).abs() < 1e-13 && (fit_slope - std).abs() < 1e-12, "{paper} fit");
+            }
+        }
+    }
+}
