@@ -3,6 +3,7 @@
 
 mod mcs;
 mod modes;
+mod report;
 mod road;
 mod run;
 mod schema;
@@ -25,6 +26,8 @@ enum Command {
     Mcs(mcs::McsArguments),
     /// Natural modes of a bridge model: frequencies, labels, damping and solver checks.
     Modes(modes::ModesArguments),
+    /// Write DIR/report.html: a self-contained page of a run or study folder (tables, plots, inputs).
+    Report(report::ReportArguments),
     /// Road profiles: `generate` a random one, `analyse` one (RMS, ISO 8608 class, IRI).
     Road(road::RoadArguments),
     /// A coupled vehicle-bridge transit: histories, DIF and impact factors, wheel loads, DLC.
@@ -42,6 +45,7 @@ fn main() -> std::process::ExitCode {
     let result = match arguments.command {
         Command::Mcs(arguments) => mcs::run(&arguments),
         Command::Modes(arguments) => modes::run(&arguments),
+        Command::Report(arguments) => report::run(&arguments),
         Command::Road(arguments) => road::run(&arguments),
         Command::Run(arguments) => run::run(&arguments),
         Command::Schema(arguments) => schema::run(&arguments),

@@ -60,6 +60,9 @@ struct StudyArguments {
     /// Print the summary as JSON on standard output.
     #[arg(long)]
     json: bool,
+    /// Do not write the plots (DIR/plots/*.png and *.svg).
+    #[arg(long)]
+    no_plots: bool,
 }
 
 /// Arguments of `hashi mcs merge`.
@@ -230,6 +233,7 @@ fn run_study(arguments: &StudyArguments) -> Result<()> {
     if shard == Shard::WHOLE {
         let text = std::fs::read_to_string(&csv_path)?;
         write_summary(&study, &directory, &text, arguments.json)?;
+        write_plots_and_inputs(&study, &directory, &text, arguments.no_plots)?;
     } else if arguments.json {
         println!("{}", serde_json::to_string_pretty(&record)?);
     } else {
@@ -301,4 +305,23 @@ fn merge(arguments: &MergeArguments) -> Result<()> {
     let record = shard_record(&study, Shard::WHOLE)?;
     write_atomically(&arguments.out.join("shard.json"), serde_json::to_string_pretty(&record)?.as_bytes())?;
     write_summary(&study, &arguments.out, &merged, arguments.json)
+}
+
+/// Copies the study and its scenario into `DIR/inputs/` and, unless `no_plots`, writes the
+/// histograms and running means of the assessed outputs into `DIR/plots/` (from samples.csv).
+fn write_plots_and_inputs(study: &Study, directory: &Path, samples_csv: &str, no_plots: bool) -> Result<()> {
+    hashi_io::report::copy_inputs(directory, &[study.path.as_path(), study.scenario.path.as_path()])?;
+    if !no_plots {
+        let variants: Vec<String> = study.variants.iter().map(|variant| variant.name.clone()).collect();
+        hashi_io::plots::write_study_plots(
+            samples_csv,
+            &directory.join("samples.csv"),
+            &study.assessment.outputs,
+            study.assessment.metric,
+            &variants,
+            &directory.join("plots"),
+            &[hashi_io::plots::PlotFormat::Png, hashi_io::plots::PlotFormat::Svg],
+        )?;
+    }
+    Ok(())
 }

@@ -18,6 +18,9 @@ pub struct RunArguments {
     /// Print the summary as JSON on standard output.
     #[arg(long)]
     json: bool,
+    /// Do not write the plots (DIR/plots/*.png and *.svg).
+    #[arg(long)]
+    no_plots: bool,
 }
 
 /// Runs `hashi run`.
@@ -53,6 +56,20 @@ pub fn run(arguments: &RunArguments) -> Result<()> {
     let summary = &outcome.summary;
     let text = serde_json::to_string_pretty(summary)?;
     write_atomically(&directory.join("summary.json"), text.as_bytes())?;
+    hashi_io::report::copy_inputs(&directory, &[arguments.scenario.as_path()])?;
+    let started = std::time::Instant::now();
+    let plots = if arguments.no_plots {
+        Vec::new()
+    } else {
+        hashi_io::plots::write_transit_plots(
+            summary,
+            &outcome.times,
+            &outcome.columns,
+            &directory.join("plots"),
+            &[hashi_io::plots::PlotFormat::Png, hashi_io::plots::PlotFormat::Svg],
+        )?
+    };
+    let plot_seconds = started.elapsed().as_secs_f64();
     if arguments.json {
         println!("{text}");
     } else {
@@ -74,6 +91,9 @@ pub fn run(arguments: &RunArguments) -> Result<()> {
             "bridge (assembly, checks, modes, static factor) {prepare_seconds:.3} s; transit and outputs {transit_seconds:.3} s"
         );
         println!("wrote {}/summary.json and histories.csv", directory.display());
+        if !plots.is_empty() {
+            println!("wrote {} plots into {}/plots in {plot_seconds:.3} s", plots.len(), directory.display());
+        }
     }
     Ok(())
 }

@@ -8,6 +8,8 @@ pub mod gmsh;
 pub mod history_csv;
 pub mod locate;
 pub mod model_file;
+pub mod plots;
+pub mod report;
 pub mod scenario;
 pub mod study;
 pub mod transit_run;

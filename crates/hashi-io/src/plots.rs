@@ -1,0 +1,746 @@
+//! Plots (PNG and SVG), a thin adapter over `plotters`: line charts with linear or logarithmic
+//! axes, bar charts and histograms, and the standard plot sets of a transit (`hashi run`) and of
+//! a Monte Carlo study (`hashi mcs`).
+//!
+//! Text is drawn with the bundled DejaVu Sans (`assets/DejaVuSans.ttf`, Bitstream Vera licence,
+//! `assets/DejaVuSans-LICENSE.txt`), so no system font library is needed. Long histories are
+//! thinned to the smallest and largest value per horizontal bucket before drawing, so peaks
+//! survive and SVG files stay small.
+
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+use hashi_core::signal::{ThirdOctaveOptions, periodogram, third_octave_levels};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::study::Metric;
+use crate::transit_run::TransitSummary;
+use crate::writers::write_atomically;
+
+/// The bundled font (DejaVu Sans).
+const FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
+/// The family name plotters is asked for; registered with [`FONT`].
+const FAMILY: &str = "sans-serif";
+/// Image size (pixels).
+const SIZE: (u32, u32) = (1000, 600);
+/// Buckets when thinning a long history (two points each).
+const BUCKETS: usize = 1500;
+
+/// A plot that could not be drawn or written.
+#[derive(Debug, thiserror::Error)]
+pub enum PlotError {
+    /// The bundled font was refused by the font library.
+    #[error("the bundled font could not be loaded")]
+    Font,
+    /// Drawing failed.
+    #[error("{path}: cannot draw the plot: {message}")]
+    Draw {
+        /// The file.
+        path: PathBuf,
+        /// What failed.
+        message: String,
+    },
+    /// Writing failed.
+    #[error("{path}: cannot write: {source}")]
+    Write {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// A CSV text could not be read.
+    #[error("{path}: {message}")]
+    Data {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+/// The image formats written.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PlotFormat {
+    /// Portable Network Graphics (raster).
+    Png,
+    /// Scalable Vector Graphics (text is kept as text).
+    Svg,
+}
+
+impl PlotFormat {
+    /// The file extension.
+    pub fn extension(self) -> &'static str {
+        match self {
+            PlotFormat::Png => "png",
+            PlotFormat::Svg => "svg",
+        }
+    }
+}
+
+/// One named curve.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Series {
+    /// Legend text.
+    pub label: String,
+    /// Abscissae.
+    pub x: Vec<f64>,
+    /// Ordinates.
+    pub y: Vec<f64>,
+}
+
+/// A line chart.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LineChart {
+    /// Caption.
+    pub title: String,
+    /// Horizontal axis label with its unit, e.g. `time (s)`.
+    pub x_label: String,
+    /// Vertical axis label with its unit.
+    pub y_label: String,
+    /// Logarithmic horizontal axis (non-positive abscissae are left out).
+    pub x_logarithmic: bool,
+    /// Logarithmic vertical axis (non-positive ordinates are left out).
+    pub y_logarithmic: bool,
+    /// The curves.
+    pub series: Vec<Series>,
+}
+
+/// A bar chart over labelled categories (e.g. 1/3-octave bands).
+#[derive(Clone, Debug, PartialEq)]
+pub struct BarChart {
+    /// Caption.
+    pub title: String,
+    /// Horizontal axis label (what the categories are, with the unit).
+    pub x_label: String,
+    /// Vertical axis label with its unit.
+    pub y_label: String,
+    /// Category labels.
+    pub categories: Vec<String>,
+    /// One value per category.
+    pub values: Vec<f64>,
+}
+
+/// A histogram from given bin edges and counts.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Histogram {
+    /// Caption.
+    pub title: String,
+    /// Horizontal axis label with its unit.
+    pub x_label: String,
+    /// Bin edges (one more than the counts, increasing).
+    pub edges: Vec<f64>,
+    /// Counts per bin.
+    pub counts: Vec<usize>,
+}
+
+fn register_font() -> Result<(), PlotError> {
+    static REGISTERED: OnceLock<bool> = OnceLock::new();
+    let loaded = *REGISTERED.get_or_init(|| {
+        let normal = plotters::style::register_font(FAMILY, FontStyle::Normal, FONT).is_ok();
+        let bold = plotters::style::register_font(FAMILY, FontStyle::Bold, FONT).is_ok();
+        normal && bold
+    });
+    if loaded { Ok(()) } else { Err(PlotError::Font) }
+}
+
+const COLOURS: [RGBColor; 8] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(255, 127, 14),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(23, 190, 207),
+];
+
+fn colour(index: usize) -> RGBColor {
+    COLOURS[index % COLOURS.len()]
+}
+
+/// Formats an axis tick: short, with an exponent for very small or large magnitudes.
+fn tick(value: f64) -> String {
+    let size = value.abs();
+    if value == 0.0 {
+        "0".into()
+    } else if !(1e-3..1e5).contains(&size) {
+        format!("{value:.1e}")
+    } else {
+        let text = format!("{value:.4}");
+        let text = text.trim_end_matches('0').trim_end_matches('.');
+        if text == "-0" { "0".into() } else { text.into() }
+    }
+}
+
+/// The bounds of `values`, widened a little (and made non-empty).
+fn bounds(values: impl Iterator<Item = f64>, logarithmic: bool) -> (f64, f64) {
+    let (mut low, mut high) = (f64::INFINITY, f64::NEG_INFINITY);
+    for value in values.filter(|v| v.is_finite() && (!logarithmic || *v > 0.0)) {
+        low = low.min(value);
+        high = high.max(value);
+    }
+    if !low.is_finite() {
+        return if logarithmic { (0.1, 10.0) } else { (-1.0, 1.0) };
+    }
+    if logarithmic {
+        if high <= low * 1.0001 {
+            return (low / 2.0, high * 2.0);
+        }
+        let ratio = (high / low).powf(0.03);
+        return (low / ratio, high * ratio);
+    }
+    if high - low <= f64::EPSILON * high.abs().max(low.abs()).max(1e-300) {
+        let pad = if low == 0.0 { 1.0 } else { 0.1 * low.abs() };
+        return (low - pad, high + pad);
+    }
+    let pad = 0.05 * (high - low);
+    (low - pad, high + pad)
+}
+
+/// The points of a series kept for drawing: finite, positive on logarithmic axes, and for a
+/// long series the smallest and largest ordinate of each of [`BUCKETS`] runs, in order.
+fn drawn_points(series: &Series, x_logarithmic: bool, y_logarithmic: bool) -> Vec<(f64, f64)> {
+    let points: Vec<(f64, f64)> = series
+        .x
+        .iter()
+        .zip(&series.y)
+        .map(|(x, y)| (*x, *y))
+        .filter(|(x, y)| x.is_finite() && y.is_finite() && (!x_logarithmic || *x > 0.0) && (!y_logarithmic || *y > 0.0))
+        .collect();
+    if points.len() <= 2 * BUCKETS {
+        return points;
+    }
+    let mut kept = Vec::with_capacity(2 * BUCKETS + 2);
+    let run = points.len().div_ceil(BUCKETS);
+    for chunk in points.chunks(run) {
+        let mut lowest = 0;
+        let mut highest = 0;
+        for (index, point) in chunk.iter().enumerate() {
+            if point.1 < chunk[lowest].1 {
+                lowest = index;
+            }
+            if point.1 > chunk[highest].1 {
+                highest = index;
+            }
+        }
+        let (first, second) = if lowest <= highest { (lowest, highest) } else { (highest, lowest) };
+        kept.push(chunk[first]);
+        if second != first {
+            kept.push(chunk[second]);
+        }
+    }
+    kept
+}
+
+fn draw_error(path: &Path, error: impl std::fmt::Display) -> PlotError {
+    PlotError::Draw { path: path.to_path_buf(), message: error.to_string() }
+}
+
+/// Draws a line chart body on `$root` with the coordinate ranges `$x` and `$y`.
+macro_rules! line_body {
+    ($root:expr, $chart:expr, $points:expr, $path:expr, $x:expr, $y:expr) => {{
+        let mut area = ChartBuilder::on($root)
+            .caption(&$chart.title, (FAMILY, 22))
+            .margin(15)
+            .x_label_area_size(55)
+            .y_label_area_size(95)
+            .build_cartesian_2d($x, $y)
+            .map_err(|e| draw_error($path, e))?;
+        area.configure_mesh()
+            .x_desc($chart.x_label.as_str())
+            .y_desc($chart.y_label.as_str())
+            .axis_desc_style((FAMILY, 18))
+            .label_style((FAMILY, 15))
+            .x_label_formatter(&|v| tick(*v))
+            .y_label_formatter(&|v| tick(*v))
+            .draw()
+            .map_err(|e| draw_error($path, e))?;
+        for (index, (series, points)) in $chart.series.iter().zip($points).enumerate() {
+            let style = colour(index).stroke_width(2);
+            area.draw_series(LineSeries::new(points.iter().copied(), style))
+                .map_err(|e| draw_error($path, e))?
+                .label(series.label.as_str())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+        }
+        if $chart.series.len() > 1 {
+            area.configure_series_labels()
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .label_font((FAMILY, 15))
+                .position(SeriesLabelPosition::UpperRight)
+                .draw()
+                .map_err(|e| draw_error($path, e))?;
+        }
+    }};
+}
+
+fn draw_line_chart<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    chart: &LineChart,
+    path: &Path,
+) -> Result<(), PlotError> {
+    root.fill(&WHITE).map_err(|e| draw_error(path, e))?;
+    let points: Vec<Vec<(f64, f64)>> =
+        chart.series.iter().map(|s| drawn_points(s, chart.x_logarithmic, chart.y_logarithmic)).collect();
+    let (x_low, x_high) = bounds(points.iter().flatten().map(|p| p.0), chart.x_logarithmic);
+    let (y_low, y_high) = bounds(points.iter().flatten().map(|p| p.1), chart.y_logarithmic);
+    match (chart.x_logarithmic, chart.y_logarithmic) {
+        (false, false) => line_body!(root, chart, &points, path, x_low..x_high, y_low..y_high),
+        (true, false) => line_body!(root, chart, &points, path, (x_low..x_high).log_scale(), y_low..y_high),
+        (false, true) => line_body!(root, chart, &points, path, x_low..x_high, (y_low..y_high).log_scale()),
+        (true, true) => {
+            line_body!(root, chart, &points, path, (x_low..x_high).log_scale(), (y_low..y_high).log_scale())
+        }
+    }
+    root.present().map_err(|e| draw_error(path, e))
+}
+
+fn draw_bar_chart<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    chart: &BarChart,
+    path: &Path,
+) -> Result<(), PlotError> {
+    root.fill(&WHITE).map_err(|e| draw_error(path, e))?;
+    let count = chart.values.len().max(1);
+    let finite = chart.values.iter().copied().filter(|v| v.is_finite());
+    let (low, high) = bounds(finite.chain([0.0]), false);
+    let mut area = ChartBuilder::on(root)
+        .caption(&chart.title, (FAMILY, 22))
+        .margin(15)
+        .x_label_area_size(70)
+        .y_label_area_size(95)
+        .build_cartesian_2d(-0.5..(count as f64 - 0.5), low..high)
+        .map_err(|e| draw_error(path, e))?;
+    let categories = &chart.categories;
+    let label = |value: &f64| -> String {
+        let nearest = value.round();
+        if (value - nearest).abs() < 1e-6 && nearest >= 0.0 {
+            categories.get(nearest as usize).cloned().unwrap_or_default()
+        } else {
+            String::new()
+        }
+    };
+    area.configure_mesh()
+        .disable_x_mesh()
+        .x_labels(count)
+        .x_desc(chart.x_label.as_str())
+        .y_desc(chart.y_label.as_str())
+        .axis_desc_style((FAMILY, 18))
+        .label_style((FAMILY, 13))
+        .x_label_formatter(&label)
+        .y_label_formatter(&|v| tick(*v))
+        .draw()
+        .map_err(|e| draw_error(path, e))?;
+    area.draw_series(
+        chart
+            .values
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| v.is_finite())
+            .map(|(i, v)| Rectangle::new([(i as f64 - 0.4, 0.0), (i as f64 + 0.4, *v)], colour(0).filled())),
+    )
+    .map_err(|e| draw_error(path, e))?;
+    root.present().map_err(|e| draw_error(path, e))
+}
+
+fn draw_histogram<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    chart: &Histogram,
+    path: &Path,
+) -> Result<(), PlotError> {
+    root.fill(&WHITE).map_err(|e| draw_error(path, e))?;
+    let (low, high) = bounds(chart.edges.iter().copied(), false);
+    let most = chart.counts.iter().copied().max().unwrap_or(1).max(1) as f64;
+    let mut area = ChartBuilder::on(root)
+        .caption(&chart.title, (FAMILY, 22))
+        .margin(15)
+        .x_label_area_size(55)
+        .y_label_area_size(80)
+        .build_cartesian_2d(low..high, 0.0..most * 1.08)
+        .map_err(|e| draw_error(path, e))?;
+    area.configure_mesh()
+        .x_desc(chart.x_label.as_str())
+        .y_desc("samples (count)")
+        .axis_desc_style((FAMILY, 18))
+        .label_style((FAMILY, 15))
+        .x_label_formatter(&|v| tick(*v))
+        .y_label_formatter(&|v| tick(*v))
+        .draw()
+        .map_err(|e| draw_error(path, e))?;
+    area.draw_series(chart.edges.windows(2).zip(&chart.counts).map(|(edge, count)| {
+        let mut rectangle = Rectangle::new([(edge[0], 0.0), (edge[1], *count as f64)], colour(0).mix(0.7).filled());
+        rectangle.set_margin(0, 0, 1, 1);
+        rectangle
+    }))
+    .map_err(|e| draw_error(path, e))?;
+    root.present().map_err(|e| draw_error(path, e))
+}
+
+/// What to draw.
+enum Figure<'a> {
+    Lines(&'a LineChart),
+    Bars(&'a BarChart),
+    Histogram(&'a Histogram),
+}
+
+fn draw_figure<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    figure: &Figure,
+    path: &Path,
+) -> Result<(), PlotError> {
+    match figure {
+        Figure::Lines(chart) => draw_line_chart(root, chart, path),
+        Figure::Bars(chart) => draw_bar_chart(root, chart, path),
+        Figure::Histogram(chart) => draw_histogram(root, chart, path),
+    }
+}
+
+/// Writes `figure` to `stem.png` and/or `stem.svg`; returns the files written.
+fn write_figure(figure: &Figure, stem: &Path, formats: &[PlotFormat]) -> Result<Vec<PathBuf>, PlotError> {
+    register_font()?;
+    let mut written = Vec::new();
+    for format in formats {
+        let path = stem.with_extension(format.extension());
+        match format {
+            PlotFormat::Svg => {
+                let mut text = String::new();
+                {
+                    let root = SVGBackend::with_string(&mut text, SIZE).into_drawing_area();
+                    draw_figure(&root, figure, &path)?;
+                }
+                write_atomically(&path, text.as_bytes())
+                    .map_err(|source| PlotError::Write { path: path.clone(), source })?;
+            }
+            PlotFormat::Png => {
+                let mut buffer = vec![255u8; (SIZE.0 * SIZE.1 * 3) as usize];
+                {
+                    let root = BitMapBackend::with_buffer(&mut buffer, SIZE).into_drawing_area();
+                    draw_figure(&root, figure, &path)?;
+                }
+                let bytes = encode_png(&buffer, SIZE).map_err(|e| draw_error(&path, e))?;
+                write_atomically(&path, &bytes).map_err(|source| PlotError::Write { path: path.clone(), source })?;
+            }
+        }
+        written.push(path);
+    }
+    Ok(written)
+}
+
+/// Encodes an RGB buffer as PNG (through the `image` crate plotters' bitmap encoder uses).
+fn encode_png(rgb: &[u8], size: (u32, u32)) -> Result<Vec<u8>, String> {
+    let mut bytes = Vec::new();
+    let encoder = image::codecs::png::PngEncoder::new(&mut bytes);
+    image::ImageEncoder::write_image(encoder, rgb, size.0, size.1, image::ColorType::Rgb8)
+        .map_err(|e| e.to_string())?;
+    Ok(bytes)
+}
+
+/// Writes a line chart as `stem.png`/`stem.svg`.
+pub fn write_line_chart(chart: &LineChart, stem: &Path, formats: &[PlotFormat]) -> Result<Vec<PathBuf>, PlotError> {
+    write_figure(&Figure::Lines(chart), stem, formats)
+}
+
+/// Writes a bar chart as `stem.png`/`stem.svg`.
+pub fn write_bar_chart(chart: &BarChart, stem: &Path, formats: &[PlotFormat]) -> Result<Vec<PathBuf>, PlotError> {
+    write_figure(&Figure::Bars(chart), stem, formats)
+}
+
+/// Writes a histogram as `stem.png`/`stem.svg`.
+pub fn write_histogram(chart: &Histogram, stem: &Path, formats: &[PlotFormat]) -> Result<Vec<PathBuf>, PlotError> {
+    write_figure(&Figure::Histogram(chart), stem, formats)
+}
+
+/// The SI unit of an output quantity (as named in `summary.json`).
+pub fn quantity_unit(quantity: &str) -> &'static str {
+    match quantity {
+        "displacement" => "m",
+        "velocity" => "m/s",
+        "acceleration" => "m/s²",
+        "reaction" | "shear_force" | "axial_force" => "N",
+        "bending_moment" => "N m",
+        "plate_moment_x" | "plate_moment_y" | "twisting_moment" => "N m/m",
+        "membrane_force_x" | "membrane_force_y" | "membrane_shear_force" | "plate_shear_x" | "plate_shear_y" => "N/m",
+        _ => "-",
+    }
+}
+
+/// The nominal (IEC 61260) name of a base-10 1/3-octave band centre, e.g. 3.15 for 3.1623 Hz.
+fn nominal_frequency(centre_hz: f64) -> String {
+    const MANTISSAS: [f64; 10] = [1.0, 1.25, 1.6, 2.0, 2.5, 3.15, 4.0, 5.0, 6.3, 8.0];
+    if centre_hz <= 0.0 || !centre_hz.is_finite() {
+        return tick(centre_hz);
+    }
+    let tenths = (10.0 * centre_hz.log10()).round() as i64;
+    let decade = tenths.div_euclid(10);
+    let value = MANTISSAS[tenths.rem_euclid(10) as usize] * 10f64.powi(decade as i32);
+    tick(value)
+}
+
+/// A file-name-safe form of a name.
+fn file_name(name: &str) -> String {
+    name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' }).collect()
+}
+
+/// The plots of a transit, written into `directory` (usually `RUN/plots/`): per output its
+/// history (dynamic with `_static` and the other parts of a reaction), per vehicle the tyre
+/// loads, per acceleration output the PSD (log-log) and the 1/3-octave levels. `columns` are
+/// the named histories of `histories.csv`, one value per time in `times` (s).
+pub fn write_transit_plots(
+    summary: &TransitSummary,
+    times: &[f64],
+    columns: &[(String, Vec<f64>)],
+    directory: &Path,
+    formats: &[PlotFormat],
+) -> Result<Vec<PathBuf>, PlotError> {
+    std::fs::create_dir_all(directory).map_err(|source| PlotError::Write { path: directory.to_path_buf(), source })?;
+    let mut written = Vec::new();
+    let sample_rate = if summary.time_step_s > 0.0 { 1.0 / summary.time_step_s } else { 0.0 };
+    // Each column belongs to the output with the longest name it starts with.
+    let owner = |column: &str| -> Option<&String> {
+        summary
+            .outputs
+            .keys()
+            .filter(|name| {
+                column == name.as_str() || column.strip_prefix(name.as_str()).is_some_and(|r| r.starts_with('_'))
+            })
+            .max_by_key(|name| name.len())
+    };
+    for (name, output) in &summary.outputs {
+        let unit = quantity_unit(&output.quantity);
+        let series: Vec<Series> = columns
+            .iter()
+            .filter(|(column, _)| owner(column) == Some(name))
+            .map(|(column, values)| {
+                let part = column.strip_prefix(name.as_str()).unwrap_or("").trim_start_matches('_');
+                Series {
+                    label: if part.is_empty() { "dynamic".into() } else { part.replace('_', " ") },
+                    x: times.to_vec(),
+                    y: values.clone(),
+                }
+            })
+            .collect();
+        if series.is_empty() {
+            continue;
+        }
+        let chart = LineChart {
+            title: format!(
+                "{name}: {} at x = {} m, y = {} m",
+                output.quantity.replace('_', " "),
+                output.x_m,
+                output.y_m
+            ),
+            x_label: "time (s)".into(),
+            y_label: format!("{} ({unit})", output.quantity.replace('_', " ")),
+            x_logarithmic: false,
+            y_logarithmic: false,
+            series: series.clone(),
+        };
+        written.extend(write_line_chart(&chart, &directory.join(format!("history_{}", file_name(name))), formats)?);
+        if output.quantity == "acceleration" && sample_rate > 0.0 {
+            let dynamic = &series[0].y;
+            let nyquist = 0.5 * sample_rate;
+            if let Ok(spectrum) = periodogram(dynamic, sample_rate) {
+                let upper = nyquist.min(200.0);
+                let (x, y): (Vec<f64>, Vec<f64>) = spectrum
+                    .frequencies_hz
+                    .iter()
+                    .zip(&spectrum.density)
+                    .filter(|(f, _)| **f > 0.0 && **f <= upper)
+                    .map(|(f, d)| (*f, *d))
+                    .unzip();
+                let chart = LineChart {
+                    title: format!("{name}: power spectral density (periodogram)"),
+                    x_label: "frequency (Hz)".into(),
+                    y_label: "PSD ((m/s²)²/Hz)".into(),
+                    x_logarithmic: true,
+                    y_logarithmic: true,
+                    series: vec![Series { label: name.clone(), x, y }],
+                };
+                written.extend(write_line_chart(&chart, &directory.join(format!("psd_{}", file_name(name))), formats)?);
+            }
+            if let Ok(bands) = third_octave_levels(dynamic, sample_rate, &ThirdOctaveOptions::default()) {
+                let bands: Vec<_> = bands.into_iter().filter(|b| b.upper_hz <= nyquist).collect();
+                let chart = BarChart {
+                    title: format!("{name}: 1/3-octave band levels"),
+                    x_label: "band centre frequency, nominal (Hz)".into(),
+                    y_label: "level (dB re 1e-5 m/s²)".into(),
+                    categories: bands.iter().map(|b| nominal_frequency(b.centre_hz)).collect(),
+                    values: bands.iter().map(|b| if b.rms > 0.0 { b.level_db } else { f64::NAN }).collect(),
+                };
+                written.extend(write_bar_chart(
+                    &chart,
+                    &directory.join(format!("octave_{}", file_name(name))),
+                    formats,
+                )?);
+            }
+        }
+    }
+    let mut vehicles: Vec<&str> = Vec::new();
+    for wheel in &summary.wheels {
+        if !vehicles.contains(&wheel.vehicle.as_str()) {
+            vehicles.push(&wheel.vehicle);
+        }
+    }
+    for vehicle in vehicles {
+        let prefix = vehicle.replace([' ', ','], "_");
+        let series: Vec<Series> = summary
+            .wheels
+            .iter()
+            .filter(|w| w.vehicle == vehicle)
+            .filter_map(|wheel| {
+                let column = format!("{prefix}_tyre{}_load_n", wheel.tyre);
+                columns.iter().find(|(name, _)| *name == column).map(|(_, values)| Series {
+                    label: wheel.tyre_name.clone(),
+                    x: times.to_vec(),
+                    y: values.iter().map(|v| v / 1000.0).collect(),
+                })
+            })
+            .collect();
+        if series.is_empty() {
+            continue;
+        }
+        let chart = LineChart {
+            title: format!("{vehicle}: wheel loads"),
+            x_label: "time (s)".into(),
+            y_label: "wheel load, compression positive (kN)".into(),
+            x_logarithmic: false,
+            y_logarithmic: false,
+            series,
+        };
+        written.extend(write_line_chart(&chart, &directory.join(format!("wheels_{}", file_name(vehicle))), formats)?);
+    }
+    Ok(written)
+}
+
+/// The name of an output's column in `samples.csv` (as `hashi mcs` writes it).
+fn sample_column(output: &str, what: &str) -> String {
+    format!("{output}_{what}").replace([',', '"', '\n', '\r', ' '], "_")
+}
+
+/// The plots of a Monte Carlo study from its `samples.csv` text (header included), written into
+/// `directory`: per assessed output and variant the histogram of the metric and its running
+/// mean against the sample count. `path` names the file in errors.
+pub fn write_study_plots(
+    samples_csv: &str,
+    path: &Path,
+    outputs: &[String],
+    metric: Metric,
+    variants: &[String],
+    directory: &Path,
+    formats: &[PlotFormat],
+) -> Result<Vec<PathBuf>, PlotError> {
+    std::fs::create_dir_all(directory).map_err(|source| PlotError::Write { path: directory.to_path_buf(), source })?;
+    let mut lines = samples_csv.lines();
+    let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+    let rows: Vec<Vec<&str>> = lines.filter(|l| !l.is_empty()).map(|l| l.split(',').collect()).collect();
+    let (what, shift, axis) = match metric {
+        Metric::ImpactFactor => ("impact_factor", 0.0, "impact factor Y_dyn/Y_st - 1 (-)"),
+        Metric::DifIncrement => ("dif", -1.0, "DIF - 1 (-)"),
+    };
+    let mut written = Vec::new();
+    for output in outputs {
+        let column_name = sample_column(output, what);
+        let Some(column) = header.iter().position(|h| *h == column_name) else {
+            return Err(PlotError::Data { path: path.to_path_buf(), message: format!("no column `{column_name}`") });
+        };
+        let mut running = Vec::new();
+        for variant in variants {
+            let mut values = Vec::new();
+            for (index, row) in rows.iter().filter(|r| r.get(1) == Some(&variant.as_str())).enumerate() {
+                match row.get(column) {
+                    Some(field) if !field.is_empty() => values.push(
+                        field.parse::<f64>().map_err(|_| PlotError::Data {
+                            path: path.to_path_buf(),
+                            message: format!(
+                                "row {} of variant `{variant}`: `{field}` in `{column_name}` is not a number",
+                                index + 1
+                            ),
+                        })? + shift,
+                    ),
+                    _ => {}
+                }
+            }
+            if values.is_empty() {
+                continue;
+            }
+            let (low, high) =
+                values.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(*v), h.max(*v)));
+            let bins = ((values.len() as f64).sqrt().ceil() as usize).clamp(5, 50);
+            let width = if high > low { (high - low) / bins as f64 } else { 1e-3 * low.abs().max(1e-9) };
+            let edges: Vec<f64> = (0..=bins).map(|k| low + k as f64 * width).collect();
+            let mut counts = vec![0usize; bins];
+            for value in &values {
+                let bin = (((value - low) / width).floor() as usize).min(bins - 1);
+                counts[bin] += 1;
+            }
+            let stem = directory.join(format!("histogram_{}_{}", file_name(output), file_name(variant)));
+            let chart = Histogram {
+                title: format!("{output}, variant {variant}: {} samples", values.len()),
+                x_label: axis.into(),
+                edges,
+                counts,
+            };
+            written.extend(write_histogram(&chart, &stem, formats)?);
+            let mut sum = 0.0;
+            let (x, y): (Vec<f64>, Vec<f64>) = values
+                .iter()
+                .enumerate()
+                .map(|(index, value)| {
+                    sum += value;
+                    ((index + 1) as f64, sum / (index + 1) as f64)
+                })
+                .unzip();
+            running.push(Series { label: variant.clone(), x, y });
+        }
+        if running.is_empty() {
+            continue;
+        }
+        let chart = LineChart {
+            title: format!("{output}: running mean of the {}", metric.name().replace('_', " ")),
+            x_label: "samples (count)".into(),
+            y_label: format!("mean {axis}"),
+            x_logarithmic: false,
+            y_logarithmic: false,
+            series: running,
+        };
+        written.extend(write_line_chart(
+            &chart,
+            &directory.join(format!("convergence_{}", file_name(output))),
+            formats,
+        )?);
+    }
+    Ok(written)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn thinning_keeps_the_extremes_in_order() {
+        let n = 100_000;
+        let x: Vec<f64> = (0..n).map(|i| i as f64).collect();
+        let mut y: Vec<f64> = x.iter().map(|t| (t * 0.001).sin()).collect();
+        y[54_321] = 7.0;
+        y[12_345] = -9.0;
+        let kept = drawn_points(&Series { label: String::new(), x, y }, false, false);
+        assert!(kept.len() <= 2 * BUCKETS + 2, "{}", kept.len());
+        assert!(kept.contains(&(54_321.0, 7.0)) && kept.contains(&(12_345.0, -9.0)));
+        assert!(kept.windows(2).all(|w| w[0].0 < w[1].0));
+    }
+
+    #[test]
+    fn nominal_band_names() {
+        let names: Vec<String> =
+            [-10, -9, 0, 5, 15, 19, 20].iter().map(|k| nominal_frequency(10f64.powf(*k as f64 / 10.0))).collect();
+        assert_eq!(names, ["0.1", "0.125", "1", "3.15", "31.5", "80", "100"]);
+    }
+
+    #[test]
+    fn logarithmic_axes_leave_out_non_positive_values() {
+        let series = Series { label: String::new(), x: vec![0.0, 1.0, 2.0, 3.0], y: vec![1.0, -1.0, 0.0, 4.0] };
+        assert_eq!(drawn_points(&series, true, true), vec![(3.0, 4.0)]);
+        assert_eq!(bounds([0.0, -2.0].into_iter(), true), (0.1, 10.0));
+    }
+}
