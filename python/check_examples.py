@@ -13,7 +13,8 @@ ROOT = Path(__file__).resolve().parent.parent
 
 def lookup(document, path):
     value = document
-    for key, index in re.findall(r"([A-Za-z_]+)|\[(\d+)\]", path):
+    # Keys may hold digits after the first character (outputs named P1-P5).
+    for key, index in re.findall(r"([A-Za-z_][A-Za-z0-9_]*)|\[(\d+)\]", path):
         value = value[key] if key else value[int(index)]
     return value
 
