@@ -150,6 +150,16 @@ fn teaching_run_writes_plots_and_report_holds_the_summary() {
         assert!(expected.len() >= 6, "{name}: {expected:?}");
         assert_eq!(row_values(&html, "outputs", name), expected, "output {name}");
     }
+    // The numbers are summary.json's text, not a re-rounded parse of it.
+    let summary_text = std::fs::read_to_string(out.join("summary.json")).unwrap();
+    let table_start = html.find("<table id=\"outputs\">").unwrap();
+    let table = &html[table_start..table_start + html[table_start..].find("</table>").unwrap()];
+    for part in table.split("data-value=\"").skip(1) {
+        let value = &part[..part.find('"').unwrap()];
+        let in_summary =
+            summary_text.contains(&format!(": {value},")) || summary_text.contains(&format!(": {value}\n"));
+        assert!(in_summary, "data-value {value} is not in summary.json");
+    }
     let wheel = &summary["wheels"][0];
     let expected: Vec<f64> = ["static_load_n", "max_load_n", "min_load_n", "dlc", "lift_off_steps"]
         .iter()

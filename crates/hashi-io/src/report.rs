@@ -97,7 +97,7 @@ fn cell(value: Option<&Value>) -> String {
 
 /// A table with a header row; `rows` are (row name, cells).
 fn table(id: &str, header: &[&str], rows: &[(String, Vec<String>)]) -> String {
-    let mut html = format!("<table id=\"{id}\"><thead><tr>");
+    let mut html = format!("<div class=\"wide\"><table id=\"{id}\"><thead><tr>");
     for name in header {
         let _ = write!(html, "<th>{}</th>", escape(name));
     }
@@ -105,7 +105,7 @@ fn table(id: &str, header: &[&str], rows: &[(String, Vec<String>)]) -> String {
     for (name, cells) in rows {
         let _ = writeln!(html, "<tr><th scope=\"row\">{}</th>{}</tr>", escape(name), cells.concat());
     }
-    html.push_str("</tbody></table>\n");
+    html.push_str("</tbody></table></div>\n");
     html
 }
 
@@ -124,7 +124,7 @@ h1{font-size:1.6em;border-bottom:2px solid #1f77b4}h2{font-size:1.25em;margin-to
 table{border-collapse:collapse;margin:0.8em 0;font-size:0.9em}th,td{border:1px solid #bbb;padding:0.25em 0.6em}\
 thead th{background:#e8eef5}td.number{text-align:right;font-variant-numeric:tabular-nums}td.absent{color:#999;text-align:center}\
 figure{margin:1em 0}figure img,figure svg{max-width:100%;height:auto;border:1px solid #ddd}figcaption{font-size:0.85em;color:#555}\
-pre{background:#f6f6f6;border:1px solid #ddd;padding:0.8em;overflow-x:auto;font-size:0.85em}.warning{color:#a40000}";
+div.wide{overflow-x:auto}pre{background:#f6f6f6;border:1px solid #ddd;padding:0.8em;overflow-x:auto;font-size:0.85em}.warning{color:#a40000}";
 
 /// The seed of a run: the roughness seed of its scenario text, if it has a random road.
 fn scenario_seed(inputs: &[(String, String)]) -> Option<String> {
