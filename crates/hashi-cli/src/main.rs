@@ -4,6 +4,7 @@
 mod mcs;
 mod modes;
 mod report;
+mod ride;
 mod road;
 mod run;
 mod schema;
@@ -28,6 +29,8 @@ enum Command {
     Modes(modes::ModesArguments),
     /// Write DIR/report.html: a self-contained page of a run or study folder (tables, plots, inputs).
     Report(report::ReportArguments),
+    /// One vehicle alone on a rigid road at several speeds: wheel loads, DLC, dominant frequencies.
+    Ride(ride::RideArguments),
     /// Road profiles: `generate` a random one, `analyse` one (RMS, ISO 8608 class, IRI).
     Road(road::RoadArguments),
     /// A coupled vehicle-bridge transit: histories, DIF and impact factors, wheel loads, DLC.
@@ -46,6 +49,7 @@ fn main() -> std::process::ExitCode {
         Command::Mcs(arguments) => mcs::run(&arguments),
         Command::Modes(arguments) => modes::run(&arguments),
         Command::Report(arguments) => report::run(&arguments),
+        Command::Ride(arguments) => ride::run(&arguments),
         Command::Road(arguments) => road::run(&arguments),
         Command::Run(arguments) => run::run(&arguments),
         Command::Schema(arguments) => schema::run(&arguments),

@@ -271,3 +271,49 @@ fn guyan_1965_reduced_girder_bridge_frequencies_are_upper_bounds_of_the_full_one
     assert!(nearest < 1e-3);
     std::fs::remove_file(file).unwrap();
 }
+
+/// `hashi ride` (the source's chapter 3, a vehicle alone on a rigid road). Statics (lever rule
+/// on Table 3-1 of Kim 2003: sprung 14,790 kg with its centre of gravity 3.94 m behind the front
+/// axle of a 6.20 m wheelbase, unsprung 650 kg front and 1,070 kg rear): the static wheel loads
+/// are (m_s b/L + m_u) g / 2 per wheel, to 1e-9. On a smooth road the vehicle starts in static
+/// equilibrium and stays there: every wheel's DLC is 0 and its load is the static one to 1e-9
+/// (a wrong initial state or road term would set it oscillating). A non-positive speed is a
+/// located error.
+#[test]
+fn ride_static_loads_follow_the_lever_rule_and_a_smooth_road_gives_no_dynamics() {
+    let ride = r#"
+title = "smooth"
+vehicle = { kind = "preset", name = "kim2003-two-axle" }
+speeds_kmh = [40.0, 80.0]
+distance_m = 50.0
+[road]
+spacing_m = 0.01
+"#;
+    let file = repository_root().join(format!("target/hashi-cli-ride-{}.toml", std::process::id()));
+    let out = repository_root().join(format!("target/hashi-cli-ride-out-{}", std::process::id()));
+    std::fs::write(&file, ride).unwrap();
+    let output = hashi(&["ride", file.to_str().unwrap(), "--json", "--out", out.to_str().unwrap()]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    let g = 9.80665;
+    let front = (14_790.0 * (6.20 - 3.94) / 6.20 + 650.0) / 2.0 * g;
+    let rear = (14_790.0 * 3.94 / 6.20 + 1_070.0) / 2.0 * g;
+    for run in json["runs"].as_array().unwrap() {
+        for (index, wheel) in run["wheels"].as_array().unwrap().iter().enumerate() {
+            let expected = if index < 2 { front } else { rear };
+            let value = |key: &str| wheel[key].as_f64().unwrap();
+            assert!((value("static_load_n") - expected).abs() < 1e-9 * expected, "{wheel}");
+            assert!(value("dlc") < 1e-9, "{wheel}");
+            assert!((value("max_load_n") - expected).abs() < 1e-9 * expected, "{wheel}");
+            assert!((value("min_load_n") - expected).abs() < 1e-9 * expected, "{wheel}");
+        }
+    }
+    assert!(out.join("summary.json").exists());
+    std::fs::write(&file, ride.replace("[40.0, 80.0]", "[40.0, -5.0]")).unwrap();
+    let output = hashi(&["ride", file.to_str().unwrap()]);
+    assert!(!output.status.success());
+    let message = String::from_utf8_lossy(&output.stderr);
+    assert!(message.contains("speeds_kmh[1]") && message.contains("must be positive"), "{message}");
+    std::fs::remove_file(file).unwrap();
+    std::fs::remove_dir_all(out).unwrap();
+}

@@ -10,6 +10,7 @@ pub mod locate;
 pub mod model_file;
 pub mod plots;
 pub mod report;
+pub mod ride;
 pub mod scenario;
 pub mod study;
 pub mod transit_run;

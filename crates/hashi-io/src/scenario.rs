@@ -631,6 +631,49 @@ pub struct RoadSpec {
     pub bumps: Vec<Bump>,
 }
 
+impl RoadSpec {
+    /// The road surface over x ∈ [lower, upper] (m); an error gives the field at fault and the
+    /// message. With roughness, the profile is generated over that range from the seed, so the
+    /// same input always gives the same profile.
+    pub fn surface(&self, lower: f64, upper: f64) -> Result<Surface, (&'static str, String)> {
+        let road = self;
+        let profile = match (&road.measured, &road.roughness) {
+            (Some(measured), _) => {
+                if measured.start_x_m() > lower || measured.end_x_m() < upper {
+                    return Err((
+                        "road.profile",
+                        format!(
+                            "the measured profile covers x = {:.2} to {:.2} m but the traffic needs {lower:.2} to {upper:.2} m \
+                             (extend the profile, or shorten the approach and run-out)",
+                            measured.start_x_m(),
+                            measured.end_x_m()
+                        ),
+                    ));
+                }
+                measured.clone()
+            }
+            (None, None) => {
+                Profile::flat(lower, upper, road.spacing, 2).map_err(|error| ("road", error.to_string()))?
+            }
+            (None, Some((spectrum, seed, tracks))) => {
+                let band = FrequencyBand::new(0.011, 2.83_f64.min(0.5 / road.spacing))
+                    .map_err(|error| ("road.spacing_m", error.to_string()))?;
+                let parameters = RoughnessParameters {
+                    spectrum: *spectrum,
+                    band,
+                    method: SynthesisMethod::InverseFft { amplitudes: Amplitudes::Rayleigh },
+                    tracks: *tracks,
+                    length_m: upper,
+                    approach_length_m: -lower,
+                    spacing_m: road.spacing,
+                };
+                generate_roughness(&parameters, *seed, 0).map_err(|error| ("road.roughness", error.to_string()))?
+            }
+        };
+        Surface::new(profile, &road.bumps, None).map_err(|error| ("road", error.to_string()))
+    }
+}
+
 /// A validated scenario.
 #[derive(Clone, Debug)]
 pub struct Scenario {
@@ -664,6 +707,90 @@ pub struct Scenario {
     pub outputs: Vec<ScenarioOutput>,
     /// Shortest bump length (m), for the automatic time step.
     pub shortest_bump: Option<f64>,
+}
+
+/// Validates a `[road]` table into a [`RoadSpec`] and the shortest bump length (m, for the
+/// automatic time step); errors name the field.
+pub(crate) fn validate_road(context: &Context<'_>, road: &RoadInput) -> Result<(RoadSpec, Option<f64>), InputError> {
+    if !(road.spacing_m.is_finite() && road.spacing_m > 0.0) {
+        return Err(context.error("road.spacing_m", "must be positive"));
+    }
+    let measured = match &road.profile {
+        None => None,
+        Some(_) if road.roughness.is_some() => {
+            return Err(context.error("road.profile", "give `roughness` or `profile`, not both"));
+        }
+        Some(input) => Some(measured_profile(context, input, road.spacing_m)?),
+    };
+    let roughness = match &road.roughness {
+        None => None,
+        Some(roughness) => {
+            let spectrum = match (&roughness.iso_class, &roughness.power_law) {
+                (Some(letter_input), None) => {
+                    let letter = letter_input.trim().to_ascii_uppercase();
+                    let class = IsoClass::ALL
+                        .into_iter()
+                        .find(|class| class.letter().to_string() == letter)
+                        .ok_or_else(|| {
+                            context.error(
+                                "road.roughness.iso_class",
+                                format!("`{letter_input}` is not an ISO 8608 class (A to H)"),
+                            )
+                        })?;
+                    RoadSpectrum::iso_class(class)
+                }
+                (None, Some(law)) => RoadSpectrum::source_power_law(
+                    SpectralAlpha::SquareCentimetresPerCyclePerMetre(law.alpha_cm2_per_cycle_per_m),
+                    law.beta_cycles_per_m,
+                    law.exponent,
+                )
+                .map_err(|error| context.error("road.roughness.power_law", error.to_string()))?,
+                _ => {
+                    return Err(context.error("road.roughness", "give exactly one of `iso_class` and `power_law`"));
+                }
+            };
+            let tracks = match roughness.tracks.as_str() {
+                "identical" => TrackCorrelation::Identical,
+                "independent" => TrackCorrelation::Independent,
+                other => {
+                    return Err(
+                        context.error("road.roughness.tracks", format!("`{other}`: use `identical` or `independent`"))
+                    );
+                }
+            };
+            Some((spectrum, roughness.seed, tracks))
+        }
+    };
+    let mut bumps = Vec::new();
+    let mut shortest_bump: Option<f64> = None;
+    for (index, bump) in road.bumps.iter().enumerate() {
+        let field = |name: &str| format!("road.bumps[{index}].{name}");
+        let shape = match bump.shape.as_str() {
+            "half_sine" => BumpShape::HalfSine { height_m: bump.height_m, length_m: bump.length_m },
+            "rectangular" => BumpShape::Rectangular { height_m: bump.height_m, length_m: bump.length_m },
+            "ramp" => BumpShape::Ramp { height_m: bump.height_m, length_m: bump.length_m },
+            "step" => BumpShape::Step { height_m: bump.height_m },
+            other => {
+                return Err(
+                    context.error(&field("shape"), format!("`{other}`: use half_sine, rectangular, ramp or step"))
+                );
+            }
+        };
+        let tracks = match bump.track.as_str() {
+            "all" => BumpTracks::All,
+            "left" => BumpTracks::Only(0),
+            "right" => BumpTracks::Only(1),
+            other => return Err(context.error(&field("track"), format!("`{other}`: use all, left or right"))),
+        };
+        let bump_value = Bump { start_x_m: bump.start_m, shape, tracks };
+        bump_value.validate().map_err(|error| context.error(&format!("road.bumps[{index}]"), error.to_string()))?;
+        if bump.shape != "step" {
+            shortest_bump = Some(shortest_bump.map_or(bump.length_m, |s: f64| s.min(bump.length_m)));
+        }
+        bumps.push(bump_value);
+    }
+
+    Ok((RoadSpec { spacing: road.spacing_m, roughness, measured, bumps }, shortest_bump))
 }
 
 /// Reads and validates a scenario file.
@@ -731,7 +858,7 @@ fn speed_profile(
     }
 }
 
-fn vehicle_model(
+pub(crate) fn vehicle_model(
     context: &Context<'_>,
     input: &VehicleModelInput,
     field: &dyn Fn(&str) -> String,
@@ -905,84 +1032,7 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
         }
     };
 
-    let road = &file.road;
-    if !(road.spacing_m.is_finite() && road.spacing_m > 0.0) {
-        return Err(context.error("road.spacing_m", "must be positive"));
-    }
-    let measured = match &road.profile {
-        None => None,
-        Some(_) if road.roughness.is_some() => {
-            return Err(context.error("road.profile", "give `roughness` or `profile`, not both"));
-        }
-        Some(input) => Some(measured_profile(&context, input, road.spacing_m)?),
-    };
-    let roughness = match &road.roughness {
-        None => None,
-        Some(roughness) => {
-            let spectrum = match (&roughness.iso_class, &roughness.power_law) {
-                (Some(letter_input), None) => {
-                    let letter = letter_input.trim().to_ascii_uppercase();
-                    let class = IsoClass::ALL
-                        .into_iter()
-                        .find(|class| class.letter().to_string() == letter)
-                        .ok_or_else(|| {
-                            context.error(
-                                "road.roughness.iso_class",
-                                format!("`{letter_input}` is not an ISO 8608 class (A to H)"),
-                            )
-                        })?;
-                    RoadSpectrum::iso_class(class)
-                }
-                (None, Some(law)) => RoadSpectrum::source_power_law(
-                    SpectralAlpha::SquareCentimetresPerCyclePerMetre(law.alpha_cm2_per_cycle_per_m),
-                    law.beta_cycles_per_m,
-                    law.exponent,
-                )
-                .map_err(|error| context.error("road.roughness.power_law", error.to_string()))?,
-                _ => {
-                    return Err(context.error("road.roughness", "give exactly one of `iso_class` and `power_law`"));
-                }
-            };
-            let tracks = match roughness.tracks.as_str() {
-                "identical" => TrackCorrelation::Identical,
-                "independent" => TrackCorrelation::Independent,
-                other => {
-                    return Err(
-                        context.error("road.roughness.tracks", format!("`{other}`: use `identical` or `independent`"))
-                    );
-                }
-            };
-            Some((spectrum, roughness.seed, tracks))
-        }
-    };
-    let mut bumps = Vec::new();
-    let mut shortest_bump: Option<f64> = None;
-    for (index, bump) in road.bumps.iter().enumerate() {
-        let field = |name: &str| format!("road.bumps[{index}].{name}");
-        let shape = match bump.shape.as_str() {
-            "half_sine" => BumpShape::HalfSine { height_m: bump.height_m, length_m: bump.length_m },
-            "rectangular" => BumpShape::Rectangular { height_m: bump.height_m, length_m: bump.length_m },
-            "ramp" => BumpShape::Ramp { height_m: bump.height_m, length_m: bump.length_m },
-            "step" => BumpShape::Step { height_m: bump.height_m },
-            other => {
-                return Err(
-                    context.error(&field("shape"), format!("`{other}`: use half_sine, rectangular, ramp or step"))
-                );
-            }
-        };
-        let tracks = match bump.track.as_str() {
-            "all" => BumpTracks::All,
-            "left" => BumpTracks::Only(0),
-            "right" => BumpTracks::Only(1),
-            other => return Err(context.error(&field("track"), format!("`{other}`: use all, left or right"))),
-        };
-        let bump_value = Bump { start_x_m: bump.start_m, shape, tracks };
-        bump_value.validate().map_err(|error| context.error(&format!("road.bumps[{index}]"), error.to_string()))?;
-        if bump.shape != "step" {
-            shortest_bump = Some(shortest_bump.map_or(bump.length_m, |s: f64| s.min(bump.length_m)));
-        }
-        bumps.push(bump_value);
-    }
+    let (road, shortest_bump) = validate_road(&context, &file.road)?;
 
     let mut outputs = Vec::new();
     let (first, last) = bridge.deck_x_range();
@@ -1159,7 +1209,7 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
         selection: selection.unwrap_or(ModeSelection::UpToFrequency(30.0)),
         damping: damping.unwrap_or(ModalDamping::Uniform(0.02)),
         vehicles,
-        road: RoadSpec { spacing: road.spacing_m, roughness, measured, bumps },
+        road,
         time_step: analysis.time_step_s,
         approach,
         run_out,
@@ -1290,45 +1340,9 @@ impl Scenario {
         Ok(travellers)
     }
 
-    /// The road surface over x ∈ [lower, upper] (m). With roughness, the profile is generated
-    /// over that range from the seed, so the same scenario always gives the same profile.
+    /// The road surface over x ∈ [lower, upper] (m) (see [`RoadSpec::surface`]).
     pub fn road_surface(&self, lower: f64, upper: f64) -> Result<Surface, InputError> {
-        let road = &self.road;
-        let profile = match (&road.measured, &road.roughness) {
-            (Some(measured), _) => {
-                if measured.start_x_m() > lower || measured.end_x_m() < upper {
-                    return Err(self.error(
-                        "road.profile",
-                        format!(
-                            "the measured profile covers x = {:.2} to {:.2} m but the traffic needs {lower:.2} to {upper:.2} m \
-                             (extend the profile, or shorten the approach and run-out)",
-                            measured.start_x_m(),
-                            measured.end_x_m()
-                        ),
-                    ));
-                }
-                measured.clone()
-            }
-            (None, None) => {
-                Profile::flat(lower, upper, road.spacing, 2).map_err(|error| self.error("road", error.to_string()))?
-            }
-            (None, Some((spectrum, seed, tracks))) => {
-                let band = FrequencyBand::new(0.011, 2.83_f64.min(0.5 / road.spacing))
-                    .map_err(|error| self.error("road.spacing_m", error.to_string()))?;
-                let parameters = RoughnessParameters {
-                    spectrum: *spectrum,
-                    band,
-                    method: SynthesisMethod::InverseFft { amplitudes: Amplitudes::Rayleigh },
-                    tracks: *tracks,
-                    length_m: upper,
-                    approach_length_m: -lower,
-                    spacing_m: road.spacing,
-                };
-                generate_roughness(&parameters, *seed, 0)
-                    .map_err(|error| self.error("road.roughness", error.to_string()))?
-            }
-        };
-        Surface::new(profile, &road.bumps, None).map_err(|error| self.error("road", error.to_string()))
+        self.road.surface(lower, upper).map_err(|(field, message)| self.error(field, message))
     }
 }
 
