@@ -8,7 +8,9 @@
 //! order of the first two alternating between repeats; the figures are the medians over the
 //! repeats with the smallest and largest alongside. Parallel efficiency = T₁ / (N T_N) per
 //! repeat; whole-study ratio = W / (E + T₁ / N) with the medians of the whole study W, of the
-//! preparation E and of T₁.
+//! preparation E and of T₁. Each run also prints its CPU time over its wall time (the cores it
+//! really had): on a shared machine a 2-thread run with about 1 core busy measures the load of
+//! the others, not the code.
 //!
 //! Run: `cargo bench -p hashi-cli --bench mcs`. Environment: HASHI_BENCH_STUDY (a study file,
 //! default examples/kim2003-ch4-deck-impact-mcs.toml), HASHI_BENCH_JOBS (the first jobs only,
@@ -34,7 +36,18 @@ fn spread(values: &[f64]) -> (f64, f64, f64) {
     (median, sorted[0], sorted[n - 1])
 }
 
+/// CPU seconds (user + system) this process has used so far, from /proc/self/stat (Linux; 0
+/// elsewhere): a run's CPU time over its wall time tells how many cores it really had.
+fn cpu_seconds() -> f64 {
+    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else { return 0.0 };
+    let Some((_, after)) = stat.rsplit_once(") ") else { return 0.0 };
+    let fields: Vec<&str> = after.split(' ').collect();
+    let ticks: f64 = [11, 12].iter().filter_map(|k| fields.get(*k).and_then(|f| f.parse::<f64>().ok())).sum();
+    ticks / 100.0
+}
+
 fn run_jobs(study: &Study, bridge: &PreparedBridge, jobs: u64, threads: usize) -> (f64, Vec<String>) {
+    let cpu = cpu_seconds();
     let start = Instant::now();
     let mut rows = Vec::new();
     run_ordered(
@@ -47,7 +60,12 @@ fn run_jobs(study: &Study, bridge: &PreparedBridge, jobs: u64, threads: usize) -
         },
     )
     .expect("the study runs");
-    (start.elapsed().as_secs_f64(), rows)
+    let seconds = start.elapsed().as_secs_f64();
+    println!(
+        "  {threads} thread(s): {seconds:.3} s wall, {:.2} cores busy on average",
+        (cpu_seconds() - cpu) / seconds
+    );
+    (seconds, rows)
 }
 
 fn main() {
