@@ -509,13 +509,7 @@ impl std::fmt::Display for InputValue {
 
 /// Reads and validates a study file and its scenario.
 pub fn load_study(path: &Path) -> Result<Study, InputError> {
-    let source = std::fs::read_to_string(path).map_err(|error| InputError {
-        file: path.to_path_buf(),
-        line: None,
-        column: None,
-        field: None,
-        message: format!("cannot read the file: {error}"),
-    })?;
+    let source = crate::error::read_input(path)?;
     parse_study(path, &source)
 }
 
@@ -655,16 +649,7 @@ fn plain_name(context: &Context<'_>, field: &str, name: &str) -> Result<(), Inpu
 
 /// Parses and validates study text; `path` is used in messages and to find the scenario.
 pub fn parse_study(path: &Path, source: &str) -> Result<Study, InputError> {
-    let file: StudyFile = toml::from_str(source).map_err(|error| {
-        let position = error.span().map(|span| crate::locate::line_column(source, span.start));
-        InputError {
-            file: path.to_path_buf(),
-            line: position.map(|p| p.0),
-            column: position.map(|p| p.1),
-            field: None,
-            message: error.message().to_string(),
-        }
-    })?;
+    let file: StudyFile = crate::error::parse_toml(path, source)?;
     let context = Context { file: path, source };
     let scenario_path = path.parent().unwrap_or(Path::new(".")).join(&file.scenario);
     let scenario_source = std::fs::read_to_string(&scenario_path)
