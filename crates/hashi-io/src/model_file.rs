@@ -309,6 +309,13 @@ pub(crate) struct Context<'a> {
 }
 
 impl Context<'_> {
+    /// An error at `field` of the file at `path`, located in its text as it is on disk now (for
+    /// errors found after validation, when the text is no longer at hand).
+    pub(crate) fn error_in_file(path: &Path, field: &str, message: impl Into<String>) -> InputError {
+        let source = std::fs::read_to_string(path).unwrap_or_default();
+        Context { file: path, source: &source }.error(field, message)
+    }
+
     /// An error at `field`, located in the text.
     pub(crate) fn error(&self, field: &str, message: impl Into<String>) -> InputError {
         let position = locate(self.source, field);

@@ -230,6 +230,5 @@ impl RideRunOutcome {
 }
 
 fn error(ride: &Ride, field: &str, message: impl Into<String>) -> InputError {
-    let source = std::fs::read_to_string(&ride.path).unwrap_or_default();
-    Context { file: &ride.path, source: &source }.error(field, message)
+    Context::error_in_file(&ride.path, field, message)
 }

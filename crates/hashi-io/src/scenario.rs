@@ -1291,8 +1291,7 @@ fn direction_dof(context: &Context<'_>, field: &str, direction: Option<&str>) ->
 
 impl Scenario {
     fn error(&self, field: &str, message: impl Into<String>) -> InputError {
-        let source = std::fs::read_to_string(&self.path).unwrap_or_default();
-        Context { file: &self.path, source: &source }.error(field, message)
+        Context::error_in_file(&self.path, field, message)
     }
 
     /// The travellers of the transit, placed on the deck whose x range is `extent` (m), with

@@ -92,9 +92,8 @@ pub struct ReactionOutput {
 #[derive(Clone, Debug, PartialEq)]
 enum Direct {
     None,
-    /// A support under deck node `node`, component (0 = uz, 2 = θx).
-    Support(usize, usize),
-    /// Supports under several deck nodes (node, component), their direct shares summed.
+    /// Supports under deck nodes (node as the deck numbers it, component: 0 = uz, 2 = θx),
+    /// their direct shares summed.
     Supports(Vec<(usize, usize)>),
     /// An end force of deck segment `segment`: the row of blockdiag(R) applied to the
     /// segment's own nodal load (the fixed-end share of a load on the segment).
@@ -137,7 +136,7 @@ impl ReactionOutput {
         };
         ReactionOutput {
             influence,
-            direct: direct.map_or(Direct::None, |(node, component)| Direct::Support(node, component)),
+            direct: direct.map_or(Direct::None, |support| Direct::Supports(vec![support])),
             modal_stiffness: (0..shapes.ncols()).map(|mode| project(&row.stiffness, mode)).collect(),
             modal_mass: (0..shapes.ncols()).map(|mode| project(&row.mass, mode)).collect(),
         }
@@ -159,7 +158,6 @@ impl ReactionOutput {
         let through_structure = -terms.iter().map(|(eq, c)| c * self.influence[*eq]).sum::<f64>();
         let direct = match &self.direct {
             Direct::None => 0.0,
-            Direct::Support(node, component) => deck.direct_weight(x, y, *node, *component),
             Direct::Supports(nodes) => {
                 nodes.iter().map(|(node, component)| deck.direct_weight(x, y, *node, *component)).sum()
             }
