@@ -26,8 +26,9 @@ use hashi_io::transit_run::{prepare_bridge, run_transit};
 /// displacement history as the deck point there, to 1e-9 (round-off).
 /// Parameters: the example's (SI units).
 /// Tolerance: 1e-9 of P for the static sum (two reciprocal solves and the direct shares, all
-/// round-off); 2 % for the mean of the dynamic sum (the inertia force averages out over a
-/// crossing but not exactly).
+/// round-off; measured 1.8e-14). The dynamic sum is checked loosely, its mean within 2 % of P
+/// (measured 0.2 %): the exact balance Σ R = Σ P + Σ (M D'')_z at every step is asserted by
+/// hashi-core's transit tests (2.3e-11 of the weight); here the mean only guards the group sums.
 #[test]
 fn mesh_support_group_reactions_balance_the_load() {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/gmsh-plate-deck-transit.toml");
