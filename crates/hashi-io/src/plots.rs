@@ -1,6 +1,7 @@
 //! Plots (PNG and SVG), a thin adapter over `plotters`: line charts with linear or logarithmic
-//! axes, bar charts and histograms, and the standard plot sets of a transit (`hashi run`) and of
-//! a Monte Carlo study (`hashi mcs`).
+//! axes, scatter charts with fitted straight lines, bar charts, grouped bar charts and
+//! histograms, and the standard plot sets of a transit (`hashi run`) and of a Monte Carlo study
+//! (`hashi mcs`).
 //!
 //! Text is drawn with the bundled DejaVu Sans (`assets/DejaVuSans.ttf`, Bitstream Vera licence,
 //! `assets/DejaVuSans-LICENSE.txt`), so no system font library is needed. Long histories are
@@ -11,6 +12,7 @@ use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use hashi_core::signal::{ThirdOctaveOptions, periodogram, third_octave_levels};
+pub use hashi_core::stats::StraightLine;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -132,6 +134,50 @@ pub struct Histogram {
     pub edges: Vec<f64>,
     /// Counts per bin.
     pub counts: Vec<usize>,
+}
+
+/// One group of points of a scatter chart, with an optional fitted straight line.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ScatterGroup {
+    /// Legend text (the caller puts a correlation coefficient in it if wanted).
+    pub label: String,
+    /// Abscissae, in the unit of the chart's horizontal axis.
+    pub x: Vec<f64>,
+    /// Ordinates, in the unit of the chart's vertical axis (one per abscissa).
+    pub y: Vec<f64>,
+    /// A fitted line y = intercept + slope x (intercept in the vertical axis' unit, slope in
+    /// vertical per horizontal unit), drawn over the abscissae of the group's drawn points.
+    pub fit: Option<StraightLine>,
+}
+
+/// A scatter chart: markers only (a distinct colour and marker per group), each group's fitted
+/// line over its own range. Points with a non-finite coordinate are left out.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ScatterChart {
+    /// Caption.
+    pub title: String,
+    /// Horizontal axis label with its unit.
+    pub x_label: String,
+    /// Vertical axis label with its unit.
+    pub y_label: String,
+    /// The groups of points.
+    pub groups: Vec<ScatterGroup>,
+}
+
+/// A bar chart of several groups over labelled categories: per category one bar per group,
+/// side by side, drawn from 0 (values may be negative; the vertical axis always includes 0).
+#[derive(Clone, Debug, PartialEq)]
+pub struct GroupedBarChart {
+    /// Caption.
+    pub title: String,
+    /// Horizontal axis label (what the categories are).
+    pub x_label: String,
+    /// Vertical axis label with its unit.
+    pub y_label: String,
+    /// Category labels (more than 12 are written vertically).
+    pub categories: Vec<String>,
+    /// Per group its legend text and one value per category (NaN or infinite: no bar).
+    pub groups: Vec<(String, Vec<f64>)>,
 }
 
 fn register_font() -> Result<(), PlotError> {
@@ -377,11 +423,181 @@ fn draw_histogram<DB: DrawingBackend>(
     root.present().map_err(|e| draw_error(path, e))
 }
 
+/// The finite points of a scatter group.
+fn scatter_points(group: &ScatterGroup) -> Vec<(f64, f64)> {
+    group.x.iter().zip(&group.y).map(|(x, y)| (*x, *y)).filter(|(x, y)| x.is_finite() && y.is_finite()).collect()
+}
+
+/// The two ends of a group's fitted line over the abscissae of `points`, if it can be drawn.
+fn fit_ends(fit: Option<&StraightLine>, points: &[(f64, f64)]) -> Option<[(f64, f64); 2]> {
+    let fit = fit?;
+    let low = points.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
+    let high = points.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
+    let ends = [(low, fit.at(low)), (high, fit.at(high))];
+    ends.iter().all(|(x, y)| x.is_finite() && y.is_finite()).then_some(ends)
+}
+
+/// Draws a group's markers and registers its legend entry (the marker, with a line if the group
+/// has a fitted line). `$shape` is the marker in pixel offsets from its point.
+macro_rules! marker_series {
+    ($area:expr, $points:expr, $label:expr, $line:expr, $fitted:expr, $path:expr, $shape:expr) => {{
+        let line = $line;
+        let legend_line: Vec<(i32, i32)> = if $fitted { vec![(-12, 0), (12, 0)] } else { Vec::new() };
+        $area
+            .draw_series($points.iter().map(|point| EmptyElement::at(*point) + $shape))
+            .map_err(|e| draw_error($path, e))?
+            .label($label)
+            .legend(move |(x, y)| EmptyElement::at((x + 12, y)) + PathElement::new(legend_line.clone(), line) + $shape);
+    }};
+}
+
+fn draw_scatter_chart<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    chart: &ScatterChart,
+    path: &Path,
+) -> Result<(), PlotError> {
+    root.fill(&WHITE).map_err(|e| draw_error(path, e))?;
+    let points: Vec<Vec<(f64, f64)>> = chart.groups.iter().map(scatter_points).collect();
+    let lines: Vec<Option<[(f64, f64); 2]>> =
+        chart.groups.iter().zip(&points).map(|(group, points)| fit_ends(group.fit.as_ref(), points)).collect();
+    let every = || points.iter().flatten().copied().chain(lines.iter().flatten().flatten().copied());
+    let (x_low, x_high) = bounds(every().map(|p| p.0), false);
+    let (y_low, y_high) = bounds(every().map(|p| p.1), false);
+    let mut area = ChartBuilder::on(root)
+        .caption(&chart.title, (FAMILY, 22))
+        .margin(15)
+        .x_label_area_size(55)
+        .y_label_area_size(95)
+        .build_cartesian_2d(x_low..x_high, y_low..y_high)
+        .map_err(|e| draw_error(path, e))?;
+    area.configure_mesh()
+        .x_desc(chart.x_label.as_str())
+        .y_desc(chart.y_label.as_str())
+        .axis_desc_style((FAMILY, 18))
+        .label_style((FAMILY, 15))
+        .x_label_formatter(&|v| tick(*v))
+        .y_label_formatter(&|v| tick(*v))
+        .draw()
+        .map_err(|e| draw_error(path, e))?;
+    for (index, ((group, points), ends)) in chart.groups.iter().zip(&points).zip(&lines).enumerate() {
+        let line = colour(index).stroke_width(2);
+        if let Some(ends) = ends {
+            area.draw_series(LineSeries::new(ends.iter().copied(), line)).map_err(|e| draw_error(path, e))?;
+        }
+        // Four shapes, filled for the first four groups and hollow for the next four.
+        let style = if (index / 4) % 2 == 0 { colour(index).filled() } else { colour(index).stroke_width(2) };
+        let label = group.label.as_str();
+        let fitted = ends.is_some();
+        match index % 4 {
+            0 => marker_series!(area, points, label, line, fitted, path, Circle::new((0, 0), 5, style)),
+            1 => marker_series!(area, points, label, line, fitted, path, TriangleMarker::new((0, 0), 7, style)),
+            2 => marker_series!(area, points, label, line, fitted, path, Rectangle::new([(-4, -4), (4, 4)], style)),
+            _ => marker_series!(area, points, label, line, fitted, path, Cross::new((0, 0), 5, line)),
+        }
+    }
+    if !chart.groups.is_empty() {
+        area.configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font((FAMILY, 15))
+            .position(SeriesLabelPosition::UpperLeft)
+            .draw()
+            .map_err(|e| draw_error(path, e))?;
+    }
+    root.present().map_err(|e| draw_error(path, e))
+}
+
+/// Categories above which the labels of a bar chart are written vertically.
+const UPRIGHT_CATEGORIES: usize = 12;
+
+fn draw_grouped_bar_chart<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    chart: &GroupedBarChart,
+    path: &Path,
+) -> Result<(), PlotError> {
+    for (label, values) in &chart.groups {
+        if values.len() != chart.categories.len() {
+            return Err(PlotError::Data {
+                path: path.to_path_buf(),
+                message: format!(
+                    "group `{label}` has {} values for {} categories",
+                    values.len(),
+                    chart.categories.len()
+                ),
+            });
+        }
+    }
+    root.fill(&WHITE).map_err(|e| draw_error(path, e))?;
+    let count = chart.categories.len().max(1);
+    let finite = chart.groups.iter().flat_map(|(_, values)| values.iter().copied()).filter(|v| v.is_finite());
+    let (low, high) = bounds(finite.chain([0.0]), false);
+    let upright = chart.categories.len() > UPRIGHT_CATEGORIES;
+    let longest = chart.categories.iter().map(|c| c.chars().count()).max().unwrap_or(0).min(40) as u32;
+    let (label_area, label_style) = if upright {
+        (40 + 8 * longest, TextStyle::from((FAMILY, 12).into_font()).transform(FontTransform::Rotate90))
+    } else {
+        (70, TextStyle::from((FAMILY, 13).into_font()))
+    };
+    let mut area = ChartBuilder::on(root)
+        .caption(&chart.title, (FAMILY, 22))
+        .margin(15)
+        .x_label_area_size(label_area)
+        .y_label_area_size(95)
+        .build_cartesian_2d(-0.5..(count as f64 - 0.5), low..high)
+        .map_err(|e| draw_error(path, e))?;
+    let categories = &chart.categories;
+    let label = |value: &f64| -> String {
+        let nearest = value.round();
+        if (value - nearest).abs() < 1e-6 && nearest >= 0.0 {
+            categories.get(nearest as usize).cloned().unwrap_or_default()
+        } else {
+            String::new()
+        }
+    };
+    area.configure_mesh()
+        .disable_x_mesh()
+        .x_labels(count)
+        .x_desc(chart.x_label.as_str())
+        .y_desc(chart.y_label.as_str())
+        .axis_desc_style((FAMILY, 18))
+        .label_style((FAMILY, 13))
+        .x_label_style(label_style)
+        .x_label_formatter(&label)
+        .y_label_formatter(&|v| tick(*v))
+        .draw()
+        .map_err(|e| draw_error(path, e))?;
+    let width = 0.8 / chart.groups.len().max(1) as f64;
+    for (index, (group, values)) in chart.groups.iter().enumerate() {
+        let fill = colour(index).filled();
+        area.draw_series(values.iter().enumerate().filter(|(_, v)| v.is_finite()).map(|(category, value)| {
+            let left = category as f64 - 0.4 + index as f64 * width;
+            Rectangle::new([(left, 0.0), (left + width, *value)], fill)
+        }))
+        .map_err(|e| draw_error(path, e))?
+        .label(group.as_str())
+        .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 16, y + 6)], fill));
+    }
+    area.draw_series(std::iter::once(PathElement::new(vec![(-0.5, 0.0), (count as f64 - 0.5, 0.0)], BLACK)))
+        .map_err(|e| draw_error(path, e))?;
+    if !chart.groups.is_empty() {
+        area.configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font((FAMILY, 15))
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()
+            .map_err(|e| draw_error(path, e))?;
+    }
+    root.present().map_err(|e| draw_error(path, e))
+}
+
 /// What to draw.
 enum Figure<'a> {
     Lines(&'a LineChart),
     Bars(&'a BarChart),
     Histogram(&'a Histogram),
+    Scatter(&'a ScatterChart),
+    GroupedBars(&'a GroupedBarChart),
 }
 
 fn draw_figure<DB: DrawingBackend>(
@@ -393,6 +609,8 @@ fn draw_figure<DB: DrawingBackend>(
         Figure::Lines(chart) => draw_line_chart(root, chart, path),
         Figure::Bars(chart) => draw_bar_chart(root, chart, path),
         Figure::Histogram(chart) => draw_histogram(root, chart, path),
+        Figure::Scatter(chart) => draw_scatter_chart(root, chart, path),
+        Figure::GroupedBars(chart) => draw_grouped_bar_chart(root, chart, path),
     }
 }
 
@@ -449,6 +667,26 @@ pub fn write_bar_chart(chart: &BarChart, stem: &Path, formats: &[PlotFormat]) ->
 /// Writes a histogram as `stem.png`/`stem.svg`.
 pub fn write_histogram(chart: &Histogram, stem: &Path, formats: &[PlotFormat]) -> Result<Vec<PathBuf>, PlotError> {
     write_figure(&Figure::Histogram(chart), stem, formats)
+}
+
+/// Writes a scatter chart with fitted lines as `stem.png`/`stem.svg`; returns the files written.
+/// Groups without a finite point give an empty plot, not an error.
+pub fn write_scatter_chart(
+    chart: &ScatterChart,
+    stem: &Path,
+    formats: &[PlotFormat],
+) -> Result<Vec<PathBuf>, PlotError> {
+    write_figure(&Figure::Scatter(chart), stem, formats)
+}
+
+/// Writes a grouped bar chart as `stem.png`/`stem.svg`; returns the files written. A group with
+/// a number of values other than the number of categories is [`PlotError::Data`].
+pub fn write_grouped_bar_chart(
+    chart: &GroupedBarChart,
+    stem: &Path,
+    formats: &[PlotFormat],
+) -> Result<Vec<PathBuf>, PlotError> {
+    write_figure(&Figure::GroupedBars(chart), stem, formats)
 }
 
 /// The SI unit of an output quantity (as named in `summary.json`).

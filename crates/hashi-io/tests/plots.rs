@@ -1,0 +1,157 @@
+//! Plots written through the public API: the files exist, the SVG text carries the title, the
+//! axis labels and the legend, and bad or empty input is an error or an empty plot, never a
+//! panic.
+
+use std::path::{Path, PathBuf};
+
+use hashi_io::plots::{
+    GroupedBarChart, PlotError, PlotFormat, ScatterChart, ScatterGroup, StraightLine, write_grouped_bar_chart,
+    write_scatter_chart,
+};
+
+const BOTH: [PlotFormat; 2] = [PlotFormat::Png, PlotFormat::Svg];
+
+fn output_directory(name: &str) -> PathBuf {
+    let directory = std::env::temp_dir().join(format!("hashi-plots-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&directory);
+    std::fs::create_dir_all(&directory).expect("temporary folder");
+    directory
+}
+
+/// Removes a test's folder, unless `HASHI_KEEP_PLOTS` is set (to look at the plots).
+fn clean_up(directory: &Path) {
+    if std::env::var_os("HASHI_KEEP_PLOTS").is_none() {
+        let _ = std::fs::remove_dir_all(directory);
+    }
+}
+
+/// The files are a PNG (by its signature) and an SVG; returns the SVG text.
+fn check_files(written: &[PathBuf], stem: &Path) -> String {
+    assert_eq!(written, [stem.with_extension("png"), stem.with_extension("svg")]);
+    let png = std::fs::read(stem.with_extension("png")).expect("png written");
+    assert!(png.starts_with(b"\x89PNG\r\n\x1a\n"), "not a PNG");
+    let svg = std::fs::read_to_string(stem.with_extension("svg")).expect("svg written");
+    assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"), "not an SVG");
+    svg
+}
+
+/// Whether the SVG has a text element of exactly `text` (plotters writes it on a line of its own).
+fn has_text(svg: &str, text: &str) -> bool {
+    svg.lines().any(|line| line.trim() == text)
+}
+
+fn scatter() -> ScatterChart {
+    ScatterChart {
+        title: "DIF against DLC".into(),
+        x_label: "dynamic load coefficient (-)".into(),
+        y_label: "DIF - 1 (-)".into(),
+        groups: vec![
+            ScatterGroup {
+                label: "girder 1, r = 0.91".into(),
+                x: vec![0.05, 0.1, 0.15, 0.2, f64::NAN],
+                y: vec![0.11, 0.19, 0.32, 0.41, 0.3],
+                fit: Some(StraightLine { intercept: 0.0, slope: 2.0 }),
+            },
+            ScatterGroup {
+                label: "girder 2, r = 0.80".into(),
+                x: vec![0.07, 0.12, 0.18],
+                y: vec![0.09, f64::INFINITY, 0.25],
+                fit: Some(StraightLine { intercept: -0.02, slope: 1.5 }),
+            },
+            ScatterGroup { label: "no fit".into(), x: vec![0.1], y: vec![0.5], fit: None },
+        ],
+    }
+}
+
+#[test]
+fn scatter_chart_has_markers_lines_labels_and_legend() {
+    let directory = output_directory("scatter");
+    let stem = directory.join("scatter");
+    let written = write_scatter_chart(&scatter(), &stem, &BOTH).expect("written");
+    let svg = check_files(&written, &stem);
+    for text in [
+        "DIF against DLC",
+        "dynamic load coefficient (-)",
+        "DIF - 1 (-)",
+        "girder 1, r = 0.91",
+        "girder 2, r = 0.80",
+        "no fit",
+    ] {
+        assert!(svg.contains(text), "`{text}` missing from the SVG");
+    }
+    // Markers: circles for the first group (4 finite points + the legend's), triangles (polygons)
+    // for the second; the two fitted lines are polylines.
+    assert!(svg.matches("<circle").count() >= 5, "{} circles", svg.matches("<circle").count());
+    assert!(svg.matches("<polyline").count() >= 2);
+    clean_up(&directory);
+}
+
+#[test]
+fn scatter_chart_of_nothing_is_an_empty_plot() {
+    let directory = output_directory("scatter-empty");
+    let mut chart = scatter();
+    chart.groups.iter_mut().for_each(|group| {
+        group.x.iter_mut().for_each(|x| *x = f64::NAN);
+        group.fit = Some(StraightLine { intercept: f64::NAN, slope: 1.0 });
+    });
+    write_scatter_chart(&chart, &directory.join("nan"), &BOTH).expect("an empty plot");
+    chart.groups.clear();
+    write_scatter_chart(&chart, &directory.join("none"), &BOTH).expect("an empty plot");
+    clean_up(&directory);
+}
+
+fn bars(categories: usize) -> GroupedBarChart {
+    let names: Vec<String> = (0..categories).map(|k| format!("node {}", k + 1)).collect();
+    GroupedBarChart {
+        title: "vibration reduction level per node".into(),
+        x_label: "output node".into(),
+        y_label: "VRL (dB)".into(),
+        groups: vec![
+            ("tuned mass damper".into(), (0..categories).map(|k| 3.0 - k as f64).collect()),
+            ("smoother road".into(), (0..categories).map(|k| if k == 1 { f64::NAN } else { 1.5 }).collect()),
+        ],
+        categories: names,
+    }
+}
+
+#[test]
+fn grouped_bar_chart_has_categories_and_legend() {
+    let directory = output_directory("bars");
+    let stem = directory.join("bars");
+    let written = write_grouped_bar_chart(&bars(5), &stem, &BOTH).expect("written");
+    let svg = check_files(&written, &stem);
+    for text in ["vibration reduction level per node", "VRL (dB)", "output node", "tuned mass damper", "smoother road"]
+    {
+        assert!(svg.contains(text), "`{text}` missing from the SVG");
+    }
+    for k in 1..=5 {
+        assert!(has_text(&svg, &format!("node {k}")), "category `node {k}` missing");
+    }
+    // 5 + 4 bars, two legend boxes, the legend's frame and the plot's background.
+    assert!(svg.matches("<rect").count() >= 11);
+    // Many categories: labels written vertically, all present.
+    let stem = directory.join("many");
+    let svg = check_files(&write_grouped_bar_chart(&bars(30), &stem, &BOTH).expect("written"), &stem);
+    assert!(has_text(&svg, "node 1") && has_text(&svg, "node 30") && svg.contains("rotate(90"));
+    clean_up(&directory);
+}
+
+#[test]
+fn grouped_bar_chart_refuses_mismatched_groups_and_draws_nothing_quietly() {
+    let directory = output_directory("bars-bad");
+    let mut chart = bars(3);
+    chart.groups[1].1.pop();
+    match write_grouped_bar_chart(&chart, &directory.join("bad"), &BOTH) {
+        Err(PlotError::Data { message, .. }) => assert!(message.contains("smoother road"), "{message}"),
+        other => panic!("expected a data error, got {other:?}"),
+    }
+    // All NaN, no categories, no groups: empty plots.
+    let mut chart = bars(3);
+    chart.groups.iter_mut().for_each(|(_, values)| values.iter_mut().for_each(|v| *v = f64::NAN));
+    write_grouped_bar_chart(&chart, &directory.join("nan"), &BOTH).expect("an empty plot");
+    let chart = GroupedBarChart { categories: Vec::new(), groups: vec![("a".into(), Vec::new())], ..bars(0) };
+    write_grouped_bar_chart(&chart, &directory.join("empty"), &BOTH).expect("an empty plot");
+    let chart = GroupedBarChart { groups: Vec::new(), ..bars(2) };
+    write_grouped_bar_chart(&chart, &directory.join("no-groups"), &BOTH).expect("an empty plot");
+    clean_up(&directory);
+}
