@@ -5,7 +5,6 @@ use std::path::PathBuf;
 use anyhow::{Context, Result};
 use hashi_io::scenario::load_scenario;
 use hashi_io::transit_run::{prepare_bridge, run_transit};
-use hashi_io::writers::write_atomically;
 
 /// Arguments of `hashi run`.
 #[derive(clap::Args, Debug)]
@@ -51,25 +50,16 @@ pub fn run(arguments: &RunArguments) -> Result<()> {
 
     let stem = arguments.scenario.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "run".into());
     let directory = arguments.out.clone().unwrap_or_else(|| PathBuf::from("out").join(stem));
-    std::fs::create_dir_all(&directory).with_context(|| format!("cannot create {}", directory.display()))?;
-    write_atomically(&directory.join("histories.csv"), outcome.histories_csv().as_bytes())?;
-    let summary = &outcome.summary;
-    let text = serde_json::to_string_pretty(summary)?;
-    write_atomically(&directory.join("summary.json"), text.as_bytes())?;
-    hashi_io::report::copy_inputs(&directory, &[arguments.scenario.as_path()])?;
     let started = std::time::Instant::now();
-    let plots = if arguments.no_plots {
-        Vec::new()
-    } else {
-        hashi_io::plots::write_transit_plots(
-            summary,
-            &outcome.times,
-            &outcome.columns,
-            &directory.join("plots"),
-            &[hashi_io::plots::PlotFormat::Png, hashi_io::plots::PlotFormat::Svg],
-        )?
-    };
-    let plot_seconds = started.elapsed().as_secs_f64();
+    let written = hashi_io::run_folder::write_run_folder(
+        &directory,
+        &outcome,
+        &[arguments.scenario.as_path()],
+        !arguments.no_plots,
+    )?;
+    let (text, plots) = (written.summary_json, written.plots);
+    let summary = &outcome.summary;
+    let write_seconds = started.elapsed().as_secs_f64();
     if arguments.json {
         println!("{text}");
     } else {
@@ -92,7 +82,11 @@ pub fn run(arguments: &RunArguments) -> Result<()> {
         );
         println!("wrote {}/summary.json and histories.csv", directory.display());
         if !plots.is_empty() {
-            println!("wrote {} plots into {}/plots in {plot_seconds:.3} s", plots.len(), directory.display());
+            println!(
+                "wrote {} plots into {}/plots (files written in {write_seconds:.3} s)",
+                plots.len(),
+                directory.display()
+            );
         }
     }
     Ok(())

@@ -11,6 +11,7 @@ pub mod model_file;
 pub mod plots;
 pub mod report;
 pub mod ride;
+pub mod run_folder;
 pub mod scenario;
 pub mod study;
 pub mod transit_run;

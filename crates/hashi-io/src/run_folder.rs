@@ -1,0 +1,73 @@
+//! The output folder of one transit, shared by `hashi run` and the cases of `hashi compare`:
+//! `histories.csv`, `summary.json`, `inputs/` (the scenario file copied) and, unless switched
+//! off, `plots/` (PNG and SVG).
+
+use std::path::{Path, PathBuf};
+
+use crate::plots::{PlotError, PlotFormat, write_transit_plots};
+use crate::report::{ReportError, copy_inputs};
+use crate::transit_run::RunOutcome;
+use crate::writers::write_atomically;
+
+/// A run folder that could not be written.
+#[derive(Debug, thiserror::Error)]
+pub enum FolderError {
+    /// A file could not be written.
+    #[error("cannot write {path}: {source}")]
+    Write {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// The summary could not be serialised.
+    #[error("cannot serialise the summary: {0}")]
+    Json(#[from] serde_json::Error),
+    /// A plot.
+    #[error(transparent)]
+    Plot(#[from] PlotError),
+    /// The inputs could not be copied.
+    #[error(transparent)]
+    Inputs(#[from] ReportError),
+}
+
+/// What [`write_run_folder`] wrote.
+#[derive(Clone, Debug, Default)]
+pub struct WrittenRun {
+    /// `summary.json` as written (pretty JSON).
+    pub summary_json: String,
+    /// The plot files.
+    pub plots: Vec<PathBuf>,
+}
+
+/// Writes `directory/histories.csv`, `summary.json`, copies `inputs` into `directory/inputs/`
+/// and, when `plots` is true, writes the transit's plots into `directory/plots/`.
+pub fn write_run_folder(
+    directory: &Path,
+    outcome: &RunOutcome,
+    inputs: &[&Path],
+    plots: bool,
+) -> Result<WrittenRun, FolderError> {
+    std::fs::create_dir_all(directory)
+        .map_err(|source| FolderError::Write { path: directory.to_path_buf(), source })?;
+    let write = |name: &str, text: &str| {
+        let path = directory.join(name);
+        write_atomically(&path, text.as_bytes()).map_err(|source| FolderError::Write { path, source })
+    };
+    write("histories.csv", &outcome.histories_csv())?;
+    let summary_json = serde_json::to_string_pretty(&outcome.summary)?;
+    write("summary.json", &summary_json)?;
+    copy_inputs(directory, inputs)?;
+    let plots = if plots {
+        write_transit_plots(
+            &outcome.summary,
+            &outcome.times,
+            &outcome.columns,
+            &directory.join("plots"),
+            &[PlotFormat::Png, PlotFormat::Svg],
+        )?
+    } else {
+        Vec::new()
+    };
+    Ok(WrittenRun { summary_json, plots })
+}
