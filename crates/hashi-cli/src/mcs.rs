@@ -315,6 +315,7 @@ fn write_plots_and_inputs(study: &Study, directory: &Path, samples_csv: &str, no
         let variants: Vec<String> = study.variants.iter().map(|variant| variant.name.clone()).collect();
         hashi_io::plots::write_study_plots(
             samples_csv,
+            &study.tables(samples_csv)?,
             &directory.join("samples.csv"),
             &study.assessment.outputs,
             study.assessment.metric,

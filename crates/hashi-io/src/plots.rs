@@ -12,11 +12,13 @@ use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use hashi_core::signal::{ThirdOctaveOptions, periodogram, third_octave_levels};
+use hashi_core::stats::ProbabilityPaper;
 pub use hashi_core::stats::StraightLine;
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use crate::study::Metric;
+use crate::study::{Metric, StudyTables};
 use crate::transit_run::TransitSummary;
 use crate::writers::write_atomically;
 
@@ -598,6 +600,7 @@ enum Figure<'a> {
     Histogram(&'a Histogram),
     Scatter(&'a ScatterChart),
     GroupedBars(&'a GroupedBarChart),
+    Paper(&'a PaperChart),
 }
 
 fn draw_figure<DB: DrawingBackend>(
@@ -611,6 +614,7 @@ fn draw_figure<DB: DrawingBackend>(
         Figure::Histogram(chart) => draw_histogram(root, chart, path),
         Figure::Scatter(chart) => draw_scatter_chart(root, chart, path),
         Figure::GroupedBars(chart) => draw_grouped_bar_chart(root, chart, path),
+        Figure::Paper(chart) => draw_paper(root, chart, path),
     }
 }
 
@@ -856,11 +860,174 @@ fn sample_column(output: &str, what: &str) -> String {
     format!("{output}_{what}").replace([',', '"', '\n', '\r', ' '], "_")
 }
 
-/// The plots of a Monte Carlo study from its `samples.csv` text (header included), written into
-/// `directory`: per assessed output and variant the histogram of the metric and its running
-/// mean against the sample count. `path` names the file in errors.
+/// The non-exceedance probabilities written as secondary ticks on probability papers.
+const PAPER_PROBABILITIES: [f64; 13] = [0.001, 0.01, 0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 0.8, 0.9, 0.95, 0.99, 0.999];
+
+/// One probability paper of a study: the ordered sample at its reduced variates, with the
+/// summary's fitted line and the least-squares line, as in `probability_papers.csv`.
+struct PaperChart {
+    title: String,
+    /// Horizontal axis label (the metric, with its unit).
+    x_label: String,
+    /// Vertical axis label (the reduced variate).
+    y_label: String,
+    paper: ProbabilityPaper,
+    /// Fitted-line legend text.
+    fit_label: String,
+    /// (value, reduced variate) of the ordered sample.
+    points: Vec<(f64, f64)>,
+    /// (value on the fitted line, reduced variate).
+    fitted: Vec<(f64, f64)>,
+    /// (value on the least-squares line, reduced variate).
+    regression: Vec<(f64, f64)>,
+}
+
+/// Draws a probability paper on `$root` with the horizontal range `$x` (linear, or logarithmic
+/// for lognormal paper) and a right axis in non-exceedance probability.
+macro_rules! paper_body {
+    ($root:expr, $chart:expr, $path:expr, $x:expr, $s_low:expr, $s_high:expr, $x_ticks:expr) => {{
+        let (s_low, s_high) = ($s_low, $s_high);
+        let x_ticks: Vec<f64> = $x_ticks;
+        let keys: Vec<(f64, f64)> = PAPER_PROBABILITIES
+            .iter()
+            .filter_map(|p| $chart.paper.reduced_variate(*p).ok().map(|s| (s, *p)))
+            .filter(|(s, _)| (s_low..=s_high).contains(s))
+            .collect();
+        let mut area = ChartBuilder::on($root)
+            .caption(&$chart.title, (FAMILY, 22))
+            .margin(15)
+            .margin_right(100)
+            .x_label_area_size(55)
+            .y_label_area_size(95)
+            .build_cartesian_2d($x, s_low..s_high)
+            .map_err(|e| draw_error($path, e))?;
+        area.configure_mesh()
+            .x_labels(if x_ticks.is_empty() { 10 } else { 0 })
+            .x_desc($chart.x_label.as_str())
+            .y_desc($chart.y_label.as_str())
+            .axis_desc_style((FAMILY, 18))
+            .label_style((FAMILY, 15))
+            .x_label_formatter(&|v| tick(*v))
+            .y_label_formatter(&|v| tick(*v))
+            .draw()
+            .map_err(|e| draw_error($path, e))?;
+        // Ticks of a logarithmic axis shorter than a decade, at round values.
+        let label = TextStyle::from((FAMILY, 15).into_font()).pos(Pos::new(HPos::Center, VPos::Top));
+        for value in &x_ticks {
+            let (x, y) = area.backend_coord(&(*value, s_low));
+            $root.draw(&PathElement::new(vec![(x, y), (x, y + 5)], BLACK)).map_err(|e| draw_error($path, e))?;
+            $root.draw(&Text::new(tick(*value), (x, y + 8), label.clone())).map_err(|e| draw_error($path, e))?;
+        }
+        // The right axis: non-exceedance probabilities at their reduced variates.
+        let right = area.x_range().end;
+        let (top, bottom) = (area.backend_coord(&(right, s_high)), area.backend_coord(&(right, s_low)));
+        $root.draw(&PathElement::new(vec![top, bottom], BLACK)).map_err(|e| draw_error($path, e))?;
+        let label = TextStyle::from((FAMILY, 15).into_font()).pos(Pos::new(HPos::Left, VPos::Center));
+        for (s, p) in &keys {
+            let (x, y) = area.backend_coord(&(right, *s));
+            $root.draw(&PathElement::new(vec![(x, y), (x + 6, y)], BLACK)).map_err(|e| draw_error($path, e))?;
+            $root.draw(&Text::new(tick(*p), (x + 9, y), label.clone())).map_err(|e| draw_error($path, e))?;
+        }
+        let description = TextStyle::from((FAMILY, 18).into_font().transform(FontTransform::Rotate90))
+            .pos(Pos::new(HPos::Center, VPos::Center));
+        $root
+            .draw(&Text::new("non-exceedance probability p (-)", (top.0 + 75, (top.1 + bottom.1) / 2), description))
+            .map_err(|e| draw_error($path, e))?;
+        let fit = colour(1).stroke_width(2);
+        area.draw_series(LineSeries::new($chart.fitted.iter().copied(), fit))
+            .map_err(|e| draw_error($path, e))?
+            .label($chart.fit_label.as_str())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], fit));
+        let regression = colour(2).stroke_width(1);
+        area.draw_series(DashedLineSeries::new($chart.regression.iter().copied(), 6, 4, regression))
+            .map_err(|e| draw_error($path, e))?
+            .label("least-squares line of the points")
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], regression));
+        let marker = colour(0).filled();
+        area.draw_series($chart.points.iter().map(|point| Circle::new(*point, 3, marker)))
+            .map_err(|e| draw_error($path, e))?
+            .label("samples at i/(n + 1)")
+            .legend(move |(x, y)| Circle::new((x + 10, y), 3, marker));
+        area.configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font((FAMILY, 15))
+            .position(SeriesLabelPosition::UpperLeft)
+            .draw()
+            .map_err(|e| draw_error($path, e))?;
+    }};
+}
+
+/// About six round values (1, 2 or 5 × 10ᵏ apart) in [low, high].
+fn round_ticks(low: f64, high: f64) -> Vec<f64> {
+    if !(low.is_finite() && high.is_finite() && high > low) {
+        return Vec::new();
+    }
+    let rough = (high - low) / 6.0;
+    let power = 10f64.powf(rough.log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0].iter().map(|m| m * power).find(|s| *s >= rough).unwrap_or(10.0 * power);
+    let first = (low / step).ceil() as i64;
+    let last = (high / step).floor() as i64;
+    (first..=last).map(|k| k as f64 * step).collect()
+}
+
+fn draw_paper<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    chart: &PaperChart,
+    path: &Path,
+) -> Result<(), PlotError> {
+    root.fill(&WHITE).map_err(|e| draw_error(path, e))?;
+    let every = || chart.points.iter().chain(&chart.fitted).chain(&chart.regression);
+    let (s_low, s_high) = bounds(every().map(|p| p.1), false);
+    if chart.paper == ProbabilityPaper::Lognormal {
+        let (x_low, x_high) = bounds(every().map(|p| p.0), true);
+        let ticks = if x_high < 10.0 * x_low { round_ticks(x_low, x_high) } else { Vec::new() };
+        paper_body!(root, chart, path, (x_low..x_high).log_scale(), s_low, s_high, ticks);
+    } else {
+        let (x_low, x_high) = bounds(every().map(|p| p.0), false);
+        paper_body!(root, chart, path, x_low..x_high, s_low, s_high, Vec::new());
+    }
+    root.present().map_err(|e| draw_error(path, e))
+}
+
+fn write_paper(chart: &PaperChart, stem: &Path, formats: &[PlotFormat]) -> Result<Vec<PathBuf>, PlotError> {
+    write_figure(&Figure::Paper(chart), stem, formats)
+}
+
+/// The lines of a result table (see [`Study::tables`](crate::study::Study::tables)) of one
+/// variant and output, split after the `variant,output,` prefix (names may hold commas).
+fn table_rows<'a>(text: &'a str, variant: &str, output: &str, fields: usize) -> Vec<Vec<&'a str>> {
+    let prefix = format!("{variant},{output},");
+    text.lines()
+        .skip(1)
+        .filter_map(|line| line.strip_prefix(prefix.as_str()))
+        .map(|rest| rest.split(',').collect::<Vec<&str>>())
+        .filter(|row| row.len() == fields)
+        .collect()
+}
+
+/// A number of a result table; an empty field (a value that does not exist) is `None`.
+fn table_number(field: &str, path: &Path) -> Result<Option<f64>, PlotError> {
+    if field.is_empty() {
+        return Ok(None);
+    }
+    field
+        .parse::<f64>()
+        .map(Some)
+        .map_err(|_| PlotError::Data { path: path.to_path_buf(), message: format!("`{field}` is not a number") })
+}
+
+/// The plots of a Monte Carlo study, written into `directory`: per assessed output and variant
+/// the histogram of the metric (from the `samples.csv` text, header included) and its
+/// probability papers `probability_paper_<output>_<variant>_<paper>` (paper `normal`,
+/// `lognormal`, `extreme_type_i`: the ordered sample, the fitted distribution of `summary.json`
+/// and the least-squares line, from `tables.probability_papers`); per output the running mean
+/// and standard deviation of every variant against the sample count (`convergence_<output>`,
+/// from `tables.convergence`). `tables` are [`Study::tables`](crate::study::Study::tables) of
+/// the same samples; `path` names `samples.csv` in errors (the tables are named after it).
 pub fn write_study_plots(
     samples_csv: &str,
+    tables: &StudyTables,
     path: &Path,
     outputs: &[String],
     metric: Metric,
@@ -876,6 +1043,8 @@ pub fn write_study_plots(
         Metric::ImpactFactor => ("impact_factor", 0.0, "impact factor Y_dyn/Y_st - 1 (-)"),
         Metric::DifIncrement => ("dif", -1.0, "DIF - 1 (-)"),
     };
+    let convergence_path = path.with_file_name("convergence.csv");
+    let papers_path = path.with_file_name("probability_papers.csv");
     let mut written = Vec::new();
     for output in outputs {
         let column_name = sample_column(output, what);
@@ -920,24 +1089,30 @@ pub fn write_study_plots(
                 counts,
             };
             written.extend(write_histogram(&chart, &stem, formats)?);
-            let mut sum = 0.0;
-            let (x, y): (Vec<f64>, Vec<f64>) = values
-                .iter()
-                .enumerate()
-                .map(|(index, value)| {
-                    sum += value;
-                    ((index + 1) as f64, sum / (index + 1) as f64)
-                })
-                .unzip();
-            running.push(Series { label: variant.clone(), x, y });
+            written.extend(write_study_papers(tables, &papers_path, output, variant, axis, directory, formats)?);
+            // Running statistics: count, mean, std after every sample.
+            let (mut mean, mut deviation) = (Vec::new(), Vec::new());
+            for row in table_rows(&tables.convergence, variant, output, 4) {
+                let Some(count) = table_number(row[1], &convergence_path)? else { continue };
+                if let Some(value) = table_number(row[2], &convergence_path)? {
+                    mean.push((count, value));
+                }
+                if let Some(value) = table_number(row[3], &convergence_path)? {
+                    deviation.push((count, value));
+                }
+            }
+            let (x, y) = mean.into_iter().unzip();
+            running.push(Series { label: format!("{variant}: mean"), x, y });
+            let (x, y) = deviation.into_iter().unzip();
+            running.push(Series { label: format!("{variant}: standard deviation"), x, y });
         }
         if running.is_empty() {
             continue;
         }
         let chart = LineChart {
-            title: format!("{output}: running mean of the {}", metric.name().replace('_', " ")),
+            title: format!("{output}: running mean and standard deviation of the {}", metric.name().replace('_', " ")),
             x_label: "samples (count)".into(),
-            y_label: format!("mean {axis}"),
+            y_label: format!("mean, standard deviation of {axis}"),
             x_logarithmic: false,
             y_logarithmic: false,
             series: running,
@@ -947,6 +1122,79 @@ pub fn write_study_plots(
             &directory.join(format!("convergence_{}", file_name(output))),
             formats,
         )?);
+    }
+    Ok(written)
+}
+
+/// The probability papers of one output and variant from `probability_papers.csv` (`path` in
+/// errors); a paper without rows (the samples cannot go on it) is not drawn.
+fn write_study_papers(
+    tables: &StudyTables,
+    path: &Path,
+    output: &str,
+    variant: &str,
+    axis: &str,
+    directory: &Path,
+    formats: &[PlotFormat],
+) -> Result<Vec<PathBuf>, PlotError> {
+    let rows = table_rows(&tables.probability_papers, variant, output, 8);
+    let mut written = Vec::new();
+    for (name, paper) in [
+        ("normal", ProbabilityPaper::Normal),
+        ("lognormal", ProbabilityPaper::Lognormal),
+        ("extreme_type_i", ProbabilityPaper::ExtremeTypeI),
+    ] {
+        // Fields after the prefix: paper, rank, value, abscissa, plotting_position,
+        // reduced_variate, fit_abscissa, regression_abscissa.
+        let mut points = Vec::new();
+        let mut fitted = Vec::new();
+        let mut regression = Vec::new();
+        // On lognormal paper the abscissa is ln x; the horizontal axis is x on a log scale.
+        let value_of = |abscissa: f64| if paper == ProbabilityPaper::Lognormal { abscissa.exp() } else { abscissa };
+        for row in rows.iter().filter(|row| row[0] == name) {
+            let (Some(value), Some(reduced)) = (table_number(row[2], path)?, table_number(row[5], path)?) else {
+                continue;
+            };
+            points.push((value, reduced));
+            if let Some(fit) = table_number(row[6], path)? {
+                fitted.push((value_of(fit), reduced));
+            }
+            if let Some(line) = table_number(row[7], path)? {
+                regression.push((value_of(line), reduced));
+            }
+        }
+        if points.is_empty() {
+            continue;
+        }
+        let (paper_name, y_label, fit_label, x_label) = match paper {
+            ProbabilityPaper::Normal => {
+                ("normal", "standard normal variate Φ⁻¹(p) (-)", "fitted normal: x = μ + σ s", axis.to_string())
+            }
+            ProbabilityPaper::Lognormal => (
+                "lognormal",
+                "standard normal variate Φ⁻¹(p) (-)",
+                "fitted lognormal: ln x = μ_ln + σ_ln s",
+                format!("{axis}, logarithmic scale"),
+            ),
+            ProbabilityPaper::ExtremeTypeI => (
+                "extreme type I",
+                "reduced variate −ln(−ln p) (-)",
+                "fitted extreme type I: x = u + s/α",
+                axis.to_string(),
+            ),
+        };
+        let chart = PaperChart {
+            title: format!("{output}, variant {variant}: {paper_name} probability paper, {} samples", points.len()),
+            x_label,
+            y_label: y_label.into(),
+            paper,
+            fit_label: fit_label.into(),
+            points,
+            fitted,
+            regression,
+        };
+        let stem = directory.join(format!("probability_paper_{}_{}_{name}", file_name(output), file_name(variant)));
+        written.extend(write_paper(&chart, &stem, formats)?);
     }
     Ok(written)
 }

@@ -1,13 +1,14 @@
 //! Plots written through the public API: the files exist, the SVG text carries the title, the
-//! axis labels and the legend, and bad or empty input is an error or an empty plot, never a
+//! axis labels and the legend (and for a study's probability papers the points of its table), and bad or empty input is an error or an empty plot, never a
 //! panic.
 
 use std::path::{Path, PathBuf};
 
 use hashi_io::plots::{
     GroupedBarChart, PlotError, PlotFormat, ScatterChart, ScatterGroup, StraightLine, write_grouped_bar_chart,
-    write_scatter_chart,
+    write_scatter_chart, write_study_plots,
 };
+use hashi_io::study::parse_study;
 
 const BOTH: [PlotFormat; 2] = [PlotFormat::Png, PlotFormat::Svg];
 
@@ -153,5 +154,123 @@ fn grouped_bar_chart_refuses_mismatched_groups_and_draws_nothing_quietly() {
     write_grouped_bar_chart(&chart, &directory.join("empty"), &BOTH).expect("an empty plot");
     let chart = GroupedBarChart { groups: Vec::new(), ..bars(2) };
     write_grouped_bar_chart(&chart, &directory.join("no-groups"), &BOTH).expect("an empty plot");
+    clean_up(&directory);
+}
+
+const SCENARIO: &str = r#"
+[bridge.continuous_beam]
+spans_m = [20.0]
+elements_per_span = 10
+supports = [{ kind = "pin" }, { kind = "roller" }]
+[bridge.continuous_beam.section]
+youngs_modulus_pa = 2.1e11
+shear_modulus_pa = 8.1e10
+area_m2 = 0.1
+second_moment_vertical_m4 = 0.02
+second_moment_lateral_m4 = 0.05
+torsion_constant_m4 = 0.01
+mass_per_length_kg_per_m = 800.0
+rotary_inertia_kg_m2_per_m = 120.0
+[[vehicles]]
+name = "truck"
+speed_kmh = 60.0
+model = { kind = "preset", name = "kim2003-three-axle" }
+[[outputs]]
+name = "midspan"
+x_m = 10.0
+"#;
+
+const STUDY: &str = r#"
+scenario = "scenario.toml"
+samples = 13
+seed = 7
+[[variables]]
+target = "vehicles[0].speed_kmh"
+distribution = { kind = "lognormal", mean = 60.0, std = 10.0 }
+[[variants]]
+name = "random"
+[[variants]]
+name = "heavy and slow"
+set = { "vehicles[0].speed_kmh" = 40.0 }
+"#;
+
+/// The study plots of a synthetic samples table (13 samples of two variants; the second has
+/// values ≤ 0, so no lognormal paper): histograms, the three papers of the first variant and
+/// two of the second, one convergence plot with the running mean and standard deviation. Each
+/// paper's SVG has one marker per sample (13 circles + 1 in the legend), the reduced variate's
+/// name and the probability axis; the convergence SVG names both statistics.
+#[test]
+fn study_plots_have_probability_papers_and_running_statistics() {
+    let directory = output_directory("study");
+    std::fs::write(directory.join("scenario.toml"), SCENARIO).expect("scenario written");
+    let study = parse_study(&directory.join("study.toml"), STUDY).expect("study");
+    let header = study.csv_header();
+    let columns: Vec<&str> = header.trim_end().split(',').collect();
+    let impact = columns.iter().position(|c| *c == "midspan_impact_factor").expect("column");
+    let mut text = header.clone();
+    for k in 0..13 {
+        let random = 0.2 + 0.07 * (1.3 * k as f64).sin() + 0.01 * k as f64;
+        let slow = 0.05 * (0.9 * k as f64).cos() + 0.01;
+        for (variant, value) in [("random", random), ("heavy and slow", slow)] {
+            let mut fields = vec![String::new(); columns.len()];
+            fields[0] = k.to_string();
+            fields[1] = variant.to_string();
+            fields[impact] = format!("{value}");
+            text.push_str(&(fields.join(",") + "\n"));
+        }
+    }
+    let tables = study.tables(&text).expect("tables");
+    let variants: Vec<String> = study.variants.iter().map(|v| v.name.clone()).collect();
+    let plots = directory.join("plots");
+    let written = write_study_plots(
+        &text,
+        &tables,
+        &directory.join("samples.csv"),
+        &study.assessment.outputs,
+        study.assessment.metric,
+        &variants,
+        &plots,
+        &BOTH,
+    )
+    .expect("written");
+    let mut names: Vec<String> =
+        written.iter().filter_map(|p| p.file_name()).map(|n| n.to_string_lossy().into_owned()).collect();
+    names.sort();
+    let expected = [
+        "convergence_midspan",
+        "histogram_midspan_heavy_and_slow",
+        "histogram_midspan_random",
+        "probability_paper_midspan_heavy_and_slow_extreme_type_i",
+        "probability_paper_midspan_heavy_and_slow_normal",
+        "probability_paper_midspan_random_extreme_type_i",
+        "probability_paper_midspan_random_lognormal",
+        "probability_paper_midspan_random_normal",
+    ];
+    let mut expected: Vec<String> =
+        expected.iter().flat_map(|stem| [format!("{stem}.png"), format!("{stem}.svg")]).collect();
+    expected.sort();
+    assert_eq!(names, expected);
+    for (stem, variate) in [
+        ("probability_paper_midspan_random_normal", "standard normal variate Φ⁻¹(p) (-)"),
+        ("probability_paper_midspan_random_lognormal", "standard normal variate Φ⁻¹(p) (-)"),
+        ("probability_paper_midspan_random_extreme_type_i", "reduced variate −ln(−ln p) (-)"),
+    ] {
+        let svg =
+            check_files(&[plots.join(format!("{stem}.png")), plots.join(format!("{stem}.svg"))], &plots.join(stem));
+        for text in [
+            variate,
+            "impact factor Y_dyn/Y_st - 1 (-)",
+            "non-exceedance probability p (-)",
+            "samples at i/(n + 1)",
+            "0.5",
+        ] {
+            assert!(svg.contains(text) || has_text(&svg, text), "`{text}` missing from {stem}");
+        }
+        assert_eq!(svg.matches("<circle").count(), 14, "{stem}");
+    }
+    let svg = std::fs::read_to_string(plots.join("convergence_midspan.svg")).expect("convergence");
+    for text in ["random: mean", "random: standard deviation", "heavy and slow: standard deviation"] {
+        assert!(has_text(&svg, text), "`{text}` missing from the convergence plot");
+    }
     clean_up(&directory);
 }
