@@ -286,6 +286,11 @@ pub struct RunOutcome {
     pub columns: Vec<(String, Vec<f64>)>,
     /// The raw transit result.
     pub result: TransitResult,
+    /// The vehicles as placed for this transit (positions over time by
+    /// [`Traveller::tyre_position`](hashi_core::interaction::Traveller::tyre_position)).
+    pub traffic: Vec<hashi_core::interaction::Traveller>,
+    /// The road surface the tyres ran on (elevations in m).
+    pub road: hashi_core::road::Surface,
 }
 
 impl RunOutcome {
@@ -558,7 +563,7 @@ pub fn run_transit(
         wheels,
         warnings,
     };
-    Ok(RunOutcome { summary, times: result.times.clone(), columns, result })
+    Ok(RunOutcome { summary, times: result.times.clone(), columns, result, traffic, road })
 }
 
 /// Histories named by a column suffix.
