@@ -284,11 +284,15 @@ impl Traveller {
 
     /// Global (x, y) (m) of tyre `tyre` at time t (s).
     pub fn tyre_position(&self, tyre: &TransitTyre, time: f64) -> (f64, f64) {
+        self.point_position(tyre.longitudinal_position, tyre.lateral_position, time)
+    }
+
+    /// Global (x, y) (m) at time t (s) of the vehicle's point `longitudinal` ahead of its
+    /// reference point and `lateral` left of its centre line (m, vehicle frame), e.g. a body's
+    /// centre of gravity.
+    pub fn point_position(&self, longitudinal: f64, lateral: f64, time: f64) -> (f64, f64) {
         let sign = self.direction.sign();
-        (
-            self.reference_position(time) + sign * tyre.longitudinal_position,
-            self.lateral_offset + sign * tyre.lateral_position,
-        )
+        (self.reference_position(time) + sign * longitudinal, self.lateral_offset + sign * lateral)
     }
 
     /// The time (s) at which the vehicle's rearmost tyre has passed the far end of the x range
