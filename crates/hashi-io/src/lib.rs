@@ -2,6 +2,7 @@
 //! errors that name the file, line and field; and writers (Matrix Market, JSON) that write
 //! atomically (to a temporary name, then renamed).
 
+pub mod compare;
 pub mod error;
 pub mod girder_input;
 pub mod gmsh;
@@ -14,6 +15,7 @@ pub mod ride;
 pub mod run_folder;
 pub mod scenario;
 pub mod study;
+pub mod toml_path;
 pub mod transit_run;
 pub mod vehicle_file;
 pub mod vtk;

@@ -86,6 +86,7 @@ use hashi_core::vehicle::{Rotation, assemble, scale_axle_load};
 use serde::{Deserialize, Serialize};
 
 use crate::error::InputError;
+use crate::toml_path::field_at;
 use crate::model_file::Context;
 use crate::scenario::{Quantity, Scenario, VehicleModel, load_scenario};
 use crate::transit_run::{PreparedBridge, RunError, TransitSummary, run_transit};
@@ -293,51 +294,6 @@ pub struct ScenarioField {
 /// Top-level scenario tables a study may not change: they define the bridge and its modal
 /// basis, computed once per study, and the outputs, which are the columns of `samples.csv`.
 const FIXED_SCENARIO_TABLES: [&str; 4] = ["bridge", "modes", "damping", "outputs"];
-
-/// One step of a field path: a key, then any indices.
-fn path_steps(path: &str) -> Option<Vec<(String, Vec<usize>)>> {
-    path.split('.')
-        .map(|part| {
-            let (key, mut rest) = part.split_once('[').map_or((part, ""), |(key, rest)| (key, rest));
-            let mut indices = Vec::new();
-            while !rest.is_empty() {
-                let (index, after) = rest.split_once(']')?;
-                indices.push(index.parse().ok()?);
-                rest = after.strip_prefix('[').unwrap_or(after);
-                if !after.is_empty() && !after.starts_with('[') {
-                    return None;
-                }
-            }
-            (!key.is_empty()).then(|| (key.to_string(), indices))
-        })
-        .collect()
-}
-
-/// The value at `path` in a TOML table, mutably.
-fn field_at<'a>(table: &'a mut toml::Table, path: &str) -> Option<&'a mut toml::Value> {
-    let mut steps = path_steps(path)?.into_iter();
-    let (key, indices) = steps.next()?;
-    let mut value = table.get_mut(&key)?;
-    value = index_into(value, &indices)?;
-    for (key, indices) in steps {
-        value = match value {
-            toml::Value::Table(inner) => inner.get_mut(&key)?,
-            _ => return None,
-        };
-        value = index_into(value, &indices)?;
-    }
-    Some(value)
-}
-
-fn index_into<'a>(mut value: &'a mut toml::Value, indices: &[usize]) -> Option<&'a mut toml::Value> {
-    for index in indices {
-        value = match value {
-            toml::Value::Array(items) => items.get_mut(*index)?,
-            _ => return None,
-        };
-    }
-    Some(value)
-}
 
 /// Validates a `scenario.` path against the base scenario's text; returns the field.
 fn scenario_field(table: &toml::Table, path: &str) -> Result<ScenarioField, String> {

@@ -1,0 +1,1172 @@
+//! Comparison files for `hashi compare` (TOML): a base scenario and axes of variation whose
+//! product is the set of deterministic cases, run as one command and tabulated side by side,
+//! with correlations between columns (the source's DLC against DIF − 1) and reductions between
+//! levels of an axis (the source's vibration reduction level VRL of a countermeasure).
+//!
+//! ```toml
+//! title = "Chapter 6: what the end-block reinforcement does"
+//! scenario = "kim2003-ch6-rc-two-girder-wo.toml"   # relative to this file
+//!
+//! [[axes]]                                  # levels that each change the scenario
+//! name = "end block"
+//! levels = [
+//!     { label = "WO" },                                  # the base scenario as it is
+//!     { label = "WG", set = { "bridge.girder_bridge.end_blocks" = "WG" } },
+//!     { label = "no bump", remove = ["road.bumps"] },    # fields removed
+//! ]
+//! [[axes]]                                  # or one field and its values
+//! name = "speed"
+//! target = "vehicles[0].speed_kmh"          # km/h
+//! values = [40.0, 60.0]
+//!
+//! columns = ["V2.oal_db", "G1_mid.impact_factor", "dlc.truck"]   # the printed table
+//!
+//! [[correlations]]                          # Pearson r and the least-squares line y = a + b x
+//! x = "dlc.truck"
+//! y = "G1_mid.dif_increment"
+//! group_by = ["vehicle", "roughness"]       # one r per combination of these axes' levels
+//!
+//! [[reductions]]                            # VRL = −20 log10(rms / rms of the reference level)
+//! axis = "end block"
+//! reference = "WO"
+//! metric = "rms"                            # or inertia_rms (reactions)
+//! outputs = ["GD1", "C1", "D1"]             # default: every acceleration output
+//!
+//! [[bar_charts]]                            # one bar per output and case
+//! metric = "oal_db"
+//! outputs = ["GD1", "C1", "D1"]
+//! ```
+//!
+//! `set` keys are field paths of the scenario file (`a.b[0].c`; tables on the way are created,
+//! an index one past the end of an array appends, so `"vehicles[1]" = { ... }` adds a vehicle);
+//! values are any TOML value. Any table may change, the bridge included: cases whose `bridge`,
+//! `modes` and `damping` tables are equal share one eigen-analysis. Cases run in the order of
+//! the product, the first axis slowest.
+//!
+//! A column is `OUTPUT.METRIC` (metrics: `max_dynamic`, `min_dynamic`, `peak_abs`,
+//! `static_extreme`, `dynamic_extreme`, `dif`, `dif_increment` = DIF − 1, `impact_factor`, `rms`,
+//! `vl_db`, `oal_db`, `dominant_frequency_hz`, `inertia_rms`, `inertia_max_abs`; units of the
+//! output, see `hashi run`), `dlc.VEHICLE` (the mean DLC of the vehicle's tyres),
+//! `dlc.VEHICLE.TYRE` or `max_wheel_load.VEHICLE` (N, the largest tyre load).
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use hashi_core::metrics::correlation_coefficient;
+use hashi_core::signal::vibration_reduction_level_db;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{InputError, parse_toml, read_input};
+use crate::scenario::{Quantity, Scenario, parse_scenario};
+use crate::toml_path::{remove_field, set_field};
+use crate::transit_run::{OutputSummary, TransitSummary};
+
+/// A comparison file as written.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ComparisonFile {
+    /// Free text.
+    #[serde(default)]
+    pub title: String,
+    /// The base scenario, relative to this file.
+    pub scenario: String,
+    /// Axes of variation (none: the base scenario alone).
+    #[serde(default)]
+    pub axes: Vec<AxisInput>,
+    /// Columns of the printed table (default: a headline metric per output and the mean DLC).
+    #[serde(default)]
+    pub columns: Vec<String>,
+    /// Correlations between columns.
+    #[serde(default)]
+    pub correlations: Vec<CorrelationInput>,
+    /// Reductions against a reference level.
+    #[serde(default)]
+    pub reductions: Vec<ReductionInput>,
+    /// Bar charts of one metric per output and case.
+    #[serde(default)]
+    pub bar_charts: Vec<BarChartInput>,
+}
+
+/// An axis as written: `levels`, or `target` with `values`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AxisInput {
+    /// Name (a column of `cases.csv`).
+    pub name: String,
+    /// Levels, each a set of changes.
+    #[serde(default)]
+    pub levels: Vec<LevelInput>,
+    /// The field that `values` set.
+    pub target: Option<String>,
+    /// Values of `target`.
+    #[serde(default)]
+    pub values: Vec<toml::Value>,
+}
+
+/// A level as written.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LevelInput {
+    /// Its label in tables.
+    pub label: String,
+    /// Fields set, by path.
+    #[serde(default)]
+    pub set: toml::Table,
+    /// Fields removed, by path.
+    #[serde(default)]
+    pub remove: Vec<String>,
+}
+
+/// A correlation as written.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CorrelationInput {
+    /// Name (default `y vs x`).
+    pub name: Option<String>,
+    /// Abscissa column.
+    pub x: String,
+    /// Ordinate column.
+    pub y: String,
+    /// Axes whose level combinations form the groups (default: one group of every case).
+    #[serde(default)]
+    pub group_by: Vec<String>,
+}
+
+/// A reduction as written.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReductionInput {
+    /// The axis of the countermeasure.
+    pub axis: String,
+    /// The level without it.
+    pub reference: String,
+    /// `rms` (accelerations) or `inertia_rms` (reactions).
+    #[serde(default = "default_reduction_metric")]
+    pub metric: String,
+    /// Outputs (default: every acceleration output, or every reaction for `inertia_rms`).
+    #[serde(default)]
+    pub outputs: Vec<String>,
+}
+
+fn default_reduction_metric() -> String {
+    "rms".into()
+}
+
+/// A bar chart as written.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BarChartInput {
+    /// The metric (see the module documentation).
+    pub metric: String,
+    /// The outputs, one category each.
+    pub outputs: Vec<String>,
+    /// Caption (default: the metric).
+    pub title: Option<String>,
+}
+
+/// The metrics of an output a column may name.
+pub const OUTPUT_METRICS: [&str; 14] = [
+    "max_dynamic",
+    "min_dynamic",
+    "peak_abs",
+    "static_extreme",
+    "dynamic_extreme",
+    "dif",
+    "dif_increment",
+    "impact_factor",
+    "rms",
+    "vl_db",
+    "oal_db",
+    "dominant_frequency_hz",
+    "inertia_rms",
+    "inertia_max_abs",
+];
+
+/// A validated column.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Column {
+    /// A metric of an output.
+    Output {
+        /// Output name.
+        output: String,
+        /// One of [`OUTPUT_METRICS`].
+        metric: String,
+    },
+    /// The mean DLC of a vehicle's tyres.
+    MeanDlc {
+        /// Vehicle name.
+        vehicle: String,
+    },
+    /// The DLC of one tyre.
+    TyreDlc {
+        /// Vehicle name.
+        vehicle: String,
+        /// Tyre name.
+        tyre: String,
+    },
+    /// The largest load of any of a vehicle's tyres (N).
+    MaxWheelLoad {
+        /// Vehicle name.
+        vehicle: String,
+    },
+}
+
+impl Column {
+    /// Its text, as written in files.
+    pub fn text(&self) -> String {
+        match self {
+            Column::Output { output, metric } => format!("{output}.{metric}"),
+            Column::MeanDlc { vehicle } => format!("dlc.{vehicle}"),
+            Column::TyreDlc { vehicle, tyre } => format!("dlc.{vehicle}.{tyre}"),
+            Column::MaxWheelLoad { vehicle } => format!("max_wheel_load.{vehicle}"),
+        }
+    }
+
+    /// Its value in a transit summary (`None`: not defined for it, e.g. the DIF of an
+    /// acceleration, or the output or vehicle is not in that case).
+    pub fn value(&self, summary: &TransitSummary) -> Option<f64> {
+        match self {
+            Column::Output { output, metric } => output_metric(summary.outputs.get(output)?, metric),
+            Column::MeanDlc { vehicle } => {
+                let values: Vec<f64> =
+                    summary.wheels.iter().filter(|w| &w.vehicle == vehicle).filter_map(|w| w.dlc).collect();
+                (!values.is_empty()).then(|| values.iter().sum::<f64>() / values.len() as f64)
+            }
+            Column::TyreDlc { vehicle, tyre } => {
+                summary.wheels.iter().find(|w| &w.vehicle == vehicle && &w.tyre_name == tyre)?.dlc
+            }
+            Column::MaxWheelLoad { vehicle } => summary
+                .wheels
+                .iter()
+                .filter(|w| &w.vehicle == vehicle)
+                .map(|w| w.max_load_n)
+                .reduce(f64::max),
+        }
+    }
+}
+
+/// A metric of an output summary (units of the output; `None` where it is not defined).
+pub fn output_metric(output: &OutputSummary, metric: &str) -> Option<f64> {
+    match metric {
+        "max_dynamic" => Some(output.max_dynamic),
+        "min_dynamic" => Some(output.min_dynamic),
+        "peak_abs" => Some(output.max_dynamic.abs().max(output.min_dynamic.abs())),
+        "static_extreme" => output.static_extreme,
+        "dynamic_extreme" => output.dynamic_extreme,
+        "dif" => output.dif,
+        "dif_increment" => output.dif.map(|dif| dif - 1.0),
+        "impact_factor" => output.impact_factor,
+        "rms" => output.rms,
+        "vl_db" => output.vl_db,
+        "oal_db" => output.oal_db,
+        "dominant_frequency_hz" => output.dominant_frequency_hz,
+        "inertia_rms" => output.inertia_rms,
+        "inertia_max_abs" => output.inertia_max_abs,
+        _ => None,
+    }
+}
+
+/// One axis, validated.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Axis {
+    /// Name.
+    pub name: String,
+    /// Level labels.
+    pub labels: Vec<String>,
+}
+
+/// One case: a level of every axis.
+#[derive(Clone, Debug)]
+pub struct Case {
+    /// Name: the level labels joined by `, ` (`base` without axes).
+    pub name: String,
+    /// The level index per axis.
+    pub levels: Vec<usize>,
+    /// The scenario, validated.
+    pub scenario: Scenario,
+    /// Index into [`Comparison::bridges`].
+    pub bridge: usize,
+    /// Its folder under the output folder, e.g. `cases/03-three-axle-60`.
+    pub folder: String,
+}
+
+/// A correlation, validated.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Correlation {
+    /// Name.
+    pub name: String,
+    /// Abscissa.
+    pub x: Column,
+    /// Ordinate.
+    pub y: Column,
+    /// Axis indices forming the groups.
+    pub group_by: Vec<usize>,
+}
+
+/// A reduction, validated.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Reduction {
+    /// Axis index.
+    pub axis: usize,
+    /// Level index of the reference.
+    pub reference: usize,
+    /// `rms` or `inertia_rms`.
+    pub metric: String,
+    /// Outputs.
+    pub outputs: Vec<String>,
+}
+
+/// A bar chart, validated.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BarChartSpec {
+    /// The metric.
+    pub metric: String,
+    /// The outputs.
+    pub outputs: Vec<String>,
+    /// Caption.
+    pub title: String,
+}
+
+/// A validated comparison.
+#[derive(Clone, Debug)]
+pub struct Comparison {
+    /// The comparison file.
+    pub path: PathBuf,
+    /// Title.
+    pub title: String,
+    /// The base scenario file.
+    pub scenario_path: PathBuf,
+    /// Axes.
+    pub axes: Vec<Axis>,
+    /// Cases in order.
+    pub cases: Vec<Case>,
+    /// Per distinct bridge: the indices of its cases.
+    pub bridges: Vec<Vec<usize>>,
+    /// Columns of the printed table.
+    pub columns: Vec<Column>,
+    /// Every column of `cases.csv`.
+    pub all_columns: Vec<Column>,
+    /// Correlations.
+    pub correlations: Vec<Correlation>,
+    /// Reductions.
+    pub reductions: Vec<Reduction>,
+    /// Bar charts.
+    pub bar_charts: Vec<BarChartSpec>,
+}
+
+/// Reads and validates a comparison file and every case's scenario.
+pub fn load_comparison(path: &Path) -> Result<Comparison, InputError> {
+    let source = read_input(path)?;
+    parse_comparison(path, &source)
+}
+
+fn error(path: &Path, field: impl Into<String>, message: impl Into<String>) -> InputError {
+    InputError { file: path.to_path_buf(), line: None, column: None, field: Some(field.into()), message: message.into() }
+}
+
+/// A level's changes: `(path, Some(value))` to set, `(path, None)` to remove.
+type Changes = Vec<(String, Option<toml::Value>)>;
+
+fn slug(text: &str) -> String {
+    let mut slug = String::new();
+    for c in text.chars() {
+        if c.is_ascii_alphanumeric() {
+            slug.push(c.to_ascii_lowercase());
+        } else if !slug.ends_with('-') && !slug.is_empty() {
+            slug.push('-');
+        }
+    }
+    slug.trim_end_matches('-').chars().take(60).collect()
+}
+
+fn value_label(value: &toml::Value) -> String {
+    match value {
+        toml::Value::String(text) => text.clone(),
+        toml::Value::Float(number) => format!("{number}"),
+        other => other.to_string(),
+    }
+}
+
+/// Parses and validates comparison text (`path` names it in errors and anchors the scenario).
+pub fn parse_comparison(path: &Path, source: &str) -> Result<Comparison, InputError> {
+    let file: ComparisonFile = parse_toml(path, source)?;
+    let scenario_path = path.parent().unwrap_or(Path::new("")).join(&file.scenario);
+    let scenario_text = read_input(&scenario_path)?;
+    let base: toml::Table = parse_toml(&scenario_path, &scenario_text)?;
+
+    let mut axes = Vec::new();
+    let mut level_changes: Vec<Vec<Changes>> = Vec::new();
+    for (a, axis) in file.axes.iter().enumerate() {
+        let field = |name: &str| format!("axes[{a}].{name}");
+        if axis.name.trim().is_empty() {
+            return Err(error(path, field("name"), "an axis needs a name"));
+        }
+        if axes.iter().any(|other: &Axis| other.name == axis.name) {
+            return Err(error(path, field("name"), format!("a second axis named `{}`", axis.name)));
+        }
+        let mut labels = Vec::new();
+        let mut changes = Vec::new();
+        match (&axis.target, axis.levels.is_empty(), axis.values.is_empty()) {
+            (Some(target), true, false) => {
+                for value in &axis.values {
+                    labels.push(value_label(value));
+                    changes.push(vec![(target.clone(), Some(value.clone()))]);
+                }
+            }
+            (None, false, true) => {
+                for level in &axis.levels {
+                    let mut level_changes: Changes =
+                        level.set.iter().map(|(key, value)| (key.clone(), Some(value.clone()))).collect();
+                    level_changes.extend(level.remove.iter().map(|key| (key.clone(), None)));
+                    labels.push(level.label.clone());
+                    changes.push(level_changes);
+                }
+            }
+            _ => {
+                return Err(error(
+                    path,
+                    format!("axes[{a}]"),
+                    "an axis has either `levels` or `target` with `values` (at least one)",
+                ));
+            }
+        }
+        if let Some(label) = labels.iter().enumerate().find_map(|(i, l)| labels[..i].contains(l).then_some(l)) {
+            return Err(error(path, format!("axes[{a}]"), format!("two levels labelled `{label}`")));
+        }
+        axes.push(Axis { name: axis.name.clone(), labels });
+        level_changes.push(changes);
+    }
+
+    // The product of the axes, the first axis slowest.
+    let count: usize = axes.iter().map(|axis| axis.labels.len()).product();
+    if count > 10_000 {
+        return Err(error(path, "axes", format!("{count} cases; at most 10,000 (use `hashi mcs` for sampling)")));
+    }
+    let mut cases = Vec::with_capacity(count);
+    let mut bridge_keys: Vec<String> = Vec::new();
+    let mut bridges: Vec<Vec<usize>> = Vec::new();
+    for index in 0..count {
+        let mut levels = vec![0; axes.len()];
+        let mut rest = index;
+        for (a, axis) in axes.iter().enumerate().rev() {
+            levels[a] = rest % axis.labels.len();
+            rest /= axis.labels.len();
+        }
+        let name = if axes.is_empty() {
+            "base".to_string()
+        } else {
+            levels.iter().zip(&axes).map(|(l, axis)| axis.labels[*l].as_str()).collect::<Vec<_>>().join(", ")
+        };
+        let mut table = base.clone();
+        for (a, level) in levels.iter().enumerate() {
+            for (key, value) in &level_changes[a][*level] {
+                let outcome = match value {
+                    Some(value) => set_field(&mut table, key, value.clone()),
+                    None => remove_field(&mut table, key),
+                };
+                outcome.map_err(|message| {
+                    error(path, format!("axes[{a}] (level `{}`)", axes[a].labels[*level]), message)
+                })?;
+            }
+        }
+        let text = toml::to_string(&table).map_err(|e| error(path, "axes", e.to_string()))?;
+        let scenario = parse_scenario(&scenario_path, &text).map_err(|inner| {
+            error(
+                path,
+                inner.field.clone().map_or_else(|| "scenario".into(), |f| format!("scenario field `{f}`")),
+                format!("case `{name}`: the scenario {} with these changes: {}", scenario_path.display(), inner.message),
+            )
+        })?;
+        let mut fixed = toml::Table::new();
+        for key in ["bridge", "modes", "damping"] {
+            if let Some(value) = table.get(key) {
+                fixed.insert(key.into(), value.clone());
+            }
+        }
+        let key = toml::to_string(&fixed).unwrap_or_default();
+        let bridge = match bridge_keys.iter().position(|k| *k == key) {
+            Some(position) => position,
+            None => {
+                bridge_keys.push(key);
+                bridges.push(Vec::new());
+                bridge_keys.len() - 1
+            }
+        };
+        bridges[bridge].push(index);
+        let folder = format!("cases/{:02}-{}", index + 1, slug(&name));
+        cases.push(Case { name, levels, scenario, bridge, folder });
+    }
+
+    let outputs_of = |name: &str| cases.iter().find_map(|c| c.scenario.outputs.iter().find(|o| o.name == name));
+    let vehicle_known = |name: &str| cases.iter().any(|c| c.scenario.vehicles.iter().any(|v| v.name == name));
+    let parse_column = |field: &str, text: &str| -> Result<Column, InputError> {
+        let parts: Vec<&str> = text.split('.').collect();
+        let column = match parts.as_slice() {
+            ["dlc", vehicle] => Column::MeanDlc { vehicle: vehicle.to_string() },
+            ["dlc", vehicle, tyre] => Column::TyreDlc { vehicle: vehicle.to_string(), tyre: tyre.to_string() },
+            ["max_wheel_load", vehicle] => Column::MaxWheelLoad { vehicle: vehicle.to_string() },
+            [output, metric] => {
+                if !OUTPUT_METRICS.contains(metric) {
+                    return Err(error(
+                        path,
+                        field,
+                        format!("`{text}`: no metric `{metric}`; one of {}", OUTPUT_METRICS.join(", ")),
+                    ));
+                }
+                if outputs_of(output).is_none() {
+                    return Err(error(path, field, format!("`{text}`: no case has an output `{output}`")));
+                }
+                Column::Output { output: output.to_string(), metric: metric.to_string() }
+            }
+            _ => {
+                return Err(error(
+                    path,
+                    field,
+                    format!("`{text}` is not OUTPUT.METRIC, dlc.VEHICLE, dlc.VEHICLE.TYRE or max_wheel_load.VEHICLE"),
+                ));
+            }
+        };
+        match &column {
+            Column::MeanDlc { vehicle } | Column::TyreDlc { vehicle, .. } | Column::MaxWheelLoad { vehicle }
+                if !vehicle_known(vehicle) =>
+            {
+                Err(error(path, field, format!("`{text}`: no case has a vehicle `{vehicle}`")))
+            }
+            _ => Ok(column),
+        }
+    };
+
+    let mut all_columns = Vec::new();
+    let mut seen_outputs: Vec<(&str, Quantity)> = Vec::new();
+    for case in &cases {
+        for output in &case.scenario.outputs {
+            if !seen_outputs.iter().any(|(name, _)| *name == output.name) {
+                seen_outputs.push((&output.name, output.quantity));
+            }
+        }
+    }
+    for (name, quantity) in &seen_outputs {
+        let metrics: &[&str] = match quantity {
+            Quantity::Acceleration => &["max_dynamic", "min_dynamic", "peak_abs", "rms", "vl_db", "oal_db", "dominant_frequency_hz"],
+            Quantity::Velocity => &["max_dynamic", "min_dynamic", "peak_abs"],
+            Quantity::Reaction => &[
+                "max_dynamic",
+                "min_dynamic",
+                "static_extreme",
+                "dynamic_extreme",
+                "dif",
+                "dif_increment",
+                "impact_factor",
+                "inertia_rms",
+                "inertia_max_abs",
+            ],
+            _ => &["max_dynamic", "min_dynamic", "static_extreme", "dynamic_extreme", "dif", "dif_increment", "impact_factor"],
+        };
+        for metric in metrics {
+            all_columns.push(Column::Output { output: name.to_string(), metric: metric.to_string() });
+        }
+    }
+    let mut vehicles: Vec<(String, Vec<String>)> = Vec::new();
+    for case in &cases {
+        for vehicle in &case.scenario.vehicles {
+            if !vehicles.iter().any(|(name, _)| *name == vehicle.name) {
+                vehicles.push((vehicle.name.clone(), vehicle.model.tyre_names()));
+            }
+        }
+    }
+    for (vehicle, tyres) in &vehicles {
+        all_columns.push(Column::MeanDlc { vehicle: vehicle.clone() });
+        all_columns.push(Column::MaxWheelLoad { vehicle: vehicle.clone() });
+        for tyre in tyres {
+            all_columns.push(Column::TyreDlc { vehicle: vehicle.clone(), tyre: tyre.clone() });
+        }
+    }
+
+    let columns = if file.columns.is_empty() {
+        let mut columns = Vec::new();
+        for (name, quantity) in &seen_outputs {
+            let metric = match quantity {
+                Quantity::Acceleration => "oal_db",
+                Quantity::Velocity => "peak_abs",
+                _ => "impact_factor",
+            };
+            columns.push(Column::Output { output: name.to_string(), metric: metric.into() });
+        }
+        columns.extend(vehicles.iter().map(|(vehicle, _)| Column::MeanDlc { vehicle: vehicle.clone() }));
+        columns
+    } else {
+        file.columns
+            .iter()
+            .enumerate()
+            .map(|(i, text)| parse_column(&format!("columns[{i}]"), text))
+            .collect::<Result<_, _>>()?
+    };
+    for column in &columns {
+        if !all_columns.contains(column) {
+            all_columns.push(column.clone());
+        }
+    }
+
+    let axis_index = |field: &str, name: &str| -> Result<usize, InputError> {
+        axes.iter().position(|axis| axis.name == name).ok_or_else(|| {
+            let names: Vec<&str> = axes.iter().map(|a| a.name.as_str()).collect();
+            error(path, field, format!("no axis `{name}`; the axes are {names:?}"))
+        })
+    };
+    let mut correlations = Vec::new();
+    for (i, input) in file.correlations.iter().enumerate() {
+        let field = |name: &str| format!("correlations[{i}].{name}");
+        let x = parse_column(&field("x"), &input.x)?;
+        let y = parse_column(&field("y"), &input.y)?;
+        let group_by = input
+            .group_by
+            .iter()
+            .map(|name| axis_index(&field("group_by"), name))
+            .collect::<Result<Vec<_>, _>>()?;
+        let name = input.name.clone().unwrap_or_else(|| format!("{} vs {}", y.text(), x.text()));
+        correlations.push(Correlation { name, x, y, group_by });
+    }
+    let mut reductions = Vec::new();
+    for (i, input) in file.reductions.iter().enumerate() {
+        let field = |name: &str| format!("reductions[{i}].{name}");
+        let axis = axis_index(&field("axis"), &input.axis)?;
+        let reference = axes[axis].labels.iter().position(|l| *l == input.reference).ok_or_else(|| {
+            error(path, field("reference"), format!("axis `{}` has no level `{}`", input.axis, input.reference))
+        })?;
+        let quantity = match input.metric.as_str() {
+            "rms" => Quantity::Acceleration,
+            "inertia_rms" => Quantity::Reaction,
+            other => {
+                return Err(error(path, field("metric"), format!("`{other}`: a reduction compares `rms` or `inertia_rms`")));
+            }
+        };
+        let outputs = if input.outputs.is_empty() {
+            seen_outputs.iter().filter(|(_, q)| *q == quantity).map(|(name, _)| name.to_string()).collect()
+        } else {
+            for output in &input.outputs {
+                match outputs_of(output) {
+                    Some(found) if found.quantity == quantity => {}
+                    Some(_) => {
+                        return Err(error(
+                            path,
+                            field("outputs"),
+                            format!("`{output}` has no {}: it is not a {} output", input.metric, quantity.name()),
+                        ));
+                    }
+                    None => return Err(error(path, field("outputs"), format!("no case has an output `{output}`"))),
+                }
+            }
+            input.outputs.clone()
+        };
+        if axes[axis].labels.len() < 2 {
+            return Err(error(path, field("axis"), "the axis has one level: nothing to compare with the reference"));
+        }
+        reductions.push(Reduction { axis, reference, metric: input.metric.clone(), outputs });
+    }
+    let mut bar_charts = Vec::new();
+    for (i, input) in file.bar_charts.iter().enumerate() {
+        for output in &input.outputs {
+            parse_column(&format!("bar_charts[{i}].outputs"), &format!("{output}.{}", input.metric))?;
+        }
+        if input.outputs.is_empty() {
+            return Err(error(path, format!("bar_charts[{i}].outputs"), "a bar chart needs outputs"));
+        }
+        bar_charts.push(BarChartSpec {
+            metric: input.metric.clone(),
+            outputs: input.outputs.clone(),
+            title: input.title.clone().unwrap_or_else(|| input.metric.clone()),
+        });
+    }
+    Ok(Comparison {
+        path: path.to_path_buf(),
+        title: file.title,
+        scenario_path,
+        axes,
+        cases,
+        bridges,
+        columns,
+        all_columns,
+        correlations,
+        reductions,
+        bar_charts,
+    })
+}
+
+/// The least-squares line and Pearson's r of one group.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct GroupCorrelation {
+    /// The group's level labels joined by `, ` (`all` without grouping).
+    pub label: String,
+    /// The cases with both values.
+    pub cases: usize,
+    /// Pearson's r (`None` below three cases or without spread).
+    pub correlation: Option<f64>,
+    /// Slope of y = intercept + slope x (y per x unit).
+    pub slope: Option<f64>,
+    /// Intercept (y unit).
+    pub intercept: Option<f64>,
+    /// The abscissae used.
+    pub x: Vec<f64>,
+    /// The ordinates used.
+    pub y: Vec<f64>,
+}
+
+/// A correlation's result.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CorrelationResult {
+    /// Name.
+    pub name: String,
+    /// Abscissa column.
+    pub x: String,
+    /// Ordinate column.
+    pub y: String,
+    /// Per group.
+    pub groups: Vec<GroupCorrelation>,
+    /// Over every case.
+    pub all: GroupCorrelation,
+}
+
+/// One row of a reduction: a case with the countermeasure and its reference case.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ReductionRow {
+    /// The case.
+    pub case: String,
+    /// The case at the reference level with every other level equal.
+    pub reference_case: String,
+    /// VRL per output (dB; positive = the countermeasure reduces the response).
+    pub vrl_db: BTreeMap<String, Option<f64>>,
+}
+
+/// A reduction's result.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ReductionResult {
+    /// The axis.
+    pub axis: String,
+    /// The reference level.
+    pub reference: String,
+    /// The metric compared.
+    pub metric: String,
+    /// The outputs.
+    pub outputs: Vec<String>,
+    /// One row per case not at the reference level.
+    pub rows: Vec<ReductionRow>,
+}
+
+/// One case in `summary.json`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CaseSummary {
+    /// Name.
+    pub name: String,
+    /// Level label per axis.
+    pub levels: BTreeMap<String, String>,
+    /// Its folder (with its own summary, histories and plots), if written.
+    pub folder: Option<String>,
+    /// Retained modes.
+    pub modes: usize,
+    /// Highest retained frequency (Hz).
+    pub highest_mode_hz: f64,
+    /// The table's columns.
+    pub values: BTreeMap<String, Option<f64>>,
+    /// The run's warnings.
+    pub warnings: Vec<String>,
+}
+
+/// `summary.json` of a comparison.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ComparisonSummary {
+    /// Always `comparison`.
+    pub kind: String,
+    /// Title.
+    pub title: String,
+    /// The comparison file.
+    pub comparison: String,
+    /// The base scenario.
+    pub scenario: String,
+    /// Version of Hashi.
+    pub hashi_version: String,
+    /// Axis names and level labels.
+    pub axes: BTreeMap<String, Vec<String>>,
+    /// The axis order (the first varies slowest).
+    pub axis_order: Vec<String>,
+    /// The table's columns.
+    pub columns: Vec<String>,
+    /// Eigen-analyses done (distinct bridges).
+    pub bridges: usize,
+    /// Per case.
+    pub cases: Vec<CaseSummary>,
+    /// Correlations.
+    pub correlations: Vec<CorrelationResult>,
+    /// Reductions.
+    pub reductions: Vec<ReductionResult>,
+}
+
+fn correlate(label: String, points: &[(f64, f64)]) -> GroupCorrelation {
+    let x: Vec<f64> = points.iter().map(|p| p.0).collect();
+    let y: Vec<f64> = points.iter().map(|p| p.1).collect();
+    let n = x.len();
+    let (mut slope, mut intercept, mut correlation) = (None, None, None);
+    if n >= 2 {
+        let mean_x = x.iter().sum::<f64>() / n as f64;
+        let mean_y = y.iter().sum::<f64>() / n as f64;
+        let sxx: f64 = x.iter().map(|v| (v - mean_x).powi(2)).sum();
+        let sxy: f64 = x.iter().zip(&y).map(|(a, b)| (a - mean_x) * (b - mean_y)).sum();
+        if sxx > 0.0 {
+            slope = Some(sxy / sxx);
+            intercept = Some(mean_y - sxy / sxx * mean_x);
+        }
+    }
+    if n >= 3 {
+        correlation = correlation_coefficient(&x, &y).ok().filter(|r| r.is_finite());
+    }
+    GroupCorrelation { label, cases: n, correlation, slope, intercept, x, y }
+}
+
+impl Comparison {
+    /// The summary of finished cases (`summaries[i]` of case `i`).
+    pub fn summarize(&self, summaries: &[TransitSummary], case_folders: bool) -> ComparisonSummary {
+        let axis_levels = |case: &Case| -> BTreeMap<String, String> {
+            self.axes.iter().zip(&case.levels).map(|(axis, l)| (axis.name.clone(), axis.labels[*l].clone())).collect()
+        };
+        let cases = self
+            .cases
+            .iter()
+            .zip(summaries)
+            .map(|(case, summary)| CaseSummary {
+                name: case.name.clone(),
+                levels: axis_levels(case),
+                folder: case_folders.then(|| case.folder.clone()),
+                modes: summary.modes,
+                highest_mode_hz: summary.highest_mode_hz,
+                values: self.columns.iter().map(|c| (c.text(), c.value(summary))).collect(),
+                warnings: summary.warnings.clone(),
+            })
+            .collect();
+        let correlations = self
+            .correlations
+            .iter()
+            .map(|correlation| {
+                let mut groups: Vec<(Vec<usize>, Vec<(f64, f64)>)> = Vec::new();
+                let mut all = Vec::new();
+                for (case, summary) in self.cases.iter().zip(summaries) {
+                    let (Some(x), Some(y)) = (correlation.x.value(summary), correlation.y.value(summary)) else {
+                        continue;
+                    };
+                    all.push((x, y));
+                    let key: Vec<usize> = correlation.group_by.iter().map(|a| case.levels[*a]).collect();
+                    match groups.iter_mut().find(|(k, _)| *k == key) {
+                        Some((_, points)) => points.push((x, y)),
+                        None => groups.push((key, vec![(x, y)])),
+                    }
+                }
+                let label = |key: &[usize]| -> String {
+                    correlation
+                        .group_by
+                        .iter()
+                        .zip(key)
+                        .map(|(a, l)| self.axes[*a].labels[*l].as_str())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                };
+                CorrelationResult {
+                    name: correlation.name.clone(),
+                    x: correlation.x.text(),
+                    y: correlation.y.text(),
+                    groups: if correlation.group_by.is_empty() {
+                        Vec::new()
+                    } else {
+                        groups.iter().map(|(key, points)| correlate(label(key), points)).collect()
+                    },
+                    all: correlate("all".into(), &all),
+                }
+            })
+            .collect();
+        let reductions = self
+            .reductions
+            .iter()
+            .map(|reduction| {
+                let mut rows = Vec::new();
+                for (case, summary) in self.cases.iter().zip(summaries) {
+                    if case.levels[reduction.axis] == reduction.reference {
+                        continue;
+                    }
+                    let mut levels = case.levels.clone();
+                    levels[reduction.axis] = reduction.reference;
+                    let Some(reference) = self.cases.iter().position(|c| c.levels == levels) else { continue };
+                    let vrl_db = reduction
+                        .outputs
+                        .iter()
+                        .map(|output| {
+                            let value = |s: &TransitSummary| s.outputs.get(output).and_then(|o| output_metric(o, &reduction.metric));
+                            let vrl = match (value(summary), value(&summaries[reference])) {
+                                (Some(with), Some(without)) if with > 0.0 && without > 0.0 => {
+                                    Some(vibration_reduction_level_db(with, without))
+                                }
+                                _ => None,
+                            };
+                            (output.clone(), vrl)
+                        })
+                        .collect();
+                    rows.push(ReductionRow {
+                        case: case.name.clone(),
+                        reference_case: self.cases[reference].name.clone(),
+                        vrl_db,
+                    });
+                }
+                ReductionResult {
+                    axis: self.axes[reduction.axis].name.clone(),
+                    reference: self.axes[reduction.axis].labels[reduction.reference].clone(),
+                    metric: reduction.metric.clone(),
+                    outputs: reduction.outputs.clone(),
+                    rows,
+                }
+            })
+            .collect();
+        ComparisonSummary {
+            kind: "comparison".into(),
+            title: self.title.clone(),
+            comparison: self.path.display().to_string(),
+            scenario: self.scenario_path.display().to_string(),
+            hashi_version: env!("CARGO_PKG_VERSION").into(),
+            axes: self.axes.iter().map(|a| (a.name.clone(), a.labels.clone())).collect(),
+            axis_order: self.axes.iter().map(|a| a.name.clone()).collect(),
+            columns: self.columns.iter().map(Column::text).collect(),
+            bridges: self.bridges.len(),
+            cases,
+            correlations,
+            reductions,
+        }
+    }
+
+    /// `cases.csv`: `case`, `name`, one column per axis (the level label), then every column of
+    /// [`Comparison::all_columns`] (numbers in Rust's shortest exact form; empty = not defined).
+    pub fn cases_csv(&self, summaries: &[TransitSummary]) -> String {
+        let quote = |text: &str| {
+            if text.contains([',', '"', '\n']) { format!("\"{}\"", text.replace('"', "\"\"")) } else { text.to_string() }
+        };
+        let mut csv = String::from("case,name");
+        for axis in &self.axes {
+            csv.push(',');
+            csv.push_str(&quote(&axis.name));
+        }
+        for column in &self.all_columns {
+            csv.push(',');
+            csv.push_str(&quote(&column.text()));
+        }
+        csv.push('\n');
+        for (index, (case, summary)) in self.cases.iter().zip(summaries).enumerate() {
+            csv.push_str(&format!("{},{}", index + 1, quote(&case.name)));
+            for (axis, level) in self.axes.iter().zip(&case.levels) {
+                csv.push(',');
+                csv.push_str(&quote(&axis.labels[*level]));
+            }
+            for column in &self.all_columns {
+                csv.push(',');
+                if let Some(value) = column.value(summary) {
+                    csv.push_str(&format!("{value}"));
+                }
+            }
+            csv.push('\n');
+        }
+        csv
+    }
+}
+
+/// A number to four significant digits for tables.
+fn table_number(value: Option<f64>) -> String {
+    match value {
+        Some(v) if v == 0.0 => "0".into(),
+        Some(v) if v.abs() >= 1e5 || v.abs() < 1e-3 => format!("{v:.3e}"),
+        Some(v) => {
+            let digits = (3 - v.abs().log10().floor() as i32).max(0) as usize;
+            format!("{v:.digits$}")
+        }
+        None => "–".into(),
+    }
+}
+
+impl ComparisonSummary {
+    /// The comparison, correlation and reduction tables as Markdown (`comparison.md`, also
+    /// printed by `hashi compare`).
+    pub fn markdown(&self) -> String {
+        let mut text = String::new();
+        if !self.title.is_empty() {
+            text.push_str(&format!("# {}\n\n", self.title));
+        }
+        let row = |cells: Vec<String>| format!("| {} |\n", cells.join(" | "));
+        let mut header = vec!["case".to_string()];
+        header.extend(self.columns.iter().cloned());
+        text.push_str(&row(header.clone()));
+        text.push_str(&row(header.iter().map(|_| "---".to_string()).collect()));
+        for case in &self.cases {
+            let mut cells = vec![case.name.clone()];
+            cells.extend(self.columns.iter().map(|c| table_number(case.values.get(c).copied().flatten())));
+            text.push_str(&row(cells));
+        }
+        for correlation in &self.correlations {
+            text.push_str(&format!("\nCorrelation of {} (y) with {} (x), least-squares y = a + b x:\n\n", correlation.y, correlation.x));
+            text.push_str(&row(vec!["group".into(), "cases".into(), "r".into(), "a".into(), "b".into()]));
+            text.push_str(&row(vec!["---".into(); 5]));
+            for group in correlation.groups.iter().chain(std::iter::once(&correlation.all)) {
+                text.push_str(&row(vec![
+                    group.label.clone(),
+                    group.cases.to_string(),
+                    table_number(group.correlation),
+                    table_number(group.intercept),
+                    table_number(group.slope),
+                ]));
+            }
+        }
+        for reduction in &self.reductions {
+            text.push_str(&format!(
+                "\nVibration reduction level (dB, −20 log10 of the {} against `{}` on axis `{}`; positive = lower response):\n\n",
+                reduction.metric, reduction.reference, reduction.axis
+            ));
+            let mut header = vec!["case".to_string(), "against".to_string()];
+            header.extend(reduction.outputs.iter().cloned());
+            text.push_str(&row(header.clone()));
+            text.push_str(&row(header.iter().map(|_| "---".to_string()).collect()));
+            for line in &reduction.rows {
+                let mut cells = vec![line.case.clone(), line.reference_case.clone()];
+                cells.extend(reduction.outputs.iter().map(|o| {
+                    line.vrl_db.get(o).copied().flatten().map_or("–".into(), |v| format!("{v:.2}"))
+                }));
+                text.push_str(&row(cells));
+            }
+        }
+        text
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn slugs_and_numbers_for_tables() {
+        assert_eq!(slug("three-axle, 60 km/h"), "three-axle-60-km-h");
+        assert_eq!(slug("WO"), "wo");
+        assert_eq!(table_number(Some(0.123456)), "0.1235");
+        assert_eq!(table_number(Some(98.7654)), "98.77");
+        assert_eq!(table_number(Some(1.5e6)), "1.500e6");
+        assert_eq!(table_number(None), "–");
+    }
+
+    #[test]
+    fn least_squares_line_and_correlation_of_exact_points() {
+        // y = 0.5 + 2 x exactly: r = 1, the line is recovered.
+        let points = [(0.0, 0.5), (1.0, 2.5), (2.0, 4.5), (3.0, 6.5)];
+        let group = correlate("g".into(), &points);
+        assert!((group.correlation.unwrap_or(0.0) - 1.0).abs() < 1e-12);
+        assert!((group.slope.unwrap_or(0.0) - 2.0).abs() < 1e-12);
+        assert!((group.intercept.unwrap_or(0.0) - 0.5).abs() < 1e-12);
+        let two = correlate("g".into(), &points[..2]);
+        assert_eq!(two.correlation, None);
+    }
+}
+
+/// The unit of a column's values, for axis labels.
+fn column_unit(column: &Column, summaries: &[TransitSummary]) -> String {
+    match column {
+        Column::MeanDlc { .. } | Column::TyreDlc { .. } => "-".into(),
+        Column::MaxWheelLoad { .. } => "N".into(),
+        Column::Output { output, metric } => match metric.as_str() {
+            "dif" | "dif_increment" | "impact_factor" => "-".into(),
+            "vl_db" | "oal_db" => "dB re 1e-5 m/s²".into(),
+            "dominant_frequency_hz" => "Hz".into(),
+            "inertia_rms" | "inertia_max_abs" => "N".into(),
+            _ => summaries
+                .iter()
+                .find_map(|s| s.outputs.get(output))
+                .map_or("-".into(), |o| crate::plots::quantity_unit(&o.quantity).to_string()),
+        },
+    }
+}
+
+/// Writes the comparison's plots into `directory`: per correlation a scatter chart with each
+/// group's least-squares line (`correlation_<name>`), per reduction the VRL per output and case
+/// (`vrl_<axis>`), per bar chart the metric per output and case (`bars_<metric>_<n>`).
+pub fn write_comparison_plots(
+    comparison: &Comparison,
+    summary: &ComparisonSummary,
+    summaries: &[TransitSummary],
+    directory: &Path,
+    formats: &[crate::plots::PlotFormat],
+) -> Result<Vec<PathBuf>, crate::plots::PlotError> {
+    use crate::plots::{GroupedBarChart, ScatterChart, ScatterGroup, write_grouped_bar_chart, write_scatter_chart};
+    use hashi_core::stats::StraightLine;
+    std::fs::create_dir_all(directory)
+        .map_err(|source| crate::plots::PlotError::Write { path: directory.to_path_buf(), source })?;
+    let mut written = Vec::new();
+    for (correlation, result) in comparison.correlations.iter().zip(&summary.correlations) {
+        let groups = if result.groups.is_empty() { std::slice::from_ref(&result.all) } else { &result.groups[..] };
+        let chart = ScatterChart {
+            title: result.name.clone(),
+            x_label: format!("{} ({})", result.x, column_unit(&correlation.x, summaries)),
+            y_label: format!("{} ({})", result.y, column_unit(&correlation.y, summaries)),
+            groups: groups
+                .iter()
+                .map(|group| ScatterGroup {
+                    label: match group.correlation {
+                        Some(r) => format!("{} (r = {r:.2}, n = {})", group.label, group.cases),
+                        None => format!("{} (n = {})", group.label, group.cases),
+                    },
+                    x: group.x.clone(),
+                    y: group.y.clone(),
+                    fit: match (group.intercept, group.slope) {
+                        (Some(intercept), Some(slope)) => Some(StraightLine { intercept, slope }),
+                        _ => None,
+                    },
+                })
+                .collect(),
+        };
+        written.extend(write_scatter_chart(&chart, &directory.join(format!("correlation_{}", slug(&result.name))), formats)?);
+    }
+    for result in &summary.reductions {
+        let chart = GroupedBarChart {
+            title: format!("VRL against {} ({} of each output)", result.reference, result.metric),
+            x_label: "output".into(),
+            y_label: "VRL (dB)".into(),
+            categories: result.outputs.clone(),
+            groups: result
+                .rows
+                .iter()
+                .map(|row| {
+                    (row.case.clone(), result.outputs.iter().map(|o| row.vrl_db.get(o).copied().flatten().unwrap_or(f64::NAN)).collect())
+                })
+                .collect(),
+        };
+        written.extend(write_grouped_bar_chart(&chart, &directory.join(format!("vrl_{}", slug(&result.axis))), formats)?);
+    }
+    for (n, spec) in comparison.bar_charts.iter().enumerate() {
+        let unit = spec
+            .outputs
+            .first()
+            .map(|o| column_unit(&Column::Output { output: o.clone(), metric: spec.metric.clone() }, summaries))
+            .unwrap_or_else(|| "-".into());
+        let chart = GroupedBarChart {
+            title: spec.title.clone(),
+            x_label: "output".into(),
+            y_label: format!("{} ({unit})", spec.metric),
+            categories: spec.outputs.clone(),
+            groups: comparison
+                .cases
+                .iter()
+                .zip(summaries)
+                .map(|(case, s)| {
+                    let values = spec
+                        .outputs
+                        .iter()
+                        .map(|o| s.outputs.get(o).and_then(|out| output_metric(out, &spec.metric)).unwrap_or(f64::NAN))
+                        .collect();
+                    (case.name.clone(), values)
+                })
+                .collect(),
+        };
+        written.extend(write_grouped_bar_chart(
+            &chart,
+            &directory.join(format!("bars_{}_{}", slug(&spec.metric), n + 1)),
+            formats,
+        )?);
+    }
+    Ok(written)
+}
