@@ -1,6 +1,7 @@
 //! `hashi`: the command-line program. A thin layer: arguments are parsed, validated into typed
 //! values by `hashi-io`, computed by `hashi-core`, and written by `hashi-io`.
 
+mod compare;
 mod mcs;
 mod modes;
 mod report;
@@ -23,6 +24,8 @@ struct Arguments {
 
 #[derive(Subcommand, Debug)]
 enum Command {
+    /// Deterministic cases (the product of a comparison file's axes) run as one command and tabulated.
+    Compare(compare::CompareArguments),
     /// A Monte Carlo study of impact factors (`hashi mcs STUDY`), or `hashi mcs merge DIR...` of its shards.
     Mcs(mcs::McsArguments),
     /// Natural modes of a bridge model: frequencies, labels, damping and solver checks.
@@ -46,6 +49,7 @@ enum Command {
 fn main() -> std::process::ExitCode {
     let arguments = Arguments::parse();
     let result = match arguments.command {
+        Command::Compare(arguments) => compare::run(&arguments),
         Command::Mcs(arguments) => mcs::run(&arguments),
         Command::Modes(arguments) => modes::run(&arguments),
         Command::Report(arguments) => report::run(&arguments),

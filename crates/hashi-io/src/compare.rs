@@ -235,12 +235,9 @@ impl Column {
             Column::TyreDlc { vehicle, tyre } => {
                 summary.wheels.iter().find(|w| &w.vehicle == vehicle && &w.tyre_name == tyre)?.dlc
             }
-            Column::MaxWheelLoad { vehicle } => summary
-                .wheels
-                .iter()
-                .filter(|w| &w.vehicle == vehicle)
-                .map(|w| w.max_load_n)
-                .reduce(f64::max),
+            Column::MaxWheelLoad { vehicle } => {
+                summary.wheels.iter().filter(|w| &w.vehicle == vehicle).map(|w| w.max_load_n).reduce(f64::max)
+            }
         }
     }
 }
@@ -284,6 +281,8 @@ pub struct Case {
     pub levels: Vec<usize>,
     /// The scenario, validated.
     pub scenario: Scenario,
+    /// The scenario's text with the case's changes (written as `scenario.toml` in its folder).
+    pub scenario_text: String,
     /// Index into [`Comparison::bridges`].
     pub bridge: usize,
     /// Its folder under the output folder, e.g. `cases/03-three-axle-60`.
@@ -361,7 +360,13 @@ pub fn load_comparison(path: &Path) -> Result<Comparison, InputError> {
 }
 
 fn error(path: &Path, field: impl Into<String>, message: impl Into<String>) -> InputError {
-    InputError { file: path.to_path_buf(), line: None, column: None, field: Some(field.into()), message: message.into() }
+    InputError {
+        file: path.to_path_buf(),
+        line: None,
+        column: None,
+        field: Some(field.into()),
+        message: message.into(),
+    }
 }
 
 /// A level's changes: `(path, Some(value))` to set, `(path, None)` to remove.
@@ -474,7 +479,11 @@ pub fn parse_comparison(path: &Path, source: &str) -> Result<Comparison, InputEr
             error(
                 path,
                 inner.field.clone().map_or_else(|| "scenario".into(), |f| format!("scenario field `{f}`")),
-                format!("case `{name}`: the scenario {} with these changes: {}", scenario_path.display(), inner.message),
+                format!(
+                    "case `{name}`: the scenario {} with these changes: {}",
+                    scenario_path.display(),
+                    inner.message
+                ),
             )
         })?;
         let mut fixed = toml::Table::new();
@@ -494,7 +503,7 @@ pub fn parse_comparison(path: &Path, source: &str) -> Result<Comparison, InputEr
         };
         bridges[bridge].push(index);
         let folder = format!("cases/{:02}-{}", index + 1, slug(&name));
-        cases.push(Case { name, levels, scenario, bridge, folder });
+        cases.push(Case { name, levels, scenario, scenario_text: text, bridge, folder });
     }
 
     let outputs_of = |name: &str| cases.iter().find_map(|c| c.scenario.outputs.iter().find(|o| o.name == name));
@@ -547,7 +556,9 @@ pub fn parse_comparison(path: &Path, source: &str) -> Result<Comparison, InputEr
     }
     for (name, quantity) in &seen_outputs {
         let metrics: &[&str] = match quantity {
-            Quantity::Acceleration => &["max_dynamic", "min_dynamic", "peak_abs", "rms", "vl_db", "oal_db", "dominant_frequency_hz"],
+            Quantity::Acceleration => {
+                &["max_dynamic", "min_dynamic", "peak_abs", "rms", "vl_db", "oal_db", "dominant_frequency_hz"]
+            }
             Quantity::Velocity => &["max_dynamic", "min_dynamic", "peak_abs"],
             Quantity::Reaction => &[
                 "max_dynamic",
@@ -560,7 +571,15 @@ pub fn parse_comparison(path: &Path, source: &str) -> Result<Comparison, InputEr
                 "inertia_rms",
                 "inertia_max_abs",
             ],
-            _ => &["max_dynamic", "min_dynamic", "static_extreme", "dynamic_extreme", "dif", "dif_increment", "impact_factor"],
+            _ => &[
+                "max_dynamic",
+                "min_dynamic",
+                "static_extreme",
+                "dynamic_extreme",
+                "dif",
+                "dif_increment",
+                "impact_factor",
+            ],
         };
         for metric in metrics {
             all_columns.push(Column::Output { output: name.to_string(), metric: metric.to_string() });
@@ -618,11 +637,8 @@ pub fn parse_comparison(path: &Path, source: &str) -> Result<Comparison, InputEr
         let field = |name: &str| format!("correlations[{i}].{name}");
         let x = parse_column(&field("x"), &input.x)?;
         let y = parse_column(&field("y"), &input.y)?;
-        let group_by = input
-            .group_by
-            .iter()
-            .map(|name| axis_index(&field("group_by"), name))
-            .collect::<Result<Vec<_>, _>>()?;
+        let group_by =
+            input.group_by.iter().map(|name| axis_index(&field("group_by"), name)).collect::<Result<Vec<_>, _>>()?;
         let name = input.name.clone().unwrap_or_else(|| format!("{} vs {}", y.text(), x.text()));
         correlations.push(Correlation { name, x, y, group_by });
     }
@@ -637,7 +653,11 @@ pub fn parse_comparison(path: &Path, source: &str) -> Result<Comparison, InputEr
             "rms" => Quantity::Acceleration,
             "inertia_rms" => Quantity::Reaction,
             other => {
-                return Err(error(path, field("metric"), format!("`{other}`: a reduction compares `rms` or `inertia_rms`")));
+                return Err(error(
+                    path,
+                    field("metric"),
+                    format!("`{other}`: a reduction compares `rms` or `inertia_rms`"),
+                ));
             }
         };
         let outputs = if input.outputs.is_empty() {
@@ -800,6 +820,9 @@ pub struct ComparisonSummary {
     pub reductions: Vec<ReductionResult>,
 }
 
+/// A group's level indices (one per grouping axis) and its points.
+type Group = (Vec<usize>, Vec<(f64, f64)>);
+
 fn correlate(label: String, points: &[(f64, f64)]) -> GroupCorrelation {
     let x: Vec<f64> = points.iter().map(|p| p.0).collect();
     let y: Vec<f64> = points.iter().map(|p| p.1).collect();
@@ -845,7 +868,7 @@ impl Comparison {
             .correlations
             .iter()
             .map(|correlation| {
-                let mut groups: Vec<(Vec<usize>, Vec<(f64, f64)>)> = Vec::new();
+                let mut groups: Vec<Group> = Vec::new();
                 let mut all = Vec::new();
                 for (case, summary) in self.cases.iter().zip(summaries) {
                     let (Some(x), Some(y)) = (correlation.x.value(summary), correlation.y.value(summary)) else {
@@ -896,7 +919,9 @@ impl Comparison {
                         .outputs
                         .iter()
                         .map(|output| {
-                            let value = |s: &TransitSummary| s.outputs.get(output).and_then(|o| output_metric(o, &reduction.metric));
+                            let value = |s: &TransitSummary| {
+                                s.outputs.get(output).and_then(|o| output_metric(o, &reduction.metric))
+                            };
                             let vrl = match (value(summary), value(&summaries[reference])) {
                                 (Some(with), Some(without)) if with > 0.0 && without > 0.0 => {
                                     Some(vibration_reduction_level_db(with, without))
@@ -941,7 +966,11 @@ impl Comparison {
     /// [`Comparison::all_columns`] (numbers in Rust's shortest exact form; empty = not defined).
     pub fn cases_csv(&self, summaries: &[TransitSummary]) -> String {
         let quote = |text: &str| {
-            if text.contains([',', '"', '\n']) { format!("\"{}\"", text.replace('"', "\"\"")) } else { text.to_string() }
+            if text.contains([',', '"', '\n']) {
+                format!("\"{}\"", text.replace('"', "\"\""))
+            } else {
+                text.to_string()
+            }
         };
         let mut csv = String::from("case,name");
         for axis in &self.axes {
@@ -974,7 +1003,7 @@ impl Comparison {
 /// A number to four significant digits for tables.
 fn table_number(value: Option<f64>) -> String {
     match value {
-        Some(v) if v == 0.0 => "0".into(),
+        Some(0.0) => "0".into(),
         Some(v) if v.abs() >= 1e5 || v.abs() < 1e-3 => format!("{v:.3e}"),
         Some(v) => {
             let digits = (3 - v.abs().log10().floor() as i32).max(0) as usize;
@@ -1003,7 +1032,10 @@ impl ComparisonSummary {
             text.push_str(&row(cells));
         }
         for correlation in &self.correlations {
-            text.push_str(&format!("\nCorrelation of {} (y) with {} (x), least-squares y = a + b x:\n\n", correlation.y, correlation.x));
+            text.push_str(&format!(
+                "\nCorrelation of {} (y) with {} (x), least-squares y = a + b x:\n\n",
+                correlation.y, correlation.x
+            ));
             text.push_str(&row(vec!["group".into(), "cases".into(), "r".into(), "a".into(), "b".into()]));
             text.push_str(&row(vec!["---".into(); 5]));
             for group in correlation.groups.iter().chain(std::iter::once(&correlation.all)) {
@@ -1027,40 +1059,16 @@ impl ComparisonSummary {
             text.push_str(&row(header.iter().map(|_| "---".to_string()).collect()));
             for line in &reduction.rows {
                 let mut cells = vec![line.case.clone(), line.reference_case.clone()];
-                cells.extend(reduction.outputs.iter().map(|o| {
-                    line.vrl_db.get(o).copied().flatten().map_or("–".into(), |v| format!("{v:.2}"))
-                }));
+                cells.extend(
+                    reduction
+                        .outputs
+                        .iter()
+                        .map(|o| line.vrl_db.get(o).copied().flatten().map_or("–".into(), |v| format!("{v:.2}"))),
+                );
                 text.push_str(&row(cells));
             }
         }
         text
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn slugs_and_numbers_for_tables() {
-        assert_eq!(slug("three-axle, 60 km/h"), "three-axle-60-km-h");
-        assert_eq!(slug("WO"), "wo");
-        assert_eq!(table_number(Some(0.123456)), "0.1235");
-        assert_eq!(table_number(Some(98.7654)), "98.77");
-        assert_eq!(table_number(Some(1.5e6)), "1.500e6");
-        assert_eq!(table_number(None), "–");
-    }
-
-    #[test]
-    fn least_squares_line_and_correlation_of_exact_points() {
-        // y = 0.5 + 2 x exactly: r = 1, the line is recovered.
-        let points = [(0.0, 0.5), (1.0, 2.5), (2.0, 4.5), (3.0, 6.5)];
-        let group = correlate("g".into(), &points);
-        assert!((group.correlation.unwrap_or(0.0) - 1.0).abs() < 1e-12);
-        assert!((group.slope.unwrap_or(0.0) - 2.0).abs() < 1e-12);
-        assert!((group.intercept.unwrap_or(0.0) - 0.5).abs() < 1e-12);
-        let two = correlate("g".into(), &points[..2]);
-        assert_eq!(two.correlation, None);
     }
 }
 
@@ -1119,7 +1127,11 @@ pub fn write_comparison_plots(
                 })
                 .collect(),
         };
-        written.extend(write_scatter_chart(&chart, &directory.join(format!("correlation_{}", slug(&result.name))), formats)?);
+        written.extend(write_scatter_chart(
+            &chart,
+            &directory.join(format!("correlation_{}", slug(&result.name))),
+            formats,
+        )?);
     }
     for result in &summary.reductions {
         let chart = GroupedBarChart {
@@ -1131,11 +1143,22 @@ pub fn write_comparison_plots(
                 .rows
                 .iter()
                 .map(|row| {
-                    (row.case.clone(), result.outputs.iter().map(|o| row.vrl_db.get(o).copied().flatten().unwrap_or(f64::NAN)).collect())
+                    (
+                        row.case.clone(),
+                        result
+                            .outputs
+                            .iter()
+                            .map(|o| row.vrl_db.get(o).copied().flatten().unwrap_or(f64::NAN))
+                            .collect(),
+                    )
                 })
                 .collect(),
         };
-        written.extend(write_grouped_bar_chart(&chart, &directory.join(format!("vrl_{}", slug(&result.axis))), formats)?);
+        written.extend(write_grouped_bar_chart(
+            &chart,
+            &directory.join(format!("vrl_{}", slug(&result.axis))),
+            formats,
+        )?);
     }
     for (n, spec) in comparison.bar_charts.iter().enumerate() {
         let unit = spec
@@ -1169,4 +1192,31 @@ pub fn write_comparison_plots(
         )?);
     }
     Ok(written)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn slugs_and_numbers_for_tables() {
+        assert_eq!(slug("three-axle, 60 km/h"), "three-axle-60-km-h");
+        assert_eq!(slug("WO"), "wo");
+        assert_eq!(table_number(Some(0.123456)), "0.1235");
+        assert_eq!(table_number(Some(98.7654)), "98.77");
+        assert_eq!(table_number(Some(1.5e6)), "1.500e6");
+        assert_eq!(table_number(None), "–");
+    }
+
+    #[test]
+    fn least_squares_line_and_correlation_of_exact_points() {
+        // y = 0.5 + 2 x exactly: r = 1, the line is recovered.
+        let points = [(0.0, 0.5), (1.0, 2.5), (2.0, 4.5), (3.0, 6.5)];
+        let group = correlate("g".into(), &points);
+        assert!((group.correlation.unwrap_or(0.0) - 1.0).abs() < 1e-12);
+        assert!((group.slope.unwrap_or(0.0) - 2.0).abs() < 1e-12);
+        assert!((group.intercept.unwrap_or(0.0) - 0.5).abs() < 1e-12);
+        let two = correlate("g".into(), &points[..2]);
+        assert_eq!(two.correlation, None);
+    }
 }

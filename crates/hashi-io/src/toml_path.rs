@@ -135,13 +135,20 @@ mod tests {
         assert_eq!(field_at(&mut document, "t.new.deep").and_then(|v| v.as_bool()), Some(true));
         assert!(set_field(&mut document, "v[1]", toml::Value::Table(table("x = 4.0"))).is_ok());
         assert_eq!(field_at(&mut document, "v[1].x").and_then(|v| v.as_float()), Some(4.0));
-        let error = set_field(&mut document, "v[5]", toml::Value::Integer(1)).unwrap_err();
+        let error = set_field(&mut document, "v[5]", toml::Value::Integer(1)).err().unwrap_or_default();
         assert!(error.contains("past the end"), "{error}");
-        assert!(set_field(&mut document, "a.b", toml::Value::Integer(1)).unwrap_err().contains("not a table"));
+        assert!(
+            set_field(&mut document, "a.b", toml::Value::Integer(1)).err().unwrap_or_default().contains("not a table")
+        );
         assert!(remove_field(&mut document, "v[0]").is_ok());
         assert_eq!(field_at(&mut document, "v[0].x").and_then(|v| v.as_float()), Some(4.0));
         assert!(remove_field(&mut document, "t.n").is_ok());
-        assert!(remove_field(&mut document, "t.n").unwrap_err().contains("no field"));
-        assert!(set_field(&mut document, "a[", toml::Value::Integer(1)).unwrap_err().contains("not a field path"));
+        assert!(remove_field(&mut document, "t.n").err().unwrap_or_default().contains("no field"));
+        assert!(
+            set_field(&mut document, "a[", toml::Value::Integer(1))
+                .err()
+                .unwrap_or_default()
+                .contains("not a field path")
+        );
     }
 }

@@ -1,0 +1,129 @@
+//! `hashi compare FILE [--out DIR] [--threads N] [--json] [--no-plots] [--no-case-folders]`:
+//! deterministic cases (the product of a comparison file's axes) run as one command and
+//! tabulated side by side. Writes `DIR/summary.json`, `cases.csv`, `comparison.md`, `plots/`,
+//! `inputs/` and per case `DIR/cases/NN-name/` (the case's scenario, summary, histories, plots).
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result, anyhow};
+use hashi_core::montecarlo::{Flow, RunnerError, run_ordered};
+use hashi_io::compare::{load_comparison, write_comparison_plots};
+use hashi_io::run_folder::write_run_folder;
+use hashi_io::transit_run::{TransitSummary, prepare_bridge, run_transit};
+use hashi_io::writers::write_atomically;
+
+/// Arguments of `hashi compare`.
+#[derive(clap::Args, Debug)]
+pub struct CompareArguments {
+    /// The comparison file (TOML).
+    comparison: PathBuf,
+    /// Output folder (default: out/<file name>).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Worker threads for the cases of one bridge (default: one per core). Results do not depend on it.
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
+    /// Print summary.json on standard output instead of the tables.
+    #[arg(long)]
+    json: bool,
+    /// Do not write plots (neither the comparison's nor the cases').
+    #[arg(long)]
+    no_plots: bool,
+    /// Do not write a folder per case (only the comparison's files).
+    #[arg(long)]
+    no_case_folders: bool,
+}
+
+/// Runs `hashi compare`.
+pub fn run(arguments: &CompareArguments) -> Result<()> {
+    let comparison = load_comparison(&arguments.comparison)?;
+    let stem =
+        arguments.comparison.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "compare".into());
+    let directory = arguments.out.clone().unwrap_or_else(|| PathBuf::from("out").join(stem));
+    std::fs::create_dir_all(&directory).with_context(|| format!("cannot create {}", directory.display()))?;
+    let file = arguments.comparison.display().to_string();
+    let count = comparison.cases.len();
+    let mut summaries: Vec<Option<TransitSummary>> = vec![None; count];
+    let started = std::time::Instant::now();
+    for (b, cases) in comparison.bridges.iter().enumerate() {
+        let first = &comparison.cases[cases[0]];
+        let prepared = std::time::Instant::now();
+        let bridge = prepare_bridge(&first.scenario).with_context(|| format!("{file}: case `{}`", first.name))?;
+        eprintln!(
+            "bridge {}/{}: {} modes up to {:.2} Hz in {:.2} s, for {} case(s)",
+            b + 1,
+            comparison.bridges.len(),
+            bridge.modes.count(),
+            bridge.highest_hz,
+            prepared.elapsed().as_secs_f64(),
+            cases.len()
+        );
+        let result = run_ordered(
+            0..cases.len() as u64,
+            arguments.threads,
+            |job| {
+                let case = &comparison.cases[cases[job as usize]];
+                let outcome = run_transit(&bridge, &case.scenario, &mut |_, _| {})
+                    .map_err(|error| anyhow!(error).context(format!("{file}: case `{}`", case.name)))?;
+                if !arguments.no_case_folders {
+                    let folder = directory.join(&case.folder);
+                    write_run_folder(&folder, &outcome, &[], !arguments.no_plots)
+                        .with_context(|| format!("case `{}`", case.name))?;
+                    write_atomically(&folder.join("inputs").join("scenario.toml"), case.scenario_text.as_bytes())?;
+                }
+                Ok::<_, anyhow::Error>(outcome.summary)
+            },
+            |job, summary| -> Result<Flow> {
+                let index = cases[job as usize];
+                eprintln!("case {}/{count}: {}", index + 1, comparison.cases[index].name);
+                summaries[index] = Some(summary);
+                Ok(Flow::Continue)
+            },
+        );
+        match result {
+            Ok(_) => {}
+            Err(RunnerError::Job { error, .. }) | Err(RunnerError::Sink { error, .. }) => return Err(error),
+            Err(error @ RunnerError::ThreadPool { .. }) => return Err(anyhow!("{error}")),
+        }
+    }
+    let summaries: Vec<TransitSummary> = summaries.into_iter().flatten().collect();
+    if summaries.len() != count {
+        return Err(anyhow!("{file}: {} of {count} cases finished", summaries.len()));
+    }
+    let summary = comparison.summarize(&summaries, !arguments.no_case_folders);
+    let json = serde_json::to_string_pretty(&summary)?;
+    write_atomically(&directory.join("summary.json"), json.as_bytes())?;
+    write_atomically(&directory.join("cases.csv"), comparison.cases_csv(&summaries).as_bytes())?;
+    let markdown = summary.markdown();
+    write_atomically(&directory.join("comparison.md"), markdown.as_bytes())?;
+    hashi_io::report::copy_inputs(&directory, &[arguments.comparison.as_path(), comparison.scenario_path.as_path()])?;
+    let plots = if arguments.no_plots {
+        Vec::new()
+    } else {
+        write_comparison_plots(
+            &comparison,
+            &summary,
+            &summaries,
+            &directory.join("plots"),
+            &[hashi_io::plots::PlotFormat::Png, hashi_io::plots::PlotFormat::Svg],
+        )?
+    };
+    if arguments.json {
+        println!("{json}");
+    } else {
+        print!("{markdown}");
+        println!(
+            "\n{count} cases on {} bridge(s) in {:.1} s; wrote {}/summary.json, cases.csv, comparison.md{}",
+            comparison.bridges.len(),
+            started.elapsed().as_secs_f64(),
+            directory.display(),
+            if plots.is_empty() { String::new() } else { format!(" and {} plots", plots.len()) }
+        );
+        for case in &summary.cases {
+            for warning in &case.warnings {
+                println!("warning ({}): {warning}", case.name);
+            }
+        }
+    }
+    Ok(())
+}
