@@ -86,9 +86,9 @@ use hashi_core::vehicle::{Rotation, assemble, scale_axle_load};
 use serde::{Deserialize, Serialize};
 
 use crate::error::InputError;
-use crate::toml_path::field_at;
 use crate::model_file::Context;
 use crate::scenario::{Quantity, Scenario, VehicleModel, load_scenario};
+use crate::toml_path::field_at;
 use crate::transit_run::{PreparedBridge, RunError, TransitSummary, run_transit};
 
 /// A study file as written.
