@@ -1,5 +1,5 @@
 //! `hashi modes FILE [--count N | --up-to HZ] [--json] [--export-matrices DIR] [--vtk DIR]
-//! [--reduce MASTERS]`.
+//! [--plots DIR [--plot-count N]] [--reduce MASTERS]`.
 
 use std::path::PathBuf;
 
@@ -34,6 +34,14 @@ pub struct ModesArguments {
     /// DIR/groups.json (the element groups of the `group` cell data).
     #[arg(long, value_name = "DIR")]
     vtk: Option<PathBuf>,
+    /// Also draw the lowest modes as axonometric views of the mesh (undeformed in grey, the mode
+    /// in colour, its largest displacement 8 % of the model's largest dimension): DIR/mode_01.png
+    /// and DIR/mode_01.svg, ...
+    #[arg(long, value_name = "DIR")]
+    plots: Option<PathBuf>,
+    /// How many modes --plots draws (at most the modes computed).
+    #[arg(long = "plot-count", value_name = "N", default_value_t = 6, requires = "plots")]
+    plot_count: usize,
     /// Guyan-reduce K and M onto master DOFs before the eigen-analysis (the source's approach;
     /// frequencies are upper bounds of the full model's): `vertical` (uz of every node),
     /// `deck-vertical` (uz of the deck nodes), `deck-translations` (ux, uy, uz of the deck nodes).
@@ -146,6 +154,19 @@ pub fn run(arguments: &ModesArguments) -> Result<()> {
             label_mode(&system, &shape).to_string()
         })
         .collect();
+    if let Some(directory) = &arguments.plots {
+        let written = hashi_io::plots::write_mode_shape_plots(
+            &model.bridge,
+            &system.dofs,
+            solution.shapes.as_ref(),
+            &frequencies,
+            &labels,
+            arguments.plot_count,
+            directory,
+            &[hashi_io::plots::PlotFormat::Png, hashi_io::plots::PlotFormat::Svg],
+        )?;
+        eprintln!("wrote {} mode shape plots into {}", written.len() / 2, directory.display());
+    }
     let damping = match &model.damping {
         Some(damping) => {
             Some(damping.ratios(&solution.circular_frequencies()).with_context(|| format!("{file}: [damping]"))?)

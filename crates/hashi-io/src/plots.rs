@@ -11,13 +11,15 @@
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
+use hashi_core::fem::{Dof, DofMap, NodeId};
 use hashi_core::signal::{ThirdOctaveOptions, periodogram, third_octave_levels};
 use hashi_core::stats::ProbabilityPaper;
 pub use hashi_core::stats::StraightLine;
-use plotters::coord::Shift;
+use plotters::coord::{CoordTranslate, Shift};
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
+use crate::model_file::GeneratedBridge;
 use crate::study::{Metric, StudyTables};
 use crate::transit_run::TransitSummary;
 use crate::writers::write_atomically;
@@ -601,6 +603,7 @@ enum Figure<'a> {
     Scatter(&'a ScatterChart),
     GroupedBars(&'a GroupedBarChart),
     Paper(&'a PaperChart),
+    Mode(&'a ModeView<'a>),
 }
 
 fn draw_figure<DB: DrawingBackend>(
@@ -615,6 +618,7 @@ fn draw_figure<DB: DrawingBackend>(
         Figure::Scatter(chart) => draw_scatter_chart(root, chart, path),
         Figure::GroupedBars(chart) => draw_grouped_bar_chart(root, chart, path),
         Figure::Paper(chart) => draw_paper(root, chart, path),
+        Figure::Mode(view) => draw_mode(root, view, path),
     }
 }
 
@@ -1195,6 +1199,310 @@ fn write_study_papers(
         };
         let stem = directory.join(format!("probability_paper_{}_{}_{name}", file_name(output), file_name(variant)));
         written.extend(write_paper(&chart, &stem, formats)?);
+    }
+    Ok(written)
+}
+
+/// The largest displacement of a drawn mode shape, as a fraction of the model's largest
+/// dimension.
+const MODE_AMPLITUDE: f64 = 0.08;
+
+/// One mode shape in an axonometric view: the mesh's edges undeformed and displaced.
+struct ModeView<'a> {
+    title: String,
+    /// A line under the view (the displacement scale).
+    note: String,
+    /// Undeformed points (m).
+    points: &'a [[f64; 3]],
+    /// Displaced points (m): points + scale × the mode's translations.
+    displaced: Vec<[f64; 3]>,
+    /// Per cell the points of its edges as one polyline (closed for shells) and its group.
+    polylines: &'a [(Vec<usize>, usize)],
+    /// The drawn box per model axis (m).
+    ranges: [(f64, f64); 3],
+}
+
+/// The plotters 3-D coordinates of a model point: plotters' second axis is vertical and its
+/// third points towards the viewer, so it is −y (a right-handed view, y into the picture).
+fn view_point(point: &[f64; 3]) -> (f64, f64, f64) {
+    (point[0], point[2], -point[1])
+}
+
+/// 0 for a value of round-off size against `scale` (a tick at 0 computed as 2e-16).
+fn snap(value: f64, scale: f64) -> f64 {
+    if value.abs() <= 1e-12 * scale { 0.0 } else { value }
+}
+
+fn draw_mode<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, view: &ModeView, path: &Path) -> Result<(), PlotError> {
+    root.fill(&WHITE).map_err(|e| draw_error(path, e))?;
+    let [x, y, z] = view.ranges;
+    let mut chart = ChartBuilder::on(root)
+        .caption(&view.title, (FAMILY, 22))
+        .margin(20)
+        .build_cartesian_3d(x.0..x.1, z.0..z.1, -y.1..-y.0)
+        .map_err(|e| draw_error(path, e))?;
+    // Box edges in pixels proportional to the model's extents (true aspect), scaled so that the
+    // projected box fills the area: probe with the longest edge 1000 pixels, then rescale.
+    let lengths = [x.1 - x.0, z.1 - z.0, y.1 - y.0];
+    let longest = lengths.iter().copied().fold(0.0, f64::max).max(f64::MIN_POSITIVE);
+    let sizes = |longest_pixels: f64| -> (i32, i32, i32) {
+        let size = |length: f64| ((length / longest * longest_pixels).round() as i32).max(2);
+        (size(lengths[0]), size(lengths[1]), size(lengths[2]))
+    };
+    let projection = |mut builder: plotters::coord::ranged3d::ProjectionMatrixBuilder| {
+        builder.yaw = 0.45;
+        builder.pitch = 0.4;
+        builder.scale = 1.0;
+        builder.into_matrix()
+    };
+    let probe = 1000.0;
+    chart.set_3d_pixel_range(sizes(probe));
+    chart.with_projection(projection);
+    let corners: Vec<(i32, i32)> = [x.0, x.1]
+        .iter()
+        .flat_map(|a| [z.0, z.1].into_iter().flat_map(move |b| [-y.1, -y.0].into_iter().map(move |c| (*a, b, c))))
+        .map(|corner| chart.as_coord_spec().translate(&corner))
+        .collect();
+    let extent = |pick: fn(&(i32, i32)) -> i32| {
+        let values = corners.iter().map(pick);
+        f64::from(values.clone().max().unwrap_or(1) - values.min().unwrap_or(0)).max(1.0)
+    };
+    let (width, height) = chart.plotting_area().dim_in_pixel();
+    let fit = (0.82 * f64::from(width) / extent(|c| c.0)).min(0.78 * f64::from(height) / extent(|c| c.1));
+    chart.set_3d_pixel_range(sizes(probe * fit));
+    chart.with_projection(projection);
+    chart
+        .configure_axes()
+        .label_style((FAMILY, 12))
+        .light_grid_style(RGBColor(238, 238, 238))
+        .bold_grid_style(RGBColor(215, 215, 215))
+        .max_light_lines(1)
+        .x_formatter(&|v| tick(snap(*v, longest)))
+        .y_formatter(&|v| tick(snap(*v, longest)))
+        .z_formatter(&|v| tick(snap(-*v, longest)))
+        .draw()
+        .map_err(|e| draw_error(path, e))?;
+    // Axis names beside the box edge each axis is drawn along: plotters draws an axis on the
+    // edge, among those on a back panel, of least projected depth (then highest on screen).
+    let spec = chart.as_coord_spec();
+    let corner = |axis: usize, high: bool, a: bool, b: bool| -> (f64, f64, f64) {
+        let pick = |range: (f64, f64), upper: bool| if upper { range.1 } else { range.0 };
+        let (v, w) = ((z.0, z.1), (-y.1, -y.0));
+        match axis {
+            0 => (pick(x, high), pick(v, a), pick(w, b)),
+            1 => (pick(x, a), pick(v, high), pick(w, b)),
+            _ => (pick(x, a), pick(v, b), pick(w, high)),
+        }
+    };
+    // The back panels: per chart coordinate whether its high end is the farther from the viewer.
+    let depth_of = |point: (f64, f64, f64)| spec.projected_depth(&point.0, &point.1, &point.2);
+    let all_low = depth_of((x.0, z.0, -y.1));
+    let back_high = [
+        depth_of((x.1, z.0, -y.1)) > all_low,
+        depth_of((x.0, z.1, -y.1)) > all_low,
+        depth_of((x.0, z.0, -y.0)) > all_low,
+    ];
+    let centre = {
+        let (columns, rows) = chart.plotting_area().get_pixel_range();
+        (0.5 * f64::from(columns.start + columns.end), 0.5 * f64::from(rows.start + rows.end))
+    };
+    let mut names = Vec::with_capacity(3);
+    for (axis, name) in [(0, "x (m)"), (1, "z (m)"), (2, "y (m)")] {
+        let others = match axis {
+            0 => (1, 2),
+            1 => (0, 2),
+            _ => (0, 1),
+        };
+        let depth = |(a, b): (bool, bool)| {
+            let (start, end) = (corner(axis, false, a, b), corner(axis, true, a, b));
+            let depth =
+                spec.projected_depth(&start.0, &start.1, &start.2) + spec.projected_depth(&end.0, &end.1, &end.2);
+            (depth, spec.translate(&start).1 + spec.translate(&end).1)
+        };
+        // Candidates: the edges on a back panel.
+        let Some((a, b)) = [(false, false), (false, true), (true, false), (true, true)]
+            .into_iter()
+            .filter(|(a, b)| *a == back_high[others.0] || *b == back_high[others.1])
+            .min_by_key(|e| depth(*e))
+        else {
+            continue;
+        };
+        // Beside the middle of the edge, away from the box's centre, past the tick labels.
+        let (first, second) = (spec.translate(&corner(axis, false, a, b)), spec.translate(&corner(axis, true, a, b)));
+        let middle = (0.5 * f64::from(first.0 + second.0), 0.5 * f64::from(first.1 + second.1));
+        let along = (f64::from(second.0 - first.0), f64::from(second.1 - first.1));
+        let length = along.0.hypot(along.1).max(1.0);
+        let along = (along.0 / length, along.1 / length);
+        let outward = (middle.0 - centre.0, middle.1 - centre.1);
+        let projection = outward.0 * along.0 + outward.1 * along.1;
+        let normal = (outward.0 - projection * along.0, outward.1 - projection * along.1);
+        let size = normal.0.hypot(normal.1);
+        let normal = if size > 1.0 { (normal.0 / size, normal.1 / size) } else { (0.0, 1.0) };
+        let distance = if axis == 1 { 70.0 } else { 48.0 };
+        let at = ((middle.0 + distance * normal.0) as i32, (middle.1 + distance * normal.1) as i32);
+        names.push((name, at));
+    }
+    let style = TextStyle::from((FAMILY, 16).into_font()).pos(Pos::new(HPos::Center, VPos::Center));
+    for (name, at) in names {
+        root.draw(&Text::new(name, at, style.clone())).map_err(|e| draw_error(path, e))?;
+    }
+    let grey = RGBColor(160, 160, 160).stroke_width(1);
+    chart
+        .draw_series(view.polylines.iter().map(|(line, _)| {
+            PathElement::new(line.iter().filter_map(|p| view.points.get(*p)).map(view_point).collect::<Vec<_>>(), grey)
+        }))
+        .map_err(|e| draw_error(path, e))?;
+    chart
+        .draw_series(view.polylines.iter().map(|(line, group)| {
+            let points: Vec<_> = line.iter().filter_map(|p| view.displaced.get(*p)).map(view_point).collect();
+            PathElement::new(points, colour(*group).stroke_width(2))
+        }))
+        .map_err(|e| draw_error(path, e))?;
+    let note = TextStyle::from((FAMILY, 15).into_font()).pos(Pos::new(HPos::Left, VPos::Bottom));
+    let (_, root_height) = root.dim_in_pixel();
+    root.draw(&Text::new(view.note.as_str(), (15, root_height as i32 - 10), note)).map_err(|e| draw_error(path, e))?;
+    root.present().map_err(|e| draw_error(path, e))
+}
+
+/// The translations (m per unit modal coordinate) of every point of `mesh` in mode `mode`:
+/// the point's node's translation plus θ × offset for the offset ends of beams (as
+/// [`crate::vtk::write_modes`] writes them).
+fn point_translations(
+    mesh: &crate::vtk::VtkMesh,
+    dofs: &DofMap,
+    shapes: faer::MatRef<'_, f64>,
+    mode: usize,
+) -> Vec<[f64; 3]> {
+    let value = |node: usize, dof: Dof| -> f64 {
+        dofs.expansion(NodeId(node), dof).iter().map(|(equation, c)| c * shapes[(*equation, mode)]).sum()
+    };
+    mesh.point_nodes
+        .iter()
+        .map(|(node, r)| {
+            let u = [value(*node, Dof::TranslationX), value(*node, Dof::TranslationY), value(*node, Dof::TranslationZ)];
+            let t = [value(*node, Dof::RotationX), value(*node, Dof::RotationY), value(*node, Dof::RotationZ)];
+            [u[0] + t[1] * r[2] - t[2] * r[1], u[1] + t[2] * r[0] - t[0] * r[2], u[2] + t[0] * r[1] - t[1] * r[0]]
+        })
+        .collect()
+}
+
+/// The largest rotation (rad per unit modal coordinate) of the nodes of `mesh` in mode `mode`.
+fn point_rotations(mesh: &crate::vtk::VtkMesh, dofs: &DofMap, shapes: faer::MatRef<'_, f64>, mode: usize) -> f64 {
+    let value = |node: usize, dof: Dof| -> f64 {
+        dofs.expansion(NodeId(node), dof).iter().map(|(equation, c)| c * shapes[(*equation, mode)]).sum()
+    };
+    mesh.point_nodes
+        .iter()
+        .map(|(node, _)| {
+            let t = [value(*node, Dof::RotationX), value(*node, Dof::RotationY), value(*node, Dof::RotationZ)];
+            (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]).sqrt()
+        })
+        .filter(|t| t.is_finite())
+        .fold(0.0, f64::max)
+}
+
+/// Writes the first `count` modes of `bridge` as axonometric views, `directory/mode_01.png`,
+/// `mode_01.svg`, …: the mesh's edges (beams as lines, shells as their outlines) undeformed in
+/// thin grey and displaced by the mode's translations in colour (one colour per element group),
+/// scaled so that the largest displacement is 8 % of the model's largest dimension; axes x, y, z
+/// in m; title `mode k: f = … Hz (label)`. `shapes` are the mode shapes (equations × modes, as
+/// from the eigen-solution on `dofs`), `frequencies_hz` one per mode, `labels` one per mode or
+/// empty. Shapes that do not match `dofs` or the frequencies are [`PlotError::Data`].
+pub fn write_mode_shape_plots(
+    bridge: &GeneratedBridge,
+    dofs: &DofMap,
+    shapes: faer::MatRef<'_, f64>,
+    frequencies_hz: &[f64],
+    labels: &[String],
+    count: usize,
+    directory: &Path,
+    formats: &[PlotFormat],
+) -> Result<Vec<PathBuf>, PlotError> {
+    if shapes.nrows() != dofs.equation_count() || shapes.ncols() < frequencies_hz.len() {
+        return Err(PlotError::Data {
+            path: directory.to_path_buf(),
+            message: format!(
+                "{} mode shapes of {} rows for {} frequencies and {} equations",
+                shapes.ncols(),
+                shapes.nrows(),
+                frequencies_hz.len(),
+                dofs.equation_count()
+            ),
+        });
+    }
+    std::fs::create_dir_all(directory).map_err(|source| PlotError::Write { path: directory.to_path_buf(), source })?;
+    let mesh = crate::vtk::vtk_mesh(bridge);
+    let polylines: Vec<(Vec<usize>, usize)> = mesh
+        .cells
+        .iter()
+        .zip(&mesh.cell_groups)
+        .map(|((_, points), group)| {
+            let mut line = points.clone();
+            if line.len() > 2 {
+                line.push(line[0]);
+            }
+            (line, usize::try_from(*group).unwrap_or(0))
+        })
+        .collect();
+    let mut low = [f64::INFINITY; 3];
+    let mut high = [f64::NEG_INFINITY; 3];
+    for point in mesh.points.iter().filter(|p| p.iter().all(|c| c.is_finite())) {
+        for axis in 0..3 {
+            low[axis] = low[axis].min(point[axis]);
+            high[axis] = high[axis].max(point[axis]);
+        }
+    }
+    if !low[0].is_finite() {
+        (low, high) = ([0.0; 3], [0.0; 3]);
+    }
+    let largest = (0..3).map(|axis| high[axis] - low[axis]).fold(0.0, f64::max);
+    let largest = if largest > 0.0 { largest } else { 1.0 };
+    let amplitude = MODE_AMPLITUDE * largest;
+    let ranges: [(f64, f64); 3] =
+        std::array::from_fn(|axis| (low[axis] - 1.2 * amplitude, high[axis] + 1.2 * amplitude));
+    let mut written = Vec::new();
+    for mode in 0..count.min(frequencies_hz.len()) {
+        let translations = point_translations(&mesh, dofs, shapes, mode);
+        let biggest = translations
+            .iter()
+            .map(|u| (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt())
+            .filter(|u| u.is_finite())
+            .fold(0.0, f64::max);
+        let rotations = point_rotations(&mesh, dofs, shapes, mode);
+        // A mode of rotations only (e.g. the torsion of a beam on its axis) has translations of
+        // round-off size: scaled up they would be noise, so it is drawn undeformed.
+        let significant = biggest > 1e-9 * rotations * largest && biggest > 0.0;
+        let scale = if significant { amplitude / biggest } else { 0.0 };
+        let displaced: Vec<[f64; 3]> = mesh
+            .points
+            .iter()
+            .zip(&translations)
+            .map(|(p, u)| std::array::from_fn(|axis| p[axis] + scale * u[axis]))
+            .collect();
+        let label = labels.get(mode).map(|l| format!(" ({l})")).unwrap_or_default();
+        let view = ModeView {
+            title: format!("mode {}: f = {:.4} Hz{label}", mode + 1, frequencies_hz[mode]),
+            note: if scale > 0.0 {
+                format!(
+                    "mass-normalised translations × {} (largest displacement {} m = 8 % of {} m)",
+                    tick(scale),
+                    tick(amplitude),
+                    tick(largest)
+                )
+            } else {
+                format!(
+                    "translations negligible (largest rotation {} rad per unit modal coordinate): undeformed mesh only",
+                    tick(rotations)
+                )
+            },
+            points: &mesh.points,
+            displaced,
+            polylines: &polylines,
+            ranges,
+        };
+        let width = if frequencies_hz.len() > 99 { 3 } else { 2 };
+        let stem = directory.join(format!("mode_{:0width$}", mode + 1));
+        written.extend(write_figure(&Figure::Mode(&view), &stem, formats)?);
     }
     Ok(written)
 }

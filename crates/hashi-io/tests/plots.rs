@@ -4,9 +4,12 @@
 
 use std::path::{Path, PathBuf};
 
+use hashi_core::eigen::{EigenOptions, ModeSelection, solve_eigen};
+use hashi_core::fem::assemble;
+use hashi_io::model_file::{ValidatedModel, load_model_file, parse_model_file};
 use hashi_io::plots::{
     GroupedBarChart, PlotError, PlotFormat, ScatterChart, ScatterGroup, StraightLine, write_grouped_bar_chart,
-    write_scatter_chart, write_study_plots,
+    write_mode_shape_plots, write_scatter_chart, write_study_plots,
 };
 use hashi_io::study::parse_study;
 
@@ -273,4 +276,84 @@ fn study_plots_have_probability_papers_and_running_statistics() {
         assert!(has_text(&svg, text), "`{text}` missing from the convergence plot");
     }
     clean_up(&directory);
+}
+
+/// Writes the mode-shape views of the lowest 3 modes of `model` (with `count` = 5, so the count
+/// is capped by the modes given) and returns the SVG texts. Each view has its title with the
+/// frequency (4 decimals, Hz) and label, the three axis names, and two polylines per cell (the
+/// undeformed and the displaced mesh).
+fn mode_views(model: &ValidatedModel, name: &str) -> Vec<String> {
+    let system = assemble(model.bridge.model()).expect("assembles");
+    let options = EigenOptions { selection: ModeSelection::Lowest(3), ..Default::default() };
+    let solution = solve_eigen(system.stiffness.as_ref(), system.mass.as_ref(), &options).expect("modes");
+    let frequencies = solution.frequencies_hz();
+    let labels: Vec<String> = (0..3).map(|k| format!("label {k}")).collect();
+    let directory = output_directory(name);
+    let written = write_mode_shape_plots(
+        &model.bridge,
+        &system.dofs,
+        solution.shapes.as_ref(),
+        &frequencies,
+        &labels,
+        5,
+        &directory,
+        &BOTH,
+    )
+    .expect("written");
+    assert_eq!(written.len(), 6);
+    let cells = model.bridge.model().shells.len() + model.bridge.model().beams.len();
+    let mut texts = Vec::new();
+    for mode in 1..=3 {
+        let stem = directory.join(format!("mode_{mode:02}"));
+        let svg = check_files(&written[2 * mode - 2..2 * mode], &stem);
+        let title = format!("mode {mode}: f = {:.4} Hz (label {})", frequencies[mode - 1], mode - 1);
+        for text in [title.as_str(), "x (m)", "y (m)", "z (m)"] {
+            assert!(has_text(&svg, text), "`{text}` missing from {name} mode {mode}");
+        }
+        assert!(svg.matches("<polyline").count() >= 2 * cells, "{name} mode {mode}: too few polylines");
+        texts.push(svg);
+    }
+    // Mismatched shapes are an error, not a panic.
+    let error = write_mode_shape_plots(
+        &model.bridge,
+        &system.dofs,
+        solution.shapes.as_ref(),
+        &[1.0; 9],
+        &[],
+        1,
+        &directory,
+        &BOTH,
+    );
+    assert!(matches!(error, Err(PlotError::Data { .. })), "{error:?}");
+    clean_up(&directory);
+    texts
+}
+
+#[test]
+fn mode_shapes_of_a_beam_bridge_are_drawn() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let model = load_model_file(&root.join("examples/kim2003-ch4-girder-beam.toml")).expect("model");
+    mode_views(&model, "modes-beam");
+}
+
+#[test]
+fn mode_shapes_of_a_shell_plate_are_drawn() {
+    let source = r#"
+title = "Gmsh plate"
+[bridge.mesh]
+file = "plate_triangles.msh"
+[[bridge.mesh.shells]]
+group = "plate"
+thickness_m = 0.002
+material = { youngs_modulus_pa = 2.1e11, poisson_ratio = 0.3, density_kg_per_m3 = 7850.0 }
+[[bridge.mesh.supports]]
+group = "edges_x"
+kind = "pin"
+[[bridge.mesh.supports]]
+group = "edges_y"
+kind = "pin"
+"#;
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/model.toml");
+    let model = parse_model_file(&path, source).expect("model");
+    mode_views(&model, "modes-plate");
 }
