@@ -6,7 +6,7 @@ mod common;
 
 use hashi_core::fem::{
     Beam, Dof, DofSet, MassKind, Model, NalgebraMatrix12, NodalLoad, NodeId, RigidLink, SpringAxes, SpringLink,
-    assemble, beam_global_matrices, solve_static, spring_global_stiffness,
+    assemble, beam_global_matrices, restraint_row, solve_static, spring_global_stiffness,
 };
 use nalgebra::SymmetricEigen;
 
@@ -149,6 +149,62 @@ fn end_offsets_equal_an_explicit_rigid_link_model() {
     // The offset couples axial force and bending: a horizontal tip load 0.8 m above the axis
     // rotates the tip about y, which a beam without offsets would not do.
     assert!(a[0].displacement(NodeId(1), Dof::RotationY).abs() > 1e-7);
+}
+
+/// Statics of a rigid body (equilibrium of forces and of moments about B): supports on the
+/// leaders of rigid links (a girder bridge's bearings under the bottom flange) carry what the
+/// followers' elements bring them. Goal: the reactions from [`restraint_row`] (R = kᵀ D) equal
+/// the equilibrium values, so a pin or roller bearing under a girder has a reaction.
+/// Parameters: a 6 m beam 1 m above its two bearings A (pin, plus torsion) and B (roller), a
+/// load F = (5 kN, 0, −10 kN) at x = 2 m on the beam. Equilibrium: R_Ax = −F_x = −5 kN,
+/// R_Az = −(F_x · 1 m + 4 m · F_z) / 6 m = 5.8333 kN, R_Bz = −F_z − R_Az = 4.1667 kN.
+/// Tolerance 1e-9 relative (round-off of the solve). A rotation of a leader with followers has
+/// no such simple row and is refused.
+///
+/// ```text
+///        F (x = 2 m)
+///   o----v---------------o   beam at z = 1 m
+///   :  rigid links       :
+///   A (pin)              B (roller)
+/// ```
+#[test]
+fn statics_supports_on_rigid_link_leaders_carry_their_followers_forces() {
+    let mut model = Model::new();
+    let a = model.add_node([0.0, 0.0, 0.0]);
+    let b = model.add_node([6.0, 0.0, 0.0]);
+    let a_top = model.add_node([0.0, 0.0, 1.0]);
+    let loaded = model.add_node([2.0, 0.0, 1.0]);
+    let b_top = model.add_node([6.0, 0.0, 1.0]);
+    model.add_beam([a_top, loaded], common::section(), [0.0, 0.0, 1.0], MassKind::Consistent);
+    model.add_beam([loaded, b_top], common::section(), [0.0, 0.0, 1.0], MassKind::Consistent);
+    model.rigid_links.push(RigidLink { leader: a, follower: a_top });
+    model.rigid_links.push(RigidLink { leader: b, follower: b_top });
+    model.add_support(a, DofSet([true, true, true, true, false, false]));
+    model.add_support(b, DofSet([false, true, true, false, false, false]));
+    let load = NodalLoad { node: loaded, components: [5e3, 0.0, -1e4, 0.0, 0.0, 0.0] };
+    let system = assemble(&model).unwrap();
+    let solution = solve_static(&system, &[vec![load]]).unwrap();
+    // The equations' displacements: every free DOF that is its own equation.
+    let mut equations = vec![0.0; system.dofs.equation_count()];
+    for node in 0..model.node_count() {
+        for dof in Dof::ALL {
+            if let [(equation, coefficient)] = system.dofs.expansion(NodeId(node), dof) {
+                if *coefficient == 1.0 {
+                    equations[*equation] = solution[0].displacement(NodeId(node), dof);
+                }
+            }
+        }
+    }
+    let reaction = |node: NodeId, dof: Dof| -> f64 {
+        let row = restraint_row(&model, &system.dofs, node, dof).unwrap();
+        row.stiffness.iter().map(|(equation, k)| k * equations[*equation]).sum()
+    };
+    let cases = [(a, Dof::TranslationX, -5e3), (a, Dof::TranslationZ, 35e3 / 6.0), (b, Dof::TranslationZ, 25e3 / 6.0)];
+    for (node, dof, expected) in cases {
+        let computed = reaction(node, dof);
+        assert!((computed - expected).abs() <= 1e-9 * expected.abs(), "{node:?} {dof}: {computed} vs {expected}");
+    }
+    assert!(restraint_row(&model, &system.dofs, a, Dof::RotationX).is_err());
 }
 
 /// Goal: the global assembly of a beam's lumped mass puts m L / 2 on each translation and no

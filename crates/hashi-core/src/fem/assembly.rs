@@ -137,12 +137,23 @@ pub fn restraint_row(model: &Model, dofs: &DofMap, node: NodeId, dof: Dof) -> Re
     if !fixed || !dofs.expansion(node, dof).is_empty() {
         return Err(ModelError::NotRestrained { node, dof });
     }
+    // A force along a translation reaches a rigid link's leader unchanged from its followers
+    // (their moments add r × F to the leader's rotations only), so a support on a leader (a
+    // girder bridge's bearing under the flange) collects its followers' element forces too.
+    let followers: Vec<NodeId> = if dof.index() < 3 {
+        model.rigid_links.iter().filter(|link| link.leader == node).map(|link| link.follower).collect()
+    } else {
+        if model.rigid_links.iter().any(|link| link.leader == node) {
+            return Err(ModelError::NotRestrained { node, dof });
+        }
+        Vec::new()
+    };
     let mut stiffness = std::collections::BTreeMap::<usize, f64>::new();
     let mut mass = std::collections::BTreeMap::<usize, f64>::new();
     visit_elements(model, &mut |nodes, k, m| {
         let size = 6 * nodes.len();
         for (position, element_node) in nodes.iter().enumerate() {
-            if *element_node != node {
+            if *element_node != node && !followers.contains(element_node) {
                 continue;
             }
             let row = 6 * position + dof.index();
