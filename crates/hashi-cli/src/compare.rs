@@ -119,10 +119,16 @@ pub fn run(arguments: &CompareArguments) -> Result<()> {
             directory.display(),
             if plots.is_empty() { String::new() } else { format!(" and {} plots", plots.len()) }
         );
-        for case in &summary.cases {
-            for warning in &case.warnings {
-                println!("warning ({}): {warning}", case.name);
-            }
+        for case in summary.cases.iter().filter(|case| !case.warnings.is_empty()) {
+            println!(
+                "warning ({}): {}{}",
+                case.name,
+                case.warnings[0],
+                match case.warnings.len() {
+                    1 => String::new(),
+                    n => format!(" (and {} more in summary.json)", n - 1),
+                }
+            );
         }
     }
     Ok(())

@@ -6,6 +6,10 @@
 //! ```toml
 //! title = "Chapter 6: what the end-block reinforcement does"
 //! scenario = "kim2003-ch6-rc-two-girder-wo.toml"   # relative to this file
+//! columns = ["V2.oal_db", "G1_mid.impact_factor", "dlc.truck"]   # the printed table
+//!
+//! [set]                                     # changes made in every case, before the axes'
+//! "vehicles[0]" = { name = "truck", model = { kind = "preset", name = "kim2003-three-axle" }, speed_kmh = 40.0 }
 //!
 //! [[axes]]                                  # levels that each change the scenario
 //! name = "end block"
@@ -13,13 +17,13 @@
 //!     { label = "WO" },                                  # the base scenario as it is
 //!     { label = "WG", set = { "bridge.girder_bridge.end_blocks" = "WG" } },
 //!     { label = "no bump", remove = ["road.bumps"] },    # fields removed
+//!     { label = "two", set = { "vehicles[1]" = { name = "second", follows = "truck", headway_m = 46.63 } },
+//!       copy = { "vehicles[1].model" = "vehicles[0].model" } },   # then fields copied
 //! ]
 //! [[axes]]                                  # or one field and its values
 //! name = "speed"
 //! target = "vehicles[0].speed_kmh"          # km/h
 //! values = [40.0, 60.0]
-//!
-//! columns = ["V2.oal_db", "G1_mid.impact_factor", "dlc.truck"]   # the printed table
 //!
 //! [[correlations]]                          # Pearson r and the least-squares line y = a + b x
 //! x = "dlc.truck"
@@ -70,6 +74,10 @@ pub struct ComparisonFile {
     pub title: String,
     /// The base scenario, relative to this file.
     pub scenario: String,
+    /// Fields set in every case before the axes' changes (e.g. a vehicle, road and outputs
+    /// added to a bridge model file).
+    #[serde(default)]
+    pub set: toml::Table,
     /// Axes of variation (none: the base scenario alone).
     #[serde(default)]
     pub axes: Vec<AxisInput>,
@@ -112,7 +120,11 @@ pub struct LevelInput {
     /// Fields set, by path.
     #[serde(default)]
     pub set: toml::Table,
-    /// Fields removed, by path.
+    /// Fields copied after `set`: target path = source path (e.g. a following vehicle gets the
+    /// lead vehicle's model, `"vehicles[1].model" = "vehicles[0].model"`).
+    #[serde(default)]
+    pub copy: toml::Table,
+    /// Fields removed (after `set` and `copy`), by path.
     #[serde(default)]
     pub remove: Vec<String>,
 }
@@ -369,8 +381,34 @@ fn error(path: &Path, field: impl Into<String>, message: impl Into<String>) -> I
     }
 }
 
-/// A level's changes: `(path, Some(value))` to set, `(path, None)` to remove.
-type Changes = Vec<(String, Option<toml::Value>)>;
+/// One change a level makes to the scenario's TOML.
+#[derive(Clone, Debug)]
+enum Change {
+    /// Set the field at the path.
+    Set(String, toml::Value),
+    /// Copy the field at the second path to the first.
+    Copy(String, String),
+    /// Remove the field at the path.
+    Remove(String),
+}
+
+impl Change {
+    fn apply(&self, table: &mut toml::Table) -> Result<(), String> {
+        match self {
+            Change::Set(path, value) => set_field(table, path, value.clone()),
+            Change::Copy(target, source) => {
+                let value = crate::toml_path::field_at(table, source)
+                    .ok_or_else(|| format!("copy: the scenario has no field `{source}`"))?
+                    .clone();
+                set_field(table, target, value)
+            }
+            Change::Remove(path) => remove_field(table, path),
+        }
+    }
+}
+
+/// A level's changes, in order.
+type Changes = Vec<Change>;
 
 fn slug(text: &str) -> String {
     let mut slug = String::new();
@@ -415,14 +453,24 @@ pub fn parse_comparison(path: &Path, source: &str) -> Result<Comparison, InputEr
             (Some(target), true, false) => {
                 for value in &axis.values {
                     labels.push(value_label(value));
-                    changes.push(vec![(target.clone(), Some(value.clone()))]);
+                    changes.push(vec![Change::Set(target.clone(), value.clone())]);
                 }
             }
             (None, false, true) => {
                 for level in &axis.levels {
                     let mut level_changes: Changes =
-                        level.set.iter().map(|(key, value)| (key.clone(), Some(value.clone()))).collect();
-                    level_changes.extend(level.remove.iter().map(|key| (key.clone(), None)));
+                        level.set.iter().map(|(key, value)| Change::Set(key.clone(), value.clone())).collect();
+                    for (target, source) in &level.copy {
+                        let Some(source) = source.as_str() else {
+                            return Err(error(
+                                path,
+                                field("levels"),
+                                format!("level `{}`: copy `{target}` needs a field path as a string", level.label),
+                            ));
+                        };
+                        level_changes.push(Change::Copy(target.clone(), source.to_string()));
+                    }
+                    level_changes.extend(level.remove.iter().map(|key| Change::Remove(key.clone())));
                     labels.push(level.label.clone());
                     changes.push(level_changes);
                 }
@@ -463,13 +511,13 @@ pub fn parse_comparison(path: &Path, source: &str) -> Result<Comparison, InputEr
             levels.iter().zip(&axes).map(|(l, axis)| axis.labels[*l].as_str()).collect::<Vec<_>>().join(", ")
         };
         let mut table = base.clone();
+        for (key, value) in &file.set {
+            set_field(&mut table, key, value.clone())
+                .map_err(|message| error(path, format!("set.\"{key}\""), message))?;
+        }
         for (a, level) in levels.iter().enumerate() {
-            for (key, value) in &level_changes[a][*level] {
-                let outcome = match value {
-                    Some(value) => set_field(&mut table, key, value.clone()),
-                    None => remove_field(&mut table, key),
-                };
-                outcome.map_err(|message| {
+            for change in &level_changes[a][*level] {
+                change.apply(&mut table).map_err(|message| {
                     error(path, format!("axes[{a}] (level `{}`)", axes[a].labels[*level]), message)
                 })?;
             }
