@@ -13,9 +13,13 @@ ROOT = Path(__file__).resolve().parent.parent
 
 def lookup(document, path):
     value = document
-    # Keys may hold digits after the first character (outputs named P1-P5).
-    for key, index in re.findall(r"([A-Za-z_][A-Za-z0-9_]*)|\[(\d+)\]", path):
-        value = value[key] if key else value[int(index)]
+    # Keys may hold digits after the first character (outputs named P1-P5); a key with other
+    # characters (a comparison's column `G1_mid.static_extreme`) is written ["..."].
+    for key, index, quoted in re.findall(r'([A-Za-z_][A-Za-z0-9_]*)|\[(\d+)\]|\["([^"]+)"\]', path):
+        if quoted:
+            value = value[quoted]
+        else:
+            value = value[key] if key else value[int(index)]
     return value
 
 
