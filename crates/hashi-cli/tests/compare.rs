@@ -110,6 +110,13 @@ fn a_comparison_case_is_its_scenario_run_alone() {
     assert!(csv.starts_with("case,name,stiffness,speed,"));
     let markdown = std::fs::read_to_string(out.join("comparison.md")).unwrap();
     assert!(markdown.contains("| stiffer, 36 |"), "{markdown}");
+    // The report shows the cases' table with their values and the VRL table.
+    let output = hashi(&["report", out.to_str().unwrap()]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(html.contains("<table id=\"summary-table\">") && html.contains("<table id=\"reduction-0\">"));
+    let exact = format!("data-value=\"{}\"", cases[2]["values"]["midspan_acceleration.rms"]);
+    assert!(html.contains("<th scope=\"row\">stiffer, 36</th>") && html.contains(&exact), "{exact}");
     let _ = std::fs::remove_dir_all(&directory);
 }
 
@@ -121,7 +128,11 @@ fn bad_comparison_files_are_located() {
     let directory = scratch("bad");
     let base = comparison_text(&teaching_example());
     let cases = [
-        (base.replace("\"midspan.impact_factor\"", "\"nowhere.impact_factor\""), "columns[0]", "no case has an output `nowhere`"),
+        (
+            base.replace("\"midspan.impact_factor\"", "\"nowhere.impact_factor\""),
+            "columns[0]",
+            "no case has an output `nowhere`",
+        ),
         (
             base.replace("\"bridge.continuous_beam.section.second_moment_vertical_m4\"", "\"title.deeper\""),
             "axes[0]",

@@ -34,8 +34,10 @@ pub enum ReportError {
         /// The parser's message.
         message: String,
     },
-    /// `summary.json` is neither a transit's nor a study's.
-    #[error("{path}: neither a run summary (`outputs`, `wheels`) nor a study summary (`variants`)")]
+    /// `summary.json` is neither a transit's, a study's nor a comparison's.
+    #[error(
+        "{path}: neither a run summary (`outputs`, `wheels`), a study summary (`variants`) nor a comparison (`kind`)"
+    )]
     UnknownSummary {
         /// The file.
         path: PathBuf,
@@ -239,6 +241,93 @@ fn run_sections(summary: &Value, html: &mut String) {
     ));
 }
 
+/// The sections of a comparison (`hashi compare`): the cases' table, correlations, reductions.
+fn comparison_sections(summary: &Value, html: &mut String) {
+    html.push_str("<h2>Comparison</h2>\n");
+    html.push_str(&facts(
+        "comparison",
+        summary,
+        &[
+            ("comparison", "comparison file"),
+            ("scenario", "base scenario"),
+            ("bridges", "eigen-analyses (distinct bridges)"),
+        ],
+    ));
+    let strings = |value: Option<&Value>| -> Vec<String> {
+        value.and_then(Value::as_array).into_iter().flatten().filter_map(|v| v.as_str().map(String::from)).collect()
+    };
+    let columns = strings(summary.get("columns"));
+    let mut header = vec!["case"];
+    header.extend(columns.iter().map(String::as_str));
+    let rows: Vec<(String, Vec<String>)> = summary
+        .get("cases")
+        .and_then(Value::as_array)
+        .into_iter()
+        .flatten()
+        .map(|case| {
+            let name = case.get("name").and_then(Value::as_str).unwrap_or("").to_string();
+            let values = case.get("values");
+            (name, columns.iter().map(|c| cell(values.and_then(|v| v.get(c)).filter(|v| !v.is_null()))).collect())
+        })
+        .collect();
+    html.push_str("<h3>Cases</h3>\n");
+    html.push_str(&table("summary-table", &header, &rows));
+    for (index, correlation) in summary.get("correlations").and_then(Value::as_array).into_iter().flatten().enumerate()
+    {
+        let text = |key: &str| correlation.get(key).and_then(Value::as_str).unwrap_or("");
+        let _ = writeln!(
+            html,
+            "<h3>{}</h3>\n<p>Pearson r of {} (y) with {} (x) and the least-squares line y = a + b x.</p>",
+            escape(text("name")),
+            escape(text("y")),
+            escape(text("x"))
+        );
+        let groups = correlation.get("groups").and_then(Value::as_array).cloned().unwrap_or_default();
+        let rows: Vec<(String, Vec<String>)> = groups
+            .iter()
+            .chain(correlation.get("all"))
+            .map(|group| {
+                let label = group.get("label").and_then(Value::as_str).unwrap_or("").to_string();
+                let cells = ["cases", "correlation", "intercept", "slope"]
+                    .iter()
+                    .map(|key| cell(group.get(*key).filter(|v| !v.is_null())))
+                    .collect();
+                (label, cells)
+            })
+            .collect();
+        html.push_str(&table(&format!("correlation-{index}"), &["group", "cases", "r", "a", "b"], &rows));
+    }
+    for (index, reduction) in summary.get("reductions").and_then(Value::as_array).into_iter().flatten().enumerate() {
+        let text = |key: &str| reduction.get(key).and_then(Value::as_str).unwrap_or("");
+        let _ = writeln!(
+            html,
+            "<h3>Vibration reduction level against {} ({})</h3>\n<p>VRL = −20 log10 of the {} with over without the change, dB; positive: the response is lower.</p>",
+            escape(text("reference")),
+            escape(text("axis")),
+            escape(text("metric"))
+        );
+        let outputs = strings(reduction.get("outputs"));
+        let mut header = vec!["case", "against"];
+        header.extend(outputs.iter().map(String::as_str));
+        let rows: Vec<(String, Vec<String>)> = reduction
+            .get("rows")
+            .and_then(Value::as_array)
+            .into_iter()
+            .flatten()
+            .map(|row| {
+                let name = row.get("case").and_then(Value::as_str).unwrap_or("").to_string();
+                let against = row.get("reference_case").and_then(Value::as_str).unwrap_or("");
+                let mut cells = vec![format!("<td>{}</td>", escape(against))];
+                cells.extend(
+                    outputs.iter().map(|o| cell(row.get("vrl_db").and_then(|v| v.get(o)).filter(|v| !v.is_null()))),
+                );
+                (name, cells)
+            })
+            .collect();
+        html.push_str(&table(&format!("reduction-{index}"), &header, &rows));
+    }
+}
+
 fn statistics_cells(statistics: Option<&Value>) -> Vec<String> {
     ["count", "mean", "std", "min", "max"].iter().map(|key| cell(statistics.and_then(|s| s.get(*key)))).collect()
 }
@@ -343,7 +432,8 @@ pub fn render_report(directory: &Path) -> Result<String, ReportError> {
         .map_err(|error| ReportError::Json { path: summary_path.clone(), message: error.to_string() })?;
     let is_run = summary.get("outputs").is_some() && summary.get("wheels").is_some();
     let is_study = summary.get("variants").is_some();
-    if !is_run && !is_study {
+    let is_comparison = summary.get("kind").and_then(Value::as_str) == Some("comparison");
+    if !is_run && !is_study && !is_comparison {
         return Err(ReportError::UnknownSummary { path: summary_path });
     }
     let mut inputs = Vec::new();
@@ -353,10 +443,12 @@ pub fn render_report(directory: &Path) -> Result<String, ReportError> {
     }
     let title = summary.get("title").and_then(Value::as_str).filter(|t| !t.is_empty()).unwrap_or(if is_run {
         "Hashi run"
+    } else if is_comparison {
+        "Hashi comparison"
     } else {
         "Hashi study"
     });
-    let seed = if is_run {
+    let seed = if is_run || is_comparison {
         scenario_seed(&inputs).unwrap_or_else(|| "none (no random road in the scenario)".into())
     } else {
         summary.get("seed").map(Value::to_string).unwrap_or_else(|| "unknown".into())
@@ -372,17 +464,31 @@ pub fn render_report(directory: &Path) -> Result<String, ReportError> {
     let _ = writeln!(
         html,
         "<p id=\"provenance\">{} computed by Hashi <span id=\"hashi-version\">{}</span>; seed <span id=\"seed\">{}</span>; report written by Hashi {}.</p>",
-        if is_run { "Transit" } else { "Monte Carlo study" },
+        if is_run {
+            "Transit"
+        } else if is_comparison {
+            "Comparison"
+        } else {
+            "Monte Carlo study"
+        },
         escape(version),
         escape(&seed),
         env!("CARGO_PKG_VERSION")
     );
+    let mut warnings = summary.get("warnings").and_then(Value::as_array).cloned().unwrap_or_default();
     if is_run {
         run_sections(&summary, &mut html);
+    } else if is_comparison {
+        comparison_sections(&summary, &mut html);
+        for case in summary.get("cases").and_then(Value::as_array).into_iter().flatten() {
+            let name = case.get("name").and_then(Value::as_str).unwrap_or("");
+            for warning in case.get("warnings").and_then(Value::as_array).into_iter().flatten() {
+                warnings.push(Value::String(format!("{name}: {}", warning.as_str().unwrap_or(""))));
+            }
+        }
     } else {
         study_sections(&summary, &mut html);
     }
-    let warnings = summary.get("warnings").and_then(Value::as_array).cloned().unwrap_or_default();
     html.push_str("<h2>Warnings</h2>\n");
     if warnings.is_empty() {
         html.push_str("<p id=\"warnings\">None.</p>\n");
