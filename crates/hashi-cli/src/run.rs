@@ -1,10 +1,13 @@
-//! `hashi run SCENARIO [--out DIR] [--json]`: a coupled vehicle-bridge transit.
+//! `hashi run SCENARIO [--out DIR] [--json] [--no-plots] [--vtk [DIR]]`: a coupled
+//! vehicle-bridge transit; `--vtk` adds the animated deformed bridge with the vehicles as
+//! markers for ParaView (`DIR/transit.pvd`, default DIR = the output folder's `paraview/`).
 
 use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use hashi_io::scenario::load_scenario;
 use hashi_io::transit_run::{prepare_bridge, run_transit};
+use hashi_io::vtk::{TransitVtkOptions, write_transit};
 
 /// Arguments of `hashi run`.
 #[derive(clap::Args, Debug)]
@@ -20,6 +23,16 @@ pub struct RunArguments {
     /// Do not write the plots (DIR/plots/*.png and *.svg).
     #[arg(long)]
     no_plots: bool,
+    /// Write the deformed bridge and the vehicles over time for ParaView: VTK_DIR/transit.pvd
+    /// (default VTK_DIR: the output folder's paraview/). Put it after the scenario.
+    #[arg(long, value_name = "VTK_DIR", num_args = 0..=1)]
+    vtk: Option<Option<PathBuf>>,
+    /// With --vtk: at most this many frames per second of simulated time.
+    #[arg(long, value_name = "FPS", default_value_t = 25.0)]
+    vtk_fps: f64,
+    /// With --vtk: at most this many frames.
+    #[arg(long, value_name = "N", default_value_t = 500)]
+    vtk_max_frames: usize,
 }
 
 /// Runs `hashi run`.
@@ -59,6 +72,15 @@ pub fn run(arguments: &RunArguments) -> Result<()> {
     )?;
     let (text, plots) = (written.summary_json, written.plots);
     let summary = &outcome.summary;
+    let animation = match &arguments.vtk {
+        Some(vtk_directory) => {
+            let vtk_directory = vtk_directory.clone().unwrap_or_else(|| directory.join("paraview"));
+            let options =
+                TransitVtkOptions { frames_per_second: arguments.vtk_fps, max_frames: arguments.vtk_max_frames };
+            Some(write_transit(&vtk_directory, &scenario, &bridge, &outcome, &options).with_context(|| file.clone())?)
+        }
+        None => None,
+    };
     let write_seconds = started.elapsed().as_secs_f64();
     if arguments.json {
         println!("{text}");
@@ -86,6 +108,14 @@ pub fn run(arguments: &RunArguments) -> Result<()> {
                 "wrote {} plots into {}/plots (files written in {write_seconds:.3} s)",
                 plots.len(),
                 directory.display()
+            );
+        }
+        if let Some(animation) = &animation {
+            println!(
+                "wrote {} frames (every {} steps) into {}",
+                animation.steps.len(),
+                animation.steps.get(1).copied().unwrap_or(1),
+                animation.collection.display()
             );
         }
     }

@@ -1,5 +1,6 @@
-//! VTK output of mode shapes for ParaView: one XML unstructured grid (`.vtu`, written by vtkio)
-//! per mode, a `.pvd` collection indexing them, and a JSON legend of the element groups.
+//! VTK output for ParaView: mode shapes (one XML unstructured grid, `.vtu` written by vtkio, per
+//! mode, a `.pvd` collection indexing them, and a JSON legend of the element groups) and the
+//! deformed bridge with the vehicles as markers during a transit (a `.pvd` time series).
 //!
 //! `DIR/mode_0001.vtu`, … hold the same mesh: points (m, global axes) and cells (shells as
 //! `VTK_QUAD`/`VTK_TRIANGLE`, beams as `VTK_LINE`); point data `displacement`, the mode's
@@ -12,6 +13,22 @@
 //! A beam with rigid end offsets is drawn between its offset ends (extra points that move with
 //! their node as a rigid body, u + θ × offset); spring links, ties and rigid links are not drawn.
 //! Every file is written atomically (temporary name, then rename).
+//!
+//! A transit ([`write_transit`], `hashi run SCENARIO --vtk`) is a time series in
+//! `DIR/transit.pvd` with the simulated time (s) as timestep and two parts per frame. Part 0,
+//! `bridge_NNNN.vtu`: the same mesh with point data `displacement`, `velocity` and
+//! `acceleration`, the translations of D = Φ a(t), Φ a'(t), Φ a''(t) (m, m/s, m/s²; global x, y,
+//! z; from static equilibrium, so the dead load is not in them) and cell data `group`. Part 1,
+//! `vehicles_NNNN.vtu`: one `VTK_VERTEX` per tyre contact, then one per vehicle body. A tyre is
+//! at its (x, y) as the transit places it ([`Traveller::tyre_position`]) and at z = the deck's
+//! displacement under it (φ(x, y)ᵀ a, as the contact sees it; 0 off the deck, on the approach or
+//! run-out) + the road elevation of its track. A body is at its centre of gravity's (x, y) and
+//! at z = its bounce (m, from static equilibrium; a sprung mass is one body above its tyre, a
+//! moving force has no body). Point data: `wheel_load` (N, compression positive; 0 for bodies),
+//! `vehicle` (index in the scenario), `kind` (0 tyre, 1 body), `index` (tyre or body in the
+//! vehicle), `on_deck` (1 over the deck) and `vehicle_displacement` (m: the axle point above a
+//! tyre, g_jᵀ q, or a body's bounce). Frames are every k-th step (see [`frame_steps`]);
+//! `DIR/transit.json` names the groups, the arrays, each marker and each frame's step.
 
 use std::path::{Path, PathBuf};
 
@@ -21,7 +38,12 @@ use vtkio::model::{
     UnstructuredGridPiece, Version, VertexNumbers, Vtk,
 };
 
+use hashi_core::interaction::Traveller;
+use hashi_core::vehicle::Motion;
+
 use crate::model_file::GeneratedBridge;
+use crate::scenario::{Scenario, VehicleModel};
+use crate::transit_run::{PreparedBridge, RunOutcome};
 use crate::writers::write_atomically;
 
 /// Why the VTK files could not be written.
@@ -41,6 +63,22 @@ pub enum VtkError {
         /// The file.
         path: PathBuf,
         /// vtkio's message.
+        message: String,
+    },
+    /// The frame options are invalid.
+    #[error("{path}: {message}")]
+    Options {
+        /// The collection that was to be written.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
+    /// The transit's results do not match the bridge or the scenario.
+    #[error("{path}: {message}")]
+    Transit {
+        /// The collection that was to be written.
+        path: PathBuf,
+        /// What does not match.
         message: String,
     },
     /// The shapes do not match the model.
@@ -143,10 +181,11 @@ pub fn vtk_mesh(bridge: &GeneratedBridge) -> VtkMesh {
     VtkMesh { points, point_nodes, cells, cell_groups, group_names }
 }
 
-/// Translations and rotations of every point of `mesh` in mode `mode` of `shapes`.
-fn point_motion(mesh: &VtkMesh, dofs: &DofMap, shapes: faer::MatRef<'_, f64>, mode: usize) -> (Vec<f64>, Vec<f64>) {
+/// Translations and rotations of every point of `mesh` for the equation values `values` (a
+/// mode shape's column, or D = Φ a at one time).
+fn point_motion(mesh: &VtkMesh, dofs: &DofMap, values: &dyn Fn(usize) -> f64) -> (Vec<f64>, Vec<f64>) {
     let value = |node: usize, dof: Dof| -> f64 {
-        dofs.expansion(hashi_core::fem::NodeId(node), dof).iter().map(|(eq, c)| c * shapes[(*eq, mode)]).sum()
+        dofs.expansion(hashi_core::fem::NodeId(node), dof).iter().map(|(eq, c)| c * values(*eq)).sum()
     };
     let mut translations = Vec::with_capacity(3 * mesh.points.len());
     let mut rotations = Vec::with_capacity(3 * mesh.points.len());
@@ -165,11 +204,31 @@ fn point_motion(mesh: &VtkMesh, dofs: &DofMap, shapes: faer::MatRef<'_, f64>, mo
     (translations, rotations)
 }
 
-/// The `.vtu` grid of one mode.
-fn mode_grid(mesh: &VtkMesh, translations: Vec<f64>, rotations: Vec<f64>, title: &str) -> Vtk {
+/// A point data array of 3-vectors.
+fn vectors(name: &str, values: Vec<f64>) -> Attribute {
+    Attribute::DataArray(DataArrayBase { name: name.into(), elem: ElementType::Vectors, data: IOBuffer::F64(values) })
+}
+
+/// A data array of scalars.
+fn scalars(name: &str, data: IOBuffer) -> Attribute {
+    Attribute::DataArray(DataArrayBase {
+        name: name.into(),
+        elem: ElementType::Scalars { num_comp: 1, lookup_table: None },
+        data,
+    })
+}
+
+/// An XML unstructured grid (`.vtu`).
+fn unstructured_grid(
+    points: &[[f64; 3]],
+    cells: &[(CellType, Vec<usize>)],
+    point: Vec<Attribute>,
+    cell: Vec<Attribute>,
+    title: &str,
+) -> Vtk {
     let mut connectivity = Vec::new();
-    let mut offsets = Vec::with_capacity(mesh.cells.len());
-    for (_, nodes) in &mesh.cells {
+    let mut offsets = Vec::with_capacity(cells.len());
+    for (_, nodes) in cells {
         connectivity.extend(nodes.iter().map(|n| *n as u64));
         offsets.push(connectivity.len() as u64);
     }
@@ -179,32 +238,33 @@ fn mode_grid(mesh: &VtkMesh, translations: Vec<f64>, rotations: Vec<f64>, title:
         byte_order: ByteOrder::LittleEndian,
         file_path: None,
         data: DataSet::inline(UnstructuredGridPiece {
-            points: IOBuffer::F64(mesh.points.iter().flatten().copied().collect()),
+            points: IOBuffer::F64(points.iter().flatten().copied().collect()),
             cells: Cells {
                 cell_verts: VertexNumbers::XML { connectivity, offsets },
-                types: mesh.cells.iter().map(|(kind, _)| *kind).collect(),
+                types: cells.iter().map(|(kind, _)| *kind).collect(),
             },
-            data: Attributes {
-                point: vec![
-                    Attribute::DataArray(DataArrayBase {
-                        name: "displacement".into(),
-                        elem: ElementType::Vectors,
-                        data: IOBuffer::F64(translations),
-                    }),
-                    Attribute::DataArray(DataArrayBase {
-                        name: "rotation".into(),
-                        elem: ElementType::Vectors,
-                        data: IOBuffer::F64(rotations),
-                    }),
-                ],
-                cell: vec![Attribute::DataArray(DataArrayBase {
-                    name: "group".into(),
-                    elem: ElementType::Scalars { num_comp: 1, lookup_table: None },
-                    data: IOBuffer::I32(mesh.cell_groups.clone()),
-                })],
-            },
+            data: Attributes { point, cell },
         }),
     }
+}
+
+/// The `.vtu` grid of one mode.
+fn mode_grid(mesh: &VtkMesh, translations: Vec<f64>, rotations: Vec<f64>, title: &str) -> Vtk {
+    unstructured_grid(
+        &mesh.points,
+        &mesh.cells,
+        vec![vectors("displacement", translations), vectors("rotation", rotations)],
+        vec![scalars("group", IOBuffer::I32(mesh.cell_groups.clone()))],
+        title,
+    )
+}
+
+/// Encodes `grid` as XML and writes it atomically to `path`.
+fn write_grid(path: &Path, grid: Vtk) -> Result<(), VtkError> {
+    let mut bytes = Vec::new();
+    grid.write_xml(&mut bytes)
+        .map_err(|error| VtkError::Encode { path: path.to_path_buf(), message: error.to_string() })?;
+    write_atomically(path, &bytes).map_err(|source| VtkError::Io { path: path.to_path_buf(), source })
 }
 
 fn escape(text: &str) -> String {
@@ -249,13 +309,9 @@ pub fn write_modes(
     for (mode, frequency) in frequencies_hz.iter().enumerate() {
         let name = format!("mode_{:04}.vtu", mode + 1);
         let path = directory.join(&name);
-        let (translations, rotations) = point_motion(&mesh, dofs, shapes, mode);
+        let (translations, rotations) = point_motion(&mesh, dofs, &|eq| shapes[(eq, mode)]);
         let label = format!("mode {}: {frequency:.6} Hz", mode + 1);
-        let mut bytes = Vec::new();
-        mode_grid(&mesh, translations, rotations, &label)
-            .write_xml(&mut bytes)
-            .map_err(|error| VtkError::Encode { path: path.clone(), message: error.to_string() })?;
-        write_atomically(&path, &bytes).map_err(|source| VtkError::Io { path: path.clone(), source })?;
+        write_grid(&path, mode_grid(&mesh, translations, rotations, &label))?;
         entries.push_str(&format!(
             "    <DataSet timestep=\"{}\" group=\"\" part=\"0\" file=\"{name}\" name=\"{}\"/>\n",
             mode + 1,
@@ -290,4 +346,361 @@ pub fn write_modes(
     let legend_bytes = serde_json::to_vec_pretty(&legend_json).unwrap_or_default();
     write_atomically(&legend, &legend_bytes).map_err(|source| VtkError::Io { path: legend.clone(), source })?;
     Ok(WrittenModes { collection, grids, legend })
+}
+
+/// What [`write_transit`] writes: the frame rate and frame count limits.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TransitVtkOptions {
+    /// Largest frame rate (frames per second of simulated time, finite and > 0).
+    pub frames_per_second: f64,
+    /// Largest number of frames (≥ 1).
+    pub max_frames: usize,
+}
+
+impl Default for TransitVtkOptions {
+    /// 25 frames per simulated second, at most 500 frames.
+    fn default() -> TransitVtkOptions {
+        TransitVtkOptions { frames_per_second: 25.0, max_frames: 500 }
+    }
+}
+
+/// The recorded steps written as frames: steps 0, k, 2k, … of `times` (s, uniform steps), with
+/// k the smallest stride for which the frame rate 1/(k Δt) is at most
+/// `options.frames_per_second` and the number of frames at most `options.max_frames`.
+pub fn frame_steps(times: &[f64], options: &TransitVtkOptions) -> Result<Vec<usize>, String> {
+    let fps = options.frames_per_second;
+    if !(fps.is_finite() && fps > 0.0) {
+        return Err(format!("the frame rate must be finite and positive, not {fps}"));
+    }
+    if options.max_frames == 0 {
+        return Err("the number of frames must be at least 1".into());
+    }
+    let count = times.len();
+    if count == 0 {
+        return Err("the transit recorded no time".into());
+    }
+    if count == 1 {
+        return Ok(vec![0]);
+    }
+    let step = (times[count - 1] - times[0]) / (count - 1) as f64;
+    if !(step.is_finite() && step > 0.0) {
+        return Err(format!("the recorded times do not increase (mean step {step} s)"));
+    }
+    // k Δt ≥ 1/fps, allowing for the round-off of Δt itself.
+    let by_rate = (1.0 / (fps * step) * (1.0 - 1e-12)).ceil().clamp(1.0, count as f64) as usize;
+    let by_count = count.div_ceil(options.max_frames);
+    let stride = by_rate.max(by_count).max(1);
+    Ok((0..count).step_by(stride).collect())
+}
+
+/// The files written by [`write_transit`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct WrittenTransit {
+    /// The collection (`DIR/transit.pvd`).
+    pub collection: PathBuf,
+    /// The recorded step of each frame (indices into the transit's times).
+    pub steps: Vec<usize>,
+    /// The bridge grid of each frame (`DIR/bridge_NNNN.vtu`, part 0).
+    pub bridge_frames: Vec<PathBuf>,
+    /// The vehicle markers of each frame (`DIR/vehicles_NNNN.vtu`, part 1).
+    pub vehicle_frames: Vec<PathBuf>,
+    /// The legend (`DIR/transit.json`): groups, arrays, markers and frames.
+    pub legend: PathBuf,
+}
+
+/// One vehicle marker: a tyre contact or a body's centre of gravity.
+struct Marker {
+    /// Index of the vehicle in the traffic.
+    vehicle: usize,
+    /// Tyre or body index in the vehicle.
+    index: usize,
+    /// Name of the tyre or body.
+    name: String,
+    /// Longitudinal and lateral position in the vehicle frame (m, from its reference point).
+    local: [f64; 2],
+    /// The tyre's road track, for a tyre; `None` for a body.
+    track: Option<usize>,
+    /// The row over the vehicle's DOFs q giving its upward displacement (m): g_j for a tyre
+    /// (the axle point above it), the bounce row of T for a body.
+    row: Vec<f64>,
+}
+
+/// The markers of the traffic: every tyre, then every body (a sprung mass is one body at its
+/// tyre; a moving force has none).
+fn vehicle_markers(scenario: &Scenario, traffic: &[Traveller]) -> Vec<Marker> {
+    let mut markers = Vec::new();
+    for (v, (vehicle, traveller)) in scenario.vehicles.iter().zip(traffic).enumerate() {
+        let names = vehicle.model.tyre_names();
+        for (j, tyre) in traveller.vehicle.tyres.iter().enumerate() {
+            markers.push(Marker {
+                vehicle: v,
+                index: j,
+                name: names.get(j).cloned().unwrap_or_else(|| format!("tyre {j}")),
+                local: [tyre.longitudinal_position, tyre.lateral_position],
+                track: Some(tyre.track),
+                row: tyre.displacement_map.iter().copied().collect(),
+            });
+        }
+        match &vehicle.model {
+            VehicleModel::MovingForce(_) => {}
+            VehicleModel::SprungMass { .. } => markers.push(Marker {
+                vehicle: v,
+                index: 0,
+                name: "mass".into(),
+                local: [0.0; 2],
+                track: None,
+                row: vec![1.0],
+            }),
+            VehicleModel::Multibody { vehicle: description, assembled } => {
+                for (b, body) in description.bodies.iter().enumerate() {
+                    let bounce =
+                        assembled.full_dofs.iter().position(|dof| dof.body == b && dof.motion == Motion::Bounce);
+                    let row = match bounce {
+                        Some(i) => assembled.transformation.row(i).iter().copied().collect(),
+                        None => vec![0.0; assembled.dof_count()],
+                    };
+                    markers.push(Marker {
+                        vehicle: v,
+                        index: b,
+                        name: body.name.clone(),
+                        local: [body.x_m, body.y_m],
+                        track: None,
+                        row,
+                    });
+                }
+            }
+        }
+    }
+    markers
+}
+
+/// Writes the transit `outcome` of `scenario` on `bridge` for ParaView into `directory` (created
+/// if needed): per frame (see [`frame_steps`]) `bridge_NNNN.vtu`, the bridge mesh of
+/// [`vtk_mesh`] with point data `displacement`, `velocity` and `acceleration` (m, m/s, m/s²,
+/// global x, y, z: the translations of D = Φ a(t) and its derivatives) and cell data `group`;
+/// and `vehicles_NNNN.vtu`, one vertex per tyre contact and per vehicle body (see the module
+/// documentation for its coordinates and arrays); `transit.pvd`, the time series with the
+/// simulated times (s) as timesteps, the bridge as part 0 and the vehicles as part 1; and
+/// `transit.json`, the legend.
+pub fn write_transit(
+    directory: &Path,
+    scenario: &Scenario,
+    bridge: &PreparedBridge,
+    outcome: &RunOutcome,
+    options: &TransitVtkOptions,
+) -> Result<WrittenTransit, VtkError> {
+    let collection = directory.join("transit.pvd");
+    let result = &outcome.result;
+    let dofs = &bridge.system.dofs;
+    let shapes = bridge.modes.shapes.as_ref();
+    let modes = shapes.ncols();
+    let steps_recorded = result.times.len();
+    let inconsistent = |message: String| VtkError::Transit { path: collection.clone(), message };
+    if shapes.nrows() != dofs.equation_count()
+        || result.modes != modes
+        || result.modal_displacements.len() != steps_recorded * modes
+        || result.modal_velocities.len() != steps_recorded * modes
+        || result.modal_accelerations.len() != steps_recorded * modes
+    {
+        return Err(inconsistent(format!(
+            "the transit's {} modes over {} steps do not match the bridge's {modes} mode shapes of {} rows for {} equations",
+            result.modes,
+            steps_recorded,
+            shapes.nrows(),
+            dofs.equation_count()
+        )));
+    }
+    let traffic = &outcome.traffic;
+    if traffic.len() != scenario.vehicles.len()
+        || result.wheel_loads.len() != traffic.len()
+        || result.vehicle_displacements.len() != traffic.len()
+    {
+        return Err(inconsistent(format!(
+            "the transit has {} vehicles, the scenario {}",
+            traffic.len(),
+            scenario.vehicles.len()
+        )));
+    }
+    for (v, traveller) in traffic.iter().enumerate() {
+        let (tyres, vehicle_dofs) = (traveller.vehicle.tyres.len(), traveller.vehicle.dof_count());
+        if result.wheel_loads[v].len() != steps_recorded * tyres
+            || result.vehicle_displacements[v].len() != steps_recorded * vehicle_dofs
+        {
+            return Err(inconsistent(format!(
+                "vehicle {v}'s histories do not match its {tyres} tyres and {vehicle_dofs} DOFs"
+            )));
+        }
+    }
+    let steps = frame_steps(&result.times, options)
+        .map_err(|message| VtkError::Options { path: collection.clone(), message })?;
+    std::fs::create_dir_all(directory).map_err(|source| VtkError::Io { path: directory.to_path_buf(), source })?;
+
+    let mesh = vtk_mesh(&scenario.bridge);
+    let markers = vehicle_markers(scenario, traffic);
+    let deck: &dyn hashi_core::interaction::Deck = &*bridge.deck;
+    let (mut phi, mut slope) = (vec![0.0; modes], vec![0.0; modes]);
+    let mut equation_values = vec![0.0; shapes.nrows()];
+    let vertex_cells: Vec<(CellType, Vec<usize>)> = (0..markers.len()).map(|i| (CellType::Vertex, vec![i])).collect();
+    let (mut bridge_frames, mut vehicle_frames) = (Vec::with_capacity(steps.len()), Vec::with_capacity(steps.len()));
+    let mut entries = String::new();
+    let mut frames_json = Vec::with_capacity(steps.len());
+    for (frame, &step) in steps.iter().enumerate() {
+        let time = result.times[step];
+        let label = format!("{}: t = {time} s (step {step})", scenario.title);
+        // The bridge: D = Φ a, Φ a', Φ a'' at every mesh point.
+        let mut motion = |history: &[f64]| {
+            let coordinates = &history[step * modes..(step + 1) * modes];
+            equation_values.iter_mut().for_each(|value| *value = 0.0);
+            for (mode, a) in coordinates.iter().enumerate() {
+                for (eq, value) in equation_values.iter_mut().enumerate() {
+                    *value += shapes[(eq, mode)] * a;
+                }
+            }
+            point_motion(&mesh, dofs, &|eq| equation_values[eq]).0
+        };
+        let displacement = motion(&result.modal_displacements);
+        let velocity = motion(&result.modal_velocities);
+        let acceleration = motion(&result.modal_accelerations);
+        let bridge_name = format!("bridge_{frame:04}.vtu");
+        let bridge_path = directory.join(&bridge_name);
+        let grid = unstructured_grid(
+            &mesh.points,
+            &mesh.cells,
+            vec![
+                vectors("displacement", displacement),
+                vectors("velocity", velocity),
+                vectors("acceleration", acceleration),
+            ],
+            vec![scalars("group", IOBuffer::I32(mesh.cell_groups.clone()))],
+            &label,
+        );
+        write_grid(&bridge_path, grid)?;
+
+        // The vehicles.
+        let coordinates = &result.modal_displacements[step * modes..(step + 1) * modes];
+        let mut points = Vec::with_capacity(markers.len());
+        let mut wheel_load = Vec::with_capacity(markers.len());
+        let mut vehicle_displacement = Vec::with_capacity(markers.len());
+        let mut on_deck = Vec::with_capacity(markers.len());
+        for marker in &markers {
+            let traveller = &traffic[marker.vehicle];
+            let (x, y) = traveller.point_position(marker.local[0], marker.local[1], time);
+            let vehicle_dofs = traveller.vehicle.dof_count();
+            let q = &result.vehicle_displacements[marker.vehicle][step * vehicle_dofs..(step + 1) * vehicle_dofs];
+            let own: f64 = marker.row.iter().zip(q).map(|(g, q)| g * q).sum();
+            let on = deck.modal_vectors(x, y, &mut phi, &mut slope);
+            let z = match marker.track {
+                Some(track) => {
+                    let deck_w: f64 = if on { phi.iter().zip(coordinates).map(|(p, a)| p * a).sum() } else { 0.0 };
+                    let road = outcome.road.elevation(track, x).map_err(|error| {
+                        inconsistent(format!(
+                            "vehicle {} tyre {} at x = {x} m, t = {time} s: the road: {error}",
+                            marker.vehicle, marker.index
+                        ))
+                    })?;
+                    let tyres = traveller.vehicle.tyres.len();
+                    wheel_load.push(result.wheel_loads[marker.vehicle][step * tyres + marker.index]);
+                    deck_w + road
+                }
+                None => {
+                    wheel_load.push(0.0);
+                    own
+                }
+            };
+            points.push([x, y, z]);
+            vehicle_displacement.push(own);
+            on_deck.push(i32::from(on));
+        }
+        let int = |values: Vec<usize>| {
+            IOBuffer::I32(values.into_iter().map(|v| i32::try_from(v).unwrap_or(i32::MAX)).collect())
+        };
+        let vehicle_name = format!("vehicles_{frame:04}.vtu");
+        let vehicle_path = directory.join(&vehicle_name);
+        let grid = unstructured_grid(
+            &points,
+            &vertex_cells,
+            vec![
+                scalars("wheel_load", IOBuffer::F64(wheel_load)),
+                scalars("vehicle", int(markers.iter().map(|m| m.vehicle).collect())),
+                scalars("kind", int(markers.iter().map(|m| usize::from(m.track.is_none())).collect())),
+                scalars("index", int(markers.iter().map(|m| m.index).collect())),
+                scalars("on_deck", IOBuffer::I32(on_deck)),
+                scalars("vehicle_displacement", IOBuffer::F64(vehicle_displacement)),
+            ],
+            Vec::new(),
+            &label,
+        );
+        write_grid(&vehicle_path, grid)?;
+        for (part, name) in [(0, &bridge_name), (1, &vehicle_name)] {
+            entries
+                .push_str(&format!("    <DataSet timestep=\"{time}\" group=\"\" part=\"{part}\" file=\"{name}\"/>\n"));
+        }
+        frames_json.push(serde_json::json!({
+            "frame": frame, "step": step, "time_s": time, "bridge": bridge_name, "vehicles": vehicle_name,
+        }));
+        bridge_frames.push(bridge_path);
+        vehicle_frames.push(vehicle_path);
+    }
+    let legend_text: Vec<String> =
+        mesh.group_names.iter().enumerate().map(|(id, name)| format!("{id} = {}", escape(name))).collect();
+    let collection_text = format!(
+        "<?xml version=\"1.0\"?>\n<!-- Hashi {}: {}; transit, timestep = simulated time (s); part 0 the bridge \
+         (point data displacement, velocity, acceleration; cell data `group`: {}), part 1 the vehicles \
+         (kind 0 tyre contact, 1 body) -->\n\
+         <VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n  <Collection>\n{entries}  </Collection>\n</VTKFile>\n",
+        env!("CARGO_PKG_VERSION"),
+        escape(&scenario.title),
+        legend_text.join(", ")
+    );
+    write_atomically(&collection, collection_text.as_bytes())
+        .map_err(|source| VtkError::Io { path: collection.clone(), source })?;
+    let legend = directory.join("transit.json");
+    let groups: Vec<serde_json::Value> =
+        mesh.group_names.iter().enumerate().map(|(id, name)| serde_json::json!({ "id": id, "name": name })).collect();
+    let markers_json: Vec<serde_json::Value> = markers
+        .iter()
+        .enumerate()
+        .map(|(point, m)| {
+            serde_json::json!({
+                "point": point,
+                "vehicle": m.vehicle,
+                "vehicle_name": scenario.vehicles[m.vehicle].name,
+                "kind": if m.track.is_some() { "tyre" } else { "body" },
+                "index": m.index,
+                "name": m.name,
+            })
+        })
+        .collect();
+    let legend_json = serde_json::json!({
+        "title": scenario.title,
+        "scenario": scenario.path.display().to_string(),
+        "time_step_s": outcome.summary.time_step_s,
+        "frame_stride_steps": steps.get(1).copied().unwrap_or(1),
+        "bridge": {
+            "cell_data": { "group": "element group id, see groups" },
+            "groups": groups,
+            "point_data": {
+                "displacement": "translations of D = Phi a(t) (m, global x, y, z)",
+                "velocity": "translations of Phi a'(t) (m/s)",
+                "acceleration": "translations of Phi a''(t) (m/s^2)",
+            },
+        },
+        "vehicles": {
+            "points": "tyre contacts (x, y of the tyre; z = deck displacement under it, 0 off the deck, + road elevation) \
+                       and bodies (x, y of the centre of gravity; z = its bounce)",
+            "point_data": {
+                "wheel_load": "tyre load P (N, compression positive; 0 for bodies)",
+                "vehicle": "vehicle index in the scenario",
+                "kind": "0 tyre contact, 1 body",
+                "index": "tyre or body index in the vehicle",
+                "on_deck": "1 when the point is over the deck",
+                "vehicle_displacement": "upward displacement from static equilibrium (m): the axle point above a tyre, a body's bounce",
+            },
+            "markers": markers_json,
+        },
+        "frames": frames_json,
+    });
+    let legend_bytes = serde_json::to_vec_pretty(&legend_json).unwrap_or_default();
+    write_atomically(&legend, &legend_bytes).map_err(|source| VtkError::Io { path: legend.clone(), source })?;
+    Ok(WrittenTransit { collection, steps, bridge_frames, vehicle_frames, legend })
 }
