@@ -1346,18 +1346,29 @@ fn draw_mode<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, view: &ModeView,
     for (name, at) in names {
         root.draw(&Text::new(name, at, style.clone())).map_err(|e| draw_error(path, e))?;
     }
+    // Edges projected to pixels here, with repeated pixels dropped.
+    let pixels = |points: &[[f64; 3]], line: &[usize]| -> Vec<(i32, i32)> {
+        let mut pixels: Vec<(i32, i32)> =
+            line.iter().filter_map(|p| points.get(*p)).map(|point| spec.translate(&view_point(point))).collect();
+        pixels.dedup();
+        pixels
+    };
     let grey = RGBColor(160, 160, 160).stroke_width(1);
-    chart
-        .draw_series(view.polylines.iter().map(|(line, _)| {
-            PathElement::new(line.iter().filter_map(|p| view.points.get(*p)).map(view_point).collect::<Vec<_>>(), grey)
-        }))
-        .map_err(|e| draw_error(path, e))?;
-    chart
-        .draw_series(view.polylines.iter().map(|(line, group)| {
-            let points: Vec<_> = line.iter().filter_map(|p| view.displaced.get(*p)).map(view_point).collect();
-            PathElement::new(points, colour(*group).stroke_width(2))
-        }))
-        .map_err(|e| draw_error(path, e))?;
+    for deformed in [false, true] {
+        for (line, group) in view.polylines {
+            let (points, style) = if deformed {
+                // Beams 2 pixels wide; shell outlines 1 (plotters' wide polylines spike at sharp
+                // turns of a short outline, in PNG).
+                (view.displaced.as_slice(), colour(*group).stroke_width(if line.len() == 2 { 2 } else { 1 }))
+            } else {
+                (view.points, grey)
+            };
+            let line = pixels(points, line);
+            if line.len() > 1 {
+                root.draw(&PathElement::new(line, style)).map_err(|e| draw_error(path, e))?;
+            }
+        }
+    }
     let note = TextStyle::from((FAMILY, 15).into_font()).pos(Pos::new(HPos::Left, VPos::Bottom));
     let (_, root_height) = root.dim_in_pixel();
     root.draw(&Text::new(view.note.as_str(), (15, root_height as i32 - 10), note)).map_err(|e| draw_error(path, e))?;
