@@ -273,7 +273,7 @@ fn study_writes_histograms_and_running_means_and_its_report() {
     assert!(histogram.iter().any(|t| t == "samples (count)"), "{histogram:?}");
     assert!(histogram.iter().any(|t| t.starts_with("impact factor")), "{histogram:?}");
     let convergence = svg_texts(&plots.join("convergence_midspan.svg"));
-    assert!(convergence.iter().any(|t| t == "random") && convergence.iter().any(|t| t == "smooth"));
+    assert!(convergence.iter().any(|t| t == "random: mean") && convergence.iter().any(|t| t == "smooth: standard deviation"));
     assert!(out.join("inputs/study.toml").exists() && out.join("inputs/scenario.toml").exists());
 
     run_ok(&["report", text(&out)]);
@@ -289,7 +289,15 @@ fn study_writes_histograms_and_running_means_and_its_report() {
     }
     assert!(html.contains("<span id=\"seed\">7</span>"));
     assert!(html.contains("<h3>inputs/study.toml</h3>") && html.contains("<h3>inputs/scenario.toml</h3>"));
-    assert_eq!(html.matches("src=\"data:image/png;base64,").count(), 3);
+    // Every PNG of plots/ is in the page: the two histograms, the convergence plot and the
+    // probability papers (the smooth variant has no lognormal paper: some of its values are ≤ 0).
+    let pngs = std::fs::read_dir(&plots)
+        .unwrap()
+        .filter(|entry| entry.as_ref().unwrap().path().extension().is_some_and(|e| e == "png"))
+        .count();
+    assert!(plots.join("probability_paper_midspan_random_lognormal.png").exists());
+    assert_eq!(pngs, 8);
+    assert_eq!(html.matches("src=\"data:image/png;base64,").count(), pngs);
 }
 
 #[test]
