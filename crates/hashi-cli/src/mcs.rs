@@ -77,6 +77,9 @@ struct MergeArguments {
     /// Print the summary as JSON on standard output.
     #[arg(long)]
     json: bool,
+    /// Do not write the plots (DIR/plots/*.png and *.svg).
+    #[arg(long)]
+    no_plots: bool,
 }
 
 /// Runs `hashi mcs`.
@@ -304,7 +307,8 @@ fn merge(arguments: &MergeArguments) -> Result<()> {
     write_atomically(&arguments.out.join("samples.csv"), merged.as_bytes())?;
     let record = shard_record(&study, Shard::WHOLE)?;
     write_atomically(&arguments.out.join("shard.json"), serde_json::to_string_pretty(&record)?.as_bytes())?;
-    write_summary(&study, &arguments.out, &merged, arguments.json)
+    write_summary(&study, &arguments.out, &merged, arguments.json)?;
+    write_plots_and_inputs(&study, &arguments.out, &merged, arguments.no_plots)
 }
 
 /// Copies the study and its scenario into `DIR/inputs/` and, unless `no_plots`, writes the

@@ -348,6 +348,14 @@ fn shards_merged_equal_one_run() {
     }
     let strip = |s: &str| s.lines().filter(|l| !l.contains("\"study\":")).collect::<Vec<_>>().join("\n");
     assert_eq!(strip(&read(&merged.join("summary.json"))), strip(summary));
+    // The merged study has its plots and inputs, as one run has.
+    let plots: Vec<String> = std::fs::read_dir(merged.join("plots"))
+        .unwrap()
+        .map(|entry| entry.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(plots.iter().any(|name| name.starts_with("histogram_") && name.ends_with(".png")), "{plots:?}");
+    assert!(plots.iter().any(|name| name.starts_with("probability_paper_")), "{plots:?}");
+    assert!(merged.join("inputs/study.toml").exists());
 }
 
 #[test]

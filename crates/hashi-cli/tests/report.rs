@@ -119,6 +119,7 @@ fn teaching_run_writes_plots_and_report_holds_the_summary() {
         ("history_midspan", vec!["time (s)", "displacement (m)", "dynamic", "static"]),
         ("history_midspan_acceleration", vec!["time (s)", "acceleration (m/s²)"]),
         ("psd_midspan_acceleration", vec!["frequency (Hz)", "PSD ((m/s²)²/Hz)"]),
+        ("fourier_midspan_acceleration", vec!["frequency (Hz)", "amplitude (m/s²)"]),
         ("octave_midspan_acceleration", vec!["band centre frequency, nominal (Hz)", "level (dB re 1e-5 m/s²)", "3.15"]),
         ("wheels_sprung_mass", vec!["time (s)", "wheel load, compression positive (kN)"]),
     ];
@@ -273,7 +274,10 @@ fn study_writes_histograms_and_running_means_and_its_report() {
     assert!(histogram.iter().any(|t| t == "samples (count)"), "{histogram:?}");
     assert!(histogram.iter().any(|t| t.starts_with("impact factor")), "{histogram:?}");
     let convergence = svg_texts(&plots.join("convergence_midspan.svg"));
-    assert!(convergence.iter().any(|t| t == "random: mean") && convergence.iter().any(|t| t == "smooth: standard deviation"));
+    assert!(
+        convergence.iter().any(|t| t == "random: mean")
+            && convergence.iter().any(|t| t == "smooth: standard deviation")
+    );
     assert!(out.join("inputs/study.toml").exists() && out.join("inputs/scenario.toml").exists());
 
     run_ok(&["report", text(&out)]);

@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use hashi_core::fem::{Dof, DofMap, NodeId};
-use hashi_core::signal::{ThirdOctaveOptions, periodogram, third_octave_levels};
+use hashi_core::signal::{ThirdOctaveOptions, amplitude_spectrum, periodogram, third_octave_levels};
 use hashi_core::stats::ProbabilityPaper;
 pub use hashi_core::stats::StraightLine;
 use plotters::coord::{CoordTranslate, Shift};
@@ -730,7 +730,8 @@ fn file_name(name: &str) -> String {
 
 /// The plots of a transit, written into `directory` (usually `RUN/plots/`): per output its
 /// history (dynamic with `_static` and the other parts of a reaction), per vehicle the tyre
-/// loads, per acceleration output the PSD (log-log) and the 1/3-octave levels. `columns` are
+/// loads, per acceleration output the PSD (log-log), the Fourier amplitude spectrum
+/// (|X_k| 2/N in m/s², whole record) and the 1/3-octave levels. `columns` are
 /// the named histories of `histories.csv`, one value per time in `times` (s).
 pub fn write_transit_plots(
     summary: &TransitSummary,
@@ -804,6 +805,29 @@ pub fn write_transit_plots(
                     series: vec![Series { label: name.clone(), x, y }],
                 };
                 written.extend(write_line_chart(&chart, &directory.join(format!("psd_{}", file_name(name))), formats)?);
+            }
+            if let Ok(spectrum) = amplitude_spectrum(dynamic, sample_rate) {
+                let upper = nyquist.min(100.0);
+                let (x, y): (Vec<f64>, Vec<f64>) = spectrum
+                    .frequencies_hz
+                    .iter()
+                    .zip(&spectrum.amplitudes)
+                    .filter(|(f, _)| **f > 0.0 && **f <= upper)
+                    .map(|(f, a)| (*f, *a))
+                    .unzip();
+                let chart = LineChart {
+                    title: format!("{name}: Fourier amplitude spectrum (whole record)"),
+                    x_label: "frequency (Hz)".into(),
+                    y_label: "amplitude (m/s²)".into(),
+                    x_logarithmic: false,
+                    y_logarithmic: false,
+                    series: vec![Series { label: name.clone(), x, y }],
+                };
+                written.extend(write_line_chart(
+                    &chart,
+                    &directory.join(format!("fourier_{}", file_name(name))),
+                    formats,
+                )?);
             }
             if let Ok(bands) = third_octave_levels(dynamic, sample_rate, &ThirdOctaveOptions::default()) {
                 let bands: Vec<_> = bands.into_iter().filter(|b| b.upper_hz <= nyquist).collect();
