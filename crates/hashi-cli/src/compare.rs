@@ -44,6 +44,7 @@ pub fn run(arguments: &CompareArguments) -> Result<()> {
     let file = arguments.comparison.display().to_string();
     let count = comparison.cases.len();
     let mut summaries: Vec<Option<TransitSummary>> = vec![None; count];
+    let mut spectra: Vec<Vec<hashi_io::compare::CaseSpectrum>> = vec![Vec::new(); count];
     let started = std::time::Instant::now();
     for (b, cases) in comparison.bridges.iter().enumerate() {
         let first = &comparison.cases[cases[0]];
@@ -71,12 +72,14 @@ pub fn run(arguments: &CompareArguments) -> Result<()> {
                         .with_context(|| format!("case `{}`", case.name))?;
                     write_atomically(&folder.join("inputs").join("scenario.toml"), case.scenario_text.as_bytes())?;
                 }
-                Ok::<_, anyhow::Error>(outcome.summary)
+                let case_spectra = comparison.case_spectra(&outcome);
+                Ok::<_, anyhow::Error>((outcome.summary, case_spectra))
             },
-            |job, summary| -> Result<Flow> {
+            |job, (summary, case_spectra)| -> Result<Flow> {
                 let index = cases[job as usize];
                 eprintln!("case {}/{count}: {}", index + 1, comparison.cases[index].name);
                 summaries[index] = Some(summary);
+                spectra[index] = case_spectra;
                 Ok(Flow::Continue)
             },
         );
@@ -104,6 +107,7 @@ pub fn run(arguments: &CompareArguments) -> Result<()> {
             &comparison,
             &summary,
             &summaries,
+            &spectra,
             &directory.join("plots"),
             &[hashi_io::plots::PlotFormat::Png, hashi_io::plots::PlotFormat::Svg],
         )?

@@ -46,6 +46,10 @@ values = [36, 72]
 [[reductions]]
 axis = "stiffness"
 reference = "as built"
+
+[[spectrum_charts]]
+output = "midspan_acceleration"
+kind = "octave"
 "#,
         scenario.display()
     )
@@ -62,7 +66,7 @@ fn a_comparison_case_is_its_scenario_run_alone() {
     let file = directory.join("comparison.toml");
     std::fs::write(&file, comparison_text(&teaching_example())).unwrap();
     let out = directory.join("out");
-    let output = hashi(&["compare", file.to_str().unwrap(), "--out", out.to_str().unwrap(), "--json", "--no-plots"]);
+    let output = hashi(&["compare", file.to_str().unwrap(), "--out", out.to_str().unwrap(), "--json"]);
     assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
     let summary: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
     assert_eq!(summary["kind"], "comparison");
@@ -105,6 +109,9 @@ fn a_comparison_case_is_its_scenario_run_alone() {
         let folder = out.join(case["folder"].as_str().unwrap());
         assert!(folder.join("summary.json").is_file() && folder.join("inputs/scenario.toml").is_file(), "{folder:?}");
     }
+    for plot in ["vrl_stiffness_rms", "octave_midspan-acceleration"] {
+        assert!(out.join("plots").join(format!("{plot}.png")).is_file(), "{plot}");
+    }
     let csv = std::fs::read_to_string(out.join("cases.csv")).unwrap();
     assert_eq!(csv.lines().count(), 5);
     assert!(csv.starts_with("case,name,stiffness,speed,"));
@@ -140,6 +147,11 @@ fn bad_comparison_files_are_located() {
         ),
         (base.replace("axis = \"stiffness\"", "axis = \"colour\""), "reductions[0].axis", "no axis `colour`"),
         (base.replace("values = [36, 72]", "values = [36, -72]"), "case `as built, -72`", ""),
+        (
+            base.replace("output = \"midspan_acceleration\"", "output = \"midspan\""),
+            "spectrum_charts[0].output",
+            "not an acceleration output",
+        ),
     ];
     for (index, (text, field, message)) in cases.iter().enumerate() {
         let file = directory.join(format!("bad-{index}.toml"));

@@ -39,6 +39,10 @@
 //! [[bar_charts]]                            # one bar per output and case
 //! metric = "oal_db"
 //! outputs = ["GD1", "C1", "D1"]
+//!
+//! [[spectrum_charts]]                       # every case's spectrum of one acceleration
+//! output = "D1"
+//! kind = "octave"                           # or "fourier" (amplitude spectrum, m/s², to 100 Hz)
 //! ```
 //!
 //! `set` keys are field paths of the scenario file (`a.b[0].c`; tables on the way are created,
@@ -93,6 +97,20 @@ pub struct ComparisonFile {
     /// Bar charts of one metric per output and case.
     #[serde(default)]
     pub bar_charts: Vec<BarChartInput>,
+    /// Spectra of one acceleration output, every case on one chart.
+    #[serde(default)]
+    pub spectrum_charts: Vec<SpectrumChartInput>,
+}
+
+/// A spectrum chart as written.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpectrumChartInput {
+    /// An acceleration output.
+    pub output: String,
+    /// `fourier` (amplitude spectrum of the whole record, m/s²) or `octave` (1/3-octave band
+    /// levels, dB re 1e-5 m/s²).
+    pub kind: String,
 }
 
 /// An axis as written: `levels`, or `target` with `values`.
@@ -338,6 +356,33 @@ pub struct BarChartSpec {
     pub title: String,
 }
 
+/// What a spectrum chart shows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SpectrumKind {
+    /// One-sided amplitude spectrum |X_k| 2/N of the whole record (m/s²), up to 100 Hz.
+    Fourier,
+    /// 1/3-octave band levels (dB re 1e-5 m/s²).
+    Octave,
+}
+
+/// A spectrum chart, validated.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SpectrumChartSpec {
+    /// The acceleration output.
+    pub output: String,
+    /// What it shows.
+    pub kind: SpectrumKind,
+}
+
+/// One case's spectrum of one output: abscissae (Hz; band centres for octaves) and values.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct CaseSpectrum {
+    /// Frequencies (Hz).
+    pub frequencies_hz: Vec<f64>,
+    /// Amplitudes (m/s²) or band levels (dB).
+    pub values: Vec<f64>,
+}
+
 /// A validated comparison.
 #[derive(Clone, Debug)]
 pub struct Comparison {
@@ -363,6 +408,8 @@ pub struct Comparison {
     pub reductions: Vec<Reduction>,
     /// Bar charts.
     pub bar_charts: Vec<BarChartSpec>,
+    /// Spectrum charts.
+    pub spectrum_charts: Vec<SpectrumChartSpec>,
 }
 
 /// Reads and validates a comparison file and every case's scenario.
@@ -745,6 +792,23 @@ pub fn parse_comparison(path: &Path, source: &str) -> Result<Comparison, InputEr
             title: input.title.clone().unwrap_or_else(|| input.metric.clone()),
         });
     }
+    let mut spectrum_charts = Vec::new();
+    for (i, input) in file.spectrum_charts.iter().enumerate() {
+        let field = |name: &str| format!("spectrum_charts[{i}].{name}");
+        match outputs_of(&input.output) {
+            Some(found) if found.quantity == Quantity::Acceleration => {}
+            Some(_) => {
+                return Err(error(path, field("output"), format!("`{}` is not an acceleration output", input.output)));
+            }
+            None => return Err(error(path, field("output"), format!("no case has an output `{}`", input.output))),
+        }
+        let kind = match input.kind.as_str() {
+            "fourier" => SpectrumKind::Fourier,
+            "octave" => SpectrumKind::Octave,
+            other => return Err(error(path, field("kind"), format!("`{other}`: `fourier` or `octave`"))),
+        };
+        spectrum_charts.push(SpectrumChartSpec { output: input.output.clone(), kind });
+    }
     Ok(Comparison {
         path: path.to_path_buf(),
         title: file.title,
@@ -757,6 +821,7 @@ pub fn parse_comparison(path: &Path, source: &str) -> Result<Comparison, InputEr
         correlations,
         reductions,
         bar_charts,
+        spectrum_charts,
     })
 }
 
@@ -893,6 +958,49 @@ fn correlate(label: String, points: &[(f64, f64)]) -> GroupCorrelation {
 }
 
 impl Comparison {
+    /// The spectra of one finished case, one per [`Comparison::spectrum_charts`] (empty where the
+    /// case has no such output or its record is too short).
+    pub fn case_spectra(&self, outcome: &crate::transit_run::RunOutcome) -> Vec<CaseSpectrum> {
+        use hashi_core::signal::{ThirdOctaveOptions, amplitude_spectrum, third_octave_levels};
+        let step = outcome.summary.time_step_s;
+        let rate = if step > 0.0 { 1.0 / step } else { 0.0 };
+        self.spectrum_charts
+            .iter()
+            .map(|chart| {
+                let Some((_, values)) = outcome.columns.iter().find(|(name, _)| *name == chart.output) else {
+                    return CaseSpectrum::default();
+                };
+                match chart.kind {
+                    SpectrumKind::Fourier => amplitude_spectrum(values, rate).map_or_else(
+                        |_| CaseSpectrum::default(),
+                        |spectrum| {
+                            let (frequencies_hz, values) = spectrum
+                                .frequencies_hz
+                                .iter()
+                                .zip(&spectrum.amplitudes)
+                                .filter(|(f, _)| **f > 0.0 && **f <= 100.0f64.min(0.5 * rate))
+                                .map(|(f, a)| (*f, *a))
+                                .unzip();
+                            CaseSpectrum { frequencies_hz, values }
+                        },
+                    ),
+                    SpectrumKind::Octave => third_octave_levels(values, rate, &ThirdOctaveOptions::default())
+                        .map_or_else(
+                            |_| CaseSpectrum::default(),
+                            |bands| {
+                                let (frequencies_hz, values) = bands
+                                    .iter()
+                                    .filter(|b| b.upper_hz <= 0.5 * rate)
+                                    .map(|b| (b.centre_hz, if b.rms > 0.0 { b.level_db } else { f64::NAN }))
+                                    .unzip();
+                                CaseSpectrum { frequencies_hz, values }
+                            },
+                        ),
+                }
+            })
+            .collect()
+    }
+
     /// The summary of finished cases (`summaries[i]` of case `i`).
     pub fn summarize(&self, summaries: &[TransitSummary], case_folders: bool) -> ComparisonSummary {
         let axis_levels = |case: &Case| -> BTreeMap<String, String> {
@@ -1140,15 +1248,21 @@ fn column_unit(column: &Column, summaries: &[TransitSummary]) -> String {
 
 /// Writes the comparison's plots into `directory`: per correlation a scatter chart with each
 /// group's least-squares line (`correlation_<name>`), per reduction the VRL per output and case
-/// (`vrl_<axis>`), per bar chart the metric per output and case (`bars_<metric>_<n>`).
+/// (`vrl_<axis>_<metric>`), per bar chart the metric per output and case
+/// (`bars_<metric>_<n>`), per spectrum chart every case's spectrum of the output
+/// (`fourier_<output>`, `octave_<output>`).
 pub fn write_comparison_plots(
     comparison: &Comparison,
     summary: &ComparisonSummary,
     summaries: &[TransitSummary],
+    spectra: &[Vec<CaseSpectrum>],
     directory: &Path,
     formats: &[crate::plots::PlotFormat],
 ) -> Result<Vec<PathBuf>, crate::plots::PlotError> {
-    use crate::plots::{GroupedBarChart, ScatterChart, ScatterGroup, write_grouped_bar_chart, write_scatter_chart};
+    use crate::plots::{
+        GroupedBarChart, LineChart, ScatterChart, ScatterGroup, Series, write_grouped_bar_chart, write_line_chart,
+        write_scatter_chart,
+    };
     use hashi_core::stats::StraightLine;
     std::fs::create_dir_all(directory)
         .map_err(|source| crate::plots::PlotError::Write { path: directory.to_path_buf(), source })?;
@@ -1204,7 +1318,7 @@ pub fn write_comparison_plots(
         };
         written.extend(write_grouped_bar_chart(
             &chart,
-            &directory.join(format!("vrl_{}", slug(&result.axis))),
+            &directory.join(format!("vrl_{}_{}", slug(&result.axis), slug(&result.metric))),
             formats,
         )?);
     }
@@ -1238,6 +1352,71 @@ pub fn write_comparison_plots(
             &directory.join(format!("bars_{}_{}", slug(&spec.metric), n + 1)),
             formats,
         )?);
+    }
+    for (n, chart) in comparison.spectrum_charts.iter().enumerate() {
+        let of_case = |c: usize| spectra.get(c).and_then(|case| case.get(n)).cloned().unwrap_or_default();
+        let stem = directory.join(format!(
+            "{}_{}",
+            match chart.kind {
+                SpectrumKind::Fourier => "fourier",
+                SpectrumKind::Octave => "octave",
+            },
+            slug(&chart.output)
+        ));
+        match chart.kind {
+            SpectrumKind::Fourier => {
+                let plot = LineChart {
+                    title: format!("{}: Fourier amplitude spectrum per case", chart.output),
+                    x_label: "frequency (Hz)".into(),
+                    y_label: "amplitude (m/s²)".into(),
+                    x_logarithmic: false,
+                    y_logarithmic: false,
+                    series: comparison
+                        .cases
+                        .iter()
+                        .enumerate()
+                        .map(|(c, case)| {
+                            let spectrum = of_case(c);
+                            Series { label: case.name.clone(), x: spectrum.frequencies_hz, y: spectrum.values }
+                        })
+                        .collect(),
+                };
+                written.extend(write_line_chart(&plot, &stem, formats)?);
+            }
+            SpectrumKind::Octave => {
+                let bands = (0..comparison.cases.len())
+                    .map(of_case)
+                    .max_by_key(|s| s.frequencies_hz.len())
+                    .unwrap_or_default()
+                    .frequencies_hz;
+                let plot = GroupedBarChart {
+                    title: format!("{}: 1/3-octave band levels per case", chart.output),
+                    x_label: "band centre frequency, nominal (Hz)".into(),
+                    y_label: "level (dB re 1e-5 m/s²)".into(),
+                    categories: bands.iter().map(|f| crate::plots::nominal_frequency(*f)).collect(),
+                    groups: comparison
+                        .cases
+                        .iter()
+                        .enumerate()
+                        .map(|(c, case)| {
+                            let spectrum = of_case(c);
+                            let values = bands
+                                .iter()
+                                .map(|band| {
+                                    spectrum
+                                        .frequencies_hz
+                                        .iter()
+                                        .position(|f| f == band)
+                                        .map_or(f64::NAN, |i| spectrum.values[i])
+                                })
+                                .collect();
+                            (case.name.clone(), values)
+                        })
+                        .collect(),
+                };
+                written.extend(write_grouped_bar_chart(&plot, &stem, formats)?);
+            }
+        }
     }
     Ok(written)
 }

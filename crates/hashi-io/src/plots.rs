@@ -194,7 +194,9 @@ fn register_font() -> Result<(), PlotError> {
     if loaded { Ok(()) } else { Err(PlotError::Font) }
 }
 
-const COLOURS: [RGBColor; 8] = [
+/// Sixteen distinguishable colours (the "tab10" set without grey, then olive, grey and lighter
+/// shades), so that comparisons of up to 16 cases repeat none.
+const COLOURS: [RGBColor; 16] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
     RGBColor(44, 160, 44),
@@ -203,6 +205,14 @@ const COLOURS: [RGBColor; 8] = [
     RGBColor(140, 86, 75),
     RGBColor(227, 119, 194),
     RGBColor(23, 190, 207),
+    RGBColor(188, 189, 34),
+    RGBColor(127, 127, 127),
+    RGBColor(174, 199, 232),
+    RGBColor(255, 152, 150),
+    RGBColor(152, 223, 138),
+    RGBColor(255, 187, 120),
+    RGBColor(197, 176, 213),
+    RGBColor(0, 0, 0),
 ];
 
 fn colour(index: usize) -> RGBColor {
@@ -712,7 +722,7 @@ pub fn quantity_unit(quantity: &str) -> &'static str {
 }
 
 /// The nominal (IEC 61260) name of a base-10 1/3-octave band centre, e.g. 3.15 for 3.1623 Hz.
-fn nominal_frequency(centre_hz: f64) -> String {
+pub(crate) fn nominal_frequency(centre_hz: f64) -> String {
     const MANTISSAS: [f64; 10] = [1.0, 1.25, 1.6, 2.0, 2.5, 3.15, 4.0, 5.0, 6.3, 8.0];
     if centre_hz <= 0.0 || !centre_hz.is_finite() {
         return tick(centre_hz);
