@@ -9,6 +9,9 @@ use hashi_io::scenario::load_scenario;
 use hashi_io::transit_run::{prepare_bridge, run_transit};
 use hashi_io::vtk::{TransitVtkOptions, write_transit};
 
+/// Mode shapes drawn into a run's plots.
+const MODE_PLOTS: usize = 4;
+
 /// Arguments of `hashi run`.
 #[derive(clap::Args, Debug)]
 pub struct RunArguments {
@@ -70,7 +73,28 @@ pub fn run(arguments: &RunArguments) -> Result<()> {
         &[arguments.scenario.as_path()],
         !arguments.no_plots,
     )?;
-    let (text, plots) = (written.summary_json, written.plots);
+    let (text, mut plots) = (written.summary_json, written.plots);
+    if !arguments.no_plots {
+        // The first retained modes as 3-D views (plots/mode_01 ...), labelled as `hashi modes` does.
+        let modes = &bridge.modes;
+        let count = modes.count().min(MODE_PLOTS);
+        let labels: Vec<String> = (0..count)
+            .map(|mode| {
+                let shape: Vec<f64> = (0..modes.shapes.nrows()).map(|row| modes.shapes[(row, mode)]).collect();
+                hashi_core::modal::label_mode(&bridge.system, &shape).to_string()
+            })
+            .collect();
+        plots.extend(hashi_io::plots::write_mode_shape_plots(
+            &scenario.bridge,
+            &bridge.system.dofs,
+            modes.shapes.as_ref(),
+            &modes.frequencies_hz(),
+            &labels,
+            count,
+            &directory.join("plots"),
+            &[hashi_io::plots::PlotFormat::Png, hashi_io::plots::PlotFormat::Svg],
+        )?);
+    }
     let summary = &outcome.summary;
     let animation = match &arguments.vtk {
         Some(vtk_directory) => {

@@ -122,6 +122,7 @@ fn teaching_run_writes_plots_and_report_holds_the_summary() {
         ("fourier_midspan_acceleration", vec!["frequency (Hz)", "amplitude (m/s²)"]),
         ("octave_midspan_acceleration", vec!["band centre frequency, nominal (Hz)", "level (dB re 1e-5 m/s²)", "3.15"]),
         ("wheels_sprung_mass", vec!["time (s)", "wheel load, compression positive (kN)"]),
+        ("mode_01", vec!["x (m)", "y (m)", "z (m)"]),
     ];
     for (stem, labels) in &expected {
         check_png(&plots.join(format!("{stem}.png")));
