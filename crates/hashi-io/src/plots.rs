@@ -178,7 +178,7 @@ pub struct GroupedBarChart {
     pub x_label: String,
     /// Vertical axis label with its unit.
     pub y_label: String,
-    /// Category labels (more than 12 are written vertically).
+    /// Category labels (more than 24 are written vertically).
     pub categories: Vec<String>,
     /// Per group its legend text and one value per category (NaN or infinite: no bar).
     pub groups: Vec<(String, Vec<f64>)>,
@@ -356,52 +356,20 @@ fn draw_line_chart<DB: DrawingBackend>(
     root.present().map_err(|e| draw_error(path, e))
 }
 
+/// A bar chart is a grouped bar chart of one unnamed group (no legend).
 fn draw_bar_chart<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     chart: &BarChart,
     path: &Path,
 ) -> Result<(), PlotError> {
-    root.fill(&WHITE).map_err(|e| draw_error(path, e))?;
-    let count = chart.values.len().max(1);
-    let finite = chart.values.iter().copied().filter(|v| v.is_finite());
-    let (low, high) = bounds(finite.chain([0.0]), false);
-    let mut area = ChartBuilder::on(root)
-        .caption(&chart.title, (FAMILY, 22))
-        .margin(15)
-        .x_label_area_size(70)
-        .y_label_area_size(95)
-        .build_cartesian_2d(-0.5..(count as f64 - 0.5), low..high)
-        .map_err(|e| draw_error(path, e))?;
-    let categories = &chart.categories;
-    let label = |value: &f64| -> String {
-        let nearest = value.round();
-        if (value - nearest).abs() < 1e-6 && nearest >= 0.0 {
-            categories.get(nearest as usize).cloned().unwrap_or_default()
-        } else {
-            String::new()
-        }
+    let grouped = GroupedBarChart {
+        title: chart.title.clone(),
+        x_label: chart.x_label.clone(),
+        y_label: chart.y_label.clone(),
+        categories: chart.categories.clone(),
+        groups: vec![(String::new(), chart.values.clone())],
     };
-    area.configure_mesh()
-        .disable_x_mesh()
-        .x_labels(count)
-        .x_desc(chart.x_label.as_str())
-        .y_desc(chart.y_label.as_str())
-        .axis_desc_style((FAMILY, 18))
-        .label_style((FAMILY, 13))
-        .x_label_formatter(&label)
-        .y_label_formatter(&|v| tick(*v))
-        .draw()
-        .map_err(|e| draw_error(path, e))?;
-    area.draw_series(
-        chart
-            .values
-            .iter()
-            .enumerate()
-            .filter(|(_, v)| v.is_finite())
-            .map(|(i, v)| Rectangle::new([(i as f64 - 0.4, 0.0), (i as f64 + 0.4, *v)], colour(0).filled())),
-    )
-    .map_err(|e| draw_error(path, e))?;
-    root.present().map_err(|e| draw_error(path, e))
+    draw_grouped_bar_chart(root, &grouped, path)
 }
 
 fn draw_histogram<DB: DrawingBackend>(
@@ -522,7 +490,7 @@ fn draw_scatter_chart<DB: DrawingBackend>(
 }
 
 /// Categories above which the labels of a bar chart are written vertically.
-const UPRIGHT_CATEGORIES: usize = 12;
+const UPRIGHT_CATEGORIES: usize = 24;
 
 fn draw_grouped_bar_chart<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
@@ -593,7 +561,7 @@ fn draw_grouped_bar_chart<DB: DrawingBackend>(
     }
     area.draw_series(std::iter::once(PathElement::new(vec![(-0.5, 0.0), (count as f64 - 0.5, 0.0)], BLACK)))
         .map_err(|e| draw_error(path, e))?;
-    if !chart.groups.is_empty() {
+    if chart.groups.iter().any(|(label, _)| !label.is_empty()) {
         area.configure_series_labels()
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
