@@ -974,13 +974,11 @@ impl Comparison {
                     SpectrumKind::Fourier => amplitude_spectrum(values, rate).map_or_else(
                         |_| CaseSpectrum::default(),
                         |spectrum| {
-                            let (frequencies_hz, values) = spectrum
-                                .frequencies_hz
-                                .iter()
-                                .zip(&spectrum.amplitudes)
-                                .filter(|(f, _)| **f > 0.0 && **f <= 100.0f64.min(0.5 * rate))
-                                .map(|(f, a)| (*f, *a))
-                                .unzip();
+                            let (frequencies_hz, values) = crate::plots::spectrum_range(
+                                &spectrum.frequencies_hz,
+                                &spectrum.amplitudes,
+                                100.0f64.min(0.5 * rate),
+                            );
                             CaseSpectrum { frequencies_hz, values }
                         },
                     ),

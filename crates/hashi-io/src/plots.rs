@@ -702,6 +702,12 @@ pub(crate) fn nominal_frequency(centre_hz: f64) -> String {
 }
 
 /// A file-name-safe form of a name.
+/// The (frequency, value) pairs of a spectrum with 0 < f ≤ `upper_hz` (the DC bin is left out:
+/// it cannot be drawn on a log axis and says nothing of vibration).
+pub(crate) fn spectrum_range(frequencies_hz: &[f64], values: &[f64], upper_hz: f64) -> (Vec<f64>, Vec<f64>) {
+    frequencies_hz.iter().zip(values).filter(|(f, _)| **f > 0.0 && **f <= upper_hz).map(|(f, v)| (*f, *v)).unzip()
+}
+
 fn file_name(name: &str) -> String {
     name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' }).collect()
 }
@@ -766,14 +772,7 @@ pub fn write_transit_plots(
             let dynamic = &series[0].y;
             let nyquist = 0.5 * sample_rate;
             if let Ok(spectrum) = periodogram(dynamic, sample_rate) {
-                let upper = nyquist.min(200.0);
-                let (x, y): (Vec<f64>, Vec<f64>) = spectrum
-                    .frequencies_hz
-                    .iter()
-                    .zip(&spectrum.density)
-                    .filter(|(f, _)| **f > 0.0 && **f <= upper)
-                    .map(|(f, d)| (*f, *d))
-                    .unzip();
+                let (x, y) = spectrum_range(&spectrum.frequencies_hz, &spectrum.density, nyquist.min(200.0));
                 let chart = LineChart {
                     title: format!("{name}: power spectral density (periodogram)"),
                     x_label: "frequency (Hz)".into(),
@@ -785,14 +784,7 @@ pub fn write_transit_plots(
                 written.extend(write_line_chart(&chart, &directory.join(format!("psd_{}", file_name(name))), formats)?);
             }
             if let Ok(spectrum) = amplitude_spectrum(dynamic, sample_rate) {
-                let upper = nyquist.min(100.0);
-                let (x, y): (Vec<f64>, Vec<f64>) = spectrum
-                    .frequencies_hz
-                    .iter()
-                    .zip(&spectrum.amplitudes)
-                    .filter(|(f, _)| **f > 0.0 && **f <= upper)
-                    .map(|(f, a)| (*f, *a))
-                    .unzip();
+                let (x, y) = spectrum_range(&spectrum.frequencies_hz, &spectrum.amplitudes, nyquist.min(100.0));
                 let chart = LineChart {
                     title: format!("{name}: Fourier amplitude spectrum (whole record)"),
                     x_label: "frequency (Hz)".into(),
