@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use anyhow::{Context, Result, bail};
 use hashi_core::eigen::{EigenMethod, EigenOptions, MethodUsed, ModeSelection, solve_eigen};
 use hashi_core::fem::{Dof, DofMap, NodeId, assemble, check_connectivity, check_stiffness, guyan_reduce};
-use hashi_core::modal::label_mode;
+use hashi_core::modal::label_modes;
 use hashi_io::model_file::load_model_file;
 use hashi_io::writers::write_matrix_market;
 
@@ -148,12 +148,8 @@ pub fn run(arguments: &ModesArguments) -> Result<()> {
         )?;
         eprintln!("wrote {} mode shapes: {}", written.grids.len(), written.collection.display());
     }
-    let labels: Vec<String> = (0..solution.count())
-        .map(|mode| {
-            let shape: Vec<f64> = (0..solution.shapes.nrows()).map(|row| solution.shapes[(row, mode)]).collect();
-            label_mode(&system, &shape).to_string()
-        })
-        .collect();
+    let labels: Vec<String> =
+        label_modes(&system, solution.shapes.as_ref(), solution.count()).iter().map(ToString::to_string).collect();
     if let Some(directory) = &arguments.plots {
         let written = hashi_io::plots::write_mode_shape_plots(
             &model.bridge,

@@ -78,11 +78,9 @@ pub fn run(arguments: &RunArguments) -> Result<()> {
         // The first retained modes as 3-D views (plots/mode_01 ...), labelled as `hashi modes` does.
         let modes = &bridge.modes;
         let count = modes.count().min(MODE_PLOTS);
-        let labels: Vec<String> = (0..count)
-            .map(|mode| {
-                let shape: Vec<f64> = (0..modes.shapes.nrows()).map(|row| modes.shapes[(row, mode)]).collect();
-                hashi_core::modal::label_mode(&bridge.system, &shape).to_string()
-            })
+        let labels: Vec<String> = hashi_core::modal::label_modes(&bridge.system, modes.shapes.as_ref(), count)
+            .iter()
+            .map(ToString::to_string)
             .collect();
         plots.extend(hashi_io::plots::write_mode_shape_plots(
             &scenario.bridge,

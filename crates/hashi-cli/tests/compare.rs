@@ -109,7 +109,7 @@ fn a_comparison_case_is_its_scenario_run_alone() {
         let folder = out.join(case["folder"].as_str().unwrap());
         assert!(folder.join("summary.json").is_file() && folder.join("inputs/scenario.toml").is_file(), "{folder:?}");
     }
-    for plot in ["vrl_stiffness_rms", "octave_midspan-acceleration"] {
+    for plot in ["vrl_stiffness_rms", "octave_midspan_acceleration"] {
         assert!(out.join("plots").join(format!("{plot}.png")).is_file(), "{plot}");
     }
     let csv = std::fs::read_to_string(out.join("cases.csv")).unwrap();

@@ -194,22 +194,25 @@ pub struct BarChartInput {
     pub title: Option<String>,
 }
 
-/// The metrics of an output a column may name.
-pub const OUTPUT_METRICS: [&str; 14] = [
-    "max_dynamic",
-    "min_dynamic",
-    "peak_abs",
-    "static_extreme",
-    "dynamic_extreme",
-    "dif",
-    "dif_increment",
-    "impact_factor",
-    "rms",
-    "vl_db",
-    "oal_db",
-    "dominant_frequency_hz",
-    "inertia_rms",
-    "inertia_max_abs",
+/// How a metric is read from an output's summary (`None` where it is not defined).
+type MetricOf = fn(&OutputSummary) -> Option<f64>;
+
+/// The metrics of an output a column may name, and how each is read (units of the output).
+pub const OUTPUT_METRICS: [(&str, MetricOf); 14] = [
+    ("max_dynamic", |o| Some(o.max_dynamic)),
+    ("min_dynamic", |o| Some(o.min_dynamic)),
+    ("peak_abs", |o| Some(o.max_dynamic.abs().max(o.min_dynamic.abs()))),
+    ("static_extreme", |o| o.static_extreme),
+    ("dynamic_extreme", |o| o.dynamic_extreme),
+    ("dif", |o| o.dif),
+    ("dif_increment", |o| o.dif.map(|dif| dif - 1.0)),
+    ("impact_factor", |o| o.impact_factor),
+    ("rms", |o| o.rms),
+    ("vl_db", |o| o.vl_db),
+    ("oal_db", |o| o.oal_db),
+    ("dominant_frequency_hz", |o| o.dominant_frequency_hz),
+    ("inertia_rms", |o| o.inertia_rms),
+    ("inertia_max_abs", |o| o.inertia_max_abs),
 ];
 
 /// A validated column.
@@ -272,29 +275,14 @@ impl Column {
     }
 }
 
-/// A metric of an output summary (units of the output; `None` where it is not defined).
+/// A metric of an output summary (units of the output; `None` where it is not defined or
+/// `metric` is not one of [`OUTPUT_METRICS`]).
 pub fn output_metric(output: &OutputSummary, metric: &str) -> Option<f64> {
-    match metric {
-        "max_dynamic" => Some(output.max_dynamic),
-        "min_dynamic" => Some(output.min_dynamic),
-        "peak_abs" => Some(output.max_dynamic.abs().max(output.min_dynamic.abs())),
-        "static_extreme" => output.static_extreme,
-        "dynamic_extreme" => output.dynamic_extreme,
-        "dif" => output.dif,
-        "dif_increment" => output.dif.map(|dif| dif - 1.0),
-        "impact_factor" => output.impact_factor,
-        "rms" => output.rms,
-        "vl_db" => output.vl_db,
-        "oal_db" => output.oal_db,
-        "dominant_frequency_hz" => output.dominant_frequency_hz,
-        "inertia_rms" => output.inertia_rms,
-        "inertia_max_abs" => output.inertia_max_abs,
-        _ => None,
-    }
+    OUTPUT_METRICS.iter().find(|(name, _)| *name == metric).and_then(|(_, read)| read(output))
 }
 
 /// One axis, validated.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Axis {
     /// Name.
     pub name: String,
@@ -313,8 +301,6 @@ pub struct Case {
     pub scenario: Scenario,
     /// The scenario's text with the case's changes (written as `scenario.toml` in its folder).
     pub scenario_text: String,
-    /// Index into [`Comparison::bridges`].
-    pub bridge: usize,
     /// Its folder under the output folder, e.g. `cases/03-three-axle-60`.
     pub folder: String,
 }
@@ -598,7 +584,7 @@ pub fn parse_comparison(path: &Path, source: &str) -> Result<Comparison, InputEr
         };
         bridges[bridge].push(index);
         let folder = format!("cases/{:02}-{}", index + 1, slug(&name));
-        cases.push(Case { name, levels, scenario, scenario_text: text, bridge, folder });
+        cases.push(Case { name, levels, scenario, scenario_text: text, folder });
     }
 
     let outputs_of = |name: &str| cases.iter().find_map(|c| c.scenario.outputs.iter().find(|o| o.name == name));
@@ -610,11 +596,12 @@ pub fn parse_comparison(path: &Path, source: &str) -> Result<Comparison, InputEr
             ["dlc", vehicle, tyre] => Column::TyreDlc { vehicle: vehicle.to_string(), tyre: tyre.to_string() },
             ["max_wheel_load", vehicle] => Column::MaxWheelLoad { vehicle: vehicle.to_string() },
             [output, metric] => {
-                if !OUTPUT_METRICS.contains(metric) {
+                if !OUTPUT_METRICS.iter().any(|(name, _)| name == metric) {
+                    let names: Vec<&str> = OUTPUT_METRICS.iter().map(|(name, _)| *name).collect();
                     return Err(error(
                         path,
                         field,
-                        format!("`{text}`: no metric `{metric}`; one of {}", OUTPUT_METRICS.join(", ")),
+                        format!("`{text}`: no metric `{metric}`; one of {}", names.join(", ")),
                     ));
                 }
                 if outputs_of(output).is_none() {
@@ -917,10 +904,8 @@ pub struct ComparisonSummary {
     pub scenario: String,
     /// Version of Hashi.
     pub hashi_version: String,
-    /// Axis names and level labels.
-    pub axes: BTreeMap<String, Vec<String>>,
-    /// The axis order (the first varies slowest).
-    pub axis_order: Vec<String>,
+    /// The axes in order (the first varies slowest).
+    pub axes: Vec<Axis>,
     /// The table's columns.
     pub columns: Vec<String>,
     /// Eigen-analyses done (distinct bridges).
@@ -958,10 +943,16 @@ fn correlate(label: String, points: &[(f64, f64)]) -> GroupCorrelation {
 }
 
 impl Comparison {
+    /// The index of the case at these levels (one per axis): the product is in mixed radix, the
+    /// first axis slowest.
+    fn case_index(&self, levels: &[usize]) -> usize {
+        self.axes.iter().zip(levels).fold(0, |index, (axis, level)| index * axis.labels.len() + level)
+    }
+
     /// The spectra of one finished case, one per [`Comparison::spectrum_charts`] (empty where the
     /// case has no such output or its record is too short).
     pub fn case_spectra(&self, outcome: &crate::transit_run::RunOutcome) -> Vec<CaseSpectrum> {
-        use hashi_core::signal::{ThirdOctaveOptions, amplitude_spectrum, third_octave_levels};
+        use hashi_core::signal::amplitude_spectrum;
         let step = outcome.summary.time_step_s;
         let rate = if step > 0.0 { 1.0 / step } else { 0.0 };
         self.spectrum_charts
@@ -982,18 +973,9 @@ impl Comparison {
                             CaseSpectrum { frequencies_hz, values }
                         },
                     ),
-                    SpectrumKind::Octave => third_octave_levels(values, rate, &ThirdOctaveOptions::default())
-                        .map_or_else(
-                            |_| CaseSpectrum::default(),
-                            |bands| {
-                                let (frequencies_hz, values) = bands
-                                    .iter()
-                                    .filter(|b| b.upper_hz <= 0.5 * rate)
-                                    .map(|b| (b.centre_hz, if b.rms > 0.0 { b.level_db } else { f64::NAN }))
-                                    .unzip();
-                                CaseSpectrum { frequencies_hz, values }
-                            },
-                        ),
+                    SpectrumKind::Octave => crate::plots::octave_levels(values, rate)
+                        .map(|(frequencies_hz, values)| CaseSpectrum { frequencies_hz, values })
+                        .unwrap_or_default(),
                 }
             })
             .collect()
@@ -1068,7 +1050,7 @@ impl Comparison {
                     }
                     let mut levels = case.levels.clone();
                     levels[reduction.axis] = reduction.reference;
-                    let Some(reference) = self.cases.iter().position(|c| c.levels == levels) else { continue };
+                    let reference = self.case_index(&levels);
                     let vrl_db = reduction
                         .outputs
                         .iter()
@@ -1106,8 +1088,7 @@ impl Comparison {
             comparison: self.path.display().to_string(),
             scenario: self.scenario_path.display().to_string(),
             hashi_version: env!("CARGO_PKG_VERSION").into(),
-            axes: self.axes.iter().map(|a| (a.name.clone(), a.labels.clone())).collect(),
-            axis_order: self.axes.iter().map(|a| a.name.clone()).collect(),
+            axes: self.axes.clone(),
             columns: self.columns.iter().map(Column::text).collect(),
             bridges: self.bridges.len(),
             cases,
@@ -1359,7 +1340,7 @@ pub fn write_comparison_plots(
                 SpectrumKind::Fourier => "fourier",
                 SpectrumKind::Octave => "octave",
             },
-            slug(&chart.output)
+            crate::plots::file_name(&chart.output)
         ));
         match chart.kind {
             SpectrumKind::Fourier => {

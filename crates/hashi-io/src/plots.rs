@@ -708,7 +708,21 @@ pub(crate) fn spectrum_range(frequencies_hz: &[f64], values: &[f64], upper_hz: f
     frequencies_hz.iter().zip(values).filter(|(f, _)| **f > 0.0 && **f <= upper_hz).map(|(f, v)| (*f, *v)).unzip()
 }
 
-fn file_name(name: &str) -> String {
+/// The 1/3-octave bands of an acceleration record (m/s²) below the Nyquist frequency: band
+/// centres (Hz) and levels (dB re 1e-5 m/s²; NaN for an empty band, which draws no bar).
+pub(crate) fn octave_levels(acceleration: &[f64], sample_rate_hz: f64) -> Option<(Vec<f64>, Vec<f64>)> {
+    let bands = third_octave_levels(acceleration, sample_rate_hz, &ThirdOctaveOptions::default()).ok()?;
+    Some(
+        bands
+            .iter()
+            .filter(|b| b.upper_hz <= 0.5 * sample_rate_hz)
+            .map(|b| (b.centre_hz, if b.rms > 0.0 { b.level_db } else { f64::NAN }))
+            .unzip(),
+    )
+}
+
+/// A file-name stem from an output or vehicle name (the same stem in every folder's plots).
+pub(crate) fn file_name(name: &str) -> String {
     name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' }).collect()
 }
 
@@ -799,14 +813,13 @@ pub fn write_transit_plots(
                     formats,
                 )?);
             }
-            if let Ok(bands) = third_octave_levels(dynamic, sample_rate, &ThirdOctaveOptions::default()) {
-                let bands: Vec<_> = bands.into_iter().filter(|b| b.upper_hz <= nyquist).collect();
+            if let Some((centres, levels)) = octave_levels(dynamic, sample_rate) {
                 let chart = BarChart {
                     title: format!("{name}: 1/3-octave band levels"),
                     x_label: "band centre frequency, nominal (Hz)".into(),
                     y_label: "level (dB re 1e-5 m/s²)".into(),
-                    categories: bands.iter().map(|b| nominal_frequency(b.centre_hz)).collect(),
-                    values: bands.iter().map(|b| if b.rms > 0.0 { b.level_db } else { f64::NAN }).collect(),
+                    categories: centres.iter().map(|f| nominal_frequency(*f)).collect(),
+                    values: levels,
                 };
                 written.extend(write_bar_chart(
                     &chart,

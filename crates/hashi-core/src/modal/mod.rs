@@ -182,6 +182,17 @@ pub fn energy_shares(system: &AssembledSystem, shape: &[f64]) -> [f64; 6] {
     shares
 }
 
+/// Labels of the first `count` columns of `shapes` (mode shapes over the free equations of
+/// `system`), by [`label_mode`].
+pub fn label_modes(system: &AssembledSystem, shapes: faer::MatRef<'_, f64>, count: usize) -> Vec<ModeLabel> {
+    (0..count.min(shapes.ncols()))
+        .map(|mode| {
+            let shape: Vec<f64> = (0..shapes.nrows()).map(|row| shapes[(row, mode)]).collect();
+            label_mode(system, &shape)
+        })
+        .collect()
+}
+
 /// Label of the dominant motion of a mode shape (over the free equations of `system`).
 pub fn label_mode(system: &AssembledSystem, shape: &[f64]) -> ModeLabel {
     let shares = energy_shares(system, shape);
