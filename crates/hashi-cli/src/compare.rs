@@ -61,7 +61,7 @@ pub fn run(arguments: &CompareArguments) -> Result<()> {
         );
         let result = run_ordered(
             0..cases.len() as u64,
-            arguments.threads,
+            crate::worker_threads(arguments.threads),
             |job| {
                 let case = &comparison.cases[cases[job as usize]];
                 let outcome = run_transit(&bridge, &case.scenario, &mut |_, _| {})

@@ -46,6 +46,29 @@ enum Command {
     Vehicle(vehicle::VehicleArguments),
 }
 
+/// The worker threads to use for `--threads requested` (0: one per core) on a machine with
+/// `cores` cores: at most one per core (more only compete for the same cores and, in the
+/// hundreds of thousands, exhaust the system), with a notice when the request was lowered.
+pub(crate) fn capped_threads(requested: usize, cores: usize) -> (usize, Option<String>) {
+    let cores = cores.max(1);
+    if requested > cores {
+        (cores, Some(format!("notice: --threads {requested} lowered to {cores}, the number of cores of this machine")))
+    } else {
+        (requested, None)
+    }
+}
+
+/// [`capped_threads`] for this machine (`std::thread::available_parallelism`), printing the
+/// notice on stderr.
+pub(crate) fn worker_threads(requested: usize) -> usize {
+    let cores = std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get);
+    let (threads, notice) = capped_threads(requested, cores);
+    if let Some(notice) = notice {
+        eprintln!("{notice}");
+    }
+    threads
+}
+
 fn main() -> std::process::ExitCode {
     let arguments = Arguments::parse();
     let result = match arguments.command {
@@ -66,5 +89,22 @@ fn main() -> std::process::ExitCode {
             eprintln!("error: {error:#}");
             std::process::ExitCode::FAILURE
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::capped_threads;
+
+    /// `--threads` above the core count is lowered to it with a notice; 0 (one per core) and
+    /// counts within it are kept silently.
+    #[test]
+    fn threads_are_capped_at_the_core_count() {
+        let (threads, notice) = capped_threads(100_000, 2);
+        assert_eq!(threads, 2);
+        assert!(notice.is_some_and(|text| text.contains("--threads 100000 lowered to 2")));
+        assert_eq!(capped_threads(2, 2), (2, None));
+        assert_eq!(capped_threads(0, 2), (0, None));
+        assert_eq!(capped_threads(3, 0).0, 1);
     }
 }

@@ -214,7 +214,7 @@ fn run_study(arguments: &StudyArguments) -> Result<()> {
         let bar = progress_bar(jobs.end - jobs.start, done);
         let result = run_ordered(
             remaining,
-            arguments.threads,
+            crate::worker_threads(arguments.threads),
             |job| study.run_job(&bridge, job).map(|outcome| study.csv_row(&outcome)),
             |_, row| -> std::io::Result<Flow> {
                 file.write_all(row.as_bytes())?;

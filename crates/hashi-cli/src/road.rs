@@ -128,7 +128,7 @@ fn generate(arguments: &GenerateArguments) -> Result<()> {
 
 fn analyse(arguments: &AnalyseArguments) -> Result<()> {
     let file = arguments.file.display().to_string();
-    let text = std::fs::read_to_string(&arguments.file).with_context(|| format!("cannot read {file}"))?;
+    let text = hashi_io::limits::read_text_checked(&arguments.file, hashi_io::limits::MAX_DATA_BYTES)?;
     let options = CsvProfileOptions {
         max_gap_m: 1.0,
         elevation_unit: if arguments.millimetres { ElevationUnit::Millimetre } else { ElevationUnit::Metre },

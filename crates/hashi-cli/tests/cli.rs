@@ -183,14 +183,16 @@ fn road_generate_then_analyse_recovers_the_iso_class() {
     std::fs::remove_file(file).unwrap();
 }
 
-/// Bad input of `hashi run` (issue 5): a time step too large for the retained modes is run but
-/// warned about, with the advice; an unknown named output point is an error naming the point,
-/// the field and its line, and listing the points that exist.
+/// Bad input of `hashi run` (issues 5 and 15): a time step too large for the retained modes
+/// (modes up to 100 Hz) is run but warned about, with the advice, when it still gives the
+/// highest mode 5 steps per period (0.002 s); at 1 step per period (0.01 s) the run is refused
+/// with the field and the fix. An unknown named output point is an error naming the point, the
+/// field and its line, and listing the points that exist.
 #[test]
 fn run_warns_about_a_coarse_time_step_and_rejects_an_unknown_point() {
     let example = std::fs::read_to_string(repository_root().join("examples/teaching-sprung-mass-beam.toml")).unwrap();
     let coarse = std::env::temp_dir().join(format!("hashi-cli-coarse-{}.toml", std::process::id()));
-    std::fs::write(&coarse, example.replace("time_step_s = 0.0002", "time_step_s = 0.01")).unwrap();
+    std::fs::write(&coarse, example.replace("time_step_s = 0.0002", "time_step_s = 0.002")).unwrap();
     let directory = std::env::temp_dir().join(format!("hashi-cli-coarse-out-{}", std::process::id()));
     let output = hashi(&["run", coarse.to_str().unwrap(), "--json", "--out", directory.to_str().unwrap()]);
     assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
@@ -199,9 +201,14 @@ fn run_warns_about_a_coarse_time_step_and_rejects_an_unknown_point() {
     assert!(
         warnings
             .iter()
-            .any(|w| w.as_str().unwrap().contains("time step 0.01 s") && w.as_str().unwrap().contains("use at most")),
+            .any(|w| w.as_str().unwrap().contains("time step 0.002 s") && w.as_str().unwrap().contains("use at most")),
         "{warnings:?}"
     );
+    std::fs::write(&coarse, example.replace("time_step_s = 0.0002", "time_step_s = 0.01")).unwrap();
+    let output = hashi(&["run", coarse.to_str().unwrap(), "--json", "--out", directory.to_str().unwrap()]);
+    assert!(!output.status.success());
+    let message = String::from_utf8_lossy(&output.stderr);
+    assert!(message.contains("field `analysis.time_step_s`") && message.contains("use time_step_s <="), "{message}");
     std::fs::remove_file(coarse).unwrap();
     std::fs::remove_dir_all(directory).unwrap();
 

@@ -33,20 +33,16 @@ impl std::fmt::Display for InputError {
     }
 }
 
-/// Reads an input file's text; a failure names the file.
+/// Reads an input file's text (a regular file of at most
+/// [`MAX_TOML_BYTES`](crate::limits::MAX_TOML_BYTES)); a failure names the file.
 pub fn read_input(path: &std::path::Path) -> Result<String, InputError> {
-    std::fs::read_to_string(path).map_err(|error| InputError {
-        file: path.to_path_buf(),
-        line: None,
-        column: None,
-        field: None,
-        message: format!("cannot read the file: {error}"),
-    })
+    crate::limits::read_text_checked(path, crate::limits::MAX_TOML_BYTES)
 }
 
-/// Deserialises TOML text; a syntax or schema error names the file, line and column.
+/// Deserialises TOML text; a syntax or schema error names the file, line and column, and so
+/// does a number outside the accepted range ([`crate::limits::check_magnitudes`]).
 pub fn parse_toml<T: serde::de::DeserializeOwned>(path: &std::path::Path, source: &str) -> Result<T, InputError> {
-    toml::from_str(source).map_err(|error| {
+    let located = |error: toml::de::Error| {
         let position = error.span().map(|span| crate::locate::line_column(source, span.start));
         InputError {
             file: path.to_path_buf(),
@@ -55,5 +51,8 @@ pub fn parse_toml<T: serde::de::DeserializeOwned>(path: &std::path::Path, source
             field: None,
             message: error.message().to_string(),
         }
-    })
+    };
+    let document: toml::Table = toml::from_str(source).map_err(located)?;
+    crate::limits::check_magnitudes(path, source, &document)?;
+    toml::from_str(source).map_err(located)
 }

@@ -443,14 +443,39 @@ pub(crate) fn validate_girder_bridge(
     input: &GirderBridgeInput,
 ) -> Result<GirderBridgeModel, InputError> {
     let base = "bridge.girder_bridge";
+    // The deck and the girders carry the traffic: without mass they have no modes to respond with.
+    for (material, density) in
+        [("steel", input.steel.density_kg_per_m3), ("concrete", input.concrete.density_kg_per_m3)]
+    {
+        if !(density.is_finite() && density > 0.0) {
+            return Err(context.error(
+                &format!("{base}.{material}.density_kg_per_m3"),
+                format!("must be positive (the {material} carries the traffic), got {density}"),
+            ));
+        }
+    }
+    // The shells are counted and their memory estimated before anything is allocated: the deck
+    // grid, and in full fidelity each girder's web and flanges (a lower bound of the model).
+    let density = &input.mesh;
+    if density.element_length_m > 0.0 && density.element_width_m > 0.0 {
+        let length: f64 = input.spans_m.iter().map(|span| span.abs()).sum();
+        let along = (length / density.element_length_m).ceil();
+        let across = (input.deck.width_m.abs() / density.element_width_m).ceil()
+            + input.girders.positions_y_m.len() as f64 * (density.web_elements as f64 + 4.0);
+        let shells = along * across;
+        let estimate = crate::limits::assembly_bytes(shells, &[(shells, 24)]);
+        crate::limits::check_memory(estimate, &format!("about {shells:e} shell elements")).map_err(|message| {
+            context.error(&format!("{base}.mesh.element_length_m"), format!("{message}; use larger elements"))
+        })?;
+    }
     let bearings = input
         .bearings
         .iter()
         .enumerate()
         .map(|(index, bearing)| match bearing {
-            SupportInput::Pin => Ok(Bearing::Pin),
-            SupportInput::Roller => Ok(Bearing::Roller),
-            SupportInput::Fixed => Err(context.error(
+            SupportInput::Pin(_) => Ok(Bearing::Pin),
+            SupportInput::Roller(_) => Ok(Bearing::Roller),
+            SupportInput::Fixed(_) => Err(context.error(
                 &format!("{base}.bearings[{index}]"),
                 "a girder bridge's bearings are `pin`, `roller` or `elastomeric`",
             )),
@@ -668,6 +693,19 @@ count = 4
         assert!(error.line.is_some() && error.message.contains("brackets"), "{error}");
         let error = error_of(&FULL.replacen("kind = \"wb\"", "kind = \"wz\"", 1));
         assert!(error.line.is_some(), "{error}");
+    }
+
+    /// Issue 15, bullet 5: a pin or roller bearing with a key of its own is refused at its
+    /// line with the valid key (`kind`), as unknown keys are everywhere else.
+    #[test]
+    fn keyless_bearings_refuse_extra_keys() {
+        let error = error_of(&FULL.replacen(
+            r#"{ kind = "roller" }"#,
+            r#"{ kind = "roller", translational_n_per_m = [1.0e9, 1.0e9, 1.0e9] }"#,
+            1,
+        ));
+        assert!(error.message.contains("unknown field `translational_n_per_m`, expected `kind`"), "{error}");
+        assert_eq!(error.line, Some(5), "{error}");
     }
 
     #[test]

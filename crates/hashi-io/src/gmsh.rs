@@ -243,8 +243,11 @@ impl GmshMesh {
 
 /// Reads a `.msh` 4.1 file (ASCII or binary).
 pub fn read_gmsh(path: &Path) -> Result<GmshMesh, GmshError> {
-    let bytes = std::fs::read(path)
-        .map_err(|error| GmshError::Read { file: path.to_path_buf(), message: error.to_string() })?;
+    let bytes =
+        crate::limits::read_bytes_checked(path, crate::limits::MAX_DATA_BYTES).map_err(|error| GmshError::Read {
+            file: path.to_path_buf(),
+            message: error.message.trim_start_matches("cannot read the file: ").to_string(),
+        })?;
     parse_gmsh(path, &bytes)
 }
 
@@ -715,6 +718,32 @@ pub(crate) fn validate_mesh_bridge(context: &Context<'_>, input: &MeshBridgeInpu
     let base = "bridge.mesh";
     let mesh_file = context.file.parent().unwrap_or(Path::new("")).join(&input.file);
     let mesh = read_gmsh(&mesh_file).map_err(|error| context.error(&format!("{base}.file"), error.to_string()))?;
+    let limit = crate::limits::MAX_COORDINATE_M;
+    if let Some((index, position)) =
+        mesh.nodes.iter().enumerate().find(|(_, position)| position.iter().any(|c| !c.is_finite() || c.abs() > limit))
+    {
+        return Err(context.error(
+            &format!("{base}.file"),
+            format!(
+                "{}: node {} is at {position:?} m: coordinates must be finite and within ±{limit:e} m",
+                mesh_file.display(),
+                mesh.node_tags.get(index).copied().unwrap_or(index as u64)
+            ),
+        ));
+    }
+    // Elements are counted and their memory estimated before the model is assembled.
+    let (mut quads, mut triangles, mut beams) = (0.0, 0.0, 0.0);
+    for element in &mesh.elements {
+        match element.kind {
+            MeshElementKind::Quad => quads += 1.0,
+            MeshElementKind::Triangle => triangles += 1.0,
+            MeshElementKind::Line => beams += 1.0,
+            MeshElementKind::Point => {}
+        }
+    }
+    let estimate = crate::limits::assembly_bytes(mesh.nodes.len() as f64, &[(quads, 24), (triangles, 18), (beams, 12)]);
+    crate::limits::check_memory(estimate, &format!("the mesh's {} elements", mesh.elements.len()))
+        .map_err(|message| context.error(&format!("{base}.file"), format!("{}: {message}", mesh_file.display())))?;
     let require_group = |field: &str, name: &str| -> Result<(), InputError> {
         if mesh.groups_named(name).next().is_some() {
             return Ok(());
@@ -780,6 +809,13 @@ pub(crate) fn validate_mesh_bridge(context: &Context<'_>, input: &MeshBridgeInpu
             }
             _ => return Err(context.error(&field("group"), "give exactly one of `material` or `orthotropic`")),
         };
+        if input.deck_group.as_deref() == Some(shells.group.as_str()) && density <= 0.0 {
+            let key = if shells.material.is_some() { "material" } else { "orthotropic" };
+            return Err(context.error(
+                &field(&format!("{key}.density_kg_per_m3")),
+                "must be positive for the deck group's shells (they carry the traffic)",
+            ));
+        }
         let section = ShellSection { thickness: shells.thickness_m, density, material, prestress: None };
         let group_index = group_names.len();
         group_names.push(shells.group.clone());

@@ -126,13 +126,7 @@ pub fn parse_time_histories(path: &Path, text: &str) -> Result<TimeHistories, In
 
 /// Reads a time-history CSV file.
 pub fn load_time_histories(path: &Path) -> Result<TimeHistories, InputError> {
-    let text = std::fs::read_to_string(path).map_err(|error| InputError {
-        file: path.to_path_buf(),
-        line: None,
-        column: None,
-        field: None,
-        message: format!("cannot read the file: {error}"),
-    })?;
+    let text = crate::limits::read_text_checked(path, crate::limits::MAX_DATA_BYTES)?;
     parse_time_histories(path, &text)
 }
 

@@ -7,6 +7,7 @@ pub mod error;
 pub mod girder_input;
 pub mod gmsh;
 pub mod history_csv;
+pub mod limits;
 pub mod locate;
 pub mod model_file;
 pub mod plots;

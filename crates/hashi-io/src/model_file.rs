@@ -105,12 +105,12 @@ pub enum MassInput {
 #[derive(Clone, Debug, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum SupportInput {
-    /// Pin.
-    Pin,
-    /// Roller.
-    Roller,
-    /// Fixed.
-    Fixed,
+    /// Pin (no keys but `kind`).
+    Pin(NoKeys),
+    /// Roller (no keys but `kind`).
+    Roller(NoKeys),
+    /// Fixed (no keys but `kind`).
+    Fixed(NoKeys),
     /// Elastomeric bearing.
     Elastomeric {
         /// kx, ky, kz (N/m).
@@ -119,6 +119,35 @@ pub enum SupportInput {
         #[serde(default)]
         rotational_nm_per_rad: [f64; 3],
     },
+}
+
+/// The body of a variant that has no keys but its `kind` (`{ kind = "pin" }`,
+/// `solver = { kind = "woodbury" }`): any other key is refused with the valid list, as
+/// `deny_unknown_fields` refuses unknown keys everywhere else. (Serde ignores extra keys on the
+/// unit variants of internally tagged enums; a newtype variant around this type does not.)
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct NoKeys;
+
+impl<'de> Deserialize<'de> for NoKeys {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct NoKeysVisitor;
+        impl<'de> serde::de::Visitor<'de> for NoKeysVisitor {
+            type Value = NoKeys;
+            fn expecting(&self, formatter: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                formatter.write_str("a table with no key but `kind`")
+            }
+            fn visit_unit<E: serde::de::Error>(self) -> Result<NoKeys, E> {
+                Ok(NoKeys)
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<NoKeys, A::Error> {
+                match map.next_key::<String>()? {
+                    Some(key) => Err(serde::de::Error::unknown_field(&key, &["kind"])),
+                    None => Ok(NoKeys),
+                }
+            }
+        }
+        deserializer.deserialize_map(NoKeysVisitor)
+    }
 }
 
 /// A beam section as written.
@@ -403,7 +432,8 @@ pub(crate) fn validate_bridge(
         ("second_moment_vertical_m4", section.second_moment_vertical_m4, false),
         ("second_moment_lateral_m4", section.second_moment_lateral_m4, false),
         ("torsion_constant_m4", section.torsion_constant_m4, false),
-        ("mass_per_length_kg_per_m", section.mass_per_length_kg_per_m, true),
+        // The beam carries the traffic: without mass it has no bending modes to respond with.
+        ("mass_per_length_kg_per_m", section.mass_per_length_kg_per_m, false),
         ("rotary_inertia_kg_m2_per_m", section.rotary_inertia_kg_m2_per_m, true),
     ] {
         let valid = value.is_finite() && (value > 0.0 || (allow_zero && value == 0.0));
@@ -417,9 +447,9 @@ pub(crate) fn validate_bridge(
         .iter()
         .enumerate()
         .map(|(index, support)| match support {
-            SupportInput::Pin => Ok(BeamSupport::Pin),
-            SupportInput::Roller => Ok(BeamSupport::Roller),
-            SupportInput::Fixed => Ok(BeamSupport::Fixed),
+            SupportInput::Pin(_) => Ok(BeamSupport::Pin),
+            SupportInput::Roller(_) => Ok(BeamSupport::Roller),
+            SupportInput::Fixed(_) => Ok(BeamSupport::Fixed),
             SupportInput::Elastomeric { translational_n_per_m: t, rotational_nm_per_rad: r } => {
                 let stiffness = [t[0], t[1], t[2], r[0], r[1], r[2]];
                 if stiffness.iter().any(|k| !(k.is_finite() && *k >= 0.0)) {
@@ -432,6 +462,16 @@ pub(crate) fn validate_bridge(
             }
         })
         .collect::<Result<Vec<_>, _>>()?;
+    // The elements are counted and their memory estimated before anything is allocated.
+    let elements = beam.elements_per_span as f64 * beam.spans_m.len() as f64;
+    let estimate = crate::limits::assembly_bytes(elements + 1.0, &[(elements, 12)]);
+    crate::limits::check_memory(
+        estimate,
+        &format!("{elements:e} beam elements ({} equations)", 6.0 * (elements + 1.0)),
+    )
+    .map_err(|message| {
+        context.error(&format!("{base}.elements_per_span"), format!("{message}; use fewer elements per span"))
+    })?;
     let generator = ContinuousBeam {
         spans: beam.spans_m.clone(),
         section: BeamSection {

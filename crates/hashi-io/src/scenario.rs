@@ -69,7 +69,9 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 
 use crate::error::InputError;
-use crate::model_file::{BridgeInput, Context, DampingInput, GeneratedBridge, ModesInput, validate_model_bridge};
+use crate::model_file::{
+    BridgeInput, Context, DampingInput, GeneratedBridge, ModesInput, NoKeys, validate_model_bridge,
+};
 use hashi_core::bridges::{Fidelity, GirderBridgeModel};
 use hashi_core::eigen::ModeSelection;
 use hashi_core::fem::shell::shell_containing_point;
@@ -366,10 +368,10 @@ fn default_gamma() -> f64 {
 #[derive(Clone, Debug, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum SolverInput {
-    /// Woodbury identity (default).
-    Woodbury,
-    /// Dense LU of the coupled matrix per step (reference).
-    Dense,
+    /// Woodbury identity (default; no keys but `kind`).
+    Woodbury(NoKeys),
+    /// Dense LU of the coupled matrix per step (reference; no keys but `kind`).
+    Dense(NoKeys),
     /// The source's iterative scheme.
     Iterative {
         /// ε (default 1e-8).
@@ -709,6 +711,10 @@ pub struct Scenario {
     pub shortest_bump: Option<f64>,
 }
 
+/// The fewest road samples over a bump's length (refused below: the bump is not resolved, and
+/// at a spacing at or above its length it vanishes from the sampled profile).
+pub const MIN_SAMPLES_PER_BUMP: f64 = 10.0;
+
 /// Validates a `[road]` table into a [`RoadSpec`] and the shortest bump length (m, for the
 /// automatic time step); errors name the field.
 pub(crate) fn validate_road(context: &Context<'_>, road: &RoadInput) -> Result<(RoadSpec, Option<f64>), InputError> {
@@ -789,6 +795,24 @@ pub(crate) fn validate_road(context: &Context<'_>, road: &RoadInput) -> Result<(
         }
         bumps.push(bump_value);
     }
+    if let Some(shortest) = shortest_bump {
+        for (index, bump) in road.bumps.iter().enumerate().filter(|(_, bump)| bump.shape != "step") {
+            let samples = bump.length_m / road.spacing_m;
+            if samples < MIN_SAMPLES_PER_BUMP * (1.0 - 1e-9) {
+                return Err(context.error(
+                    "road.spacing_m",
+                    format!(
+                        "{} m leaves {samples:.2} road samples over bump {index} ({} m long): at least \
+                         {MIN_SAMPLES_PER_BUMP} are needed to resolve a bump (at or above its length it vanishes \
+                         from the profile); use spacing_m <= {} m",
+                        road.spacing_m,
+                        bump.length_m,
+                        shortest / MIN_SAMPLES_PER_BUMP
+                    ),
+                ));
+            }
+        }
+    }
 
     Ok((RoadSpec { spacing: road.spacing_m, roughness, measured, bumps }, shortest_bump))
 }
@@ -797,6 +821,123 @@ pub(crate) fn validate_road(context: &Context<'_>, road: &RoadInput) -> Result<(
 pub fn load_scenario(path: &Path) -> Result<Scenario, InputError> {
     let source = crate::error::read_input(path)?;
     parse_scenario(path, &source)
+}
+
+/// The half-width (m) of a beam bridge's deck, whose model has no width: a beam bridge's deck
+/// is taken as |y| <= 10 m about its axis (a 20 m deck: four 3.5 m lanes and shoulders), and
+/// every tyre path and deck output must lie on it. (The beam's twist θx gives w + y θx at a
+/// point off the axis; it is a rigid cross-section, meaningful only on the deck.)
+pub const BEAM_DECK_HALF_WIDTH_M: f64 = 10.0;
+
+/// Where tyres may run and deck outputs may lie across a bridge (m, global y).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DeckWidth {
+    /// The y range of tyre paths: the carriageway if one is given, else the deck.
+    pub carriageway: (f64, f64),
+    /// The y range of the deck (for outputs).
+    pub deck: (f64, f64),
+    /// How the range was found (for messages).
+    pub rule: &'static str,
+}
+
+/// The y ranges of a bridge's deck: a beam bridge's assumed |y| <= [`BEAM_DECK_HALF_WIDTH_M`];
+/// a girder bridge's deck grid and carriageway; a mesh's deck shells (all nodes without a deck
+/// group) and its carriageway.
+pub fn deck_width(bridge: &GeneratedBridge) -> DeckWidth {
+    match bridge {
+        GeneratedBridge::Beam(_) => DeckWidth {
+            carriageway: (-BEAM_DECK_HALF_WIDTH_M, BEAM_DECK_HALF_WIDTH_M),
+            deck: (-BEAM_DECK_HALF_WIDTH_M, BEAM_DECK_HALF_WIDTH_M),
+            rule: "a beam bridge has no width; its deck is taken as |y| <= 10 m about the axis",
+        },
+        GeneratedBridge::Girder(girder) => {
+            let stations = &girder.y_stations;
+            let deck = (stations.first().copied().unwrap_or(0.0), stations.last().copied().unwrap_or(0.0));
+            DeckWidth {
+                carriageway: (girder.carriageway[0], girder.carriageway[1]),
+                deck,
+                rule: "the girder bridge's deck (its carriageway for tyres)",
+            }
+        }
+        GeneratedBridge::Mesh(mesh) => {
+            let (lower, upper) = bridge
+                .deck_nodes()
+                .iter()
+                .map(|node| mesh.model.position(*node)[1])
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(low, high), y| (low.min(y), high.max(y)));
+            let carriageway = mesh.carriageway.map_or((lower, upper), |[low, high]| (low, high));
+            DeckWidth {
+                carriageway,
+                deck: (lower, upper),
+                rule: "the y extent of the mesh's deck shells (its carriageway for tyres)",
+            }
+        }
+    }
+}
+
+/// Checks that every tyre of every vehicle runs on the deck across the bridge (see
+/// [`deck_width`]); the error names the vehicle's `lateral_offset_m`.
+pub(crate) fn check_vehicles_on_deck(
+    bridge: &GeneratedBridge,
+    vehicles: &[ScenarioVehicle],
+    error: &dyn Fn(&str, String) -> InputError,
+) -> Result<(), InputError> {
+    let width = deck_width(bridge);
+    let (lower, upper) = width.carriageway;
+    for (index, vehicle) in vehicles.iter().enumerate() {
+        let transit = vehicle.model.transit_vehicle();
+        let sign = vehicle.direction.sign();
+        for (tyre_index, tyre) in transit.tyres.iter().enumerate() {
+            let y = vehicle.lateral_offset + sign * tyre.lateral_position;
+            if !(y >= lower - 1e-9 && y <= upper + 1e-9) {
+                let tyre_name = vehicle.model.tyre_names().get(tyre_index).cloned().unwrap_or_default();
+                return Err(error(
+                    &format!("vehicles[{index}].lateral_offset_m"),
+                    format!(
+                        "with lateral offset {} m, tyre `{tyre_name}` runs at y = {y} m, off the deck: tyres must \
+                         run within y = {lower} to {upper} m ({})",
+                        vehicle.lateral_offset, width.rule
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The form of a name in history columns, summary keys and plot file names: ASCII letters,
+/// digits, `-` and `_` kept, anything else `_` (so `P 1` and `P_1` are the same).
+pub fn sanitised_name(name: &str) -> String {
+    crate::plots::file_name(name)
+}
+
+/// Refuses an empty name, and one equal to an earlier name once sanitised ([`sanitised_name`]):
+/// the two would share a column of `histories.csv` or `samples.csv` and a plot file.
+pub(crate) fn check_name<'a>(
+    context: &Context<'_>,
+    field: &str,
+    name: &str,
+    earlier: impl Iterator<Item = &'a str>,
+    what: &str,
+) -> Result<(), InputError> {
+    if name.trim().is_empty() {
+        return Err(context.error(field, format!("a {what} needs a name that is not empty")));
+    }
+    let sanitised = sanitised_name(name);
+    for (index, other) in earlier.enumerate() {
+        if sanitised_name(other) == sanitised {
+            let how = if other == name {
+                "is used twice".to_string()
+            } else {
+                format!(
+                    "is the same as {what} {index}'s `{other}` in columns and file names, where both are \
+                     `{sanitised}` (letters, digits, - and _ are kept, anything else becomes _)"
+                )
+            };
+            return Err(context.error(field, format!("the name `{name}` {how}: give each {what} a distinct name")));
+        }
+    }
+    Ok(())
 }
 
 fn positive(context: &Context<'_>, field: &str, value: f64) -> Result<f64, InputError> {
@@ -915,9 +1056,7 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
     let mut vehicles: Vec<ScenarioVehicle> = Vec::new();
     for (index, vehicle) in file.vehicles.iter().enumerate() {
         let field = |name: &str| format!("vehicles[{index}].{name}");
-        if vehicles.iter().any(|v| v.name == vehicle.name) {
-            return Err(context.error(&field("name"), format!("the name `{}` is used twice", vehicle.name)));
-        }
+        check_name(&context, &field("name"), &vehicle.name, vehicles.iter().map(|v| v.name.as_str()), "vehicle")?;
         let speed = speed_profile(&context, vehicle, &field)?;
         let direction = match vehicle.direction {
             DirectionInput::Increasing => Direction::Increasing,
@@ -991,6 +1130,8 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
         });
     }
 
+    check_vehicles_on_deck(&bridge, &vehicles, &|field, message| context.error(field, message))?;
+
     let analysis = &file.analysis;
     if let Some(step) = analysis.time_step_s {
         positive(&context, "analysis.time_step_s", step)?;
@@ -1020,9 +1161,9 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
     {
         return Err(context.error("analysis.scheme", "Newmark needs beta > 0 and gamma >= 1/2"));
     }
-    let solver = match analysis.solver.clone().unwrap_or(SolverInput::Woodbury) {
-        SolverInput::Woodbury => StepSolver::Woodbury,
-        SolverInput::Dense => StepSolver::Dense,
+    let solver = match analysis.solver.clone().unwrap_or(SolverInput::Woodbury(NoKeys)) {
+        SolverInput::Woodbury(_) => StepSolver::Woodbury,
+        SolverInput::Dense(_) => StepSolver::Dense,
         SolverInput::Iterative { tolerance, max_iterations } => {
             positive(&context, "analysis.solver.tolerance", tolerance)?;
             if max_iterations == 0 {
@@ -1186,9 +1327,34 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
         if !output.y_m.is_finite() {
             return Err(context.error(&field("y_m"), "must be a finite number"));
         }
-        if outputs.iter().any(|o: &ScenarioOutput| o.name == output.name) {
-            return Err(context.error(&field("name"), format!("the name `{}` is used twice", output.name)));
+        if node_output.is_none() && support.is_none() {
+            let width = deck_width(&bridge);
+            let (lower, upper) = width.deck;
+            if !(output.y_m >= lower - 1e-9 && output.y_m <= upper + 1e-9) {
+                return Err(context.error(
+                    &field("y_m"),
+                    format!(
+                        "{} m is off the deck: outputs must lie within y = {lower} to {upper} m ({})",
+                        output.y_m, width.rule
+                    ),
+                ));
+            }
+            if let (GeneratedBridge::Mesh(_), Some(deck_shells)) = (&bridge, bridge.deck_shells())
+                && shell_containing_point(bridge.model(), deck_shells, x, output.y_m).is_none()
+            {
+                return Err(context.error(
+                    &field("y_m"),
+                    format!("({x}, {}) m is on no deck shell of the mesh: an output must lie on the deck", output.y_m),
+                ));
+            }
         }
+        check_name(
+            &context,
+            &field("name"),
+            &output.name,
+            outputs.iter().map(|o: &ScenarioOutput| o.name.as_str()),
+            "output",
+        )?;
         let y = point_y.unwrap_or(output.y_m);
         outputs.push(ScenarioOutput {
             name: output.name.clone(),
@@ -1225,7 +1391,7 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
 fn measured_profile(context: &Context<'_>, input: &ProfileInput, spacing: f64) -> Result<Profile, InputError> {
     let path = context.file.parent().unwrap_or(Path::new(".")).join(&input.path);
     let located = |message: String| InputError { file: path.clone(), line: None, column: None, field: None, message };
-    let text = std::fs::read_to_string(&path).map_err(|error| located(format!("cannot read the file: {error}")))?;
+    let text = crate::limits::read_text_checked(&path, crate::limits::MAX_DATA_BYTES)?;
     if !(input.max_gap_m.is_finite() && input.max_gap_m > 0.0) {
         return Err(context.error("road.profile.max_gap_m", "must be positive"));
     }

@@ -608,8 +608,10 @@ pub fn parse_study(path: &Path, source: &str) -> Result<Study, InputError> {
     let file: StudyFile = crate::error::parse_toml(path, source)?;
     let context = Context { file: path, source };
     let scenario_path = path.parent().unwrap_or(Path::new(".")).join(&file.scenario);
-    let scenario_source = std::fs::read_to_string(&scenario_path)
-        .map_err(|error| context.error("scenario", format!("cannot read {}: {error}", scenario_path.display())))?;
+    let scenario_source = crate::error::read_input(&scenario_path).map_err(|error| {
+        let reason = error.message.trim_start_matches("cannot read the file: ");
+        context.error("scenario", format!("cannot read {}: {reason}", scenario_path.display()))
+    })?;
     let scenario = load_scenario(&scenario_path)?;
     let scenario_table: toml::Table = toml::from_str(&scenario_source)
         .map_err(|error| context.error("scenario", format!("cannot parse {}: {error}", scenario_path.display())))?;
@@ -658,9 +660,13 @@ pub fn parse_study(path: &Path, source: &str) -> Result<Study, InputError> {
         };
         let name = input.name.clone().unwrap_or_else(|| input.target.clone());
         plain_name(&context, &field("name"), &name)?;
-        if variables.iter().any(|v| v.name == name) {
-            return Err(context.error(&field("name"), format!("the name `{name}` is used twice")));
-        }
+        crate::scenario::check_name(
+            &context,
+            &field("name"),
+            &name,
+            variables.iter().map(|v| v.name.as_str()),
+            "variable",
+        )?;
         variables.push(StudyVariable { name, target, distribution });
     }
 
@@ -668,9 +674,13 @@ pub fn parse_study(path: &Path, source: &str) -> Result<Study, InputError> {
     for (index, input) in file.variants.iter().enumerate() {
         let field = |name: &str| format!("variants[{index}].{name}");
         plain_name(&context, &field("name"), &input.name)?;
-        if variants.iter().any(|v| v.name == input.name) {
-            return Err(context.error(&field("name"), format!("the name `{}` is used twice", input.name)));
-        }
+        crate::scenario::check_name(
+            &context,
+            &field("name"),
+            &input.name,
+            variants.iter().map(|v| v.name.as_str()),
+            "variant",
+        )?;
         let mut set = Vec::new();
         for (key, value) in &input.set {
             let target = match key.strip_prefix("scenario.") {

@@ -56,6 +56,17 @@ pub enum RunError {
     /// A vehicle stops before it has crossed.
     #[error("vehicle `{0}` stops before it has crossed the bridge")]
     VehicleStops(String),
+    /// A result is NaN or infinite: the run stops rather than write it.
+    #[error("{}{quantity} is not a finite number, so nothing is written; likely cause: {cause}",
+        step.map_or(String::new(), |(step, time)| format!("step {step} (t = {time} s): ")))]
+    NonFinite {
+        /// The step and its time (s), for histories.
+        step: Option<(usize, f64)>,
+        /// What is not finite (e.g. `modal acceleration of mode 3`, `output \`midspan\` rms`).
+        quantity: String,
+        /// The likely cause and what to check.
+        cause: String,
+    },
 }
 
 /// The bridge, analysed once for any number of transits.
@@ -320,25 +331,13 @@ pub fn run_transit(
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<RunOutcome, RunError> {
     let deck: &dyn Deck = &*bridge.deck;
+    // Again here: a study may have drawn a lateral offset after reading.
+    crate::scenario::check_vehicles_on_deck(&scenario.bridge, &scenario.vehicles, &|field, message| {
+        crate::model_file::Context::error_in_file(&scenario.path, field, message)
+    })?;
     let traffic = scenario.traffic(deck.extent_x(), &bridge.periods)?;
     let highest_hz = bridge.highest_hz;
-    let fastest = scenario.vehicles.iter().map(|v| v.speed.speed(0.0)).fold(0.0, f64::max);
     let mut warnings = Vec::new();
-    let automatic = (1.0 / (20.0 * highest_hz))
-        .min(scenario.shortest_bump.map_or(f64::INFINITY, |length| length / (10.0 * fastest)));
-    let time_step = match scenario.time_step {
-        Some(step) => {
-            if step > 1.0 / (10.0 * highest_hz) {
-                warnings.push(format!(
-                    "time step {step} s is more than 1/10 of the period of the highest retained mode ({highest_hz:.2} Hz): \
-                     its response is distorted; use at most {:.2e} s or fewer modes",
-                    1.0 / (10.0 * highest_hz)
-                ));
-            }
-            step
-        }
-        None => automatic,
-    };
     let mut end_time: f64 = 0.0;
     for (vehicle, traveller) in scenario.vehicles.iter().zip(&traffic) {
         let clear =
@@ -346,6 +345,11 @@ pub fn run_transit(
         end_time = end_time.max(clear);
     }
     end_time += scenario.run_out;
+    let fastest = scenario.vehicles.iter().map(|v| highest_speed(&v.speed, end_time)).fold(0.0, f64::max);
+    let automatic = (1.0 / (20.0 * highest_hz))
+        .min(scenario.shortest_bump.map_or(f64::INFINITY, |length| length / (10.0 * fastest)));
+    let time_step = scenario.time_step.unwrap_or(automatic);
+    check_time_step(scenario, time_step, highest_hz, fastest, &mut warnings)?;
     let steps = (end_time / time_step).ceil() as usize;
     // The road must cover every tyre from t = 0 to the end, with a margin.
     let (mut lower, mut upper) = deck.extent_x();
@@ -366,9 +370,11 @@ pub fn run_transit(
         solver: scenario.solver,
         convective: scenario.convective,
     };
+    check_transit_memory(scenario, bridge.modes.count(), steps, time_step)?;
     let result = simulate_with_progress(deck, &bridge.modal, Some(&road), &traffic, &options, &mut |step| {
         progress(step, steps)
     })?;
+    check_finite_transit(&result, scenario)?;
     let sample_rate = 1.0 / time_step;
 
     let mut columns: Vec<(String, Vec<f64>)> = Vec::new();
@@ -563,7 +569,256 @@ pub fn run_transit(
         wheels,
         warnings,
     };
+    check_distinct_columns(scenario, &columns)?;
+    check_finite_outcome(&summary, &result.times, &columns)?;
     Ok(RunOutcome { summary, times: result.times.clone(), columns, result, traffic, road })
+}
+
+/// Refuses a transit whose histories (`steps` × the modes' three histories, each vehicle DOF's
+/// three, each tyre's load, and the output columns with their CSV text) would need more memory
+/// than the machine has free; the error names `analysis.time_step_s` and the estimate.
+fn check_transit_memory(scenario: &Scenario, modes: usize, steps: usize, time_step: f64) -> Result<(), RunError> {
+    let mut values_per_step = 1.0 + 3.0 * modes as f64;
+    let mut columns = 4.0 * scenario.outputs.len() as f64;
+    for vehicle in &scenario.vehicles {
+        let (dofs, tyres) = (vehicle.model.dof_names().len() as f64, vehicle.model.tyre_names().len() as f64);
+        values_per_step += 3.0 * dofs + tyres;
+        columns += tyres + 2.0 * dofs;
+    }
+    // 8 bytes per stored value, 8 more per column value and about 17 characters of CSV text.
+    let estimate = steps as f64 * (8.0 * values_per_step + (8.0 + 8.0 + 17.0) * columns);
+    let what = format!("the transit's {steps} steps of {time_step} s");
+    crate::limits::check_memory(estimate, &what).map_err(|message| {
+        crate::model_file::Context::error_in_file(
+            &scenario.path,
+            "analysis.time_step_s",
+            format!("{message}; use a longer time_step_s, fewer modes or a shorter run"),
+        )
+        .into()
+    })
+}
+
+/// Refuses two history columns with one name once sanitised (for example an output `a_static`
+/// beside output `a`'s static counterpart `a_static`), before anything is written.
+fn check_distinct_columns(scenario: &Scenario, columns: &[(String, Vec<f64>)]) -> Result<(), RunError> {
+    let mut seen: BTreeMap<String, &str> = BTreeMap::new();
+    for (name, _) in columns {
+        if let Some(first) = seen.insert(crate::scenario::sanitised_name(name), name.as_str()) {
+            return Err(crate::model_file::Context::error_in_file(
+                &scenario.path,
+                "outputs",
+                format!(
+                    "the history columns `{first}` and `{name}` would have one name: rename the output or vehicle \
+                     whose name makes one of them (outputs add `_static`, `_quasi_static` and `_inertia`; vehicles \
+                     `_tyreN_load_n` and their DOFs' names)"
+                ),
+            )
+            .into());
+        }
+    }
+    Ok(())
+}
+
+/// The first step at which any of `values` (row-major, `width` per step) is not finite, with
+/// its index in the row.
+fn first_non_finite(values: &[f64], width: usize) -> Option<(usize, usize)> {
+    let index = values.iter().position(|value| !value.is_finite())?;
+    Some((index / width.max(1), index % width.max(1)))
+}
+
+/// Stops the run at the first step where a modal coordinate, a vehicle DOF or a wheel load is
+/// NaN or infinite, naming the step, the quantity and the likely cause.
+fn check_finite_transit(result: &TransitResult, scenario: &Scenario) -> Result<(), RunError> {
+    let time = |step: usize| result.times.get(step).copied().unwrap_or(f64::NAN);
+    let bridge_cause = "the bridge's response overflowed: check the magnitudes of the loads, masses and \
+                        stiffnesses, and that the time step resolves the highest retained mode and the vehicles";
+    let mut first: Option<(usize, String, String)> = None;
+    let mut consider = |step: usize, quantity: String, cause: String| {
+        if first.as_ref().is_none_or(|(earliest, _, _)| step < *earliest) {
+            first = Some((step, quantity, cause));
+        }
+    };
+    for (values, kind) in [
+        (&result.modal_displacements, "modal displacement"),
+        (&result.modal_velocities, "modal velocity"),
+        (&result.modal_accelerations, "modal acceleration"),
+    ] {
+        if let Some((step, mode)) = first_non_finite(values, result.modes) {
+            consider(step, format!("the {kind} of mode {}", mode + 1), bridge_cause.into());
+        }
+    }
+    for (index, vehicle) in scenario.vehicles.iter().enumerate() {
+        let dofs = vehicle.model.dof_names();
+        let cause = format!(
+            "vehicle `{}` overflowed: check its masses, springs and dampers, and that the time step resolves its \
+             highest frequency",
+            vehicle.name
+        );
+        for (values, kind) in [
+            (result.vehicle_displacements.get(index), "displacement"),
+            (result.vehicle_velocities.get(index), "velocity"),
+            (result.vehicle_accelerations.get(index), "acceleration"),
+        ] {
+            if let Some((step, dof)) = values.and_then(|values| first_non_finite(values, dofs.len())) {
+                let name = dofs.get(dof).cloned().unwrap_or_default();
+                consider(step, format!("the {kind} of vehicle `{}` DOF `{name}`", vehicle.name), cause.clone());
+            }
+        }
+        let tyres = vehicle.model.tyre_names();
+        if let Some((step, tyre)) = result.wheel_loads.get(index).and_then(|loads| first_non_finite(loads, tyres.len()))
+        {
+            let name = tyres.get(tyre).cloned().unwrap_or_default();
+            consider(step, format!("the wheel load of vehicle `{}` tyre `{name}`", vehicle.name), cause.clone());
+        }
+    }
+    match first {
+        None => Ok(()),
+        Some((step, quantity, cause)) => Err(RunError::NonFinite { step: Some((step, time(step))), quantity, cause }),
+    }
+}
+
+/// The final guard: no history column and no number of the summary may be NaN or infinite.
+fn check_finite_outcome(
+    summary: &TransitSummary,
+    times: &[f64],
+    columns: &[(String, Vec<f64>)],
+) -> Result<(), RunError> {
+    let cause = "a value far beyond the physical range overflowed in the output's computation: check the \
+                 magnitudes of the loads, masses and stiffnesses";
+    let mut first: Option<(usize, &str)> = None;
+    for (name, values) in columns {
+        if let Some(step) = values.iter().position(|value| !value.is_finite())
+            && first.is_none_or(|(earliest, _)| step < earliest)
+        {
+            first = Some((step, name));
+        }
+    }
+    if let Some((step, name)) = first {
+        return Err(RunError::NonFinite {
+            step: Some((step, times.get(step).copied().unwrap_or(f64::NAN))),
+            quantity: format!("history `{name}`"),
+            cause: cause.into(),
+        });
+    }
+    for (name, output) in &summary.outputs {
+        let metrics = [
+            ("max_dynamic", Some(output.max_dynamic)),
+            ("min_dynamic", Some(output.min_dynamic)),
+            ("static_extreme", output.static_extreme),
+            ("dynamic_extreme", output.dynamic_extreme),
+            ("dif", output.dif),
+            ("dif_increment_ratio", output.dif_increment_ratio),
+            ("impact_factor", output.impact_factor),
+            ("rms", output.rms),
+            ("vl_db", output.vl_db),
+            ("oal_db", output.oal_db),
+            ("dominant_frequency_hz", output.dominant_frequency_hz),
+            ("inertia_rms", output.inertia_rms),
+            ("inertia_max_abs", output.inertia_max_abs),
+        ];
+        if let Some((metric, _)) = metrics.iter().find(|(_, value)| value.is_some_and(|v| !v.is_finite())) {
+            return Err(RunError::NonFinite {
+                step: None,
+                quantity: format!("output `{name}` {metric}"),
+                cause: cause.into(),
+            });
+        }
+    }
+    for wheel in &summary.wheels {
+        let metrics = [
+            ("static_load_n", Some(wheel.static_load_n)),
+            ("max_load_n", Some(wheel.max_load_n)),
+            ("min_load_n", Some(wheel.min_load_n)),
+            ("dlc", wheel.dlc),
+        ];
+        if let Some((metric, _)) = metrics.iter().find(|(_, value)| value.is_some_and(|v| !v.is_finite())) {
+            return Err(RunError::NonFinite {
+                step: None,
+                quantity: format!("vehicle `{}` tyre `{}` {metric}", wheel.vehicle, wheel.tyre_name),
+                cause: cause.into(),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The fewest time steps per period of the highest retained mode, and per bump passage, below
+/// which a run is refused: fewer than 2 per period put the mode above the Nyquist frequency of
+/// the histories, and a bump crossed in fewer than 4 steps is not a pulse any more but a few
+/// samples of it (the results would be meaningless, not merely inaccurate).
+pub const MIN_STEPS_PER_PERIOD: f64 = 2.0;
+/// See [`MIN_STEPS_PER_PERIOD`].
+pub const MIN_STEPS_PER_BUMP: f64 = 4.0;
+/// Fewer time steps than this per period of the highest mode, or per bump passage, give a
+/// warning (the response is resolved, but inaccurately); the automatic step gives 20 and 10.
+pub const ADVISED_STEPS: f64 = 10.0;
+
+/// The highest speed (m/s) of a profile over [0, end] (s): at the ends and at the table's rows
+/// (a constant acceleration is monotonic, a table linear between rows).
+fn highest_speed(profile: &hashi_core::interaction::SpeedProfile, end: f64) -> f64 {
+    let mut fastest = profile.speed(0.0).max(profile.speed(end));
+    if let hashi_core::interaction::SpeedProfile::Table(rows) = profile {
+        fastest = rows.iter().map(|row| row.1).fold(fastest, f64::max);
+    }
+    fastest
+}
+
+/// Checks the time step (s) against the highest retained mode (Hz) and the passage of the
+/// shortest bump at the highest speed (m/s): refused where the result would be meaningless
+/// (the error names `analysis.time_step_s` and the step that would do), warned where it is
+/// only inaccurate.
+fn check_time_step(
+    scenario: &Scenario,
+    time_step: f64,
+    highest_hz: f64,
+    fastest: f64,
+    warnings: &mut Vec<String>,
+) -> Result<(), RunError> {
+    let given = if scenario.time_step.is_some() { "" } else { " (the automatic step)" };
+    let refuse = |message: String| -> RunError {
+        crate::model_file::Context::error_in_file(&scenario.path, "analysis.time_step_s", message).into()
+    };
+    let per_period = 1.0 / (time_step * highest_hz);
+    if per_period < MIN_STEPS_PER_PERIOD {
+        return Err(refuse(format!(
+            "time step {time_step} s{given} gives {per_period:.2} steps per period of the highest retained mode \
+             ({highest_hz:.2} Hz), fewer than {MIN_STEPS_PER_PERIOD}: that mode is above the Nyquist frequency of the \
+             histories; use time_step_s <= {:.3e} s, or retain fewer modes (up to {:.2} Hz)",
+            1.0 / (ADVISED_STEPS * highest_hz),
+            1.0 / (MIN_STEPS_PER_PERIOD * time_step)
+        )));
+    }
+    if per_period < ADVISED_STEPS * (1.0 - 1e-9) {
+        warnings.push(format!(
+            "time step {time_step} s is more than 1/10 of the period of the highest retained mode ({highest_hz:.2} Hz): \
+             its response is distorted; use at most {:.2e} s or fewer modes",
+            1.0 / (ADVISED_STEPS * highest_hz)
+        ));
+    }
+    if let Some(length) = scenario.shortest_bump
+        && fastest > 0.0
+    {
+        let passage = length / fastest;
+        let per_bump = passage / time_step;
+        if per_bump < MIN_STEPS_PER_BUMP {
+            return Err(refuse(format!(
+                "time step {time_step} s{given} gives {per_bump:.2} steps over the passage of the shortest bump \
+                 ({length} m at {:.2} km/h: {passage:.3e} s), fewer than {MIN_STEPS_PER_BUMP}: the bump's force pulse \
+                 is not resolved; use time_step_s <= {:.3e} s",
+                fastest * 3.6,
+                passage / ADVISED_STEPS
+            )));
+        }
+        if per_bump < ADVISED_STEPS * (1.0 - 1e-9) {
+            warnings.push(format!(
+                "time step {time_step} s gives {per_bump:.2} steps over the passage of the shortest bump ({length} m at \
+                 {:.2} km/h): its pulse is resolved inaccurately; use at most {:.2e} s",
+                fastest * 3.6,
+                passage / ADVISED_STEPS
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Histories named by a column suffix.
