@@ -68,5 +68,7 @@ pub(crate) fn solve(
         method: MethodUsed::Dense,
         operator_applications: n,
         subspace_dimension: n,
+        restarts: 0,
+        slices: 1,
     })
 }

@@ -1,104 +1,441 @@
-//! Shift-invert block Lanczos with full block reorthogonalisation.
+//! Shift-invert block Lanczos with thick restart and locking, in bounded memory.
 //!
-//! Operator: C = L⁻¹ P M Pᵀ L⁻ᵀ with P A Pᵀ = L Lᵀ, A = K − σ M (faer supernodal Cholesky,
-//! AMD ordering), symmetric in the standard inner product, eigenvalues θ = 1 / (λ − σ).
-//! Each step applies C to a block of b vectors (BLAS-3 triangular solves), orthogonalises the
-//! result against the whole basis twice (classical Gram-Schmidt, CGS2, through faer's matmul),
-//! and takes the next block from a modified Gram-Schmidt QR; a column that vanishes (an
-//! invariant subspace was found) is replaced by a random direction orthogonal to the basis.
-//! The projected matrix T = Vᵀ C V is kept whole; its eigenpairs (θ, s) give Ritz pairs whose
-//! residual ‖C V s − θ V s‖ = ‖R s_last‖ (R the last QR factor, s_last the last block of s)
-//! is the convergence test. The subspace grows without restart up to a cap
-//! (max(3 (N + 1), N + 1 + 40 b), at most the model's order); see ARCHITECTURE.md.
+//! Two spectral transformations of K φ = λ M φ at a shift σ, both with eigenvalues
+//! θ = 1 / (λ − σ):
 //!
-//! Reference: G.H. Golub, C.F. Van Loan, *Matrix Computations*, 4th ed., §10.3.6 (block Lanczos);
-//! R.G. Grimes, J.G. Lewis, H.D. Simon, SIAM J. Matrix Anal. Appl. 15 (1994) 228–272 (shifted
-//! block Lanczos for generalized symmetric problems).
+//! - [`Transform::Cholesky`] (σ below the spectrum, A = K − σ M = Pᵀ L Lᵀ P positive definite):
+//!   C = L⁻¹ P M Pᵀ L⁻ᵀ, symmetric in the standard inner product, vectors in permuted numbering;
+//!   the wanted θ are the largest (the lowest λ).
+//! - [`Transform::MassInnerProduct`] (σ inside the spectrum, A = L D Lᵀ indefinite, for spectrum
+//!   slicing): C = A⁻¹ M, self-adjoint in the M inner product (ARPACK's mode 3), vectors in the
+//!   original numbering; the wanted θ are the largest in magnitude (the λ nearest σ).
+//!
+//! Each step applies C to a block of b vectors (the triangular solves on fixed pieces of
+//! columns, in parallel), orthogonalises the result against the whole basis twice (classical
+//! Gram-Schmidt, CGS2, in fixed row chunks) and takes the next block from a two-pass modified
+//! Gram-Schmidt QR; a column that vanishes is replaced by a random direction orthogonal to the
+//! basis. The projected matrix T = Vᵀ C V (Vᵀ M C V) of the active part of the basis is kept
+//! whole; its eigenpairs (θ, s) give Ritz pairs whose residual ‖C V s − θ V s‖ = ‖R s_last‖
+//! (R the last QR factor, s_last the last block of s) is the convergence test,
+//! ‖R s_last‖ ≤ tol |θ|.
+//!
+//! The basis holds at most `capacity` vectors (by default the wanted count plus as many again,
+//! at least four blocks). When it is full, the solver restarts (K. Wu, H. Simon, SIAM J. Matrix
+//! Anal. Appl. 22 (2000) 602–616, thick restart; G.W. Stewart, SIAM J. Matrix Anal. Appl. 23
+//! (2001) 601–614, Krylov-Schur): converged wanted Ritz pairs are locked (kept as basis vectors
+//! that later blocks are orthogonalised against but no longer in T: their coupling is below the
+//! tolerance), the unconverged wanted ones and a few more are kept as the start of the new
+//! basis with T = diag(θ) bordered by the coupling R s_last to the next block, and the
+//! iteration goes on. It stops when every wanted pair has converged; there is no iteration cap
+//! that returns fewer modes: it either converges or reports a failure ([`EigenError`]).
+//!
+//! Every kernel cuts its work into pieces that do not depend on the thread count (columns in
+//! pieces of [`PIECE_COLUMNS`], rows in chunks of [`crate::linalg::ROW_CHUNK`], partial sums
+//! added in a fixed order, dense eigen-decompositions and factorisations sequential), so the
+//! eigenvalues and vectors are bitwise the same on one thread and on many.
+//!
+//! References: G.H. Golub, C.F. Van Loan, *Matrix Computations*, 4th ed., §10.3.6 (block
+//! Lanczos); R.G. Grimes, J.G. Lewis, H.D. Simon, SIAM J. Matrix Anal. Appl. 15 (1994) 228–272
+//! (shifted block Lanczos for generalized symmetric problems).
 
-use faer::linalg::matmul::matmul;
+use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::reborrow::{Reborrow, ReborrowMut};
 use faer::sparse::SparseColMatRef;
-use faer::{Accum, Mat, MatMut, MatRef, Side};
+use faer::{Accum, Mat, MatMut, MatRef, Par, Spec};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::{EigenError, EigenOptions, MethodUsed, RawSolution, mass_normalise};
-use crate::linalg::{LinalgError, SparseFactor, for_column_slices};
+use super::EigenError;
+use crate::linalg::{LinalgError, SparseFactor, add_product, for_column_pieces, symmetric_product, transpose_product};
 
 /// A column whose norm falls below this fraction of the operator's scale after
 /// orthogonalisation is taken as linearly dependent.
 const BREAKDOWN_RATIO: f64 = 1e-12;
 
-struct Operator<'a> {
-    factor: SparseFactor,
-    mass: SparseColMatRef<'a, usize, f64>,
+/// θ below this fraction of the largest θ seen is a massless direction (λ = ∞).
+pub const MASSLESS_THETA_RATIO: f64 = 1e-12;
+
+/// Restarts in a row without one more converged wanted pair after which the solver reports
+/// [`EigenError::NotConverged`] instead of going on (a guard against a loop that cannot end:
+/// restarts that make progress go on without limit).
+pub const STAGNATION_RESTARTS: usize = 50;
+
+/// Columns per piece of an operator application (fixed, so that results do not depend on the
+/// thread count; 4 keeps the supernodal solves BLAS-3 and gives two pieces per block of 8).
+pub const PIECE_COLUMNS: usize = 4;
+
+/// The spectral transformation of the generalized problem (see the module documentation).
+pub(crate) enum Transform<'a> {
+    /// σ below the spectrum, A = K − σ M factored by Cholesky.
+    Cholesky {
+        /// The factor of A.
+        factor: &'a SparseFactor,
+        /// M (original numbering).
+        mass: SparseColMatRef<'a, usize, f64>,
+    },
+    /// σ inside the spectrum, A = K − σ M factored L D Lᵀ.
+    MassInnerProduct {
+        /// The factor of A.
+        factor: &'a SparseFactor,
+        /// M (original numbering).
+        mass: SparseColMatRef<'a, usize, f64>,
+    },
+}
+
+impl Transform<'_> {
+    fn dimension(&self) -> usize {
+        match self {
+            Transform::Cholesky { mass, .. } | Transform::MassInnerProduct { mass, .. } => mass.nrows(),
+        }
+    }
+
+    /// X ← C X.
+    fn apply(&self, x: MatMut<'_, f64>) {
+        for_column_pieces(x, PIECE_COLUMNS, |piece| self.apply_piece(piece));
+    }
+
+    /// X ← C X on a few columns with sequential kernels.
+    fn apply_piece(&self, mut x: MatMut<'_, f64>) {
+        match self {
+            Transform::Cholesky { factor, mass } => {
+                let n = x.nrows();
+                let forward = factor.forward_permutation();
+                factor.lower_transpose_solve_permuted(x.rb_mut());
+                let mut original = Mat::<f64>::zeros(n, x.ncols());
+                for (position, row) in forward.iter().enumerate() {
+                    for k in 0..x.ncols() {
+                        original[(*row, k)] = x[(position, k)];
+                    }
+                }
+                let mut z = Mat::<f64>::zeros(n, x.ncols());
+                faer::sparse::linalg::matmul::sparse_dense_matmul(
+                    z.as_mut(),
+                    Accum::Replace,
+                    *mass,
+                    original.as_ref(),
+                    1.0,
+                    Par::Seq,
+                );
+                for (position, row) in forward.iter().enumerate() {
+                    for k in 0..x.ncols() {
+                        x[(position, k)] = z[(*row, k)];
+                    }
+                }
+                factor.lower_solve_permuted(x);
+            }
+            Transform::MassInnerProduct { factor, mass } => {
+                let mut z = Mat::<f64>::zeros(x.nrows(), x.ncols());
+                faer::sparse::linalg::matmul::sparse_dense_matmul(
+                    z.as_mut(),
+                    Accum::Replace,
+                    *mass,
+                    x.rb(),
+                    1.0,
+                    Par::Seq,
+                );
+                factor.solve_in_place_with(z.as_mut(), Par::Seq);
+                x.copy_from(&z);
+            }
+        }
+    }
+
+    /// B X for the inner product's matrix B (I or M).
+    fn metric(&self, x: MatRef<'_, f64>) -> Mat<f64> {
+        match self {
+            Transform::Cholesky { .. } => x.to_owned(),
+            Transform::MassInnerProduct { mass, .. } => symmetric_product(*mass, x),
+        }
+    }
+
+    /// The ordering key of a Ritz value: larger is more wanted.
+    fn key(&self, theta: f64) -> f64 {
+        match self {
+            Transform::Cholesky { .. } => theta,
+            Transform::MassInnerProduct { .. } => theta.abs(),
+        }
+    }
+}
+
+/// Settings of one Lanczos run.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Settings {
+    /// Block size b.
+    pub block: usize,
+    /// Convergence tolerance on ‖R s_last‖ / |θ|.
+    pub tolerance: f64,
+    /// Largest number of basis vectors (clamped to at least the wanted count plus two blocks,
+    /// and to the order of the problem).
+    pub capacity: Option<usize>,
+    /// Seed of the random starting block.
+    pub seed: u64,
+}
+
+/// The default basis capacity for `wanted` pairs with block size `block`: the wanted count plus
+/// as many again, at least four blocks (ARPACK's default is 2 nev + 1).
+pub(crate) fn default_capacity(wanted: usize, block: usize) -> usize {
+    wanted + wanted.max(4 * block)
+}
+
+/// Converged Ritz pairs, most wanted first.
+pub(crate) struct Krylov {
+    /// θ, by decreasing key.
+    pub theta: Vec<f64>,
+    /// Ritz vectors in the transformation's numbering, one column per θ.
+    pub vectors: Mat<f64>,
+    /// Applications of C to one vector.
+    pub applications: usize,
+    /// Thick restarts done.
+    pub restarts: usize,
+    /// The basis capacity used.
+    pub capacity: usize,
+}
+
+/// The `wanted` most wanted eigenpairs of C.
+pub(crate) fn iterate(transform: &Transform<'_>, wanted: usize, settings: &Settings) -> Result<Krylov, EigenError> {
+    let n = transform.dimension();
+    let block = settings.block.clamp(1, n.max(1));
+    if wanted > n {
+        return Err(EigenError::TooManyModes { requested: wanted, available: n });
+    }
+    let capacity = settings.capacity.unwrap_or_else(|| default_capacity(wanted, block)).max(wanted + 2 * block).min(n);
+    let mut random = ChaCha8Rng::seed_from_u64(settings.seed);
+    let mut basis = Mat::<f64>::zeros(n, capacity);
+    let mut start = Mat::<f64>::from_fn(n, block, |_, _| random.random_range(-1.0..1.0));
+    if let Transform::MassInnerProduct { .. } = transform {
+        // Into the range of C (no component along massless directions).
+        transform.apply(start.as_mut());
+    }
+    let (first, _) = orthonormalise(transform, basis.as_ref().subcols(0, 0), start, 1.0, &mut random);
+    basis.as_mut().subcols_mut(0, block).copy_from(&first);
+
+    let mut state = State {
+        locked_theta: Vec::new(),
+        filled: block,
+        current: 0,
+        projected: Mat::<f64>::zeros(capacity, capacity),
+        scale: 0.0,
+        applications: 0,
+        restarts: 0,
+    };
+    let mut blocks_since_check = 0;
+    let mut best_progress = 0;
+    let mut restarts_without_progress = 0;
+    let check_interval = (wanted / (5 * block)).max(1);
+    loop {
+        let locked = state.locked_theta.len();
+        let current = state.current;
+        let filled = state.filled;
+        let mut w = basis.as_ref().subcols(current, block).to_owned();
+        transform.apply(w.as_mut());
+        state.applications += block;
+        let coefficients = project_out(transform, basis.as_ref().subcols(0, filled), w.as_mut(), filled - current);
+        // Coefficients against locked vectors are below the tolerance and are not kept in T.
+        for row in locked..filled {
+            for k in 0..block {
+                let value = coefficients[(row, k)];
+                state.projected[(row - locked, current - locked + k)] = value;
+                state.projected[(current - locked + k, row - locked)] = value;
+            }
+        }
+        for k in 0..block {
+            let diagonal = state.projected[(current - locked + k, current - locked + k)];
+            state.scale = state.scale.max(transform.key(diagonal));
+        }
+        let (next, r) = orthonormalise(transform, basis.as_ref().subcols(0, filled), w, state.scale, &mut random);
+        let full = filled + block > capacity;
+        blocks_since_check += 1;
+        let active = filled - locked;
+        let needed = wanted - locked;
+        if full || (active >= needed && blocks_since_check >= check_interval) {
+            blocks_since_check = 0;
+            let pairs = ritz_pairs(
+                transform,
+                state.projected.as_ref().submatrix(0, 0, active, active),
+                r.as_ref(),
+                current - locked,
+            )?;
+            // A θ at round-off level is a massless direction (λ = ∞): it counts as converged
+            // so that the caller can report that the model has fewer modes with mass.
+            let massless = MASSLESS_THETA_RATIO * state.scale;
+            let converged: Vec<bool> = (0..active)
+                .map(|i| {
+                    let theta = pairs.theta[i].abs();
+                    pairs.residuals[i] <= settings.tolerance * theta
+                        || (theta <= massless && pairs.residuals[i] <= settings.tolerance * state.scale)
+                })
+                .collect();
+            if active >= needed && converged[..needed].iter().all(|c| *c) {
+                let selection: Vec<usize> = (0..needed).collect();
+                return Ok(assemble(transform, &basis, &state, &pairs, &selection, capacity));
+            }
+            if full {
+                let converged_wanted = converged[..needed].iter().filter(|c| **c).count();
+                if locked + converged_wanted > best_progress {
+                    best_progress = locked + converged_wanted;
+                    restarts_without_progress = 0;
+                } else {
+                    restarts_without_progress += 1;
+                    if restarts_without_progress > STAGNATION_RESTARTS {
+                        return Err(EigenError::NotConverged {
+                            requested: wanted,
+                            converged: best_progress,
+                            subspace: capacity,
+                            restarts: state.restarts,
+                        });
+                    }
+                }
+                restart(&mut basis, &mut state, &pairs, &converged, next, r.as_ref(), wanted, block, capacity);
+                continue;
+            }
+        }
+        // Extend by the next block.
+        basis.as_mut().subcols_mut(filled, block).copy_from(&next);
+        for row in 0..block {
+            for k in 0..block {
+                let value = r[(row, k)];
+                state.projected[(filled - locked + row, current - locked + k)] = value;
+                state.projected[(current - locked + k, filled - locked + row)] = value;
+            }
+        }
+        state.current = filled;
+        state.filled = filled + block;
+    }
+}
+
+/// The iteration's state besides the basis.
+struct State {
+    /// θ of the locked vectors (basis columns 0..locked).
+    locked_theta: Vec<f64>,
+    /// Basis columns in use.
+    filled: usize,
+    /// First column of the block that is applied next.
+    current: usize,
+    /// T of the active columns (locked..filled), indexed from `locked`.
+    projected: Mat<f64>,
+    /// Largest key seen on T's diagonal (the scale for breakdown).
+    scale: f64,
     applications: usize,
+    restarts: usize,
 }
 
-impl Operator<'_> {
-    /// W = L⁻¹ P M Pᵀ L⁻ᵀ X, all in permuted numbering, in column slices per thread.
-    fn apply(&mut self, x: MatRef<'_, f64>) -> Mat<f64> {
-        let mut w = x.to_owned();
-        let (factor, mass) = (&self.factor, self.mass);
-        for_column_slices(w.as_mut(), |piece| apply_sequential(factor, mass, piece));
-        self.applications += x.ncols();
-        w
-    }
-}
-
-/// The operator on a few columns, in place, with sequential kernels.
-fn apply_sequential(factor: &SparseFactor, mass: SparseColMatRef<'_, usize, f64>, mut x: MatMut<'_, f64>) {
-    let n = x.nrows();
-    let forward = factor.forward_permutation();
-    factor.lower_transpose_solve_permuted(x.rb_mut());
-    let mut original = Mat::<f64>::zeros(n, x.ncols());
-    for (position, row) in forward.iter().enumerate() {
-        for k in 0..x.ncols() {
-            original[(*row, k)] = x[(position, k)];
+/// Thick restart: lock the converged wanted pairs, keep the unconverged wanted ones and a few
+/// more, bordered by the next block.
+#[allow(clippy::too_many_arguments)]
+fn restart(
+    basis: &mut Mat<f64>,
+    state: &mut State,
+    pairs: &RitzPairs,
+    converged: &[bool],
+    next: Mat<f64>,
+    r: MatRef<'_, f64>,
+    wanted: usize,
+    block: usize,
+    capacity: usize,
+) {
+    let locked = state.locked_theta.len();
+    let active = state.filled - locked;
+    let needed = wanted - locked;
+    let to_lock: Vec<usize> = (0..needed).filter(|i| converged[*i]).collect();
+    let unconverged: Vec<usize> = (0..needed).filter(|i| !converged[*i]).collect();
+    let new_locked = locked + to_lock.len();
+    // Room after locking for kept vectors and new blocks: a third of what the unconverged
+    // wanted ones leave goes to extra kept Ritz vectors, the rest to new blocks.
+    let free = capacity - new_locked - block;
+    let extras = (free.saturating_sub(unconverged.len()) / 3).min(active - needed);
+    let kept: Vec<usize> = unconverged.iter().copied().chain(needed..needed + extras).collect();
+    let selection: Vec<usize> = to_lock.iter().chain(&kept).copied().collect();
+    let s = Mat::<f64>::from_fn(active, selection.len(), |row, column| pairs.vectors[(row, selection[column])]);
+    let mut rotated = Mat::<f64>::zeros(basis.nrows(), selection.len());
+    add_product(rotated.as_mut(), basis.as_ref().subcols(locked, active), s.as_ref(), 1.0);
+    basis.as_mut().subcols_mut(locked, selection.len()).copy_from(&rotated);
+    drop(rotated);
+    state.locked_theta.extend(to_lock.iter().map(|i| pairs.theta[*i]));
+    let keep = kept.len();
+    let current = new_locked + keep;
+    basis.as_mut().subcols_mut(current, block).copy_from(&next);
+    state.projected.fill(0.0);
+    for (j, index) in kept.iter().enumerate() {
+        state.projected[(j, j)] = pairs.theta[*index];
+        // Coupling of the kept Ritz vector to the next block: R s_last.
+        for row in 0..block {
+            let mut value = 0.0;
+            for k in 0..block {
+                value += r[(row, k)] * pairs.vectors[(pairs.last_block + k, *index)];
+            }
+            state.projected[(keep + row, j)] = value;
+            state.projected[(j, keep + row)] = value;
         }
     }
-    let mut z = Mat::<f64>::zeros(n, x.ncols());
-    faer::sparse::linalg::matmul::sparse_dense_matmul(
-        z.as_mut(),
-        Accum::Replace,
-        mass,
-        original.as_ref(),
+    state.current = current;
+    state.filled = current + block;
+    state.restarts += 1;
+}
+
+/// The converged pairs: the locked ones and the selected active Ritz pairs, most wanted first.
+fn assemble(
+    transform: &Transform<'_>,
+    basis: &Mat<f64>,
+    state: &State,
+    pairs: &RitzPairs,
+    selection: &[usize],
+    capacity: usize,
+) -> Krylov {
+    let n = basis.nrows();
+    let locked = state.locked_theta.len();
+    let active = state.filled - locked;
+    let s = Mat::<f64>::from_fn(active, selection.len(), |row, column| pairs.vectors[(row, selection[column])]);
+    let mut vectors = Mat::<f64>::zeros(n, locked + selection.len());
+    vectors.as_mut().subcols_mut(0, locked).copy_from(basis.as_ref().subcols(0, locked));
+    add_product(
+        vectors.as_mut().subcols_mut(locked, selection.len()),
+        basis.as_ref().subcols(locked, active),
+        s.as_ref(),
         1.0,
-        faer::Par::Seq,
     );
-    for (position, row) in forward.iter().enumerate() {
-        for k in 0..x.ncols() {
-            x[(position, k)] = z[(*row, k)];
-        }
+    let mut theta: Vec<f64> = state.locked_theta.clone();
+    theta.extend(selection.iter().map(|i| pairs.theta[*i]));
+    // Most wanted first (locked values are not ordered against the active ones). Ties keep
+    // their order (stable sort), so the result is deterministic.
+    let mut order: Vec<usize> = (0..theta.len()).collect();
+    order.sort_by(|a, b| transform.key(theta[*b]).total_cmp(&transform.key(theta[*a])));
+    let sorted = Mat::<f64>::from_fn(n, order.len(), |row, column| vectors[(row, order[column])]);
+    Krylov {
+        theta: order.iter().map(|i| theta[*i]).collect(),
+        vectors: sorted,
+        applications: state.applications,
+        restarts: state.restarts,
+        capacity,
     }
-    factor.lower_solve_permuted(x);
 }
 
-/// W ← W − V (Vᵀ W) for the basis V, returning Vᵀ W. The last `local` columns of V (the
-/// current and previous blocks, which hold almost all of W) are removed first; then one global
-/// classical Gram-Schmidt pass, repeated only if it shrank some column below 1/√2 of its norm
-/// (the "twice is enough" criterion: Giraud, Langou, Rozložník, Comput. Math. Appl. 50 (2005)).
-fn project_out(basis: MatRef<'_, f64>, mut w: MatMut<'_, f64>, local: usize) -> Mat<f64> {
-    let par = faer::get_global_parallelism();
+/// W ← W − V (Vᵀ B W) for the basis V, returning Vᵀ B W. The last `local` columns of V (the
+/// current block and what follows it, which hold almost all of W) are removed first; then one
+/// global classical Gram-Schmidt pass, repeated only if it shrank some column below 1/√2 of its
+/// norm (the "twice is enough" criterion: Giraud, Langou, Rozložník, Comput. Math. Appl. 50
+/// (2005)).
+fn project_out(transform: &Transform<'_>, basis: MatRef<'_, f64>, mut w: MatMut<'_, f64>, local: usize) -> Mat<f64> {
     let m = basis.ncols();
     let mut total = Mat::<f64>::zeros(m, w.ncols());
     if m == 0 {
         return total;
     }
     let local = local.min(m);
-    let recent = basis.subcols(m - local, local);
-    let mut coefficients = Mat::<f64>::zeros(local, w.ncols());
-    matmul(coefficients.as_mut(), Accum::Replace, recent.transpose(), w.rb(), 1.0, par);
-    matmul(w.rb_mut(), Accum::Add, recent, coefficients.as_ref(), -1.0, par);
-    total.as_mut().subrows_mut(m - local, local).copy_from(&coefficients);
+    if local > 0 {
+        let recent = basis.subcols(m - local, local);
+        let metric_w = transform.metric(w.rb());
+        let coefficients = transpose_product(recent, metric_w.as_ref());
+        add_product(w.rb_mut(), recent, coefficients.as_ref(), -1.0);
+        total.as_mut().subrows_mut(m - local, local).copy_from(&coefficients);
+    }
+    let mut metric_w = transform.metric(w.rb());
     for _ in 0..2 {
-        let before: Vec<f64> = (0..w.ncols()).map(|column| column_norm(w.rb(), column)).collect();
-        let mut coefficients = Mat::<f64>::zeros(m, w.ncols());
-        matmul(coefficients.as_mut(), Accum::Replace, basis.transpose(), w.rb(), 1.0, par);
-        matmul(w.rb_mut(), Accum::Add, basis, coefficients.as_ref(), -1.0, par);
+        let before = column_norms(w.rb(), metric_w.as_ref());
+        let coefficients = transpose_product(basis, metric_w.as_ref());
+        add_product(w.rb_mut(), basis, coefficients.as_ref(), -1.0);
         total += &coefficients;
-        let shrank =
-            (0..w.ncols()).any(|column| column_norm(w.rb(), column) < std::f64::consts::FRAC_1_SQRT_2 * before[column]);
+        metric_w = transform.metric(w.rb());
+        let after = column_norms(w.rb(), metric_w.as_ref());
+        let shrank = after.iter().zip(&before).any(|(a, b)| *a < std::f64::consts::FRAC_1_SQRT_2 * b);
         if !shrank {
             break;
         }
@@ -106,14 +443,18 @@ fn project_out(basis: MatRef<'_, f64>, mut w: MatMut<'_, f64>, local: usize) -> 
     total
 }
 
-fn column_norm(matrix: MatRef<'_, f64>, column: usize) -> f64 {
-    (0..matrix.nrows()).map(|i| matrix[(i, column)].powi(2)).sum::<f64>().sqrt()
+/// √(wᵀ B w) per column, from W and B W.
+fn column_norms(w: MatRef<'_, f64>, metric_w: MatRef<'_, f64>) -> Vec<f64> {
+    (0..w.ncols())
+        .map(|column| (0..w.nrows()).map(|i| w[(i, column)] * metric_w[(i, column)]).sum::<f64>().max(0.0).sqrt())
+        .collect()
 }
 
-/// QR of `w` (already orthogonal to `basis`) by two-pass modified Gram-Schmidt; dependent
-/// columns are replaced by random directions orthogonal to `basis` and to the new columns, with
-/// a zero column in R.
+/// B-orthonormal QR of `w` (already B-orthogonal to `basis`) by two-pass modified
+/// Gram-Schmidt; dependent columns are replaced by random directions orthogonal to `basis` and
+/// to the new columns, with a zero column in R.
 fn orthonormalise(
+    transform: &Transform<'_>,
     basis: MatRef<'_, f64>,
     mut w: Mat<f64>,
     scale: f64,
@@ -121,65 +462,76 @@ fn orthonormalise(
 ) -> (Mat<f64>, Mat<f64>) {
     let b = w.ncols();
     let n = w.nrows();
+    let mut metric_w = transform.metric(w.as_ref());
     let mut r = Mat::<f64>::zeros(b, b);
     for column in 0..b {
         for _ in 0..2 {
             for previous in 0..column {
-                let coefficient: f64 = (0..n).map(|i| w[(i, previous)] * w[(i, column)]).sum();
+                let coefficient: f64 = (0..n).map(|i| metric_w[(i, previous)] * w[(i, column)]).sum();
                 for i in 0..n {
-                    let value = w[(i, previous)];
+                    let (value, metric_value) = (w[(i, previous)], metric_w[(i, previous)]);
                     w[(i, column)] -= coefficient * value;
+                    metric_w[(i, column)] -= coefficient * metric_value;
                 }
                 r[(previous, column)] += coefficient;
             }
         }
-        let norm = column_norm(w.as_ref(), column);
+        let norm = (0..n).map(|i| w[(i, column)] * metric_w[(i, column)]).sum::<f64>().max(0.0).sqrt();
         if norm > BREAKDOWN_RATIO * scale {
             r[(column, column)] = norm;
             for i in 0..n {
                 w[(i, column)] /= norm;
+                metric_w[(i, column)] /= norm;
             }
         } else {
             for previous in 0..column {
                 r[(previous, column)] = 0.0;
             }
             let mut fresh = Mat::<f64>::from_fn(n, 1, |_, _| random.random_range(-1.0..1.0));
-            project_out(basis, fresh.as_mut(), 0);
+            if let Transform::MassInnerProduct { .. } = transform {
+                transform.apply(fresh.as_mut());
+            }
+            project_out(transform, basis, fresh.as_mut(), 0);
             for _ in 0..2 {
                 for previous in 0..column {
-                    let coefficient: f64 = (0..n).map(|i| w[(i, previous)] * fresh[(i, 0)]).sum();
+                    let coefficient: f64 = (0..n).map(|i| metric_w[(i, previous)] * fresh[(i, 0)]).sum();
                     for i in 0..n {
                         fresh[(i, 0)] -= coefficient * w[(i, previous)];
                     }
                 }
             }
-            let fresh_norm = column_norm(fresh.as_ref(), 0);
+            let metric_fresh = transform.metric(fresh.as_ref());
+            let fresh_norm = column_norms(fresh.as_ref(), metric_fresh.as_ref())[0];
             for i in 0..n {
                 w[(i, column)] = fresh[(i, 0)] / fresh_norm;
+                metric_w[(i, column)] = metric_fresh[(i, 0)] / fresh_norm;
             }
         }
     }
     (w, r)
 }
 
-/// Ritz values (descending θ) and vectors of the projected matrix, with residual norms.
+/// Ritz values (by decreasing key) and vectors of the projected matrix, with residual norms.
 struct RitzPairs {
     theta: Vec<f64>,
     vectors: Mat<f64>,
     residuals: Vec<f64>,
+    /// Row of T where the last block starts.
+    last_block: usize,
 }
 
 fn ritz_pairs(
+    transform: &Transform<'_>,
     projected: MatRef<'_, f64>,
     last_r: MatRef<'_, f64>,
-    block_start: usize,
+    last_block: usize,
 ) -> Result<RitzPairs, EigenError> {
     let m = projected.nrows();
-    let decomposition = projected.self_adjoint_eigen(Side::Lower).map_err(|_| LinalgError::DenseEigen)?;
-    let values = decomposition.S().column_vector();
-    let vectors_ascending = decomposition.U();
-    let theta: Vec<f64> = (0..m).rev().map(|i| values[i]).collect();
-    let vectors = Mat::<f64>::from_fn(m, m, |row, column| vectors_ascending[(row, m - 1 - column)]);
+    let (values, vectors_ascending) = symmetric_eigen_sequential(projected)?;
+    let mut order: Vec<usize> = (0..m).rev().collect();
+    order.sort_by(|a, b| transform.key(values[*b]).total_cmp(&transform.key(values[*a])));
+    let theta: Vec<f64> = order.iter().map(|i| values[*i]).collect();
+    let vectors = Mat::<f64>::from_fn(m, m, |row, column| vectors_ascending[(row, order[column])]);
     let b = last_r.ncols();
     let residuals = (0..m)
         .map(|column| {
@@ -187,137 +539,27 @@ fn ritz_pairs(
             for row in 0..last_r.nrows() {
                 let mut value = 0.0;
                 for k in 0..b {
-                    value += last_r[(row, k)] * vectors[(block_start + k, column)];
+                    value += last_r[(row, k)] * vectors[(last_block + k, column)];
                 }
                 sum += value * value;
             }
             sum.sqrt()
         })
         .collect();
-    Ok(RitzPairs { theta, vectors, residuals })
+    Ok(RitzPairs { theta, vectors, residuals, last_block })
 }
 
-/// The lowest `count` eigenpairs of (K, M) with `shifted` = K − σ M.
-pub(crate) fn solve(
-    shifted: SparseColMatRef<'_, usize, f64>,
-    mass: SparseColMatRef<'_, usize, f64>,
-    options: &EigenOptions,
-    count: usize,
-) -> Result<RawSolution, EigenError> {
-    let n = shifted.nrows();
-    let shift = options.shift;
-    let factor = SparseFactor::cholesky(shifted).map_err(|error| match error {
-        LinalgError::NonPositivePivot { index } => EigenError::ShiftNotBelowSpectrum { shift, equation: index },
-        other => EigenError::Linalg(other),
-    })?;
-    let mut operator = Operator { factor, mass, applications: 0 };
-    let wanted = (count + 1).min(n);
-    let block = options.block_size.min(n).max(1);
-    let cap = (3 * wanted).max(wanted + 40 * block).min(n);
-    if count > n {
-        return Err(EigenError::TooManyModes { requested: count, available: n });
-    }
-    let mut random = ChaCha8Rng::seed_from_u64(options.seed);
-
-    let mut basis = Mat::<f64>::zeros(n, cap);
-    let mut projected = Mat::<f64>::zeros(cap, cap);
-    let start_block = Mat::<f64>::from_fn(n, block, |_, _| random.random_range(-1.0..1.0));
-    let (first, _) = orthonormalise(basis.as_ref().subcols(0, 0), start_block, 1.0, &mut random);
-    basis.as_mut().subcols_mut(0, block).copy_from(&first);
-    let mut filled = block;
-    let mut scale: f64 = 0.0;
-    let mut blocks_since_check = 0;
-    let check_interval = (wanted / (5 * block)).max(1);
-
-    loop {
-        let block_start = filled - block;
-        let mut w = operator.apply(basis.as_ref().subcols(block_start, block));
-        let coefficients = project_out(basis.as_ref().subcols(0, filled), w.as_mut(), 2 * block);
-        for row in 0..filled {
-            for k in 0..block {
-                let value = coefficients[(row, k)];
-                projected[(row, block_start + k)] = value;
-                projected[(block_start + k, row)] = value;
-            }
-        }
-        for k in 0..block {
-            scale = scale.max(projected[(block_start + k, block_start + k)].abs());
-        }
-        let room = cap - filled;
-        let (next, r) = orthonormalise(basis.as_ref().subcols(0, filled), w, scale, &mut random);
-        let last_block = room < block;
-        blocks_since_check += 1;
-        if filled >= wanted && (blocks_since_check >= check_interval || last_block) {
-            blocks_since_check = 0;
-            let pairs = ritz_pairs(projected.as_ref().submatrix(0, 0, filled, filled), r.as_ref(), block_start)?;
-            let converged: Vec<bool> = (0..wanted.min(filled))
-                .map(|i| pairs.residuals[i] <= options.tolerance * pairs.theta[i].abs())
-                .collect();
-            let all_wanted = converged.len() == wanted && converged.iter().all(|c| *c);
-            let all_requested = converged.len() >= count && converged[..count].iter().all(|c| *c);
-            if all_wanted || (last_block && all_requested) {
-                let next_eigenvalue =
-                    if wanted > count && converged[count] { Some(shift + 1.0 / pairs.theta[count]) } else { None };
-                return Ok(finish(
-                    &operator,
-                    basis.as_ref().subcols(0, filled),
-                    &pairs,
-                    count,
-                    shift,
-                    next_eigenvalue,
-                    mass,
-                ));
-            }
-            if last_block {
-                return Err(EigenError::NotConverged {
-                    requested: count,
-                    converged: converged.iter().take(count).filter(|c| **c).count(),
-                    subspace: filled,
-                });
-            }
-        } else if last_block {
-            return Err(EigenError::NotConverged { requested: count, converged: 0, subspace: filled });
-        }
-        for row in 0..block {
-            for k in 0..block {
-                projected[(filled + row, block_start + k)] = r[(row, k)];
-                projected[(block_start + k, filled + row)] = r[(row, k)];
-            }
-        }
-        basis.as_mut().subcols_mut(filled, block).copy_from(&next);
-        filled += block;
-    }
-}
-
-fn finish(
-    operator: &Operator<'_>,
-    basis: MatRef<'_, f64>,
-    pairs: &RitzPairs,
-    count: usize,
-    shift: f64,
-    next_eigenvalue: Option<f64>,
-    mass: SparseColMatRef<'_, usize, f64>,
-) -> RawSolution {
-    let n = basis.nrows();
-    let m = basis.ncols();
-    let selected = pairs.vectors.as_ref().submatrix(0, 0, m, count);
-    let mut ritz = Mat::<f64>::zeros(n, count);
-    matmul(ritz.as_mut(), Accum::Replace, basis, selected, 1.0, faer::get_global_parallelism());
-    for_column_slices(ritz.as_mut(), |piece| operator.factor.lower_transpose_solve_permuted(piece));
-    let forward = operator.factor.forward_permutation();
-    let mut shapes = Mat::<f64>::zeros(n, count);
-    for (position, row) in forward.iter().enumerate() {
-        for mode in 0..count {
-            shapes[(*row, mode)] = ritz[(position, mode)];
-        }
-    }
-    mass_normalise(&mut shapes, mass);
-    RawSolution {
-        eigenvalues: pairs.theta[..count].iter().map(|theta| shift + 1.0 / theta).collect(),
-        shapes,
-        next_eigenvalue,
-        method: MethodUsed::Lanczos,
-        operator_applications: operator.applications,
-        subspace_dimension: m,
-    }
+/// Eigenvalues (ascending) and vectors of a dense symmetric matrix (lower triangle read), with
+/// sequential kernels (bitwise the same for any thread count).
+pub(crate) fn symmetric_eigen_sequential(matrix: MatRef<'_, f64>) -> Result<(Vec<f64>, Mat<f64>), EigenError> {
+    use faer::linalg::evd::{ComputeEigenvectors, SelfAdjointEvdParams, self_adjoint_evd, self_adjoint_evd_scratch};
+    let m = matrix.nrows();
+    let mut values = faer::diag::Diag::<f64>::zeros(m);
+    let mut vectors = Mat::<f64>::zeros(m, m);
+    let params = Spec::<SelfAdjointEvdParams, f64>::default();
+    let mut buffer = MemBuffer::try_new(self_adjoint_evd_scratch::<f64>(m, ComputeEigenvectors::Yes, Par::Seq, params))
+        .map_err(|_| LinalgError::DenseEigen)?;
+    self_adjoint_evd(matrix, values.as_mut(), Some(vectors.as_mut()), Par::Seq, MemStack::new(&mut buffer), params)
+        .map_err(|_| LinalgError::DenseEigen)?;
+    Ok(((0..m).map(|i| values[i]).collect(), vectors))
 }

@@ -7,8 +7,13 @@
 //!
 //! - [`dense`]: the whole spectrum of C by faer's dense symmetric eigen-decomposition (small
 //!   models).
-//! - [`lanczos`]: block Lanczos on C with full block reorthogonalisation, for the lowest modes of
-//!   large sparse models.
+//! - [`lanczos`]: block Lanczos on C with full block reorthogonalisation, thick restart and
+//!   locking (bounded memory), for the lowest modes of large sparse models; "all modes below f"
+//!   for many modes by spectrum slicing (opt-in, [`EigenOptions::slice_modes`]): [σ, (2πf)²] is cut into slices whose counts come from
+//!   inertia counts, each slice is solved by Lanczos at its centre (an indefinite L D Lᵀ, M inner
+//!   product), the slices in parallel, and the counts prove the stitched set complete.
+//!
+//! Eigenvalues and vectors are bitwise the same whatever the thread count (see [`lanczos`]).
 //!
 //! Every solution is checked: relative residuals ‖K φ − λ M φ‖ / ‖K φ‖, M-orthonormality, and a
 //! Sylvester inertia count of K − s M at a shift s just above the highest returned eigenvalue
@@ -20,7 +25,9 @@ pub mod lanczos;
 use faer::Mat;
 use faer::sparse::SparseColMatRef;
 
-use crate::linalg::{LinalgError, SparseFactor, linear_combination, symmetric_product};
+use crate::linalg::{
+    FactorKind, LinalgError, SparseFactor, for_column_pieces, linear_combination, symmetric_product, transpose_product,
+};
 
 /// Which modes to compute.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -60,6 +67,18 @@ pub struct EigenOptions {
     pub shift: f64,
     /// Seed of the random starting block.
     pub seed: u64,
+    /// Largest number of Lanczos basis vectors (memory n × this × 8 bytes); `None`: the wanted
+    /// count plus as many again, at least four blocks. Clamped to at least the wanted count
+    /// plus two blocks.
+    pub max_basis: Option<usize>,
+    /// Spectrum slicing for [`ModeSelection::UpToFrequency`] (opt-in): when more modes than
+    /// this lie below the cut, the range is cut into slices of at most about this many modes,
+    /// solved in parallel. `None` (the default): one restarted Lanczos run for all of them.
+    /// Limitation: the slices above the first factor an indefinite K − σ M by L D Lᵀ without
+    /// pivoting, whose backward error (up to the probe's 1e-10) limits those eigenvalues to
+    /// about 1e-7 relative on ill-conditioned models (measured 8e-8 on a 24k-equation beam
+    /// with 6 mm elements), against 1e-10 for the unsliced solver.
+    pub slice_modes: Option<usize>,
 }
 
 impl Default for EigenOptions {
@@ -72,6 +91,8 @@ impl Default for EigenOptions {
             tolerance: 1e-10,
             shift: -1.0,
             seed: 0x4841_5348_4921,
+            max_basis: None,
+            slice_modes: None,
         }
     }
 }
@@ -109,8 +130,12 @@ pub struct EigenReport {
     pub sturm: SturmCheck,
     /// Applications of the operator to one vector (Lanczos) or the order of the dense problem.
     pub operator_applications: usize,
-    /// Dimension of the final Krylov subspace (Lanczos) or of the dense problem.
+    /// Largest Krylov basis (Lanczos; columns) or the order of the dense problem.
     pub subspace_dimension: usize,
+    /// Thick restarts of the Lanczos iteration (summed over slices).
+    pub restarts: usize,
+    /// Slices of the spectrum solved separately (1 without slicing).
+    pub slices: usize,
 }
 
 /// Eigenvalues and M-orthonormal mode shapes, sorted by increasing eigenvalue.
@@ -166,15 +191,33 @@ pub enum EigenError {
         /// Available.
         available: usize,
     },
-    /// Lanczos did not converge within its largest subspace.
-    #[error("Lanczos converged {converged} of {requested} modes in a subspace of {subspace}")]
+    /// Lanczos stopped converging: restarts in a row without one more converged pair.
+    #[error(
+        "Lanczos stagnated: {converged} of {requested} modes converged in a basis of {subspace} after {restarts} restarts; raise max_basis or the block size, or loosen the tolerance"
+    )]
     NotConverged {
         /// Requested.
         requested: usize,
         /// Converged.
         converged: usize,
-        /// Subspace dimension reached.
+        /// Basis capacity (columns).
         subspace: usize,
+        /// Restarts done.
+        restarts: usize,
+    },
+    /// A slice of spectrum slicing did not return the count its inertia counts gave.
+    #[error(
+        "spectrum slice [{lower}, {upper}) rad^2/s^2 holds {expected} eigenvalues by inertia but Lanczos found {found}"
+    )]
+    SliceIncomplete {
+        /// Lower end (rad²/s²).
+        lower: f64,
+        /// Upper end (rad²/s²).
+        upper: f64,
+        /// Count by inertia.
+        expected: usize,
+        /// Count found.
+        found: usize,
     },
     /// The inertia count found eigenvalues that the solver did not return.
     #[error("Sylvester check failed: {count_below} eigenvalues below {shift} rad^2/s^2 but {computed_below} computed")]
@@ -234,6 +277,13 @@ pub fn solve_eigen(
         EigenMethod::Lanczos => false,
         EigenMethod::Automatic => n <= options.dense_limit,
     };
+    if let (Some(cut), Some(per_slice)) = (cut, options.slice_modes)
+        && !use_dense
+        && count > per_slice.max(1)
+    {
+        let raw = sliced(stiffness, mass, options, cut, count, per_slice.max(1))?;
+        return finish(stiffness, mass, raw, Some(cut));
+    }
     let shifted = linear_combination(1.0, stiffness, -options.shift, mass)?;
     if count == 0 {
         return finish(stiffness, mass, RawSolution::empty(n), cut);
@@ -252,7 +302,7 @@ pub fn solve_eigen(
         let mut retry_options = options.clone();
         retry_options.seed = options.seed.wrapping_add(attempt as u64);
         let wanted = (count + extra).min(n);
-        let mut raw = lanczos::solve(shifted.as_ref(), mass, &retry_options, wanted)?;
+        let mut raw = lowest(shifted.as_ref(), mass, &retry_options, wanted)?;
         if raw.eigenvalues.len() > count {
             raw.next_eigenvalue = Some(raw.eigenvalues[count]);
             raw.eigenvalues.truncate(count);
@@ -268,6 +318,207 @@ pub fn solve_eigen(
     }
 }
 
+fn settings(options: &EigenOptions) -> lanczos::Settings {
+    lanczos::Settings {
+        block: options.block_size,
+        tolerance: options.tolerance,
+        capacity: options.max_basis,
+        seed: options.seed,
+    }
+}
+
+/// The lowest `count` eigenpairs (plus the next eigenvalue when the model has it) by Lanczos on
+/// the Cholesky transformation, `shifted` = K − σ M with σ below the spectrum.
+fn lowest(
+    shifted: SparseColMatRef<'_, usize, f64>,
+    mass: SparseColMatRef<'_, usize, f64>,
+    options: &EigenOptions,
+    count: usize,
+) -> Result<RawSolution, EigenError> {
+    let n = shifted.nrows();
+    let shift = options.shift;
+    if count > n {
+        return Err(EigenError::TooManyModes { requested: count, available: n });
+    }
+    let factor = SparseFactor::sequential(shifted, FactorKind::Cholesky).map_err(|error| match error {
+        LinalgError::NonPositivePivot { index } => EigenError::ShiftNotBelowSpectrum { shift, equation: index },
+        other => EigenError::Linalg(other),
+    })?;
+    let wanted = (count + 1).min(n);
+    let transform = lanczos::Transform::Cholesky { factor: &factor, mass };
+    let krylov = lanczos::iterate(&transform, wanted, &settings(options))?;
+    let theta_max = krylov.theta.iter().fold(0.0_f64, |a, b| a.max(*b));
+    let finite = krylov.theta.iter().take_while(|theta| **theta > lanczos::MASSLESS_THETA_RATIO * theta_max).count();
+    if finite < count {
+        return Err(EigenError::TooManyModes { requested: count, available: finite });
+    }
+    // φ = Pᵀ L⁻ᵀ y.
+    let mut ritz = krylov.vectors.as_ref().subcols(0, count).to_owned();
+    for_column_pieces(ritz.as_mut(), lanczos::PIECE_COLUMNS, |piece| factor.lower_transpose_solve_permuted(piece));
+    let forward = factor.forward_permutation();
+    let mut shapes = Mat::<f64>::zeros(n, count);
+    for (position, row) in forward.iter().enumerate() {
+        for mode in 0..count {
+            shapes[(*row, mode)] = ritz[(position, mode)];
+        }
+    }
+    mass_normalise(&mut shapes, mass);
+    Ok(RawSolution {
+        eigenvalues: krylov.theta[..count].iter().map(|theta| shift + 1.0 / theta).collect(),
+        shapes,
+        next_eigenvalue: (finite > count).then(|| shift + 1.0 / krylov.theta[count]),
+        method: MethodUsed::Lanczos,
+        operator_applications: krylov.applications,
+        subspace_dimension: krylov.capacity,
+        restarts: krylov.restarts,
+        slices: 1,
+    })
+}
+
+/// A slice [lower, upper) of the spectrum and its eigenvalue count by inertia.
+#[derive(Clone, Copy, Debug)]
+struct Slice {
+    lower: f64,
+    upper: f64,
+    count: usize,
+}
+
+/// All `total` eigenpairs below `cut` by spectrum slicing.
+fn sliced(
+    stiffness: SparseColMatRef<'_, usize, f64>,
+    mass: SparseColMatRef<'_, usize, f64>,
+    options: &EigenOptions,
+    cut: f64,
+    total: usize,
+    per_slice: usize,
+) -> Result<RawSolution, EigenError> {
+    use rayon::prelude::*;
+    let n = stiffness.nrows();
+    // Cut points uniform in frequency first, then any slice above 1.5 × per_slice is halved
+    // (in frequency) until none is; every cut point's count is an inertia count.
+    let first = total.div_ceil(per_slice).max(2);
+    let mut points: Vec<(f64, usize)> = vec![(options.shift, 0)];
+    for i in 1..first {
+        let lambda = cut * (i as f64 / first as f64).powi(2);
+        points.push((lambda, count_below(stiffness, mass, lambda)?));
+    }
+    points.push((cut, total));
+    let limit = per_slice + per_slice / 2;
+    let mut index = 0;
+    while index + 1 < points.len() {
+        let ((low, low_count), (high, high_count)) = (points[index], points[index + 1]);
+        if high_count - low_count > limit {
+            let middle = (0.5 * (low.max(0.0).sqrt() + high.sqrt())).powi(2);
+            if middle > low && middle < high && (high - low) > 1e-9 * high.abs() {
+                points.insert(index + 1, (middle, count_below(stiffness, mass, middle)?));
+                continue;
+            }
+        }
+        index += 1;
+    }
+    let slices: Vec<Slice> = points
+        .windows(2)
+        .map(|pair| Slice { lower: pair[0].0, upper: pair[1].0, count: pair[1].1 - pair[0].1 })
+        .filter(|slice| slice.count > 0)
+        .collect();
+    let solved: Vec<Result<RawSolution, EigenError>> =
+        slices.par_iter().map(|slice| solve_slice(stiffness, mass, options, *slice)).collect();
+    let mut eigenvalues = Vec::with_capacity(total);
+    let mut shapes = Mat::<f64>::zeros(n, total);
+    let (mut applications, mut restarts, mut largest_basis) = (0, 0, 0);
+    for raw in solved {
+        let raw = raw?;
+        let start = eigenvalues.len();
+        if start + raw.eigenvalues.len() > total {
+            return Err(EigenError::MissedModes {
+                shift: cut,
+                count_below: total,
+                computed_below: start + raw.eigenvalues.len(),
+            });
+        }
+        shapes.as_mut().subcols_mut(start, raw.eigenvalues.len()).copy_from(&raw.shapes);
+        eigenvalues.extend(raw.eigenvalues);
+        applications += raw.operator_applications;
+        restarts += raw.restarts;
+        largest_basis = largest_basis.max(raw.subspace_dimension);
+    }
+    let found = eigenvalues.len();
+    Ok(RawSolution {
+        eigenvalues,
+        shapes: shapes.subcols(0, found).to_owned(),
+        next_eigenvalue: None,
+        method: MethodUsed::Lanczos,
+        operator_applications: applications,
+        subspace_dimension: largest_basis,
+        restarts,
+        slices: slices.len(),
+    })
+}
+
+/// The eigenpairs of one slice, ascending. The lowest slice (from the shift below the spectrum)
+/// uses the Cholesky transformation; the others an L D Lᵀ of K − σ M at the slice's centre and
+/// the M inner product, asking for a few more pairs than the slice holds (those just outside
+/// converge with the edge ones), and keep those inside.
+fn solve_slice(
+    stiffness: SparseColMatRef<'_, usize, f64>,
+    mass: SparseColMatRef<'_, usize, f64>,
+    options: &EigenOptions,
+    slice: Slice,
+) -> Result<RawSolution, EigenError> {
+    let n = stiffness.nrows();
+    if slice.lower <= options.shift {
+        let shifted = linear_combination(1.0, stiffness, -options.shift, mass)?;
+        let mut raw = lowest(shifted.as_ref(), mass, options, slice.count)?;
+        raw.next_eigenvalue = None;
+        let found = raw.eigenvalues.iter().filter(|l| **l < slice.upper).count();
+        if found != slice.count {
+            return Err(EigenError::SliceIncomplete {
+                lower: slice.lower,
+                upper: slice.upper,
+                expected: slice.count,
+                found,
+            });
+        }
+        return Ok(raw);
+    }
+    let centre = 0.5 * (slice.lower + slice.upper);
+    let shifted = linear_combination(1.0, stiffness, -centre, mass)?;
+    let factor = SparseFactor::sequential(shifted.as_ref(), FactorKind::Ldlt)?;
+    let transform = lanczos::Transform::MassInnerProduct { factor: &factor, mass };
+    let extra = options.block_size.max(slice.count / 10).max(4);
+    let wanted = (slice.count + extra).min(n);
+    let krylov = lanczos::iterate(&transform, wanted, &settings(options))?;
+    let mut inside: Vec<(f64, usize)> = krylov
+        .theta
+        .iter()
+        .enumerate()
+        .filter(|(_, theta)| theta.abs() > 0.0)
+        .map(|(index, theta)| (centre + 1.0 / theta, index))
+        .filter(|(lambda, _)| *lambda >= slice.lower && *lambda < slice.upper)
+        .collect();
+    if inside.len() != slice.count {
+        return Err(EigenError::SliceIncomplete {
+            lower: slice.lower,
+            upper: slice.upper,
+            expected: slice.count,
+            found: inside.len(),
+        });
+    }
+    inside.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut shapes = Mat::<f64>::from_fn(n, inside.len(), |row, column| krylov.vectors[(row, inside[column].1)]);
+    mass_normalise(&mut shapes, mass);
+    Ok(RawSolution {
+        eigenvalues: inside.iter().map(|(lambda, _)| *lambda).collect(),
+        shapes,
+        next_eigenvalue: None,
+        method: MethodUsed::Lanczos,
+        operator_applications: krylov.applications,
+        subspace_dimension: krylov.capacity,
+        restarts: krylov.restarts,
+        slices: 1,
+    })
+}
+
 /// Eigenpairs before the checks: eigenvalues ascending, shapes M-normalised, plus the next
 /// converged eigenvalue above the returned ones (if any), which brackets the Sturm shift.
 pub(crate) struct RawSolution {
@@ -277,6 +528,8 @@ pub(crate) struct RawSolution {
     pub method: MethodUsed,
     pub operator_applications: usize,
     pub subspace_dimension: usize,
+    pub restarts: usize,
+    pub slices: usize,
 }
 
 impl RawSolution {
@@ -288,6 +541,8 @@ impl RawSolution {
             method: MethodUsed::Dense,
             operator_applications: 0,
             subspace_dimension: 0,
+            restarts: 0,
+            slices: 0,
         }
     }
 }
@@ -316,7 +571,7 @@ fn finish(
         let relative = if norm > 0.0 { (residual / norm).sqrt() } else { residual.sqrt() };
         max_relative_residual = max_relative_residual.max(relative);
     }
-    let gram = raw.shapes.transpose() * &m_phi;
+    let gram = transpose_product(raw.shapes.as_ref(), m_phi.as_ref());
     let mut max_orthonormality_error: f64 = 0.0;
     for i in 0..count {
         for j in 0..count {
@@ -362,6 +617,8 @@ fn finish(
             sturm: SturmCheck { shift: sturm_shift, count_below: count_below_shift, computed_below },
             operator_applications: raw.operator_applications,
             subspace_dimension: raw.subspace_dimension,
+            restarts: raw.restarts,
+            slices: raw.slices,
         },
     })
 }

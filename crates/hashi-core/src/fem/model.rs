@@ -320,6 +320,9 @@ impl Model {
                 Ok(())
             }
         };
+        // The model size is computed once (it is a pass over all nodes: once per beam made
+        // validation quadratic in the model size).
+        let coincidence = COINCIDENCE_TOLERANCE * self.size();
         for (index, beam) in self.beams.iter().enumerate() {
             let entity = Entity::Beam(index);
             check_node(entity, beam.nodes[0])?;
@@ -329,7 +332,7 @@ impl Model {
                 return Err(ModelError::NonFiniteValue { entity, field: "offsets" });
             }
             let length = super::beam::elastic_length(self, beam);
-            if length <= COINCIDENCE_TOLERANCE * self.size() {
+            if length <= coincidence {
                 return Err(ModelError::ZeroLengthBeam { beam: index, length });
             }
             if super::beam::beam_rotation(&self.end_positions(beam), beam.orientation).is_none() {

@@ -96,11 +96,24 @@ impl SparseFactor {
         Self::factor(matrix, FactorKind::Ldlt, faer::get_global_parallelism())
     }
 
+    /// As [`SparseFactor::cholesky`] or [`SparseFactor::ldlt`], with sequential kernels, so the
+    /// factor is bitwise the same whatever the thread count (the eigen-solver's factors).
+    pub fn sequential(matrix: SparseColMatRef<'_, usize, f64>, kind: FactorKind) -> Result<SparseFactor, LinalgError> {
+        Self::factor_with_probe_in(matrix, kind, Par::Seq)
+    }
+
     fn factor_with_probe(
         matrix: SparseColMatRef<'_, usize, f64>,
         kind: FactorKind,
     ) -> Result<SparseFactor, LinalgError> {
-        let parallel = faer::get_global_parallelism();
+        Self::factor_with_probe_in(matrix, kind, faer::get_global_parallelism())
+    }
+
+    fn factor_with_probe_in(
+        matrix: SparseColMatRef<'_, usize, f64>,
+        kind: FactorKind,
+        parallel: Par,
+    ) -> Result<SparseFactor, LinalgError> {
         let factor = Self::factor(matrix, kind, parallel)?;
         let residual = factor.probe(matrix);
         if residual < PROBE_TOLERANCE {
@@ -245,9 +258,13 @@ impl SparseFactor {
 
     /// Solves A X = B in place (original numbering).
     pub fn solve_in_place(&self, rhs: MatMut<'_, f64>) {
+        self.solve_in_place_with(rhs, faer::get_global_parallelism());
+    }
+
+    /// Solves A X = B in place (original numbering) with the given parallelism.
+    pub fn solve_in_place_with(&self, rhs: MatMut<'_, f64>, par: Par) {
         let mut buffer = self.scratch(rhs.ncols());
         let stack = MemStack::new(&mut buffer);
-        let par = faer::get_global_parallelism();
         match self.kind {
             FactorKind::Cholesky => faer::sparse::linalg::cholesky::LltRef::new(&self.symbolic, &self.values)
                 .solve_in_place_with_conj(Conj::No, rhs, par, stack),
@@ -319,6 +336,81 @@ impl SparseFactor {
             }
         }
         Some(inertia)
+    }
+}
+
+/// Rows per chunk of the thread-count-independent dense kernels below.
+pub const ROW_CHUNK: usize = 2048;
+
+fn row_ranges(rows: usize) -> Vec<(usize, usize)> {
+    (0..rows.div_ceil(ROW_CHUNK)).map(|chunk| (chunk * ROW_CHUNK, ROW_CHUNK.min(rows - chunk * ROW_CHUNK))).collect()
+}
+
+/// Aᵀ B for tall A and B (same rows), bitwise the same for any thread count: the rows are cut
+/// into fixed chunks of [`ROW_CHUNK`], each chunk's product is formed with sequential kernels
+/// (in parallel), and the partial products are summed in chunk order.
+pub fn transpose_product(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Mat<f64> {
+    use rayon::prelude::*;
+    let partials: Vec<Mat<f64>> = row_ranges(a.nrows())
+        .into_par_iter()
+        .map(|(start, rows)| {
+            let mut partial = Mat::<f64>::zeros(a.ncols(), b.ncols());
+            faer::linalg::matmul::matmul(
+                partial.as_mut(),
+                faer::Accum::Replace,
+                a.subrows(start, rows).transpose(),
+                b.subrows(start, rows),
+                1.0,
+                Par::Seq,
+            );
+            partial
+        })
+        .collect();
+    let mut total = Mat::<f64>::zeros(a.ncols(), b.ncols());
+    for partial in &partials {
+        total += partial;
+    }
+    total
+}
+
+/// Y ← Y + α A C for tall Y and A (same rows), in fixed row chunks with sequential kernels
+/// (bitwise the same for any thread count).
+pub fn add_product(y: MatMut<'_, f64>, a: MatRef<'_, f64>, c: MatRef<'_, f64>, alpha: f64) {
+    use rayon::prelude::*;
+    let mut pieces: Vec<(usize, MatMut<'_, f64>)> = Vec::new();
+    let mut rest = y;
+    let mut start = 0;
+    while rest.nrows() > ROW_CHUNK {
+        let (head, tail) = rest.split_at_row_mut(ROW_CHUNK);
+        pieces.push((start, head));
+        start += ROW_CHUNK;
+        rest = tail;
+    }
+    pieces.push((start, rest));
+    pieces.into_par_iter().for_each(|(start, piece)| {
+        let rows = piece.nrows();
+        faer::linalg::matmul::matmul(piece, faer::Accum::Add, a.subrows(start, rows), c, alpha, Par::Seq);
+    });
+}
+
+/// Runs `kernel` on column pieces of `x` of a fixed `width` (the last may be narrower), in
+/// parallel. Unlike [`for_column_slices`], the pieces do not depend on the thread count, so a
+/// kernel that is deterministic per piece gives bitwise the same result on any machine.
+pub fn for_column_pieces(x: MatMut<'_, f64>, width: usize, kernel: impl Fn(MatMut<'_, f64>) + Sync + Send) {
+    use rayon::prelude::*;
+    let width = width.max(1);
+    let mut pieces: Vec<MatMut<'_, f64>> = Vec::with_capacity(x.ncols().div_ceil(width));
+    let mut rest = x;
+    while rest.ncols() > width {
+        let (head, tail) = rest.split_at_col_mut(width);
+        pieces.push(head);
+        rest = tail;
+    }
+    pieces.push(rest);
+    if pieces.len() == 1 {
+        pieces.into_iter().for_each(kernel);
+    } else {
+        pieces.into_par_iter().for_each(kernel);
     }
 }
 
