@@ -134,6 +134,7 @@ fn analyse(arguments: &AnalyseArguments) -> Result<()> {
         elevation_unit: if arguments.millimetres { ElevationUnit::Millimetre } else { ElevationUnit::Metre },
     };
     let measured = parse_profile_csv(&text, &options).with_context(|| file.clone())?;
+    hashi_io::limits::check_profile_ranges(&arguments.file, &text, &measured)?;
     let profile = measured.resample(arguments.spacing).with_context(|| format!("{file}: --spacing"))?;
     let tracks = analyse_profile(&profile, &AnalysisOptions::default()).with_context(|| file.clone())?;
     let rows: Vec<serde_json::Value> = tracks

@@ -187,9 +187,8 @@ pub enum EndBlockKindInput {
 pub struct EndBlocksInput {
     /// Which cross beams.
     pub kind: EndBlockKindInput,
-    /// Thickness along the bridge (m); needed unless `kind = "wo"`.
-    #[serde(default)]
-    pub thickness_m: f64,
+    /// Thickness along the bridge (m); needed unless `kind = "wo"`, refused with it.
+    pub thickness_m: Option<f64>,
 }
 
 /// A material as written.
@@ -468,6 +467,12 @@ pub(crate) fn validate_girder_bridge(
             context.error(&format!("{base}.mesh.element_length_m"), format!("{message}; use larger elements"))
         })?;
     }
+    if let Some(EndBlocksInput { kind: EndBlockKindInput::Wo, thickness_m: Some(_) }) = input.end_blocks {
+        return Err(context.error(
+            &format!("{base}.end_blocks.thickness_m"),
+            "kind `wo` has no end blocks, so no thickness: remove `thickness_m` or choose wr, wg or wb",
+        ));
+    }
     let bearings = input
         .bearings
         .iter()
@@ -579,7 +584,7 @@ pub(crate) fn validate_girder_bridge(
                     EndBlockKindInput::Wg => EndBlockKind::BetweenGirders,
                     EndBlockKindInput::Wb => EndBlockKind::UpToBrackets,
                 },
-                thickness: blocks.thickness_m,
+                thickness: blocks.thickness_m.unwrap_or(0.0),
             }
         }),
         mesh: MeshDensity {
@@ -693,6 +698,10 @@ count = 4
         assert!(error.line.is_some() && error.message.contains("brackets"), "{error}");
         let error = error_of(&FULL.replacen("kind = \"wb\"", "kind = \"wz\"", 1));
         assert!(error.line.is_some(), "{error}");
+        // Issue 15, bullet 5: `wo` (no blocks) takes no thickness; it was ignored.
+        let error = error_of(&FULL.replacen("kind = \"wb\"", "kind = \"wo\"", 1));
+        assert_eq!(error.field.as_deref(), Some("bridge.girder_bridge.end_blocks.thickness_m"), "{error}");
+        assert!(error.line.is_some() && error.message.contains("remove `thickness_m`"), "{error}");
     }
 
     /// Issue 15, bullet 5: a pin or roller bearing with a key of its own is refused at its

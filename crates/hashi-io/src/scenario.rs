@@ -1400,6 +1400,7 @@ fn measured_profile(context: &Context<'_>, input: &ProfileInput, spacing: f64) -
         elevation_unit: if input.millimetres { ElevationUnit::Millimetre } else { ElevationUnit::Metre },
     };
     let measured = parse_profile_csv(&text, &options).map_err(|error| located(error.to_string()))?;
+    crate::limits::check_profile_ranges(&path, &text, &measured)?;
     let resampled = measured.resample(spacing).map_err(|error| located(error.to_string()))?;
     let tracks = resampled.tracks();
     let (left, right) = match tracks.len() {

@@ -366,3 +366,39 @@ fn names_equal_after_sanitising_are_refused() {
     let RunError::Input(error) = error else { panic!("{error}") };
     assert!(error.message.contains("`midspan_static`"), "{error}");
 }
+
+/// Issue 15, bullet 3, for road profiles: x beyond ±1e6 m or an elevation beyond ±1e4 m (a
+/// profile in micrometres read as metres) is refused with the CSV file's line and column; a
+/// profile within the ranges is accepted.
+#[test]
+fn road_profile_values_beyond_the_physical_range_are_refused_at_their_line() {
+    let directory = std::env::temp_dir().join(format!("hashi-guarantees-{}-profile", std::process::id()));
+    std::fs::create_dir_all(&directory).unwrap();
+    let write = |rows: &[(f64, f64)]| {
+        let mut text = String::from("# a measured profile\nx_m,elevation_m\n");
+        for (x, z) in rows {
+            text.push_str(&format!("{x},{z}\n"));
+        }
+        std::fs::write(directory.join("road.csv"), text).unwrap();
+    };
+    let rows: Vec<(f64, f64)> = (0..=200).map(|i| (-40.0 + 0.5 * f64::from(i), 0.001)).collect();
+    let scenario = BEAM.replacen("spacing_m = 0.01", "spacing_m = 0.01\nprofile = { path = \"road.csv\" }", 1);
+    let path = directory.join("scenario.toml");
+    write(&rows);
+    parse_scenario(&path, &scenario).unwrap_or_else(|error| panic!("{error}"));
+    let mut high = rows.clone();
+    high[1].1 = 2.0e4;
+    write(&high);
+    let error = parse_scenario(&path, &scenario).expect_err("an elevation of 20 km is refused");
+    assert_eq!(error.file, directory.join("road.csv"));
+    assert_eq!(error.line, Some(4), "{error}");
+    assert_eq!(error.field.as_deref(), Some("column 2"), "{error}");
+    assert!(error.message.contains("elevation 20000 m is beyond ±1e4 m"), "{error}");
+    let far: Vec<(f64, f64)> = rows.iter().map(|(x, z)| (x + 2.0e6, *z)).collect();
+    write(&far);
+    let error = parse_scenario(&path, &scenario).expect_err("x = 2000 km is refused");
+    assert_eq!(error.line, Some(3), "{error}");
+    assert!(error.message.contains("is beyond ±1e6 m"), "{error}");
+    assert_eq!(error.field.as_deref(), Some("column 1"), "{error}");
+    std::fs::remove_dir_all(&directory).unwrap();
+}
