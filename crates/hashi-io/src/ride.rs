@@ -99,7 +99,30 @@ pub fn parse_ride(path: &Path, source: &str) -> Result<Ride, InputError> {
     if !(time_step.is_finite() && time_step > 0.0) {
         return Err(context.error("time_step_s", "must be positive"));
     }
-    let (road, _) = validate_road(&context, &file.road)?;
+    let (road, shortest_bump) = validate_road(&context, &file.road)?;
+    let fastest = file.speeds_kmh.iter().copied().fold(0.0, f64::max) / 3.6;
+    if let Some(length) = shortest_bump {
+        let per_bump = length / (fastest * time_step);
+        let minimum = crate::transit_run::MIN_STEPS_PER_BUMP;
+        if per_bump < minimum {
+            return Err(context.error(
+                "time_step_s",
+                format!(
+                    "time step {time_step} s gives {per_bump:.2} steps over the passage of the shortest bump ({length} m \
+                     at {:.2} km/h), fewer than {minimum}: the bump's force pulse is not resolved; use time_step_s <= \
+                     {:.3e} s",
+                    fastest * 3.6,
+                    length / (fastest * crate::transit_run::ADVISED_STEPS)
+                ),
+            ));
+        }
+    }
+    // Each speed's run keeps the histories of every DOF (three) and tyre load per step.
+    let slowest = file.speeds_kmh.iter().copied().fold(f64::INFINITY, f64::min) / 3.6;
+    let steps = file.distance_m / (slowest * time_step);
+    let values = 3.0 * vehicle.dofs.len() as f64 + 2.0 * vehicle.tyres.len() as f64 + 1.0;
+    crate::limits::check_memory(steps * values * 8.0, &format!("a run of {steps:e} steps of {time_step} s"))
+        .map_err(|message| context.error("time_step_s", format!("{message}; use a longer time_step_s")))?;
     Ok(Ride {
         path: path.to_path_buf(),
         title: file.title,

@@ -402,3 +402,29 @@ fn road_profile_values_beyond_the_physical_range_are_refused_at_their_line() {
     assert_eq!(error.field.as_deref(), Some("column 1"), "{error}");
     std::fs::remove_dir_all(&directory).unwrap();
 }
+
+/// Issue 15, bullets 1 and 4, for `hashi ride`: a time step that crosses a bump in fewer than
+/// 4 steps at the highest speed is refused at `time_step_s` with a step that works, and so is
+/// one whose histories would need more memory than the machine has free.
+#[test]
+fn a_ride_time_step_that_misses_a_bump_or_the_memory_is_refused() {
+    const RIDE: &str = "../../examples/kim2003-ch3-two-axle-rough-road.toml";
+    let ride = std::fs::read_to_string(RIDE).unwrap().replacen(
+        "spacing_m = 0.01",
+        "spacing_m = 0.01\nbumps = [{ shape = \"half_sine\", start_m = 20.0, height_m = 0.01, length_m = 0.5 }]",
+        1,
+    );
+    hashi_io::ride::parse_ride(Path::new(RIDE), &ride).unwrap_or_else(|error| panic!("{error}"));
+    // 82.73 km/h over 0.5 m: 0.0218 s, 2.18 steps of 0.01 s.
+    let error =
+        hashi_io::ride::parse_ride(Path::new(RIDE), &ride.replacen("time_step_s = 0.001", "time_step_s = 0.01", 1))
+            .expect_err("a coarse step over the bump is refused");
+    assert_eq!(error.field.as_deref(), Some("time_step_s"), "{error}");
+    assert!(error.line.is_some() && error.message.contains("2.18 steps"), "{error}");
+    assert!(error.message.contains("use time_step_s <= 2.176e-3 s"), "{error}");
+    let error =
+        hashi_io::ride::parse_ride(Path::new(RIDE), &ride.replacen("time_step_s = 0.001", "time_step_s = 1e-12", 1))
+            .expect_err("a ride larger than the memory is refused");
+    assert_eq!(error.field.as_deref(), Some("time_step_s"), "{error}");
+    assert!(error.message.contains("of memory, more than"), "{error}");
+}
