@@ -252,6 +252,21 @@ fn the_study_writes_one_row_per_job_in_order_with_a_summary() {
     }
 }
 
+/// Issue 15, bullet 4: `--threads 100000` spawned threads until the system refused. It is
+/// lowered to the core count with a notice on stderr, and the study's files are those of one
+/// thread.
+#[test]
+fn threads_beyond_the_core_count_are_lowered_with_a_notice() {
+    let (samples, _, _) = reference();
+    let directory = study_folder("many-threads", SAMPLES);
+    let out = directory.join("out");
+    let output = run_ok(&["mcs", text(&directory.join("study.toml")), "--out", text(&out), "--threads", "100000"]);
+    let cores = std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains(&format!("--threads 100000 lowered to {cores}")), "{stderr}");
+    assert_eq!(&read(&out.join("samples.csv")), samples);
+}
+
 #[test]
 fn one_and_two_threads_give_byte_identical_files() {
     let (samples, summary, tables) = reference();
