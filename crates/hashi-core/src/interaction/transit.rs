@@ -266,11 +266,19 @@ struct Layout {
     size: usize,
 }
 
-/// Per-tyre quantities at one time.
-struct Contact {
-    b: Vec<f64>,
-    /// ∂φ/∂x (modes) or empty when off the deck or convective terms are off.
+/// Per-tyre quantities at one time. The tyre's column of the coupling is
+/// b = [φ (modes, on the deck); −g at the vehicle's DOFs] with g the tyre's displacement map;
+/// it is never formed at full length: every product goes through φ and g. The buffers are
+/// made once per transit and refilled at every step.
+struct Contact<'a> {
+    /// φ at the tyre (m per unit modal coordinate), valid when `on_deck`.
+    phi: Vec<f64>,
+    /// ∂φ/∂x (1/m per unit modal coordinate), valid when `has_slope`.
     slope: Vec<f64>,
+    /// g: the tyre's displacement map over its vehicle's DOFs.
+    map: &'a [f64],
+    /// The vehicle's first equation in the coupled system.
+    offset: usize,
     road: f64,
     road_slope: f64,
     stiffness: f64,
@@ -279,6 +287,50 @@ struct Contact {
     /// dx/dt of the tyre (m/s, signed).
     speed: f64,
     on_deck: bool,
+    /// On the deck with convective terms on.
+    has_slope: bool,
+}
+
+impl Contact<'_> {
+    /// bᵀ x.
+    fn b_dot(&self, x: &[f64]) -> f64 {
+        let modal = if self.on_deck { dot(&self.phi, &x[..self.phi.len()]) } else { 0.0 };
+        modal + self.vehicle_dot(x)
+    }
+
+    /// The vehicle part of bᵀ x: −gᵀ x_v.
+    fn vehicle_dot(&self, x: &[f64]) -> f64 {
+        -dot(self.map, &x[self.offset..self.offset + self.map.len()])
+    }
+
+    /// dᵀ x with d = [∂φ/∂x; 0] (zero without convective terms or off the deck).
+    fn slope_dot(&self, x: &[f64]) -> f64 {
+        if self.has_slope { dot(&self.slope, &x[..self.slope.len()]) } else { 0.0 }
+    }
+
+    /// y ← y + s b.
+    fn add_b(&self, y: &mut [f64], s: f64) {
+        if self.on_deck {
+            for (value, phi) in y.iter_mut().zip(&self.phi) {
+                *value += s * phi;
+            }
+        }
+        self.add_vehicle(y, s);
+    }
+
+    /// y ← y + s b over the vehicle's DOFs only.
+    fn add_vehicle(&self, y: &mut [f64], s: f64) {
+        for (value, g) in y[self.offset..self.offset + self.map.len()].iter_mut().zip(self.map) {
+            *value -= s * g;
+        }
+    }
+
+    /// b at full length (for the dense reference solve only).
+    fn full_b(&self, size: usize) -> Vec<f64> {
+        let mut b = vec![0.0; size];
+        self.add_b(&mut b, 1.0);
+        b
+    }
 }
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
@@ -295,25 +347,43 @@ struct System<'a> {
     convective: bool,
 }
 
-impl System<'_> {
-    fn contacts(&self, time: f64) -> Result<Vec<Contact>, TransitError> {
+impl<'a> System<'a> {
+    /// Buffers for every tyre's contact (filled by [`System::fill_contacts`]).
+    fn new_contacts(&self) -> Vec<Contact<'a>> {
         let m = self.layout.modes;
         let mut contacts = Vec::new();
-        let mut phi = vec![0.0; m];
-        let mut slope = vec![0.0; m];
+        for (v, traveller) in self.traffic.iter().enumerate() {
+            for tyre in &traveller.vehicle.tyres {
+                contacts.push(Contact {
+                    phi: vec![0.0; m],
+                    slope: vec![0.0; m],
+                    map: tyre.displacement_map.as_slice(),
+                    offset: self.layout.offsets[v],
+                    road: 0.0,
+                    road_slope: 0.0,
+                    stiffness: tyre.stiffness,
+                    damping: tyre.damping,
+                    static_load: tyre.static_load,
+                    speed: 0.0,
+                    on_deck: false,
+                    has_slope: false,
+                });
+            }
+        }
+        contacts
+    }
+
+    /// The contacts at `time`, written into buffers from [`System::new_contacts`].
+    fn fill_contacts(&self, time: f64, contacts: &mut [Contact<'a>]) -> Result<(), TransitError> {
+        let mut index = 0;
         for (v, traveller) in self.traffic.iter().enumerate() {
             let velocity = traveller.velocity(time);
             for (t, tyre) in traveller.vehicle.tyres.iter().enumerate() {
                 let (x, y) = traveller.tyre_position(tyre, time);
-                let mut b = vec![0.0; self.layout.size];
-                let on_deck = self.deck.modal_vectors(x, y, &mut phi, &mut slope);
-                if on_deck {
-                    b[..m].copy_from_slice(&phi);
-                }
-                let offset = self.layout.offsets[v];
-                for (k, g) in tyre.displacement_map.iter().enumerate() {
-                    b[offset + k] = -g;
-                }
+                let contact = &mut contacts[index];
+                index += 1;
+                contact.on_deck = self.deck.modal_vectors(x, y, &mut contact.phi, &mut contact.slope);
+                contact.has_slope = contact.on_deck && self.convective;
                 let (road, road_slope) = match self.road {
                     None => (0.0, 0.0),
                     Some(surface) => {
@@ -326,75 +396,53 @@ impl System<'_> {
                         (surface.elevation(tyre.track, x).map_err(off)?, surface.slope(tyre.track, x).map_err(off)?)
                     }
                 };
-                contacts.push(Contact {
-                    b,
-                    slope: if on_deck && self.convective { slope.clone() } else { Vec::new() },
-                    road,
-                    road_slope,
-                    stiffness: tyre.stiffness,
-                    damping: tyre.damping,
-                    static_load: tyre.static_load,
-                    speed: velocity,
-                    on_deck,
-                });
+                contact.road = road;
+                contact.road_slope = road_slope;
+                contact.speed = velocity;
             }
         }
-        Ok(contacts)
+        Ok(())
     }
 
-    /// F(t) = −Σ [φ; 0] W − Σ b (k r + c v r_x).
-    fn load(&self, contacts: &[Contact]) -> Vec<f64> {
+    /// F(t) = −Σ [φ; 0] W − Σ b (k r + c v r_x), written into `force`.
+    fn load(&self, contacts: &[Contact<'_>], force: &mut [f64]) {
         let m = self.layout.modes;
-        let mut force = vec![0.0; self.layout.size];
+        force.fill(0.0);
         for contact in contacts {
             if contact.on_deck {
                 for i in 0..m {
-                    force[i] -= contact.b[i] * contact.static_load;
+                    force[i] -= contact.phi[i] * contact.static_load;
                 }
             }
             let scale = contact.stiffness * contact.road + contact.damping * contact.speed * contact.road_slope;
-            for (f, b) in force.iter_mut().zip(&contact.b) {
-                *f -= b * scale;
-            }
+            contact.add_b(force, -scale);
         }
-        force
     }
 
     /// y ← M x (block diagonal).
-    fn mass_times(&self, x: &[f64]) -> Vec<f64> {
-        self.block_times(x, |_| 1.0, |vehicle| &vehicle.mass)
+    fn mass_times(&self, x: &[f64], y: &mut [f64]) {
+        self.block_times(x, |_| 1.0, |vehicle| &vehicle.mass, y);
     }
 
-    /// C₀ x + Σ c b (bᵀ x).
-    fn damping_times(&self, x: &[f64], contacts: &[Contact]) -> Vec<f64> {
-        let mut y = self.block_times(x, |i| self.two_h_omega[i], |vehicle| &vehicle.damping);
+    /// y ← C₀ x + Σ c b (bᵀ x).
+    fn damping_times(&self, x: &[f64], contacts: &[Contact<'_>], y: &mut [f64]) {
+        self.block_times(x, |i| self.two_h_omega[i], |vehicle| &vehicle.damping, y);
         for contact in contacts {
             if contact.damping != 0.0 {
-                let scale = contact.damping * dot(&contact.b, x);
-                for (value, b) in y.iter_mut().zip(&contact.b) {
-                    *value += scale * b;
-                }
+                contact.add_b(y, contact.damping * contact.b_dot(x));
             }
         }
-        y
     }
 
-    /// K₀ x + Σ k b (bᵀ x) + Σ c v b (dᵀ x).
-    fn stiffness_times(&self, x: &[f64], contacts: &[Contact]) -> Vec<f64> {
-        let m = self.layout.modes;
-        let mut y = self.block_times(x, |i| self.omega[i] * self.omega[i], |vehicle| &vehicle.stiffness);
+    /// y ← K₀ x + Σ k b (bᵀ x) + Σ c v b (dᵀ x).
+    fn stiffness_times(&self, x: &[f64], contacts: &[Contact<'_>], y: &mut [f64]) {
+        self.block_times(x, |i| self.omega[i] * self.omega[i], |vehicle| &vehicle.stiffness, y);
         for contact in contacts {
-            let mut scale = contact.stiffness * dot(&contact.b, x);
-            if !contact.slope.is_empty() {
-                scale += contact.damping * contact.speed * dot(&contact.slope, &x[..m]);
-            }
+            let scale = contact.stiffness * contact.b_dot(x) + contact.damping * contact.speed * contact.slope_dot(x);
             if scale != 0.0 {
-                for (value, b) in y.iter_mut().zip(&contact.b) {
-                    *value += scale * b;
-                }
+                contact.add_b(y, scale);
             }
         }
-        y
     }
 
     fn block_times(
@@ -402,9 +450,9 @@ impl System<'_> {
         x: &[f64],
         modal: impl Fn(usize) -> f64,
         block: impl Fn(&TransitVehicle) -> &DMatrix<f64>,
-    ) -> Vec<f64> {
+        y: &mut [f64],
+    ) {
         let m = self.layout.modes;
-        let mut y = vec![0.0; self.layout.size];
         for i in 0..m {
             y[i] = modal(i) * x[i];
         }
@@ -415,22 +463,15 @@ impl System<'_> {
                 y[offset + r] = (0..n).map(|c| matrix[(r, c)] * x[offset + c]).sum();
             }
         }
-        y
     }
 
-    fn wheel_loads(&self, contacts: &[Contact], x: &[f64], velocity: &[f64]) -> Vec<f64> {
-        let m = self.layout.modes;
-        contacts
-            .iter()
-            .map(|c| {
-                let delta = dot(&c.b, x) + c.road;
-                let mut rate = dot(&c.b, velocity) + c.speed * c.road_slope;
-                if !c.slope.is_empty() {
-                    rate += c.speed * dot(&c.slope, &x[..m]);
-                }
-                c.static_load + c.stiffness * delta + c.damping * rate
-            })
-            .collect()
+    /// P_j = W_j + k (bᵀ x + r) + c (bᵀ v + v r_x + v dᵀ x), written into `loads`.
+    fn wheel_loads(&self, contacts: &[Contact<'_>], x: &[f64], velocity: &[f64], loads: &mut [f64]) {
+        for (load, c) in loads.iter_mut().zip(contacts) {
+            let delta = c.b_dot(x) + c.road;
+            let rate = c.b_dot(velocity) + c.speed * c.road_slope + c.speed * c.slope_dot(x);
+            *load = c.static_load + c.stiffness * delta + c.damping * rate;
+        }
     }
 }
 
@@ -448,14 +489,54 @@ impl BlockInverse {
         self.apply_vehicles(layout, x);
     }
 
-    /// Applies only the vehicle blocks (the modal part of `x` is left as it is).
+    /// Applies only the vehicle blocks (the modal part of `x` is left as it is), in place.
     fn apply_vehicles(&self, layout: &Layout, x: &mut [f64]) {
         for (block, offset) in self.vehicles.iter().zip(&layout.offsets) {
             if let Some(cholesky) = block {
                 let n = cholesky.l_dirty().nrows();
-                let solution = cholesky.solve(&DVector::from_column_slice(&x[*offset..offset + n]));
-                x[*offset..offset + n].copy_from_slice(solution.as_slice());
+                let mut part = nalgebra::DVectorViewMut::from_slice(&mut x[*offset..offset + n], n);
+                cholesky.solve_mut(&mut part);
             }
+        }
+    }
+
+    /// A_v⁻¹ g for one vehicle block (empty for a vehicle without DOFs).
+    fn vehicle_solve(&self, vehicle: usize, g: &[f64]) -> Vec<f64> {
+        match &self.vehicles[vehicle] {
+            Some(cholesky) => {
+                let mut part = DVector::from_column_slice(g);
+                cholesky.solve_mut(&mut part);
+                part.as_slice().to_vec()
+            }
+            None => Vec::new(),
+        }
+    }
+}
+
+/// Vectors of one step, made once per transit.
+struct StepBuffers {
+    history_mass: Vec<f64>,
+    history_damping: Vec<f64>,
+    mass_part: Vec<f64>,
+    damping_part: Vec<f64>,
+    damping_now: Vec<f64>,
+    stiffness_now: Vec<f64>,
+    rhs: Vec<f64>,
+    next_acceleration: Vec<f64>,
+}
+
+impl StepBuffers {
+    fn new(size: usize) -> StepBuffers {
+        let zeros = || vec![0.0; size];
+        StepBuffers {
+            history_mass: zeros(),
+            history_damping: zeros(),
+            mass_part: zeros(),
+            damping_part: zeros(),
+            damping_now: zeros(),
+            stiffness_now: zeros(),
+            rhs: zeros(),
+            next_acceleration: zeros(),
         }
     }
 }
@@ -581,7 +662,9 @@ pub fn simulate_with_progress(
     // Initial state: bridge at rest; vehicles in static equilibrium on the road at t = 0:
     // (K_v + Σ k g gᵀ) q = Σ g k r.
     let mut x = vec![0.0; size];
-    let mut contacts = system.contacts(0.0)?;
+    let mut contacts = system.new_contacts();
+    let mut next_contacts = system.new_contacts();
+    system.fill_contacts(0.0, &mut contacts)?;
     {
         let mut tyre = 0;
         for (index, traveller) in traffic.iter().enumerate() {
@@ -602,13 +685,19 @@ pub fn simulate_with_progress(
         }
     }
     let mut velocity = vec![0.0; size];
-    let mut load = system.load(&contacts);
+    let mut load = vec![0.0; size];
+    let mut next_load = vec![0.0; size];
+    system.load(&contacts, &mut load);
+    let mut buffers = StepBuffers::new(size);
     let mut acceleration = {
-        let kx = system.stiffness_times(&x, &contacts);
-        let mut residual: Vec<f64> = load.iter().zip(&kx).map(|(f, k)| f - k).collect();
+        let kx = &mut buffers.stiffness_now;
+        system.stiffness_times(&x, &contacts, kx);
+        let mut residual: Vec<f64> = load.iter().zip(kx.iter()).map(|(f, k)| f - k).collect();
         mass_inverse.apply(layout, &mut residual);
         residual
     };
+    let mut next = vec![0.0; size];
+    let mut woodbury = WoodburyWorkspace::new(&system, &effective);
 
     let mut result = TransitResult {
         times: Vec::with_capacity(options.steps + 1),
@@ -643,55 +732,74 @@ pub fn simulate_with_progress(
             }
         }
     };
-    let loads = system.wheel_loads(&contacts, &x, &velocity);
+    let mut loads = vec![0.0; contacts.len()];
+    system.wheel_loads(&contacts, &x, &velocity, &mut loads);
     record(&mut result, 0.0, &x, &velocity, &acceleration, &loads);
 
     for step in 1..=options.steps {
         let time = step as f64 * dt;
-        let next_contacts = system.contacts(time)?;
-        let next_load = system.load(&next_contacts);
+        system.fill_contacts(time, &mut next_contacts)?;
+        system.load(&next_contacts, &mut next_load);
         // Right-hand side of the generalised-α step (α_m = α_f = 0: Newmark):
         // (1−α_f) F_{n+1} + α_f (F_n − C_n v_n − K_n x_n) − α_m M a_n
         //   + (1−α_m) M (a0 x_n + a2 v_n + a3 a_n) + (1−α_f) C_{n+1} (a1 x_n + a4 v_n + a5 a_n).
-        let history_mass: Vec<f64> = (0..size)
-            .map(|i| {
-                (1.0 - alpha_m) * (a0 * x[i] + a2 * velocity[i] + a3 * acceleration[i]) - alpha_m * acceleration[i]
-            })
-            .collect();
-        let history_damping: Vec<f64> =
-            (0..size).map(|i| (1.0 - alpha_f) * (a1 * x[i] + a4 * velocity[i] + a5 * acceleration[i])).collect();
-        let mass_part = system.mass_times(&history_mass);
-        let damping_part = system.damping_times(&history_damping, &next_contacts);
-        let mut rhs: Vec<f64> =
-            (0..size).map(|i| (1.0 - alpha_f) * next_load[i] + mass_part[i] + damping_part[i]).collect();
+        let StepBuffers {
+            history_mass,
+            history_damping,
+            mass_part,
+            damping_part,
+            damping_now,
+            stiffness_now,
+            rhs,
+            next_acceleration,
+        } = &mut buffers;
+        for i in 0..size {
+            history_mass[i] =
+                (1.0 - alpha_m) * (a0 * x[i] + a2 * velocity[i] + a3 * acceleration[i]) - alpha_m * acceleration[i];
+            history_damping[i] = (1.0 - alpha_f) * (a1 * x[i] + a4 * velocity[i] + a5 * acceleration[i]);
+        }
+        system.mass_times(history_mass, mass_part);
+        system.damping_times(history_damping, &next_contacts, damping_part);
+        for i in 0..size {
+            rhs[i] = (1.0 - alpha_f) * next_load[i] + mass_part[i] + damping_part[i];
+        }
         if alpha_f != 0.0 {
-            let damping_now = system.damping_times(&velocity, &contacts);
-            let stiffness_now = system.stiffness_times(&x, &contacts);
+            system.damping_times(&velocity, &contacts, damping_now);
+            system.stiffness_times(&x, &contacts, stiffness_now);
             for i in 0..size {
                 rhs[i] += alpha_f * (load[i] - damping_now[i] - stiffness_now[i]);
             }
         }
 
-        let (next, iterations) = match options.solver {
-            StepSolver::Woodbury => (woodbury_solve(&system, &effective, &weights, &next_contacts, rhs, time)?, 1),
-            StepSolver::Dense => (dense_solve(&system, &weights, &next_contacts, &rhs, time)?, 1),
+        let iterations = match options.solver {
+            StepSolver::Woodbury => {
+                next.copy_from_slice(rhs);
+                woodbury.solve(&system, &effective, &weights, &next_contacts, &mut next, time)?;
+                1
+            }
+            StepSolver::Dense => {
+                next = dense_solve(&system, &weights, &next_contacts, rhs, time)?;
+                1
+            }
             StepSolver::Iterative { tolerance, max_iterations } => {
                 let splitting = splitting.as_ref().ok_or(TransitError::SingularStep { time })?;
                 let settings = IterationSettings { tolerance, max_iterations, time };
-                iterative_solve(&system, splitting, &weights, &next_contacts, &rhs, &x, settings)?
+                let (solution, iterations) =
+                    iterative_solve(&system, splitting, &weights, &next_contacts, rhs, &x, settings)?;
+                next = solution;
+                iterations
             }
         };
         result.max_iterations = result.max_iterations.max(iterations);
-        let next_acceleration: Vec<f64> =
-            (0..size).map(|i| a0 * (next[i] - x[i]) - a2 * velocity[i] - a3 * acceleration[i]).collect();
         for i in 0..size {
+            next_acceleration[i] = a0 * (next[i] - x[i]) - a2 * velocity[i] - a3 * acceleration[i];
             velocity[i] += dt * ((1.0 - gamma) * acceleration[i] + gamma * next_acceleration[i]);
         }
-        x = next;
-        acceleration = next_acceleration;
-        contacts = next_contacts;
-        load = next_load;
-        let loads = system.wheel_loads(&contacts, &x, &velocity);
+        std::mem::swap(&mut x, &mut next);
+        std::mem::swap(&mut acceleration, next_acceleration);
+        std::mem::swap(&mut contacts, &mut next_contacts);
+        std::mem::swap(&mut load, &mut next_load);
+        system.wheel_loads(&contacts, &x, &velocity, &mut loads);
         record(&mut result, time, &x, &velocity, &acceleration, &loads);
         progress(step);
     }
@@ -707,67 +815,174 @@ struct Weights {
 
 impl Weights {
     /// y_j · v for the tyre's column y_j = (w_k k_j + w_c c_j) b_j + w_k c_j v_j d_j.
-    fn tyre_row_dot(&self, contact: &Contact, modes: usize, vector: &[f64]) -> f64 {
+    fn tyre_row_dot(&self, contact: &Contact<'_>, vector: &[f64]) -> f64 {
         let s = self.stiffness * contact.stiffness + self.damping * contact.damping;
-        let mut value = s * dot(&contact.b, vector);
-        if !contact.slope.is_empty() {
-            value += self.stiffness * contact.damping * contact.speed * dot(&contact.slope, &vector[..modes]);
-        }
-        value
+        s * contact.b_dot(vector) + self.stiffness * contact.damping * contact.speed * contact.slope_dot(vector)
     }
 }
 
-fn is_active(contact: &Contact) -> bool {
+fn is_active(contact: &Contact<'_>) -> bool {
     contact.stiffness != 0.0 || contact.damping != 0.0
 }
 
-/// A x = rhs with A = A₀ + B Yᵀ by the Woodbury identity.
-fn woodbury_solve(
-    system: &System<'_>,
-    effective: &BlockInverse,
-    weights: &Weights,
-    contacts: &[Contact],
-    rhs: Vec<f64>,
-    time: f64,
-) -> Result<Vec<f64>, TransitError> {
-    let layout = &system.layout;
-    let m = layout.modes;
-    let mut z = rhs;
-    effective.apply(layout, &mut z);
-    let active: Vec<&Contact> = contacts.iter().filter(|c| is_active(c)).collect();
-    let r = active.len();
-    if r == 0 {
-        return Ok(z);
-    }
-    let mut columns_z = Vec::with_capacity(r);
-    for contact in &active {
-        let mut column = contact.b.clone();
-        effective.apply(layout, &mut column);
-        columns_z.push(column);
-    }
-    let mut capacitance = DMatrix::<f64>::identity(r, r);
-    let mut projected = DVector::<f64>::zeros(r);
-    for (row, contact) in active.iter().enumerate() {
-        for (column, zc) in columns_z.iter().enumerate() {
-            capacitance[(row, column)] += weights.tyre_row_dot(contact, m, zc);
+/// The Woodbury solve of A x = rhs with A = A₀ + Σ_j b_j y_jᵀ (one rank per tyre), in buffers
+/// made once per transit. With z_j = A₀⁻¹ b_j = [D φ_j; −A_v⁻¹ g_j] (D the modal diagonal of
+/// A₀⁻¹), only the r × m modal parts D φ_j change from step to step: the vehicle parts
+/// A_v⁻¹ g_j are constant and formed once, and the capacitance I + Yᵀ Z costs r² m for its
+/// modal part (φ_i · D φ_j, ∂φ_i/∂x · D φ_j) plus the constant vehicle terms g_iᵀ A_v⁻¹ g_j of
+/// tyres on one vehicle.
+struct WoodburyWorkspace {
+    /// Per tyre: A_v⁻¹ g (its vehicle's DOFs).
+    vehicle_columns: Vec<Vec<f64>>,
+    /// Per pair of tyres on one vehicle (row-major over all tyres): g_iᵀ A_v⁻¹ g_j; 0 otherwise.
+    vehicle_coupling: Vec<f64>,
+    /// Indices of the active tyres of this step.
+    active: Vec<usize>,
+    /// D φ_j per active tyre (active × modes, row-major).
+    modal_columns: Vec<f64>,
+    /// The capacitance (active², row-major) and the projected right-hand side.
+    capacitance: Vec<f64>,
+    projected: Vec<f64>,
+}
+
+impl WoodburyWorkspace {
+    fn new(system: &System<'_>, effective: &BlockInverse) -> WoodburyWorkspace {
+        let mut maps: Vec<(usize, &[f64])> = Vec::new();
+        for (v, traveller) in system.traffic.iter().enumerate() {
+            for tyre in &traveller.vehicle.tyres {
+                maps.push((v, tyre.displacement_map.as_slice()));
+            }
         }
-        projected[row] = weights.tyre_row_dot(contact, m, &z);
-    }
-    let correction = capacitance.lu().solve(&projected).ok_or(TransitError::SingularStep { time })?;
-    for (column, zc) in columns_z.iter().enumerate() {
-        let weight = correction[column];
-        for (value, c) in z.iter_mut().zip(zc) {
-            *value -= weight * c;
+        let vehicle_columns: Vec<Vec<f64>> = maps.iter().map(|(v, g)| effective.vehicle_solve(*v, g)).collect();
+        let tyres = maps.len();
+        let mut vehicle_coupling = vec![0.0; tyres * tyres];
+        for i in 0..tyres {
+            for j in 0..tyres {
+                if maps[i].0 == maps[j].0 {
+                    vehicle_coupling[i * tyres + j] = dot(maps[i].1, &vehicle_columns[j]);
+                }
+            }
+        }
+        let m = system.layout.modes;
+        WoodburyWorkspace {
+            vehicle_columns,
+            vehicle_coupling,
+            active: Vec::with_capacity(tyres),
+            modal_columns: vec![0.0; tyres * m],
+            capacitance: vec![0.0; tyres * tyres],
+            projected: vec![0.0; tyres],
         }
     }
-    Ok(z)
+
+    /// Overwrites `x` (the right-hand side on entry) with the solution.
+    fn solve(
+        &mut self,
+        system: &System<'_>,
+        effective: &BlockInverse,
+        weights: &Weights,
+        contacts: &[Contact<'_>],
+        x: &mut [f64],
+        time: f64,
+    ) -> Result<(), TransitError> {
+        let layout = &system.layout;
+        let m = layout.modes;
+        let tyres = contacts.len();
+        effective.apply(layout, x);
+        self.active.clear();
+        self.active.extend((0..tyres).filter(|j| is_active(&contacts[*j])));
+        let r = self.active.len();
+        if r == 0 {
+            return Ok(());
+        }
+        for (row, &j) in self.active.iter().enumerate() {
+            let column = &mut self.modal_columns[row * m..(row + 1) * m];
+            if contacts[j].on_deck {
+                for ((value, phi), inverse) in column.iter_mut().zip(&contacts[j].phi).zip(&effective.modal) {
+                    *value = phi * inverse;
+                }
+            } else {
+                column.fill(0.0);
+            }
+        }
+        for (row, &i) in self.active.iter().enumerate() {
+            let contact = &contacts[i];
+            let s = weights.stiffness * contact.stiffness + weights.damping * contact.damping;
+            let convective = weights.stiffness * contact.damping * contact.speed;
+            for (column, &j) in self.active.iter().enumerate() {
+                let z_modal = &self.modal_columns[column * m..(column + 1) * m];
+                let mut b_dot_z = self.vehicle_coupling[i * tyres + j];
+                if contact.on_deck && contacts[j].on_deck {
+                    b_dot_z += dot(&contact.phi, z_modal);
+                }
+                let mut value = s * b_dot_z;
+                if contact.has_slope && contacts[j].on_deck {
+                    value += convective * dot(&contact.slope, z_modal);
+                }
+                self.capacitance[row * r + column] = value + if row == column { 1.0 } else { 0.0 };
+            }
+            self.projected[row] = weights.tyre_row_dot(contact, x);
+        }
+        if !solve_small(&mut self.capacitance[..r * r], &mut self.projected[..r], r) {
+            return Err(TransitError::SingularStep { time });
+        }
+        for (column, &j) in self.active.iter().enumerate() {
+            let weight = self.projected[column];
+            if contacts[j].on_deck {
+                for (value, z) in x[..m].iter_mut().zip(&self.modal_columns[column * m..(column + 1) * m]) {
+                    *value -= weight * z;
+                }
+            }
+            // The vehicle part of z_j is −A_v⁻¹ g_j.
+            let offset = contacts[j].offset;
+            for (value, z) in x[offset..offset + self.vehicle_columns[j].len()].iter_mut().zip(&self.vehicle_columns[j])
+            {
+                *value += weight * z;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Solves the r × r system `matrix` (row-major) in place by Gaussian elimination with partial
+/// pivoting, overwriting `rhs` with the solution; `false` if a pivot is zero.
+fn solve_small(matrix: &mut [f64], rhs: &mut [f64], r: usize) -> bool {
+    for k in 0..r {
+        let pivot_row = (k..r).max_by(|a, b| matrix[a * r + k].abs().total_cmp(&matrix[b * r + k].abs())).unwrap_or(k);
+        if matrix[pivot_row * r + k] == 0.0 || !matrix[pivot_row * r + k].is_finite() {
+            return false;
+        }
+        if pivot_row != k {
+            for c in 0..r {
+                matrix.swap(k * r + c, pivot_row * r + c);
+            }
+            rhs.swap(k, pivot_row);
+        }
+        let pivot = matrix[k * r + k];
+        for row in k + 1..r {
+            let factor = matrix[row * r + k] / pivot;
+            if factor != 0.0 {
+                for c in k..r {
+                    matrix[row * r + c] -= factor * matrix[k * r + c];
+                }
+                rhs[row] -= factor * rhs[k];
+            }
+        }
+    }
+    for k in (0..r).rev() {
+        let mut value = rhs[k];
+        for c in k + 1..r {
+            value -= matrix[k * r + c] * rhs[c];
+        }
+        rhs[k] = value / matrix[k * r + k];
+    }
+    true
 }
 
 /// A x = rhs with A formed densely and factored by LU (the reference and benchmark baseline).
 fn dense_solve(
     system: &System<'_>,
     weights: &Weights,
-    contacts: &[Contact],
+    contacts: &[Contact<'_>],
     rhs: &[f64],
     time: f64,
 ) -> Result<Vec<f64>, TransitError> {
@@ -785,14 +1000,15 @@ fn dense_solve(
     }
     for contact in contacts.iter().filter(|c| is_active(c)) {
         let s = weights.stiffness * contact.stiffness + weights.damping * contact.damping;
-        for (i, bi) in contact.b.iter().enumerate() {
+        let b = contact.full_b(size);
+        for (i, bi) in b.iter().enumerate() {
             if *bi == 0.0 {
                 continue;
             }
-            for (j, bj) in contact.b.iter().enumerate() {
+            for (j, bj) in b.iter().enumerate() {
                 matrix[(i, j)] += s * bi * bj;
             }
-            if !contact.slope.is_empty() {
+            if contact.has_slope {
                 let scale = weights.stiffness * contact.damping * contact.speed * bi;
                 for (j, dj) in contact.slope.iter().enumerate() {
                     matrix[(i, j)] += scale * dj;
@@ -812,19 +1028,14 @@ struct IterationSettings {
 
 /// N v = (A − P) v, with P the block diagonal of A (bridge modes; each vehicle with its own
 /// tyre springs and dashpots): the bridge-tyre coupling the iterative scheme lags.
-fn coupling_times(system: &System<'_>, weights: &Weights, contacts: &[Contact], vector: &[f64]) -> Vec<f64> {
-    let m = system.layout.modes;
+fn coupling_times(system: &System<'_>, weights: &Weights, contacts: &[Contact<'_>], vector: &[f64]) -> Vec<f64> {
     let mut y = vec![0.0; system.layout.size];
     for contact in contacts.iter().filter(|c| is_active(c)) {
         let s = weights.stiffness * contact.stiffness + weights.damping * contact.damping;
-        let full = weights.tyre_row_dot(contact, m, vector);
-        let vehicle_part = s * dot(&contact.b[m..], &vector[m..]);
-        for (value, b) in y.iter_mut().zip(&contact.b) {
-            *value += full * b;
-        }
-        for (value, b) in y[m..].iter_mut().zip(&contact.b[m..]) {
-            *value -= vehicle_part * b;
-        }
+        let full = weights.tyre_row_dot(contact, vector);
+        let vehicle_part = s * contact.vehicle_dot(vector);
+        contact.add_b(&mut y, full);
+        contact.add_vehicle(&mut y, -vehicle_part);
     }
     y
 }
