@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use hashi_io::scenario::load_scenario;
-use hashi_io::transit_run::{prepare_bridge, run_transit};
+use hashi_io::transit_run::{RunError, prepare_bridge, run_transit};
 use hashi_io::vtk::{TransitVtkOptions, write_transit};
 
 /// Mode shapes drawn into a run's plots.
@@ -54,13 +54,17 @@ pub fn run(arguments: &RunArguments) -> Result<()> {
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} steps, {eta} left")
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
-    let outcome = run_transit(&bridge, &scenario, &mut |step, steps| {
+    let outcome = match run_transit(&bridge, &scenario, &mut |step, steps| {
         if step % 256 == 0 {
             bar.set_length(steps as u64);
             bar.set_position(step as u64);
         }
-    })
-    .with_context(|| file.clone())?;
+    }) {
+        Ok(outcome) => outcome,
+        // A located input error names the file already.
+        Err(RunError::Input(error)) => return Err(error.into()),
+        Err(error) => return Err(anyhow::Error::new(error).context(file.clone())),
+    };
     bar.finish_and_clear();
     let transit_seconds = started.elapsed().as_secs_f64();
 
