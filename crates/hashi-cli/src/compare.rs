@@ -59,9 +59,15 @@ pub fn run(arguments: &CompareArguments) -> Result<()> {
             prepared.elapsed().as_secs_f64(),
             cases.len()
         );
+        let per_job = cases
+            .iter()
+            .filter_map(|case| {
+                hashi_io::transit_run::transit_memory_bytes(&bridge, &comparison.cases[*case].scenario).ok()
+            })
+            .reduce(f64::max);
         let result = run_ordered(
             0..cases.len() as u64,
-            crate::worker_threads(arguments.threads),
+            crate::worker_threads_for(arguments.threads, per_job),
             |job| {
                 let case = &comparison.cases[cases[job as usize]];
                 let outcome = run_transit(&bridge, &case.scenario, &mut |_, _| {})

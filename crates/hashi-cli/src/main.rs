@@ -69,6 +69,48 @@ pub(crate) fn worker_threads(requested: usize) -> usize {
     threads
 }
 
+/// The worker threads for `threads` (0: one per core) parallel jobs of `per_job` bytes each
+/// when `free` bytes are free: at most as many as the free memory holds (at least one; a job
+/// that does not fit alone is refused by the run itself), with a notice when lowered.
+pub(crate) fn memory_capped_threads(
+    threads: usize,
+    cores: usize,
+    per_job: f64,
+    free: Option<u64>,
+) -> (usize, Option<String>) {
+    let effective = if threads == 0 { cores.max(1) } else { threads };
+    let Some(free) = free else { return (threads, None) };
+    if per_job.is_nan() || per_job <= 0.0 {
+        return (threads, None);
+    }
+    let fit = ((free as f64 / per_job).floor() as usize).max(1);
+    if fit < effective {
+        let notice = format!(
+            "notice: {effective} transits at once would need about {} of memory ({} each), more than the {} \
+             free: running {fit} at a time",
+            hashi_io::limits::human_bytes(per_job * effective as f64),
+            hashi_io::limits::human_bytes(per_job),
+            hashi_io::limits::human_bytes(free as f64)
+        );
+        (fit, Some(notice))
+    } else {
+        (threads, None)
+    }
+}
+
+/// [`worker_threads`] lowered further by [`memory_capped_threads`] for jobs of `per_job` bytes
+/// (`None`: not estimated), printing the notices on stderr.
+pub(crate) fn worker_threads_for(requested: usize, per_job: Option<f64>) -> usize {
+    let threads = worker_threads(requested);
+    let Some(per_job) = per_job else { return threads };
+    let cores = std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get);
+    let (threads, notice) = memory_capped_threads(threads, cores, per_job, hashi_io::limits::available_memory_bytes());
+    if let Some(notice) = notice {
+        eprintln!("{notice}");
+    }
+    threads
+}
+
 fn main() -> std::process::ExitCode {
     let arguments = Arguments::parse();
     let result = match arguments.command {
@@ -106,5 +148,20 @@ mod tests {
         assert_eq!(capped_threads(2, 2), (2, None));
         assert_eq!(capped_threads(0, 2), (0, None));
         assert_eq!(capped_threads(3, 0).0, 1);
+    }
+
+    /// Parallel transits are limited to as many as the free memory holds, with a notice; one
+    /// always runs (the run refuses it alone if it does not fit), and unknown memory limits
+    /// nothing.
+    #[test]
+    fn parallel_transits_are_limited_by_the_free_memory() {
+        use super::memory_capped_threads;
+        let (threads, notice) = memory_capped_threads(8, 8, 3.0e9, Some(10_000_000_000));
+        assert_eq!(threads, 3);
+        assert!(notice.is_some_and(|text| text.contains("running 3 at a time")));
+        assert_eq!(memory_capped_threads(0, 2, 3.0e9, Some(10_000_000_000)), (0, None));
+        assert_eq!(memory_capped_threads(0, 4, 3.0e9, Some(10_000_000_000)).0, 3);
+        assert_eq!(memory_capped_threads(4, 4, 3.0e12, Some(10_000_000_000)).0, 1);
+        assert_eq!(memory_capped_threads(4, 4, 3.0e12, None), (4, None));
     }
 }

@@ -212,9 +212,11 @@ fn run_study(arguments: &StudyArguments) -> Result<()> {
         let bridge = prepare_bridge(&study.scenario).with_context(|| study.scenario.path.display().to_string())?;
         let mut file = std::fs::OpenOptions::new().append(true).open(&csv_path)?;
         let bar = progress_bar(jobs.end - jobs.start, done);
+        // Estimated from the base scenario (the jobs' draws change it a little).
+        let per_job = hashi_io::transit_run::transit_memory_bytes(&bridge, &study.scenario).ok();
         let result = run_ordered(
             remaining,
-            crate::worker_threads(arguments.threads),
+            crate::worker_threads_for(arguments.threads, per_job),
             |job| study.run_job(&bridge, job).map(|outcome| study.csv_row(&outcome)),
             |_, row| -> std::io::Result<Flow> {
                 file.write_all(row.as_bytes())?;

@@ -331,26 +331,7 @@ pub fn run_transit(
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<RunOutcome, RunError> {
     let deck: &dyn Deck = &*bridge.deck;
-    // Again here: a study may have drawn a lateral offset after reading.
-    crate::scenario::check_vehicles_on_deck(&scenario.bridge, &scenario.vehicles, &|field, message| {
-        crate::model_file::Context::error_in_file(&scenario.path, field, message)
-    })?;
-    let traffic = scenario.traffic(deck.extent_x(), &bridge.periods)?;
-    let highest_hz = bridge.highest_hz;
-    let mut warnings = Vec::new();
-    let mut end_time: f64 = 0.0;
-    for (vehicle, traveller) in scenario.vehicles.iter().zip(&traffic) {
-        let clear =
-            traveller.time_to_clear(deck.extent_x()).ok_or_else(|| RunError::VehicleStops(vehicle.name.clone()))?;
-        end_time = end_time.max(clear);
-    }
-    end_time += scenario.run_out;
-    let fastest = scenario.vehicles.iter().map(|v| highest_speed(&v.speed, end_time)).fold(0.0, f64::max);
-    let automatic = (1.0 / (20.0 * highest_hz))
-        .min(scenario.shortest_bump.map_or(f64::INFINITY, |length| length / (10.0 * fastest)));
-    let time_step = scenario.time_step.unwrap_or(automatic);
-    check_time_step(scenario, time_step, highest_hz, fastest, &mut warnings)?;
-    let steps = (end_time / time_step).ceil() as usize;
+    let TransitPlan { traffic, time_step, steps, end_time, mut warnings } = plan_transit(bridge, scenario)?;
     // The road must cover every tyre from t = 0 to the end, with a margin.
     let (mut lower, mut upper) = deck.extent_x();
     for traveller in &traffic {
@@ -370,7 +351,7 @@ pub fn run_transit(
         solver: scenario.solver,
         convective: scenario.convective,
     };
-    check_transit_memory(scenario, bridge.modes.count(), steps, time_step)?;
+    check_transit_memory(scenario, transit_bytes(scenario, bridge.modes.count(), steps), steps, time_step)?;
     let result = simulate_with_progress(deck, &bridge.modal, Some(&road), &traffic, &options, &mut |step| {
         progress(step, steps)
     })?;
@@ -558,7 +539,7 @@ pub fn run_transit(
         scenario: scenario.path.display().to_string(),
         hashi_version: env!("CARGO_PKG_VERSION").to_string(),
         modes: m,
-        highest_mode_hz: highest_hz,
+        highest_mode_hz: bridge.highest_hz,
         time_step_s: time_step,
         steps,
         duration_s: steps as f64 * time_step,
@@ -574,10 +555,54 @@ pub fn run_transit(
     Ok(RunOutcome { summary, times: result.times.clone(), columns, result, traffic, road })
 }
 
-/// Refuses a transit whose histories (`steps` × the modes' three histories, each vehicle DOF's
-/// three, each tyre's load, and the output columns with their CSV text) would need more memory
-/// than the machine has free; the error names `analysis.time_step_s` and the estimate.
-fn check_transit_memory(scenario: &Scenario, modes: usize, steps: usize, time_step: f64) -> Result<(), RunError> {
+/// The traffic, time step (s), steps and duration (s) of a transit, with the warnings of the
+/// time-step checks.
+struct TransitPlan {
+    traffic: Vec<hashi_core::interaction::Traveller>,
+    time_step: f64,
+    steps: usize,
+    end_time: f64,
+    warnings: Vec<String>,
+}
+
+/// Places the traffic (checked on the deck again: a study may have drawn a lateral offset after
+/// reading), finds the duration and the time step and checks the step ([`check_time_step`]).
+fn plan_transit(bridge: &PreparedBridge, scenario: &Scenario) -> Result<TransitPlan, RunError> {
+    let deck: &dyn Deck = &*bridge.deck;
+    crate::scenario::check_vehicles_on_deck(&scenario.bridge, &scenario.vehicles, &|field, message| {
+        crate::model_file::Context::error_in_file(&scenario.path, field, message)
+    })?;
+    let traffic = scenario.traffic(deck.extent_x(), &bridge.periods)?;
+    let highest_hz = bridge.highest_hz;
+    let mut warnings = Vec::new();
+    let mut end_time: f64 = 0.0;
+    for (vehicle, traveller) in scenario.vehicles.iter().zip(&traffic) {
+        let clear =
+            traveller.time_to_clear(deck.extent_x()).ok_or_else(|| RunError::VehicleStops(vehicle.name.clone()))?;
+        end_time = end_time.max(clear);
+    }
+    end_time += scenario.run_out;
+    let fastest = scenario.vehicles.iter().map(|v| highest_speed(&v.speed, end_time)).fold(0.0, f64::max);
+    let automatic = (1.0 / (20.0 * highest_hz))
+        .min(scenario.shortest_bump.map_or(f64::INFINITY, |length| length / (10.0 * fastest)));
+    let time_step = scenario.time_step.unwrap_or(automatic);
+    check_time_step(scenario, time_step, highest_hz, fastest, &mut warnings)?;
+    let steps = (end_time / time_step).ceil() as usize;
+    Ok(TransitPlan { traffic, time_step, steps, end_time, warnings })
+}
+
+/// The estimated memory (bytes) of one transit of `scenario` on `bridge` (see
+/// [`transit_bytes`]), for running several at once: the Monte Carlo and comparison runners run
+/// at most as many in parallel as the free memory holds.
+pub fn transit_memory_bytes(bridge: &PreparedBridge, scenario: &Scenario) -> Result<f64, RunError> {
+    let plan = plan_transit(bridge, scenario)?;
+    Ok(transit_bytes(scenario, bridge.modes.count(), plan.steps))
+}
+
+/// The estimated memory (bytes) of a transit's histories: `steps` × the modes' three
+/// histories, each vehicle DOF's three, each tyre's load, and the output columns (four per
+/// output at most) with their CSV text (about 17 characters a value).
+fn transit_bytes(scenario: &Scenario, modes: usize, steps: usize) -> f64 {
     let mut values_per_step = 1.0 + 3.0 * modes as f64;
     let mut columns = 4.0 * scenario.outputs.len() as f64;
     for vehicle in &scenario.vehicles {
@@ -586,7 +611,12 @@ fn check_transit_memory(scenario: &Scenario, modes: usize, steps: usize, time_st
         columns += tyres + 2.0 * dofs;
     }
     // 8 bytes per stored value, 8 more per column value and about 17 characters of CSV text.
-    let estimate = steps as f64 * (8.0 * values_per_step + (8.0 + 8.0 + 17.0) * columns);
+    steps as f64 * (8.0 * values_per_step + (8.0 + 8.0 + 17.0) * columns)
+}
+
+/// Refuses a transit whose histories would need more memory (`estimate`, bytes) than the
+/// machine has free; the error names `analysis.time_step_s` and the estimate.
+fn check_transit_memory(scenario: &Scenario, estimate: f64, steps: usize, time_step: f64) -> Result<(), RunError> {
     let what = format!("the transit's {steps} steps of {time_step} s");
     crate::limits::check_memory(estimate, &what).map_err(|message| {
         crate::model_file::Context::error_in_file(
