@@ -6,7 +6,10 @@
 //! and 400 retained modes it prints the time per transit with the Woodbury step (the default)
 //! and, up to 200 modes, with a dense LU factorisation of the whole coupled matrix at every
 //! step (the baseline), measured in the same run, and their ratio; and the eigen-analysis time
-//! of the bridge, which a transit should not exceed.
+//! of the bridge, which a transit should not exceed. Then the time per step of one sprung mass
+//! at 100 modes (10,000 steps), and a 100,000-step transit at 800 modes that records only ten
+//! projections (the outputs' responses) through `Recorder::Projections`, with the memory its
+//! result holds and the process's peak resident memory.
 //!
 //! Run: `cargo bench -p hashi-cli --bench transit`.
 
@@ -16,7 +19,8 @@ use hashi_core::bridges::{BeamSupport, ContinuousBeam};
 use hashi_core::eigen::{EigenMethod, EigenOptions, ModeSelection, solve_eigen};
 use hashi_core::fem::{BeamSection, MassKind, assemble};
 use hashi_core::interaction::{
-    BeamDeck, ModalProperties, StepSolver, TransitOptions, TransitVehicle, Traveller, simulate,
+    BeamDeck, ModalProperties, ModalQuantity, Projection, Recorder, StepSolver, TransitOptions, TransitResult,
+    TransitVehicle, Traveller, simulate, simulate_recorded,
 };
 use hashi_core::road::{Bump, BumpShape, BumpTracks, Profile, Surface};
 
@@ -141,4 +145,85 @@ fn main() {
             );
         }
     }
+
+    // One sprung mass (5 t, 2 MN/m, 20 kN s/m) at 100 modes.
+    let sprung = [Traveller::constant(TransitVehicle::sprung_mass(5000.0, 2.0e6, 2.0e4), -1.0, 20.0, 0.0)];
+    let deck_100 = BeamDeck::new(&bridge.axis_nodes, &positions, &system.dofs, modes.shapes.as_ref().subcols(0, 100));
+    let modal_100 = ModalProperties {
+        circular_frequencies: modes.circular_frequencies()[..100].to_vec(),
+        damping_ratios: vec![0.02; 100],
+    };
+    let sprung_steps = 10_000;
+    let seconds = best_of(repeats, || {
+        let options = TransitOptions { time_step: 1e-3, steps: sprung_steps, ..Default::default() };
+        simulate(&deck_100, &modal_100, Some(&road), &sprung, &options).expect("transit");
+    });
+    println!(
+        "one sprung mass, 100 modes, {sprung_steps} steps: {seconds:.4} s, {:.2} us/step",
+        seconds / sprung_steps as f64 * 1e6
+    );
+
+    // 100,000 steps at 800 modes, recording ten projections.
+    let options_800 =
+        EigenOptions { selection: ModeSelection::Lowest(800), method: EigenMethod::Lanczos, ..Default::default() };
+    let modes_800 = solve_eigen(system.stiffness.as_ref(), system.mass.as_ref(), &options_800).expect("eigen");
+    let deck_800 = BeamDeck::new(&bridge.axis_nodes, &positions, &system.dofs, modes_800.shapes.as_ref());
+    let modal_800 =
+        ModalProperties { circular_frequencies: modes_800.circular_frequencies(), damping_ratios: vec![0.02; 800] };
+    let projections: Vec<Projection> = (0..10)
+        .map(|k| Projection {
+            participation: (0..800).map(|i| modes_800.shapes[(100 * k + 7, i)]).collect(),
+            quantity: if k % 2 == 0 { ModalQuantity::Displacement } else { ModalQuantity::Acceleration },
+        })
+        .collect();
+    let long_steps = 100_000;
+    let slow = [Traveller::constant(truck.clone(), -1.0, 1.5, 1.8)];
+    let start = Instant::now();
+    let options = TransitOptions { time_step: 1e-3, steps: long_steps, ..Default::default() };
+    let result = simulate_recorded(
+        &deck_800,
+        &modal_800,
+        Some(&road),
+        &slow,
+        &options,
+        Recorder::Projections(&projections),
+        &mut |_| {},
+    )
+    .expect("transit");
+    let seconds = start.elapsed().as_secs_f64();
+    println!(
+        "800 modes, {long_steps} steps, 10 projections: {seconds:.2} s ({:.1} us/step); result holds {:.1} MB \
+         (the full modal histories would be {:.1} MB); peak resident memory of this process {}",
+        seconds / long_steps as f64 * 1e6,
+        result_bytes(&result) as f64 / 1e6,
+        3.0 * (long_steps + 1) as f64 * 800.0 * 8.0 / 1e6,
+        peak_resident_memory()
+    );
+}
+
+/// Bytes of history a transit result holds.
+fn result_bytes(result: &TransitResult) -> usize {
+    let vectors = [&result.times, &result.modal_displacements, &result.modal_velocities, &result.modal_accelerations];
+    let nested = [
+        &result.vehicle_displacements,
+        &result.vehicle_velocities,
+        &result.vehicle_accelerations,
+        &result.wheel_loads,
+        &result.projections,
+    ];
+    8 * (vectors.iter().map(|v| v.capacity()).sum::<usize>()
+        + nested.iter().map(|list| list.iter().map(|v| v.capacity()).sum::<usize>()).sum::<usize>())
+}
+
+/// VmHWM from /proc/self/status (Linux), or "unknown".
+fn peak_resident_memory() -> String {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|status| {
+            status
+                .lines()
+                .find(|line| line.starts_with("VmHWM"))
+                .map(|line| line.trim_start_matches("VmHWM:").trim().to_string())
+        })
+        .unwrap_or_else(|| "unknown".to_string())
 }

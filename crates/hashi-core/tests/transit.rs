@@ -301,6 +301,44 @@ fn largest_magnitude(a: &[f64]) -> f64 {
     a.iter().map(|x| x.abs()).fold(0.0, f64::max)
 }
 
+/// Invariant of the recorder (issue 16): a transit that records only projections eᵀ a(t),
+/// eᵀ a'(t), eᵀ a''(t) gives bit for bit the superpositions of the full modal histories of the
+/// same transit, keeps no modal history, and keeps the vehicle histories and wheel loads.
+/// Parameters: the 8-DOF truck on the 30 m beam over two bumps (as the Woodbury check below).
+/// Tolerance: none (same arithmetic in the same order).
+#[test]
+fn a_recorder_of_projections_equals_the_superposed_full_histories() {
+    use hashi_core::interaction::{ModalQuantity, Projection, Recorder, simulate_recorded};
+    let bridge = bridge(150.0, 0.02);
+    let road = bumpy_road();
+    let traffic = [Traveller::constant(three_axle_truck(), -0.5, 20.0, -0.6)];
+    let options = TransitOptions { time_step: 1e-3, steps: 1900, ..Default::default() };
+    let full = simulate(&bridge.deck, &bridge.modal, Some(&road), &traffic, &options).unwrap();
+    let quantities = [ModalQuantity::Displacement, ModalQuantity::Velocity, ModalQuantity::Acceleration];
+    let projections: Vec<Projection> = quantities
+        .iter()
+        .map(|quantity| Projection { participation: bridge.midspan.clone(), quantity: *quantity })
+        .collect();
+    let recorded = simulate_recorded(
+        &bridge.deck,
+        &bridge.modal,
+        Some(&road),
+        &traffic,
+        &options,
+        Recorder::Projections(&projections),
+        &mut |_| {},
+    )
+    .unwrap();
+    assert!(recorded.modal_displacements.is_empty() && recorded.modal_accelerations.is_empty());
+    for (derivative, history) in recorded.projections.iter().enumerate() {
+        let expected = full.superpose(&bridge.midspan, derivative);
+        assert_eq!(history.len(), expected.len());
+        assert!(history.iter().zip(&expected).all(|(a, b)| a.to_bits() == b.to_bits()), "derivative {derivative}");
+    }
+    assert_eq!(recorded.wheel_loads, full.wheel_loads);
+    assert_eq!(recorded.vehicle_displacements, full.vehicle_displacements);
+}
+
 /// Design check of the step solver (shared/spec/coupled-equations.md, "One Newmark step"):
 /// the Woodbury solve and a dense LU factorisation of the whole coupled matrix at every step
 /// are the same linear algebra, so the 8-DOF truck (Kim 2003 Table 4-2) crossing the 30 m beam

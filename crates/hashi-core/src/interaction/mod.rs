@@ -29,5 +29,6 @@ pub use mesh_deck::{MeshDeck, MeshDeckError};
 pub use statics::{InfluenceField, ReactionOutput, stiffness_factor};
 pub use traffic::{Direction, SpeedProfile, TransitTyre, TransitVehicle, Traveller, critical_headway};
 pub use transit::{
-    ModalProperties, Scheme, StepSolver, TransitError, TransitOptions, TransitResult, simulate, simulate_with_progress,
+    ModalProperties, ModalQuantity, Projection, Recorder, Scheme, StepSolver, TransitError, TransitOptions,
+    TransitResult, simulate, simulate_recorded, simulate_with_progress,
 };

@@ -145,6 +145,38 @@ impl Default for TransitOptions {
     }
 }
 
+/// A modal quantity of the bridge.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ModalQuantity {
+    /// Modal displacements a.
+    Displacement,
+    /// Modal velocities a'.
+    Velocity,
+    /// Modal accelerations a''.
+    Acceleration,
+}
+
+/// One physical response y(t) = eᵀ a(t) (or of a', a'') that a transit records.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Projection {
+    /// The modal participation e (e.g. the mode shapes at one DOF; units of y per modal
+    /// coordinate), one value per retained mode.
+    pub participation: Vec<f64>,
+    /// Which modal history it projects.
+    pub quantity: ModalQuantity,
+}
+
+/// What a transit keeps of the bridge's modal response at every step. Vehicle DOF histories
+/// and wheel loads are always kept.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Recorder<'a> {
+    /// Every modal displacement, velocity and acceleration (3 × steps × modes values).
+    Everything,
+    /// Only these projections (one value per step each, in [`TransitResult::projections`]);
+    /// the modal histories stay empty. Memory: steps × projections instead of 3 × steps × modes.
+    Projections(&'a [Projection]),
+}
+
 /// Why a transit cannot run.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum TransitError {
@@ -240,6 +272,9 @@ pub struct TransitResult {
     pub lift_off_steps: Vec<Vec<usize>>,
     /// The most iterations any step needed ([`StepSolver::Iterative`]; 1 for direct solvers).
     pub max_iterations: usize,
+    /// Per projection of [`Recorder::Projections`]: its history (one value per recorded step);
+    /// empty with [`Recorder::Everything`].
+    pub projections: Vec<Vec<f64>>,
 }
 
 impl TransitResult {
@@ -563,6 +598,19 @@ pub fn simulate_with_progress(
     options: &TransitOptions,
     progress: &mut dyn FnMut(usize),
 ) -> Result<TransitResult, TransitError> {
+    simulate_recorded(deck, modal, road, traffic, options, Recorder::Everything, progress)
+}
+
+/// [`simulate_with_progress`] keeping what `recorder` says of the modal response.
+pub fn simulate_recorded(
+    deck: &dyn Deck,
+    modal: &ModalProperties,
+    road: Option<&Surface>,
+    traffic: &[Traveller],
+    options: &TransitOptions,
+    recorder: Recorder<'_>,
+    progress: &mut dyn FnMut(usize),
+) -> Result<TransitResult, TransitError> {
     let dt = options.time_step;
     if !(dt.is_finite() && dt > 0.0) {
         return Err(TransitError::InvalidParameter { name: "time_step", value: dt });
@@ -579,6 +627,14 @@ pub fn simulate_with_progress(
     let m = modal.circular_frequencies.len();
     if deck.mode_count() != m || modal.damping_ratios.len() != m {
         return Err(TransitError::InvalidParameter { name: "modes", value: deck.mode_count() as f64 });
+    }
+    if let Recorder::Projections(projections) = recorder
+        && let Some(bad) = projections.iter().find(|p| p.participation.len() != m)
+    {
+        return Err(TransitError::InvalidParameter {
+            name: "projection participation",
+            value: bad.participation.len() as f64,
+        });
     }
     let mut offsets = Vec::with_capacity(traffic.len());
     let mut size = m;
@@ -699,24 +755,43 @@ pub fn simulate_with_progress(
     let mut next = vec![0.0; size];
     let mut woodbury = WoodburyWorkspace::new(&system, &effective);
 
+    let (modal_capacity, projection_list): (usize, &[Projection]) = match recorder {
+        Recorder::Everything => ((options.steps + 1) * m, &[]),
+        Recorder::Projections(projections) => (0, projections),
+    };
     let mut result = TransitResult {
         times: Vec::with_capacity(options.steps + 1),
         modes: m,
-        modal_displacements: Vec::with_capacity((options.steps + 1) * m),
-        modal_velocities: Vec::with_capacity((options.steps + 1) * m),
-        modal_accelerations: Vec::with_capacity((options.steps + 1) * m),
+        modal_displacements: Vec::with_capacity(modal_capacity),
+        modal_velocities: Vec::with_capacity(modal_capacity),
+        modal_accelerations: Vec::with_capacity(modal_capacity),
         vehicle_displacements: vec![Vec::new(); traffic.len()],
         vehicle_velocities: vec![Vec::new(); traffic.len()],
         vehicle_accelerations: vec![Vec::new(); traffic.len()],
         wheel_loads: vec![Vec::new(); traffic.len()],
         lift_off_steps: traffic.iter().map(|t| vec![0; t.vehicle.tyres.len()]).collect(),
         max_iterations: 1,
+        projections: projection_list.iter().map(|_| Vec::with_capacity(options.steps + 1)).collect(),
     };
     let record = |result: &mut TransitResult, time: f64, x: &[f64], v: &[f64], a: &[f64], loads: &[f64]| {
         result.times.push(time);
-        result.modal_displacements.extend_from_slice(&x[..m]);
-        result.modal_velocities.extend_from_slice(&v[..m]);
-        result.modal_accelerations.extend_from_slice(&a[..m]);
+        match recorder {
+            Recorder::Everything => {
+                result.modal_displacements.extend_from_slice(&x[..m]);
+                result.modal_velocities.extend_from_slice(&v[..m]);
+                result.modal_accelerations.extend_from_slice(&a[..m]);
+            }
+            Recorder::Projections(projections) => {
+                for (history, projection) in result.projections.iter_mut().zip(projections) {
+                    let source = match projection.quantity {
+                        ModalQuantity::Displacement => x,
+                        ModalQuantity::Velocity => v,
+                        ModalQuantity::Acceleration => a,
+                    };
+                    history.push(dot(&projection.participation, &source[..m]));
+                }
+            }
+        }
         let mut tyre = 0;
         for (index, traveller) in traffic.iter().enumerate() {
             let (offset, n) = (layout.offsets[index], traveller.vehicle.dof_count());
