@@ -940,6 +940,62 @@ pub(crate) fn check_name<'a>(
     Ok(())
 }
 
+/// The columns of `histories.csv` each output and vehicle makes (as `run_transit` names them),
+/// with the field of the name that makes it: an output, `_static` for displacements and
+/// internal forces, `_static`, `_quasi_static` and `_inertia` for reactions; per vehicle each
+/// tyre's load and each DOF with its acceleration.
+fn history_columns(outputs: &[ScenarioOutput], vehicles: &[ScenarioVehicle]) -> Vec<(String, String)> {
+    let mut columns = Vec::new();
+    for (index, output) in outputs.iter().enumerate() {
+        let field = format!("outputs[{index}].name");
+        let internal_force = output.section.is_some() || output.member.is_some() || output.shell.is_some();
+        let suffixes: &[&str] = if output.support.is_some() {
+            &["", "_static", "_quasi_static", "_inertia"]
+        } else if internal_force || output.quantity == Quantity::Displacement {
+            &["", "_static"]
+        } else {
+            &[""]
+        };
+        columns.extend(suffixes.iter().map(|suffix| (format!("{}{suffix}", output.name), field.clone())));
+    }
+    for (index, vehicle) in vehicles.iter().enumerate() {
+        let field = format!("vehicles[{index}].name");
+        let prefix = vehicle.name.replace([' ', ','], "_");
+        for tyre in 0..vehicle.model.tyre_names().len() {
+            columns.push((format!("{prefix}_tyre{tyre}_load_n"), field.clone()));
+        }
+        for dof in vehicle.model.dof_names() {
+            let dof = dof.replace([' ', ','], "_");
+            columns.push((format!("{prefix}_{dof}"), field.clone()));
+            columns.push((format!("{prefix}_{dof}_acceleration"), field.clone()));
+        }
+    }
+    columns
+}
+
+/// Refuses two columns of `histories.csv` with one name once sanitised (an output
+/// `midspan_static` beside output `midspan`'s static counterpart), at the later name.
+fn check_history_columns(
+    context: &Context<'_>,
+    outputs: &[ScenarioOutput],
+    vehicles: &[ScenarioVehicle],
+) -> Result<(), InputError> {
+    let mut seen: std::collections::BTreeMap<String, String> = std::collections::BTreeMap::new();
+    for (column, field) in history_columns(outputs, vehicles) {
+        if let Some(first) = seen.insert(sanitised_name(&column), column.clone()) {
+            return Err(context.error(
+                &field,
+                format!(
+                    "the history columns `{first}` and `{column}` would have one name: rename the output or vehicle \
+                     (outputs add `_static`, `_quasi_static` and `_inertia`; vehicles `_tyreN_load_n` and their \
+                     DOFs' names)"
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 fn positive(context: &Context<'_>, field: &str, value: f64) -> Result<f64, InputError> {
     if value.is_finite() && value > 0.0 {
         Ok(value)
@@ -1368,6 +1424,7 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
             member,
         });
     }
+    check_history_columns(&context, &outputs, &vehicles)?;
     Ok(Scenario {
         path: path.to_path_buf(),
         title: file.title,

@@ -722,7 +722,7 @@ pub fn parse_study(path: &Path, source: &str) -> Result<Study, InputError> {
 
     let assessment = assessment(&context, &file.assessment, &scenario)?;
     let fingerprint = fnv1a(fnv1a(0xcbf2_9ce4_8422_2325, source.as_bytes()), scenario_source.as_bytes());
-    Ok(Study {
+    let study = Study {
         path: path.to_path_buf(),
         title: file.title,
         scenario,
@@ -734,7 +734,26 @@ pub fn parse_study(path: &Path, source: &str) -> Result<Study, InputError> {
         fingerprint,
         scenario_fields,
         scenario_text: (scenario_path, scenario_table),
-    })
+    };
+    // Two columns of samples.csv with one name (a variable `midspan_dif` beside output
+    // `midspan`'s DIF) would give one of them the other's statistics.
+    let header = study.csv_header();
+    let mut seen: BTreeMap<String, &str> = BTreeMap::new();
+    for column in header.trim_end().split(',') {
+        if let Some(first) = seen.insert(crate::scenario::sanitised_name(column), column) {
+            let variable = study.variables.iter().position(|v| v.name == column || v.name == first);
+            let field = variable.map_or_else(|| "scenario".to_string(), |index| format!("variables[{index}].name"));
+            return Err(context.error(
+                &field,
+                format!(
+                    "the columns `{first}` and `{column}` of samples.csv would have one name: rename the variable, \
+                     output or vehicle that makes one of them (outputs add `_dif`, `_impact_factor`, \
+                     `_dynamic_extreme`, `_static_extreme`; tyres `VEHICLE_TYRE_dlc`)"
+                ),
+            ));
+        }
+    }
+    Ok(study)
 }
 
 /// The target of a `scenario.` path, registering the field once.

@@ -360,11 +360,18 @@ fn names_equal_after_sanitising_are_refused() {
     .replacen("name = \"force\"", "name = \"force;\"", 1);
     let error = refused(&two_vehicles);
     assert_eq!(error.field.as_deref(), Some("vehicles[1].name"), "{error}");
-    // `midspan_static` is the static counterpart of `midspan`: the run refuses it before writing.
+    // `midspan_static` is the static counterpart's column of `midspan`.
     let clash = format!("{BEAM}\n[[outputs]]\nname = \"midspan_static\"\nx_m = 10.0\n");
-    let error = run_refused(&load(&clash, "clash"));
+    let error = refused(&clash);
+    assert_eq!(error.field.as_deref(), Some("outputs[1].name"), "{error}");
+    assert!(error.line.is_some() && error.message.contains("`midspan_static`"), "{error}");
+    // The run checks again (a library caller may rename outputs after reading), before writing.
+    let two = format!("{BEAM}\n[[outputs]]\nname = \"quarter\"\nx_m = 7.5\n");
+    let mut scenario = load(&two, "clash");
+    scenario.outputs[1].name = "midspan static".into();
+    let error = run_refused(&scenario);
     let RunError::Input(error) = error else { panic!("{error}") };
-    assert!(error.message.contains("`midspan_static`"), "{error}");
+    assert!(error.message.contains("`midspan_static` and `midspan static`"), "{error}");
 }
 
 /// Issue 15, bullet 3, for road profiles: x beyond ±1e6 m or an elevation beyond ±1e4 m (a

@@ -63,7 +63,11 @@ fn study_directory(text: &str) -> PathBuf {
     let hash = text.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3));
     let directory = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("study-io-{hash:016x}"));
     std::fs::create_dir_all(&directory).unwrap();
-    std::fs::write(directory.join("scenario.toml"), SCENARIO).unwrap();
+    // Tests run in parallel and share directories: the scenario is replaced atomically, so a
+    // test reading it never sees it half written.
+    let partial = directory.join(format!("scenario.toml.{:?}.partial", std::thread::current().id()));
+    std::fs::write(&partial, SCENARIO).unwrap();
+    std::fs::rename(&partial, directory.join("scenario.toml")).unwrap();
     directory
 }
 
@@ -179,6 +183,29 @@ fn unknown_targets_and_missing_distributions_are_located() {
     let bad = STUDY.replace("\"vehicles[0].axle_weight_factor\" = 1.25", "\"vehicles[0].axle_weight_factor\" = -1.0");
     let error = parse_study(&path, &bad).unwrap_err();
     assert_eq!(error.field.as_deref(), Some("variants[1].set"));
+}
+
+/// Issue 15, bullet 8: names that are equal once sanitised for columns and plot files are
+/// refused: variants `heavy and slow` and `heavy_and_slow` (their histograms would share a
+/// file), and a variable `midspan_dif` beside output `midspan`'s DIF column of samples.csv
+/// (one would get the other's statistics).
+#[test]
+fn study_names_equal_once_sanitised_are_refused() {
+    let directory = study_directory("names equal once sanitised");
+    let path = directory.join("study.toml");
+    let bad = format!("{STUDY}[[variants]]\nname = \"heavy_and_slow\"\n");
+    let error = parse_study(&path, &bad).unwrap_err();
+    assert_eq!(error.field.as_deref(), Some("variants[2].name"), "{error}");
+    assert!(error.line.is_some() && error.message.contains("both are `heavy_and_slow`"), "{error}");
+    let bad = STUDY.replacen(
+        "target = \"vehicles[0].speed_kmh\"",
+        "name = \"midspan_dif\"\ntarget = \"vehicles[0].speed_kmh\"",
+        1,
+    );
+    let error = parse_study(&path, &bad).unwrap_err();
+    assert_eq!(error.field.as_deref(), Some("variables[0].name"), "{error}");
+    assert!(error.message.contains("`midspan_dif`") && error.message.contains("samples.csv"), "{error}");
+    assert_eq!(error.line, Some(6), "{error}");
 }
 
 /// Per-axle weights (lever rule, as in `hashi_core::vehicle::scale_axle_load`): a lognormal
