@@ -832,9 +832,9 @@ pub const BEAM_DECK_HALF_WIDTH_M: f64 = 10.0;
 /// Where tyres may run and deck outputs may lie across a bridge (m, global y).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DeckWidth {
-    /// The y range of tyre paths: the carriageway if one is given, else the deck.
+    /// The y range (m) of tyre paths: the carriageway if one is given, else the deck.
     pub carriageway: (f64, f64),
-    /// The y range of the deck (for outputs).
+    /// The y range (m) of the deck (for outputs).
     pub deck: (f64, f64),
     /// How the range was found (for messages).
     pub rule: &'static str,
