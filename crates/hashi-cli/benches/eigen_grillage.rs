@@ -68,18 +68,25 @@ fn main() {
         ..Default::default()
     };
     let mut best = f64::INFINITY;
+    let mut best_cpu = f64::INFINITY;
     let mut solution = None;
     for repeat in 0..repeats {
+        let cpu_start = cpu_seconds();
         let start = Instant::now();
         let result =
             solve_eigen(system.stiffness.as_ref(), system.mass.as_ref(), &options).expect("eigen-analysis succeeds");
         let seconds = start.elapsed().as_secs_f64();
+        let cpu = cpu_seconds() - cpu_start;
         println!(
-            "run {}: {seconds:.3} s ({} operator applications, subspace {})",
+            "run {}: {seconds:.3} s wall, {cpu:.3} s CPU ({} operator applications, basis {}, {} restarts)",
             repeat + 1,
             result.report.operator_applications,
-            result.report.subspace_dimension
+            result.report.subspace_dimension,
+            result.report.restarts
         );
+        if seconds < best {
+            best_cpu = cpu;
+        }
         best = best.min(seconds);
         solution = Some(result);
     }
@@ -96,9 +103,34 @@ fn main() {
         solution.report.sturm.computed_below,
     );
     let json = format!(
-        "{{\"equations\": {n}, \"modes\": {modes}, \"best_seconds\": {best}, \"shift\": {}, \"eigenvalues\": [{}]}}",
+        "{{\"equations\": {n}, \"modes\": {modes}, \"best_seconds\": {best}, \"best_cpu_seconds\": {best_cpu}, \"peak_kb\": {}, \"threads\": \"{}\", \"shift\": {}, \"eigenvalues\": [{}]}}",
+        peak_memory_kb().unwrap_or(0),
+        std::env::var("RAYON_NUM_THREADS").unwrap_or_else(|_| "default".to_string()),
         options.shift,
         solution.eigenvalues.iter().map(|v| format!("{v:.17e}")).collect::<Vec<_>>().join(", ")
     );
     std::fs::write(directory.join("hashi.json"), json).expect("write hashi.json");
+}
+
+/// User + system CPU time of this process (s), from /proc/self/stat (Linux; clock ticks of
+/// 1/100 s), or 0 elsewhere.
+fn cpu_seconds() -> f64 {
+    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else {
+        return 0.0;
+    };
+    // Fields after the command name (which is in parentheses and may hold spaces).
+    let Some(rest) = stat.rsplit_once(')').map(|(_, rest)| rest) else {
+        return 0.0;
+    };
+    let fields: Vec<&str> = rest.split_whitespace().collect();
+    let ticks = |index: usize| fields.get(index).and_then(|v| v.parse::<f64>().ok()).unwrap_or(0.0);
+    // utime and stime are fields 14 and 15 of the whole line, 12 and 13 after the name.
+    (ticks(11) + ticks(12)) / 100.0
+}
+
+/// Peak resident memory of this process (kB), from /proc/self/status (Linux).
+fn peak_memory_kb() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|line| line.starts_with("VmHWM:"))?;
+    line.split_whitespace().nth(1)?.parse().ok()
 }

@@ -354,16 +354,19 @@ pub fn transpose_product(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Mat<f64> {
     let partials: Vec<Mat<f64>> = row_ranges(a.nrows())
         .into_par_iter()
         .map(|(start, rows)| {
-            let mut partial = Mat::<f64>::zeros(a.ncols(), b.ncols());
+            // Formed as (Bᵀ A)ᵀ: B is the thin operand (a block of vectors), and with it on the
+            // left the kernel packs only the thin block, not the tall basis (measured: packing
+            // the basis took 14 % of a 36k-equation eigen-analysis).
+            let mut partial = Mat::<f64>::zeros(b.ncols(), a.ncols());
             faer::linalg::matmul::matmul(
                 partial.as_mut(),
                 faer::Accum::Replace,
-                a.subrows(start, rows).transpose(),
-                b.subrows(start, rows),
+                b.subrows(start, rows).transpose(),
+                a.subrows(start, rows),
                 1.0,
                 Par::Seq,
             );
-            partial
+            partial.transpose().to_owned()
         })
         .collect();
     let mut total = Mat::<f64>::zeros(a.ncols(), b.ncols());
