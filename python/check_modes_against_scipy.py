@@ -11,6 +11,15 @@ eps (|x|'|K||x| + lambda |x|'|M||x|) / (x'Mx lambda), which is how far rounding 
 entries alone can move that eigenvalue (2e-7 for the sliding mode on bearings, ~1e-13 for the
 bending modes).
 
+Then the large case (python/models/beam-25m-4000-elements.toml, 23,999 equations): Hashi's
+lowest 200 modes by the restarted Lanczos against the eigenvalues of SciPy's sparse eigsh
+(ARPACK shift-invert with SuperLU, same shift) on the exported matrices, with the same per-mode
+tolerance (bound from eigsh's vectors, sparse |K| and |M|). With 6 mm elements the lowest modes
+are ill-determined by the rounded matrix entries themselves: the bound reaches 2.8e-2 (16 x: 0.45), and both
+solvers' first eigenvalue lies 1.3e-3 below the converged value that 50-400 elements give
+(1309.178 rad^2/s^2, the Euler-Bernoulli closed form), Hashi's and eigsh's up to 1e-4 apart; the
+higher modes are fixed to ~1e-13 and must agree to 1e-9.
+
 Usage: python3 python/check_modes_against_scipy.py PATH/TO/hashi
 """
 import json
@@ -59,8 +68,39 @@ def main():
                 print(f"{'ok  ' if ok else 'FAIL'} {name} ({method}, {stiffness.shape[0]} equations): "
                       f"largest relative eigenvalue difference to SciPy {error:.2e} "
                       f"(largest allowed {float(np.max(allowed)):.1e})")
+    checks += 1
+    failures += 0 if check_large(hashi) else 1
     print(f"scipy cross-check: {checks - failures} passed, {failures} failed")
     sys.exit(1 if failures else 0)
+
+
+def check_large(hashi):
+    import scipy.sparse.linalg
+    name = "models/beam-25m-4000-elements.toml"
+    with tempfile.TemporaryDirectory() as directory:
+        command = [hashi, "modes", str(ROOT / "python" / name), "--json", "--count", "200", "--method", "lanczos",
+                   "--export-matrices", directory]
+        result = subprocess.run(command, capture_output=True, text=True, check=True)
+        hashi_values = (2 * np.pi * np.array(json.loads(result.stdout)["frequencies_hz"])) ** 2
+        stiffness = scipy.io.mmread(Path(directory) / "K.mtx").tocsc()
+        mass = scipy.io.mmread(Path(directory) / "M.mtx").tocsc()
+    values, vectors = scipy.sparse.linalg.eigsh(stiffness, len(hashi_values), mass, sigma=-1.0, which="LM")
+    order = np.argsort(values)
+    reference, vectors = values[order], vectors[:, order]
+    norms = np.einsum("ij,ij->j", vectors, mass @ vectors)
+    eps = np.finfo(float).eps
+    absolute = np.abs(vectors)
+    bound = eps * (np.einsum("ij,ij->j", absolute, abs(stiffness) @ absolute)
+                   + reference * np.einsum("ij,ij->j", absolute, abs(mass) @ absolute)) / (norms * reference)
+    relative = np.abs(hashi_values - reference) / np.abs(reference)
+    allowed = TOLERANCE + 16.0 * bound
+    print(f"     {int(np.sum(bound > 1e-6))} of {len(bound)} modes are fixed by the rounded matrix entries only to more "
+          f"than 1e-6 (bound up to {float(np.max(bound)):.1e}); the others are checked to 1e-9 + 16 x bound")
+    ok = bool(len(hashi_values) == 200 and np.all(relative <= allowed))
+    print(f"{'ok  ' if ok else 'FAIL'} {name} (lanczos, {stiffness.shape[0]} equations, {len(hashi_values)} modes "
+          f"against eigsh): largest relative eigenvalue difference {float(np.max(relative)):.2e} "
+          f"(largest allowed {float(np.max(allowed)):.1e})")
+    return ok
 
 
 if __name__ == "__main__":
