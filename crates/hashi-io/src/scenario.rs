@@ -73,7 +73,7 @@ use crate::model_file::{
     BridgeInput, Context, DampingInput, GeneratedBridge, ModesInput, NoKeys, validate_model_bridge,
 };
 use hashi_core::bridges::{Fidelity, GirderBridgeModel};
-use hashi_core::eigen::ModeSelection;
+use hashi_core::eigen::{EigenMethod, ModeSelection};
 use hashi_core::fem::shell::shell_containing_point;
 use hashi_core::fem::{Dof, NodeId, ShellNodes, ShellResultant};
 use hashi_core::interaction::{
@@ -687,6 +687,9 @@ pub struct Scenario {
     pub bridge: GeneratedBridge,
     /// Modes to retain (default: all below 30 Hz).
     pub selection: ModeSelection,
+    /// Eigen-solver, from `[modes] method` (default automatic: dense up to 600 equations, else
+    /// Lanczos).
+    pub method: EigenMethod,
     /// Damping (default: 2 % in every mode).
     pub damping: ModalDamping,
     /// Traffic.
@@ -1430,6 +1433,7 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
         title: file.title,
         bridge,
         selection: selection.unwrap_or(ModeSelection::UpToFrequency(30.0)),
+        method: file.modes.method.into(),
         damping: damping.unwrap_or(ModalDamping::Uniform(0.02)),
         vehicles,
         road,

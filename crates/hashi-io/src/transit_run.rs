@@ -93,7 +93,7 @@ pub fn prepare_bridge(scenario: &Scenario) -> Result<PreparedBridge, RunError> {
     check_connectivity(model)?;
     let system = assemble(model)?;
     check_stiffness(&system)?;
-    let options = EigenOptions { selection: scenario.selection, ..Default::default() };
+    let options = EigenOptions { selection: scenario.selection, method: scenario.method, ..Default::default() };
     let modes = solve_eigen(system.stiffness.as_ref(), system.mass.as_ref(), &options)?;
     if modes.count() == 0 {
         return Err(RunError::NoModes);
