@@ -24,6 +24,10 @@ pub struct ModesArguments {
     /// Eigen method: automatic, dense or lanczos (overrides the file).
     #[arg(long, value_parser = ["automatic", "dense", "lanczos"])]
     method: Option<String>,
+    /// Worker threads of the eigen-analysis (default 0: one per core, at most the core count).
+    /// The modes do not depend on it, bit for bit.
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
     /// Print one JSON object on standard output instead of a table.
     #[arg(long)]
     json: bool,
@@ -116,7 +120,11 @@ pub fn run(arguments: &ModesArguments) -> Result<()> {
         )?;
     }
     check_stiffness(&system).with_context(|| format!("{file}: the generated model"))?;
-    let options = EigenOptions { selection, method, ..Default::default() };
+    let threads = match crate::worker_threads(arguments.threads) {
+        0 => None,
+        threads => Some(threads),
+    };
+    let options = EigenOptions { selection, method, threads, ..Default::default() };
     let mut reduction = None;
     let solution = match arguments.reduce.as_deref() {
         None => solve_eigen(system.stiffness.as_ref(), system.mass.as_ref(), &options)?,

@@ -166,8 +166,7 @@ fn clustered_and_repeated_eigenvalues_come_back_with_full_multiplicity() {
 fn eigen_solution_is_bitwise_independent_of_the_thread_count() {
     let system = system(vec![30.0], 400, false);
     let run = |threads: usize, selection: ModeSelection| {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
-        pool.install(|| solve(&system, EigenOptions { slice_modes: Some(12), ..lanczos(selection) }))
+        solve(&system, EigenOptions { slice_modes: Some(12), threads: Some(threads), ..lanczos(selection) })
     };
     for selection in [ModeSelection::Lowest(30), ModeSelection::UpToFrequency(60.0)] {
         let one = run(1, selection);

@@ -79,6 +79,9 @@ pub struct EigenOptions {
     /// about 1e-7 relative on ill-conditioned models (measured 8e-8 on a 24k-equation beam
     /// with 6 mm elements), against 1e-10 for the unsliced solver.
     pub slice_modes: Option<usize>,
+    /// Worker threads of the solve (`None`: the caller's rayon pool, by default one per core).
+    /// The results do not depend on it, bit for bit.
+    pub threads: Option<usize>,
 }
 
 impl Default for EigenOptions {
@@ -93,6 +96,7 @@ impl Default for EigenOptions {
             seed: 0x4841_5348_4921,
             max_basis: None,
             slice_modes: None,
+            threads: None,
         }
     }
 }
@@ -248,6 +252,23 @@ pub fn count_below(
 
 /// Solves K φ = ω² M φ for the selected modes (K, M symmetric, full storage, same order).
 pub fn solve_eigen(
+    stiffness: SparseColMatRef<'_, usize, f64>,
+    mass: SparseColMatRef<'_, usize, f64>,
+    options: &EigenOptions,
+) -> Result<EigenSolution, EigenError> {
+    match options.threads {
+        None => solve_in_pool(stiffness, mass, options),
+        Some(threads) => {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads.max(1))
+                .build()
+                .map_err(|_| EigenError::InvalidOption("the worker threads could not be started"))?;
+            pool.install(|| solve_in_pool(stiffness, mass, options))
+        }
+    }
+}
+
+fn solve_in_pool(
     stiffness: SparseColMatRef<'_, usize, f64>,
     mass: SparseColMatRef<'_, usize, f64>,
     options: &EigenOptions,
