@@ -10,6 +10,7 @@ pub mod history_csv;
 pub mod limits;
 pub mod locate;
 pub mod model_file;
+pub mod output_folder;
 pub mod plots;
 pub mod report;
 pub mod ride;
