@@ -8,9 +8,15 @@ use std::path::PathBuf;
 use anyhow::{Context, Result, anyhow};
 use hashi_core::montecarlo::{Flow, RunnerError, run_ordered};
 use hashi_io::compare::{load_comparison, write_comparison_plots};
+use hashi_io::output_folder::{FolderLock, clear_owned};
 use hashi_io::run_folder::write_run_folder;
 use hashi_io::transit_run::{TransitSummary, prepare_bridge, run_transit};
 use hashi_io::writers::write_atomically;
+
+/// The files and folders `hashi compare` writes (and removes before writing): the tables, the
+/// copied inputs, the plots, the case folders and the report of `hashi report`.
+const COMPARISON_OWNED: [&str; 7] =
+    ["summary.json", "cases.csv", "comparison.md", "plots", "inputs", "cases", "report.html"];
 
 /// Arguments of `hashi compare`.
 #[derive(clap::Args, Debug)]
@@ -40,7 +46,9 @@ pub fn run(arguments: &CompareArguments) -> Result<()> {
     let stem =
         arguments.comparison.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "compare".into());
     let directory = arguments.out.clone().unwrap_or_else(|| PathBuf::from("out").join(stem));
-    std::fs::create_dir_all(&directory).with_context(|| format!("cannot create {}", directory.display()))?;
+    // Held until everything is written; then what an earlier comparison left is removed.
+    let _lock = FolderLock::acquire(&directory)?;
+    clear_owned(&directory, &COMPARISON_OWNED)?;
     let file = arguments.comparison.display().to_string();
     let count = comparison.cases.len();
     let mut summaries: Vec<Option<TransitSummary>> = vec![None; count];

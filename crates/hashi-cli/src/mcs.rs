@@ -16,10 +16,17 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, anyhow, bail};
 use hashi_core::montecarlo::{Flow, RunnerError, Shard, run_ordered};
+use hashi_io::output_folder::{FolderLock, clear_owned};
 use hashi_io::study::{Study, TABLE_FILES, load_study};
 use hashi_io::transit_run::prepare_bridge;
 use hashi_io::writers::write_atomically;
 use serde_json::json;
+
+/// The files and folders a study run or a merge writes (and removes before a fresh start; a
+/// resume keeps them): the rows and their record, the summary and tables, the copied inputs,
+/// the plots and the report of `hashi report`.
+const STUDY_OWNED: [&str; 8] =
+    ["samples.csv", "shard.json", "summary.json", TABLE_FILES[0], TABLE_FILES[1], "inputs", "plots", "report.html"];
 
 /// Arguments of `hashi mcs`.
 #[derive(clap::Args, Debug)]
@@ -157,7 +164,8 @@ fn run_study(arguments: &StudyArguments) -> Result<()> {
             if shard == Shard::WHOLE { stem } else { format!("{stem}-shard-{}-of-{}", shard.index, shard.count) };
         PathBuf::from("out").join(name)
     });
-    std::fs::create_dir_all(&directory).with_context(|| format!("cannot create {}", directory.display()))?;
+    // Held until the study has written everything (rows, summary, plots).
+    let _lock = FolderLock::acquire(&directory)?;
     let jobs = shard.jobs(study.job_count());
     let csv_path = directory.join("samples.csv");
     let record_path = directory.join("shard.json");
@@ -197,13 +205,8 @@ fn run_study(arguments: &StudyArguments) -> Result<()> {
                 csv_path.display()
             );
         }
+        clear_owned(&directory, &STUDY_OWNED)?;
         std::fs::write(&csv_path, study.csv_header())?;
-        for name in std::iter::once(&"summary.json").chain(TABLE_FILES.iter()) {
-            let stale = directory.join(name);
-            if stale.exists() {
-                std::fs::remove_file(&stale).with_context(|| format!("cannot remove {}", stale.display()))?;
-            }
-        }
     }
     write_atomically(&record_path, serde_json::to_string_pretty(&record)?.as_bytes())?;
 
@@ -305,12 +308,39 @@ fn merge(arguments: &MergeArguments) -> Result<()> {
         }
         merged.push_str(&text[header.len()..]);
     }
-    std::fs::create_dir_all(&arguments.out).with_context(|| format!("cannot create {}", arguments.out.display()))?;
+    let _lock = FolderLock::acquire(&arguments.out)?;
+    refuse_shard_folder(&arguments.out, &arguments.shards)?;
+    clear_owned(&arguments.out, &STUDY_OWNED)?;
     write_atomically(&arguments.out.join("samples.csv"), merged.as_bytes())?;
     let record = shard_record(&study, Shard::WHOLE)?;
     write_atomically(&arguments.out.join("shard.json"), serde_json::to_string_pretty(&record)?.as_bytes())?;
     write_summary(&study, &arguments.out, &merged, arguments.json)?;
     write_plots_and_inputs(&study, &arguments.out, &merged, arguments.no_plots)
+}
+
+/// Refuses to merge into `out` when it is one of the `shards` or holds a shard's rows (a
+/// `shard.json` of a split study): the merge would replace them.
+fn refuse_shard_folder(out: &Path, shards: &[PathBuf]) -> Result<()> {
+    let same = |a: &Path, b: &Path| match (std::fs::canonicalize(a), std::fs::canonicalize(b)) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => false,
+    };
+    if shards.iter().any(|shard| same(shard, out)) {
+        bail!("{} is one of the shards being merged: give --out a folder of its own", out.display());
+    }
+    let record_path = out.join("shard.json");
+    if let Ok(text) = std::fs::read_to_string(&record_path) {
+        let record: serde_json::Value = serde_json::from_str(&text).unwrap_or_default();
+        if record["shards"].as_u64().is_some_and(|count| count > 1) {
+            bail!(
+                "{} holds shard {} of {} of a study (see its shard.json): give --out a folder of its own",
+                out.display(),
+                record["shard"],
+                record["shards"]
+            );
+        }
+    }
+    Ok(())
 }
 
 /// Copies the study and its scenario into `DIR/inputs/` and, unless `no_plots`, writes the

@@ -5,6 +5,7 @@
 use std::path::PathBuf;
 
 use anyhow::{Context, Result};
+use hashi_io::output_folder::FolderLock;
 use hashi_io::scenario::load_scenario;
 use hashi_io::transit_run::{RunError, prepare_bridge, run_transit};
 use hashi_io::vtk::{TransitVtkOptions, write_transit};
@@ -42,6 +43,10 @@ pub struct RunArguments {
 pub fn run(arguments: &RunArguments) -> Result<()> {
     let scenario = load_scenario(&arguments.scenario)?;
     let file = arguments.scenario.display().to_string();
+    let stem = arguments.scenario.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "run".into());
+    let directory = arguments.out.clone().unwrap_or_else(|| PathBuf::from("out").join(stem));
+    // Held until the run has written everything: a second process writing the folder is refused.
+    let _lock = FolderLock::acquire(&directory)?;
     let started = std::time::Instant::now();
     let bridge = prepare_bridge(&scenario).with_context(|| file.clone())?;
     let prepare_seconds = started.elapsed().as_secs_f64();
@@ -68,8 +73,6 @@ pub fn run(arguments: &RunArguments) -> Result<()> {
     bar.finish_and_clear();
     let transit_seconds = started.elapsed().as_secs_f64();
 
-    let stem = arguments.scenario.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "run".into());
-    let directory = arguments.out.clone().unwrap_or_else(|| PathBuf::from("out").join(stem));
     let started = std::time::Instant::now();
     let written = hashi_io::run_folder::write_run_folder(
         &directory,

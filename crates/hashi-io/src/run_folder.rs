@@ -1,9 +1,11 @@
 //! The output folder of one transit, shared by `hashi run` and the cases of `hashi compare`:
 //! `histories.csv`, `summary.json`, `inputs/` (the scenario file copied) and, unless switched
-//! off, `plots/` (PNG and SVG).
+//! off, `plots/` (PNG and SVG). What an earlier run left there ([`RUN_FOLDER_OWNED`]) is
+//! removed first, so the folder never mixes two runs.
 
 use std::path::{Path, PathBuf};
 
+use crate::output_folder::{ClearError, clear_owned};
 use crate::plots::{PlotError, PlotFormat, write_transit_plots};
 use crate::report::{ReportError, copy_inputs};
 use crate::transit_run::RunOutcome;
@@ -29,7 +31,15 @@ pub enum FolderError {
     /// The inputs could not be copied.
     #[error(transparent)]
     Inputs(#[from] ReportError),
+    /// What an earlier run left could not be removed.
+    #[error(transparent)]
+    Clear(#[from] ClearError),
 }
+
+/// The files and folders a run folder's writers own (`hashi run` and a `hashi compare` case):
+/// the results, the copied inputs, the plots, the default ParaView folder of `--vtk` and the
+/// report of `hashi report`. [`write_run_folder`] removes them before writing.
+pub const RUN_FOLDER_OWNED: [&str; 6] = ["histories.csv", "summary.json", "inputs", "plots", "paraview", "report.html"];
 
 /// What [`write_run_folder`] wrote.
 #[derive(Clone, Debug, Default)]
@@ -40,8 +50,11 @@ pub struct WrittenRun {
     pub plots: Vec<PathBuf>,
 }
 
-/// Writes `directory/histories.csv`, `summary.json`, copies `inputs` into `directory/inputs/`
-/// and, when `plots` is true, writes the transit's plots into `directory/plots/`.
+/// Removes what an earlier run left in `directory` ([`RUN_FOLDER_OWNED`]; other files are
+/// kept), then writes `directory/histories.csv`, `summary.json`, copies `inputs` into
+/// `directory/inputs/` and, when `plots` is true, writes the transit's plots into
+/// `directory/plots/`. The caller holds the folder's lock
+/// ([`crate::output_folder::FolderLock`]) when other processes may write it.
 pub fn write_run_folder(
     directory: &Path,
     outcome: &RunOutcome,
@@ -50,6 +63,7 @@ pub fn write_run_folder(
 ) -> Result<WrittenRun, FolderError> {
     std::fs::create_dir_all(directory)
         .map_err(|source| FolderError::Write { path: directory.to_path_buf(), source })?;
+    clear_owned(directory, &RUN_FOLDER_OWNED)?;
     let write = |name: &str, text: &str| {
         let path = directory.join(name);
         write_atomically(&path, text.as_bytes()).map_err(|source| FolderError::Write { path, source })
