@@ -43,10 +43,6 @@ pub struct RunArguments {
 pub fn run(arguments: &RunArguments) -> Result<()> {
     let scenario = load_scenario(&arguments.scenario)?;
     let file = arguments.scenario.display().to_string();
-    let stem = arguments.scenario.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "run".into());
-    let directory = arguments.out.clone().unwrap_or_else(|| PathBuf::from("out").join(stem));
-    // Held until the run has written everything: a second process writing the folder is refused.
-    let _lock = FolderLock::acquire(&directory)?;
     let started = std::time::Instant::now();
     let bridge = prepare_bridge(&scenario).with_context(|| file.clone())?;
     let prepare_seconds = started.elapsed().as_secs_f64();
@@ -73,6 +69,11 @@ pub fn run(arguments: &RunArguments) -> Result<()> {
     bar.finish_and_clear();
     let transit_seconds = started.elapsed().as_secs_f64();
 
+    let stem = arguments.scenario.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "run".into());
+    let directory = arguments.out.clone().unwrap_or_else(|| PathBuf::from("out").join(stem));
+    // Taken once the transit has succeeded (a failed run leaves no folder behind) and held until
+    // everything is written: a second process writing the folder meanwhile is refused.
+    let _lock = FolderLock::acquire(&directory)?;
     let started = std::time::Instant::now();
     let written = hashi_io::run_folder::write_run_folder(
         &directory,

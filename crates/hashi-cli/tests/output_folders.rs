@@ -242,3 +242,21 @@ fn merge_refuses_to_write_into_a_shard_folder() {
     run_ok(&["mcs", "merge", text(&shards[0]), text(&shards[1]), "--out", text(&merged), "--no-plots"]);
     assert!(merged.join("summary.json").exists());
 }
+
+/// A run refused by the run itself (here a time step missing the highest mode) takes no lock
+/// and so creates no output folder.
+#[test]
+fn a_failed_run_leaves_no_output_folder() {
+    let directory = scratch("failed-run");
+    let scenario = directory.join("coarse.toml");
+    std::fs::write(&scenario, SCENARIO.replace("time_step_s = 0.002", "time_step_s = 0.05")).unwrap();
+    let out = directory.join("out");
+    let output = hashi(&["run", text(&scenario), "--out", text(&out)]);
+    assert!(!output.status.success(), "a time step of 0.05 s was accepted with modes up to 40 Hz");
+    assert!(
+        String::from_utf8_lossy(&output.stderr).contains("time_step_s"),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    assert!(!out.exists(), "the failed run created {}", out.display());
+}
