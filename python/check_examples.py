@@ -26,12 +26,17 @@ def lookup(document, path):
 def main():
     hashi = sys.argv[1]
     listing = json.loads((ROOT / "examples" / "expected.json").read_text())
+    kinds = {"verification", "calibration", "invariant", "regression"}
+    unknown = [example["file"] for example in listing["examples"] if example.get("kind") not in kinds]
+    if unknown:
+        print(f"FAIL examples/expected.json: figures without a kind among {sorted(kinds)}: {unknown}")
+        sys.exit(1)
     failures = 0
     for example in listing["examples"]:
         command = [hashi, example["arguments"][0], str(ROOT / "examples" / example["file"]), *example["arguments"][1:]]
         result = subprocess.run(command, capture_output=True, text=True, check=False)
         if result.returncode != 0:
-            print(f"FAIL {example['file']}: exit {result.returncode}\n{result.stderr}")
+            print(f"FAIL [{example['kind']}] {example['file']}: exit {result.returncode}\n{result.stderr}")
             failures += 1
             continue
         output = json.loads(result.stdout)
@@ -42,7 +47,8 @@ def main():
         else:
             expected = example["expected"]
             ok = abs(value - expected) <= example["relative_tolerance"] * abs(expected)
-        print(f"{'ok  ' if ok else 'FAIL'} {example['file']}: {example['value']} = {value} (expected {expected}; {example['source']})")
+        print(f"{'ok  ' if ok else 'FAIL'} [{example['kind']}] {example['file']}: {example['value']} = {value} "
+              f"(expected {expected}; {example['source']})")
         failures += 0 if ok else 1
     total = len(listing["examples"])
     print(f"examples: {total - failures} passed, {failures} failed")
