@@ -111,7 +111,28 @@ pub(crate) fn worker_threads_for(requested: usize, per_job: Option<f64>) -> usiz
     threads
 }
 
+/// Ends the process quietly (exit status 0) when standard output is a pipe that was closed
+/// (`hashi spectrum ... | head`): `println!` then panics with "failed printing to stdout:
+/// Broken pipe", which is not an error of the program. Every other panic goes to the default
+/// hook.
+fn end_quietly_on_a_closed_pipe() {
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let payload = info.payload();
+        let message = payload
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| payload.downcast_ref::<&str>().copied())
+            .unwrap_or("");
+        if message.contains("Broken pipe") || message.contains("os error 32") {
+            std::process::exit(0);
+        }
+        default(info);
+    }));
+}
+
 fn main() -> std::process::ExitCode {
+    end_quietly_on_a_closed_pipe();
     let arguments = Arguments::parse();
     let result = match arguments.command {
         Command::Compare(arguments) => compare::run(&arguments),
