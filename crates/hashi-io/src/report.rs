@@ -42,6 +42,17 @@ pub enum ReportError {
         /// The file.
         path: PathBuf,
     },
+    /// A field of `summary.json` does not have the shape a summary has (a hand-edited or
+    /// damaged file).
+    #[error("{path}: field `{field}`: {message}")]
+    Field {
+        /// The file.
+        path: PathBuf,
+        /// The field, as a path (`outputs.midspan`, `wheels[0]`).
+        field: String,
+        /// What is wrong.
+        message: &'static str,
+    },
     /// `report.html` could not be written.
     #[error("cannot write {path}: {message}")]
     Write {
@@ -50,6 +61,45 @@ pub enum ReportError {
         /// The cause.
         message: String,
     },
+}
+
+/// The containers the sections read: maps and lists of objects where a summary has them.
+/// Scalars of the wrong type are drawn as "-" by [`cell`]; a container of the wrong kind is an
+/// error naming the field.
+fn check_shape(summary: &Value) -> Result<(), (String, &'static str)> {
+    fn objects_in_map(value: Option<&Value>, field: &str) -> Result<(), (String, &'static str)> {
+        let Some(value) = value else { return Ok(()) };
+        let map = value.as_object().ok_or_else(|| (field.to_string(), "expected an object of named entries"))?;
+        for (name, entry) in map {
+            if !entry.is_object() {
+                return Err((format!("{field}.{name}"), "expected an object"));
+            }
+        }
+        Ok(())
+    }
+    fn objects_in_list<'a>(value: Option<&'a Value>, field: &str) -> Result<Vec<&'a Value>, (String, &'static str)> {
+        let Some(value) = value else { return Ok(Vec::new()) };
+        let list = value.as_array().ok_or_else(|| (field.to_string(), "expected a list"))?;
+        for (index, entry) in list.iter().enumerate() {
+            if !entry.is_object() {
+                return Err((format!("{field}[{index}]"), "expected an object"));
+            }
+        }
+        Ok(list.iter().collect())
+    }
+    if !summary.is_object() {
+        return Err((String::new(), "expected an object"));
+    }
+    objects_in_map(summary.get("outputs"), "outputs")?;
+    objects_in_list(summary.get("wheels"), "wheels")?;
+    objects_in_list(summary.get("cases"), "cases")?;
+    objects_in_list(summary.get("correlations"), "correlations")?;
+    objects_in_list(summary.get("reductions"), "reductions")?;
+    objects_in_list(summary.get("code_values"), "code_values")?;
+    for (index, variant) in objects_in_list(summary.get("variants"), "variants")?.into_iter().enumerate() {
+        objects_in_map(variant.get("outputs"), &format!("variants[{index}].outputs"))?;
+    }
+    Ok(())
 }
 
 /// Escapes text for HTML.
@@ -208,13 +258,13 @@ fn run_sections(summary: &Value, html: &mut String) {
         .map(|(name, output)| {
             let mut cells: Vec<String> = used.iter().map(|(key, _)| cell(output.get(*key))).collect();
             let unit = output.get("quantity").and_then(Value::as_str).map(crate::plots::quantity_unit).unwrap_or("-");
-            cells.insert(1, format!("<td>{}</td>", escape(unit)));
+            cells.insert(cells.len().min(1), format!("<td>{}</td>", escape(unit)));
             (name.clone(), cells)
         })
         .collect();
     let mut header: Vec<&str> = vec!["output"];
     header.extend(used.iter().map(|(_, label)| *label));
-    header.insert(2, "unit");
+    header.insert(header.len().min(2), "unit");
     html.push_str("<h2>Outputs</h2>\n<p>Extremes in the output's unit (up positive); DIF = 1 + ΔY/|Y_st|; impact factor = Y_dyn/Y_st − 1; VL and OAL in dB re 10<sup>−5</sup> m/s².</p>\n");
     html.push_str(&table("outputs", &header, &rows));
     let wheels = summary.get("wheels").and_then(Value::as_array).cloned().unwrap_or_default();
@@ -436,6 +486,11 @@ pub fn render_report(directory: &Path) -> Result<String, ReportError> {
     if !is_run && !is_study && !is_comparison {
         return Err(ReportError::UnknownSummary { path: summary_path });
     }
+    check_shape(&summary).map_err(|(field, message)| ReportError::Field {
+        path: summary_path.clone(),
+        field,
+        message,
+    })?;
     let mut inputs = Vec::new();
     for path in files(&directory.join("inputs"), &[])? {
         let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
