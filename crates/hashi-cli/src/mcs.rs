@@ -17,7 +17,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, anyhow, bail};
 use hashi_core::montecarlo::{Flow, RunnerError, Shard, run_ordered};
 use hashi_io::output_folder::{FolderLock, clear_owned};
-use hashi_io::study::{Study, TABLE_FILES, load_study};
+use hashi_io::study::{Study, TABLE_FILES, load_study, normalise_samples_text};
 use hashi_io::transit_run::prepare_bridge;
 use hashi_io::writers::write_atomically;
 use serde_json::json;
@@ -117,6 +117,13 @@ fn shard_record(study: &Study, shard: Shard) -> Result<serde_json::Value> {
     Ok(json!({
         "study": path.display().to_string(),
         "fingerprint": format!("{:016x}", study.fingerprint),
+        "hashi_version": env!("CARGO_PKG_VERSION"),
+        "settings": format!("{:016x}", study.settings_hash),
+        "inputs": study.inputs.iter().map(|input| json!({
+            "role": input.role,
+            "file": input.path.display().to_string(),
+            "content_hash": format!("{:016x}", input.hash),
+        })).collect::<Vec<_>>(),
         "shard": shard.index,
         "shards": shard.count,
         "first_job": jobs.start,
@@ -175,10 +182,15 @@ fn run_study(arguments: &StudyArguments) -> Result<()> {
     if arguments.resume && csv_path.exists() {
         if record_path.exists() {
             let found: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&record_path)?)?;
-            if found["fingerprint"] != record["fingerprint"]
-                || found["shard"] != record["shard"]
-                || found["shards"] != record["shards"]
-            {
+            if found["fingerprint"] != record["fingerprint"] && found["shards"] == record["shards"] {
+                bail!(
+                    "{} was written by this study with other inputs: {}; its rows would not be this \
+                     study's. Pass --overwrite to start afresh (or use another --out)",
+                    directory.display(),
+                    changed_inputs(&found, &record)
+                );
+            }
+            if found["shard"] != record["shard"] || found["shards"] != record["shards"] {
                 bail!(
                     "{} is from another study or shard ({}), not this one ({}); use another --out",
                     directory.display(),
@@ -187,7 +199,9 @@ fn run_study(arguments: &StudyArguments) -> Result<()> {
                 );
             }
         }
-        let text = std::fs::read_to_string(&csv_path).with_context(|| format!("cannot read {}", csv_path.display()))?;
+        let original =
+            std::fs::read_to_string(&csv_path).with_context(|| format!("cannot read {}", csv_path.display()))?;
+        let text = normalise_samples_text(&original);
         let (length, rows) = study.check_rows(&text, jobs.start).with_context(|| csv_path.display().to_string())?;
         if rows > jobs.end - jobs.start {
             bail!("{} has {rows} rows, more than the {} jobs of this shard", csv_path.display(), jobs.end - jobs.start);
@@ -195,8 +209,13 @@ fn run_study(arguments: &StudyArguments) -> Result<()> {
         if length < text.len() {
             eprintln!("note: dropping a torn last line of {} ({} bytes)", csv_path.display(), text.len() - length);
         }
-        let file = std::fs::OpenOptions::new().write(true).open(&csv_path)?;
-        file.set_len(length as u64)?;
+        if text.len() == original.len() {
+            let file = std::fs::OpenOptions::new().write(true).open(&csv_path)?;
+            file.set_len(length as u64)?;
+        } else {
+            // CRLF or trailing blank lines: the rows kept are rewritten with LF, as the new ones are.
+            write_atomically(&csv_path, &text.as_bytes()[..length])?;
+        }
         done = rows;
     } else {
         if csv_path.exists() && !arguments.overwrite {
@@ -266,7 +285,9 @@ fn merge(arguments: &MergeArguments) -> Result<()> {
         )
         .with_context(|| record_path.display().to_string())?;
         let csv_path = directory.join("samples.csv");
-        let text = std::fs::read_to_string(&csv_path).with_context(|| format!("cannot read {}", csv_path.display()))?;
+        let text = normalise_samples_text(
+            &std::fs::read_to_string(&csv_path).with_context(|| format!("cannot read {}", csv_path.display()))?,
+        );
         parts.push((directory.clone(), record, text));
     }
     let first = &parts[0].1;
@@ -277,9 +298,10 @@ fn merge(arguments: &MergeArguments) -> Result<()> {
     for (directory, record, _) in &parts {
         if record["fingerprint"].as_str() != Some(fingerprint.as_str()) {
             bail!(
-                "{} is not a shard of {} as it is now (the study or its scenario differs)",
+                "{} is not a shard of {} as it is now: {}",
                 directory.display(),
-                study_path.display()
+                study_path.display(),
+                changed_inputs(record, &shard_record(&study, Shard::WHOLE)?)
             );
         }
         if record["shards"].as_u64() != Some(count) {
@@ -316,6 +338,60 @@ fn merge(arguments: &MergeArguments) -> Result<()> {
     write_atomically(&arguments.out.join("shard.json"), serde_json::to_string_pretty(&record)?.as_bytes())?;
     write_summary(&study, &arguments.out, &merged, arguments.json)?;
     write_plots_and_inputs(&study, &arguments.out, &merged, arguments.no_plots)
+}
+
+/// What differs between the `shard.json` records `found` (in the folder) and `expected` (of
+/// the study as it is now): the Hashi version, each input file whose content changed, appeared
+/// or went, the resolved settings.
+fn changed_inputs(found: &serde_json::Value, expected: &serde_json::Value) -> String {
+    let mut changes = Vec::new();
+    if found["hashi_version"] != expected["hashi_version"] {
+        changes.push(format!(
+            "the Hashi version was {}, is {}",
+            found["hashi_version"].as_str().unwrap_or("unknown (an older Hashi)"),
+            expected["hashi_version"]
+        ));
+    }
+    let inputs = |record: &serde_json::Value| -> Vec<(String, String, String)> {
+        record["inputs"]
+            .as_array()
+            .map(|inputs| {
+                inputs
+                    .iter()
+                    .map(|input| {
+                        let field = |key: &str| input[key].as_str().unwrap_or_default().to_string();
+                        (field("role"), field("file"), field("content_hash"))
+                    })
+                    .collect()
+            })
+            .unwrap_or_default()
+    };
+    let (before, now) = (inputs(found), inputs(expected));
+    for (role, file, hash) in &now {
+        match before.iter().find(|(old_role, _, _)| old_role == role) {
+            Some((_, old_file, _)) if old_file != file => {
+                changes.push(format!("{role} was {old_file}, is {file}"));
+            }
+            Some((_, _, old_hash)) if old_hash != hash => {
+                changes.push(format!("{file} ({role}) changed since"));
+            }
+            Some(_) => {}
+            None if found["inputs"].is_array() => changes.push(format!("{file} ({role}) is new")),
+            None => {}
+        }
+    }
+    for (role, file, _) in &before {
+        if !now.iter().any(|(new_role, _, _)| new_role == role) {
+            changes.push(format!("{file} ({role}) is no longer read"));
+        }
+    }
+    if changes.is_empty() && found["settings"] != expected["settings"] {
+        changes.push("the resolved settings differ".into());
+    }
+    if changes.is_empty() {
+        changes.push(format!("the fingerprint was {}, is {}", found["fingerprint"], expected["fingerprint"]));
+    }
+    changes.join("; ")
 }
 
 /// Refuses to merge into `out` when it is one of the `shards` or holds a shard's rows (a

@@ -401,8 +401,16 @@ pub struct Study {
     pub variants: Vec<Variant>,
     /// Assessment.
     pub assessment: Assessment,
-    /// FNV-1a hash of the study and scenario texts (to tell shards of different studies apart).
+    /// FNV-1a (64-bit) hash of everything the rows depend on: the Hashi version, the content
+    /// hash of every file in [`Study::inputs`] and [`Study::settings_hash`]. Rows written
+    /// under another fingerprint are not this study's (`hashi mcs --resume` and `merge`).
     pub fingerprint: u64,
+    /// Every file the study reads, with its content hash: the study file, the scenario, and the
+    /// files the scenario references (vehicle files, a Gmsh mesh, a measured road profile).
+    pub inputs: Vec<InputFile>,
+    /// FNV-1a hash of the resolved settings as this build prints them (modes, damping, time
+    /// stepping, vehicles, road, outputs, after defaults are filled in).
+    pub settings_hash: u64,
     /// Scenario fields changed by path ([`Target::ScenarioField`]).
     pub scenario_fields: Vec<ScenarioField>,
     /// The base scenario's file and parsed text, re-validated with the path changes per job.
@@ -467,6 +475,85 @@ impl std::fmt::Display for InputValue {
 pub fn load_study(path: &Path) -> Result<Study, InputError> {
     let source = crate::error::read_input(path)?;
     parse_study(path, &source)
+}
+
+/// A file a study reads.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct InputFile {
+    /// What it is: `study`, `scenario`, or the scenario's field naming it
+    /// (`vehicles[1].model.path`, `bridge.mesh.file`, `road.profile.path`).
+    pub role: String,
+    /// The file, as the study or scenario names it (joined to its folder).
+    pub path: PathBuf,
+    /// FNV-1a (64-bit) hash of its bytes.
+    pub hash: u64,
+}
+
+/// The files a scenario table references, by the field naming them, joined to the scenario's
+/// folder: vehicle files (`vehicles[i].model` of kind `file`), the Gmsh mesh of a mesh bridge
+/// and a measured road profile.
+fn referenced_files(scenario_path: &Path, table: &toml::Table) -> Vec<(String, PathBuf)> {
+    let folder = scenario_path.parent().unwrap_or(Path::new("."));
+    let text = |value: Option<&toml::Value>| value.and_then(toml::Value::as_str).map(|path| folder.join(path));
+    let mut files = Vec::new();
+    if let Some(vehicles) = table.get("vehicles").and_then(toml::Value::as_array) {
+        for (index, vehicle) in vehicles.iter().enumerate() {
+            let model = vehicle.get("model");
+            if model.and_then(|model| model.get("kind")).and_then(toml::Value::as_str) == Some("file")
+                && let Some(path) = text(model.and_then(|model| model.get("path")))
+            {
+                files.push((format!("vehicles[{index}].model.path"), path));
+            }
+        }
+    }
+    let mesh = table.get("bridge").and_then(|bridge| bridge.get("mesh"));
+    if let Some(path) = text(mesh.and_then(|mesh| mesh.get("file"))) {
+        files.push(("bridge.mesh.file".into(), path));
+    }
+    let profile = table.get("road").and_then(|road| road.get("profile"));
+    if let Some(path) = text(profile.and_then(|profile| profile.get("path"))) {
+        files.push(("road.profile.path".into(), path));
+    }
+    files
+}
+
+/// A [`std::fmt::Write`] that hashes what is written (FNV-1a), so that a large value's
+/// `Debug` text is hashed without being held in memory.
+struct HashingWriter(u64);
+
+impl std::fmt::Write for HashingWriter {
+    fn write_str(&mut self, text: &str) -> std::fmt::Result {
+        self.0 = fnv1a(self.0, text.as_bytes());
+        Ok(())
+    }
+}
+
+/// The FNV-1a offset basis.
+const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
+
+/// FNV-1a hash of the scenario's resolved settings (not the bridge: its files are hashed, and
+/// a mesh's parsed form holds unordered maps).
+fn settings_hash(scenario: &Scenario) -> u64 {
+    let mut writer = HashingWriter(FNV_OFFSET);
+    let _ = std::fmt::Write::write_fmt(
+        &mut writer,
+        format_args!(
+            "{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}",
+            scenario.selection,
+            scenario.method,
+            scenario.damping,
+            scenario.vehicles,
+            scenario.road,
+            scenario.time_step,
+            scenario.approach,
+            scenario.run_out,
+            scenario.convective,
+            scenario.scheme,
+            scenario.solver,
+            scenario.outputs,
+        ),
+    );
+    writer.0
 }
 
 /// FNV-1a (64-bit) of some bytes.
@@ -721,7 +808,25 @@ pub fn parse_study(path: &Path, source: &str) -> Result<Study, InputError> {
     }
 
     let assessment = assessment(&context, &file.assessment, &scenario)?;
-    let fingerprint = fnv1a(fnv1a(0xcbf2_9ce4_8422_2325, source.as_bytes()), scenario_source.as_bytes());
+    let mut inputs = vec![
+        InputFile { role: "study".into(), path: path.to_path_buf(), hash: fnv1a(FNV_OFFSET, source.as_bytes()) },
+        InputFile {
+            role: "scenario".into(),
+            path: scenario_path.clone(),
+            hash: fnv1a(FNV_OFFSET, scenario_source.as_bytes()),
+        },
+    ];
+    for (role, file_path) in referenced_files(&scenario_path, &scenario_table) {
+        // The scenario has just read it within these limits.
+        let bytes = crate::limits::read_bytes_checked(&file_path, crate::limits::MAX_DATA_BYTES)?;
+        inputs.push(InputFile { role, path: file_path, hash: fnv1a(FNV_OFFSET, &bytes) });
+    }
+    let settings_hash = settings_hash(&scenario);
+    let mut fingerprint = fnv1a(FNV_OFFSET, env!("CARGO_PKG_VERSION").as_bytes());
+    for input in &inputs {
+        fingerprint = fnv1a(fnv1a(fingerprint, input.role.as_bytes()), &input.hash.to_le_bytes());
+    }
+    let fingerprint = fnv1a(fingerprint, &settings_hash.to_le_bytes());
     let study = Study {
         path: path.to_path_buf(),
         title: file.title,
@@ -732,6 +837,8 @@ pub fn parse_study(path: &Path, source: &str) -> Result<Study, InputError> {
         variants,
         assessment,
         fingerprint,
+        inputs,
+        settings_hash,
         scenario_fields,
         scenario_text: (scenario_path, scenario_table),
     };
@@ -1108,6 +1215,21 @@ impl Study {
         }
         Ok((length, rows))
     }
+}
+
+/// A `samples.csv` text as [`Study::check_rows`] reads it: CRLF line endings made LF (an
+/// editor or another platform may have rewritten the file) and blank lines at the end dropped.
+/// A torn last line (without a line break) is kept, for `check_rows` to leave out.
+pub fn normalise_samples_text(text: &str) -> String {
+    let mut text = text.replace("\r\n", "\n");
+    while let Some(body) = text.strip_suffix('\n') {
+        let start = body.rfind('\n').map_or(0, |index| index + 1);
+        if start == 0 || !body[start..].trim().is_empty() {
+            break;
+        }
+        text.truncate(start);
+    }
+    text
 }
 
 /// Applies a value to the scenario; `Ok(false)` if the target no longer exists in it (a
@@ -1696,5 +1818,44 @@ impl Study {
             tables: TABLE_FILES.iter().map(|name| name.to_string()).collect(),
             variants,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+
+    #[test]
+    fn samples_text_is_normalised_to_lf_without_trailing_blank_lines_keeping_a_torn_line() {
+        assert_eq!(normalise_samples_text("h\r\n1,a\r\n"), "h\n1,a\n");
+        assert_eq!(normalise_samples_text("h\n1,a\n\n \n\r\n"), "h\n1,a\n");
+        assert_eq!(normalise_samples_text("h\n\n"), "h\n");
+        assert_eq!(normalise_samples_text("h\n1,a\n2,a,0.5"), "h\n1,a\n2,a,0.5");
+        assert_eq!(normalise_samples_text("h\n1,a\n"), "h\n1,a\n");
+    }
+
+    #[test]
+    fn referenced_files_are_the_vehicle_files_mesh_and_road_profile_joined_to_the_scenario_folder() {
+        let table: toml::Table = toml::from_str(
+            r#"
+[bridge.mesh]
+file = "meshes/deck.msh"
+[[vehicles]]
+model = { kind = "preset", name = "x" }
+[[vehicles]]
+model = { kind = "file", path = "truck.toml" }
+[road]
+profile = { path = "profile.csv" }
+"#,
+        )
+        .unwrap();
+        let files = referenced_files(Path::new("runs/scenario.toml"), &table);
+        let expected: Vec<(String, PathBuf)> = vec![
+            ("vehicles[1].model.path".into(), "runs/truck.toml".into()),
+            ("bridge.mesh.file".into(), "runs/meshes/deck.msh".into()),
+            ("road.profile.path".into(), "runs/profile.csv".into()),
+        ];
+        assert_eq!(files, expected);
     }
 }
