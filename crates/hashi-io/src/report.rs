@@ -143,6 +143,17 @@ fn cell(value: Option<&Value>) -> String {
         Some(Value::String(text)) => format!("<td>{}</td>", escape(text)),
         Some(Value::Bool(flag)) => format!("<td>{flag}</td>"),
         Some(Value::Null) | None => "<td class=\"absent\">–</td>".into(),
+        Some(Value::Object(map)) if map.get("kind").and_then(Value::as_str).is_some() => {
+            // An enum as data (`{"kind": "newmark", "beta": 0.25, "gamma": 0.5}`).
+            let kind = map.get("kind").and_then(Value::as_str).unwrap_or_default().replace('_', " ");
+            let parameters: Vec<String> = map
+                .iter()
+                .filter(|(key, _)| *key != "kind")
+                .map(|(key, value)| format!("{} {value}", key.replace('_', " ")))
+                .collect();
+            let text = if parameters.is_empty() { kind } else { format!("{kind} ({})", parameters.join(", ")) };
+            format!("<td>{}</td>", escape(&text))
+        }
         Some(other) => format!("<td>{}</td>", escape(&other.to_string())),
     }
 }

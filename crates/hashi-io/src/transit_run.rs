@@ -11,8 +11,8 @@ use hashi_core::fem::{
     restraint_row,
 };
 use hashi_core::interaction::{
-    BeamDeck, Deck, GridDeck, InfluenceField, MeshDeck, ModalProperties, ReactionOutput, TransitError, TransitOptions,
-    TransitResult, simulate_with_progress, stiffness_factor,
+    BeamDeck, Deck, GridDeck, InfluenceField, MeshDeck, ModalProperties, ReactionOutput, Scheme, StepSolver,
+    TransitError, TransitOptions, TransitResult, simulate_with_progress, stiffness_factor,
 };
 use hashi_core::linalg::{LinalgError, SparseFactor};
 use hashi_core::metrics::{MajorPeriod, dynamic_load_coefficient, impact};
@@ -254,9 +254,77 @@ pub struct WheelSummary {
     pub lift_off_steps: usize,
 }
 
+/// The version of the layout of `summary.json` (raised when a field changes meaning or shape).
+pub const SUMMARY_SCHEMA_VERSION: u32 = 1;
+
+/// The time-integration scheme as data in `summary.json`, e.g.
+/// `{"kind": "newmark", "beta": 0.25, "gamma": 0.5}`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum SchemeRecord {
+    /// Newmark's β and γ.
+    Newmark {
+        /// β.
+        beta: f64,
+        /// γ.
+        gamma: f64,
+    },
+    /// HHT-α.
+    Hht {
+        /// α (≤ 0).
+        alpha: f64,
+    },
+    /// Generalised-α with its high-frequency spectral radius ρ∞.
+    GeneralizedAlpha {
+        /// ρ∞.
+        spectral_radius: f64,
+    },
+}
+
+impl From<Scheme> for SchemeRecord {
+    fn from(scheme: Scheme) -> Self {
+        match scheme {
+            Scheme::Newmark { beta, gamma } => SchemeRecord::Newmark { beta, gamma },
+            Scheme::Hht { alpha } => SchemeRecord::Hht { alpha },
+            Scheme::GeneralizedAlpha { spectral_radius } => SchemeRecord::GeneralizedAlpha { spectral_radius },
+        }
+    }
+}
+
+/// The step solver as data in `summary.json`, e.g. `{"kind": "woodbury"}`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum SolverRecord {
+    /// Woodbury identity on the rank-r tyre update.
+    Woodbury,
+    /// Dense LU per step.
+    Dense,
+    /// The source's iterative scheme.
+    Iterative {
+        /// Relative tolerance ε.
+        tolerance: f64,
+        /// Iterations allowed per step.
+        max_iterations: usize,
+    },
+}
+
+impl From<StepSolver> for SolverRecord {
+    fn from(solver: StepSolver) -> Self {
+        match solver {
+            StepSolver::Woodbury => SolverRecord::Woodbury,
+            StepSolver::Dense => SolverRecord::Dense,
+            StepSolver::Iterative { tolerance, max_iterations } => {
+                SolverRecord::Iterative { tolerance, max_iterations }
+            }
+        }
+    }
+}
+
 /// The summary of a transit (`summary.json`).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct TransitSummary {
+    /// The layout version of this file ([`SUMMARY_SCHEMA_VERSION`]).
+    pub schema_version: u32,
     /// Scenario title.
     pub title: String,
     /// Scenario file.
@@ -273,12 +341,15 @@ pub struct TransitSummary {
     pub steps: usize,
     /// Duration (s).
     pub duration_s: f64,
-    /// Scheme.
-    pub scheme: String,
+    /// Time-integration scheme.
+    pub scheme: SchemeRecord,
     /// Step solver.
-    pub solver: String,
+    pub solver: SolverRecord,
     /// Most iterations in a step.
     pub max_iterations_per_step: usize,
+    /// The SI unit of each output's values (extremes, RMS; DIF and impact factor are
+    /// dimensionless, levels in dB re 1e-5 m/s²), by output name.
+    pub units: BTreeMap<String, &'static str>,
     /// Per output.
     pub outputs: BTreeMap<String, OutputSummary>,
     /// Per tyre.
@@ -534,7 +605,10 @@ pub fn run_transit(
             columns.push((format!("{prefix}_{dof_name}_acceleration"), pick(&result.vehicle_accelerations[index])));
         }
     }
+    let units =
+        outputs.iter().map(|(name, output)| (name.clone(), crate::plots::quantity_unit(&output.quantity))).collect();
     let summary = TransitSummary {
+        schema_version: SUMMARY_SCHEMA_VERSION,
         title: scenario.title.clone(),
         scenario: scenario.path.display().to_string(),
         hashi_version: env!("CARGO_PKG_VERSION").to_string(),
@@ -543,9 +617,10 @@ pub fn run_transit(
         time_step_s: time_step,
         steps,
         duration_s: steps as f64 * time_step,
-        scheme: format!("{:?}", scenario.scheme),
-        solver: format!("{:?}", scenario.solver),
+        scheme: scenario.scheme.into(),
+        solver: scenario.solver.into(),
         max_iterations_per_step: result.max_iterations,
+        units,
         outputs,
         wheels,
         warnings,

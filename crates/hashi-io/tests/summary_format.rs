@@ -1,0 +1,63 @@
+//! The layout of `summary.json` (issue 14): a schema version, the unit of every output, and
+//! enums written as data (it held Rust debug text such as `"Newmark { beta: 0.25, gamma: 0.5 }"`).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use std::path::Path;
+
+use hashi_io::scenario::parse_scenario;
+use hashi_io::transit_run::{SUMMARY_SCHEMA_VERSION, prepare_bridge, run_transit};
+use serde_json::json;
+
+const SCENARIO: &str = r#"
+[bridge.continuous_beam]
+spans_m = [30.0]
+elements_per_span = 10
+supports = [{ kind = "pin" }, { kind = "roller" }]
+
+[bridge.continuous_beam.section]
+youngs_modulus_pa = 2.1e11
+shear_modulus_pa = 8.1e10
+area_m2 = 0.1
+second_moment_vertical_m4 = 0.02
+second_moment_lateral_m4 = 0.05
+torsion_constant_m4 = 0.01
+mass_per_length_kg_per_m = 800.0
+rotary_inertia_kg_m2_per_m = 120.0
+
+[modes]
+count = 4
+
+[analysis]
+scheme = { kind = "hht", alpha = -0.1 }
+
+[[vehicles]]
+name = "force"
+speed_kmh = 72.0
+model = { kind = "moving_force", load_n = 1.0e5 }
+
+[road]
+spacing_m = 0.01
+
+[[outputs]]
+name = "midspan"
+x_m = 15.0
+
+[[outputs]]
+name = "midspan_acceleration"
+x_m = 15.0
+quantity = "acceleration"
+"#;
+
+/// Goal: `schema_version`, `units` per output (m, m/s²), and the scheme and solver as tagged
+/// objects with their parameters.
+#[test]
+fn the_summary_has_a_schema_version_units_and_enums_as_data() {
+    let scenario = parse_scenario(Path::new("scenario.toml"), SCENARIO).unwrap();
+    let bridge = prepare_bridge(&scenario).unwrap();
+    let outcome = run_transit(&bridge, &scenario, &mut |_, _| {}).unwrap();
+    let summary = serde_json::to_value(&outcome.summary).unwrap();
+    assert_eq!(summary["schema_version"], json!(SUMMARY_SCHEMA_VERSION));
+    assert_eq!(summary["units"], json!({"midspan": "m", "midspan_acceleration": "m/s²"}));
+    assert_eq!(summary["scheme"], json!({"kind": "hht", "alpha": -0.1}));
+    assert_eq!(summary["solver"], json!({"kind": "woodbury"}));
+}
