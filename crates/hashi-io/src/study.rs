@@ -1858,4 +1858,85 @@ profile = { path = "profile.csv" }
         ];
         assert_eq!(files, expected);
     }
+
+    /// The fingerprint is the same on every load of unchanged files (so a resume is accepted)
+    /// and changes with a measured road profile the scenario names, which alone of the inputs
+    /// changes its content hash.
+    #[test]
+    fn the_fingerprint_is_stable_and_covers_a_referenced_road_profile() {
+        let folder = std::env::temp_dir().join(format!("hashi-study-fingerprint-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&folder);
+        std::fs::create_dir_all(&folder).unwrap();
+        std::fs::write(folder.join("scenario.toml"), SCENARIO_WITH_PROFILE).unwrap();
+        let profile = |slope: f64| {
+            let mut text = String::from("x_m,left_mm,right_mm\n");
+            for i in 0..=600 {
+                let x = -100.0 + 0.5 * i as f64;
+                text.push_str(&format!("{x},{},{}\n", slope * x, -slope * x));
+            }
+            text
+        };
+        std::fs::write(folder.join("profile.csv"), profile(0.01)).unwrap();
+        let study_text = "scenario = \"scenario.toml\"\nsamples = 2\nseed = 1\n[[variables]]\nname = \"speed_kmh\"\n\
+                          target = \"vehicles[0].speed_kmh\"\n\
+                          distribution = { kind = \"uniform\", lower = 60.0, upper = 80.0 }\n\
+                          [assessment]\nspan_m = 30.0\ncodes = [\"aashto\"]\n";
+        std::fs::write(folder.join("study.toml"), study_text).unwrap();
+        let first = load_study(&folder.join("study.toml")).unwrap();
+        let again = load_study(&folder.join("study.toml")).unwrap();
+        assert_eq!(first.fingerprint, again.fingerprint);
+        assert_eq!(first.inputs, again.inputs);
+        let roles: Vec<&str> = first.inputs.iter().map(|input| input.role.as_str()).collect();
+        assert_eq!(roles, ["study", "scenario", "road.profile.path"]);
+
+        std::fs::write(folder.join("profile.csv"), profile(0.02)).unwrap();
+        let changed = load_study(&folder.join("study.toml")).unwrap();
+        assert_ne!(changed.fingerprint, first.fingerprint);
+        assert_eq!(changed.inputs[..2], first.inputs[..2]);
+        assert_ne!(changed.inputs[2].hash, first.inputs[2].hash);
+        std::fs::remove_dir_all(&folder).unwrap();
+    }
+
+    const SCENARIO_WITH_PROFILE: &str = r#"
+title = "test: sprung mass on a rough road with a bump"
+[bridge.continuous_beam]
+spans_m = [30.0]
+elements_per_span = 20
+supports = [{ kind = "pin" }, { kind = "roller" }]
+[bridge.continuous_beam.section]
+youngs_modulus_pa = 2.1e11
+shear_modulus_pa = 8.1e10
+area_m2 = 0.1
+second_moment_vertical_m4 = 0.02
+second_moment_lateral_m4 = 0.05
+torsion_constant_m4 = 0.01
+mass_per_length_kg_per_m = 800.0
+rotary_inertia_kg_m2_per_m = 120.0
+[modes]
+up_to_hz = 40.0
+[damping]
+uniform = 0.02
+[[vehicles]]
+name = "sprung mass"
+speed_kmh = 72.0
+start_m = -2.0
+model = { kind = "sprung_mass", mass_kg = 5000.0, stiffness_n_per_m = 2.0e6, damping_n_s_per_m = 2.0e4 }
+[road]
+spacing_m = 0.05
+profile = { path = "profile.csv", millimetres = true }
+bumps = [{ shape = "half_sine", start_m = 10.0, height_m = 0.02, length_m = 1.0 }]
+[analysis]
+time_step_s = 0.002
+run_out_s = 0.2
+[[outputs]]
+name = "midspan"
+x_m = 15.0
+[[outputs]]
+name = "quarter"
+x_m = 7.5
+[[outputs]]
+name = "entrance_bearing"
+quantity = "reaction"
+support = 0
+"#;
 }
