@@ -56,7 +56,7 @@ fn check_collection(directory: &Path, bridge_points: usize, vehicle_points: usiz
     assert_eq!(collection[0].1["type"], "Collection");
     let datasets: Vec<&HashMap<String, String>> =
         collection.iter().filter(|(name, _)| name == "DataSet").map(|(_, a)| a).collect();
-    assert!(!datasets.is_empty() && datasets.len() % 2 == 0);
+    assert!(!datasets.is_empty() && datasets.len().is_multiple_of(2));
     let mut times = Vec::new();
     for pair in datasets.chunks(2) {
         let (bridge, vehicles) = (pair[0], pair[1]);

@@ -188,10 +188,10 @@ fn statics_supports_on_rigid_link_leaders_carry_their_followers_forces() {
     let mut equations = vec![0.0; system.dofs.equation_count()];
     for node in 0..model.node_count() {
         for dof in Dof::ALL {
-            if let [(equation, coefficient)] = system.dofs.expansion(NodeId(node), dof) {
-                if *coefficient == 1.0 {
-                    equations[*equation] = solution[0].displacement(NodeId(node), dof);
-                }
+            if let [(equation, coefficient)] = system.dofs.expansion(NodeId(node), dof)
+                && *coefficient == 1.0
+            {
+                equations[*equation] = solution[0].displacement(NodeId(node), dof);
             }
         }
     }

@@ -69,7 +69,7 @@ fn plate(distort: bool) -> Plate {
     for i in 0..CELLS_X {
         for j in 0..CELLS_Y {
             let quad = [nodes[i][j], nodes[i + 1][j], nodes[i + 1][j + 1], nodes[i][j + 1]];
-            if distort && (i * CELLS_Y + j) % 3 == 0 {
+            if distort && (i * CELLS_Y + j).is_multiple_of(3) {
                 shells.push(model.add_shell(
                     ShellNodes::Triangle([quad[0], quad[1], quad[2]]),
                     section,

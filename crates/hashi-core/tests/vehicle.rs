@@ -109,7 +109,7 @@ impl SourceTruck {
     /// Returns (M, suspension K, suspension C, tyre K, tyre C) from the energies.
     fn matrices(&self) -> [DMatrix<f64>; 5] {
         let n = self.size();
-        let sign = |power: usize| if power % 2 == 0 { 1.0 } else { -1.0 };
+        let sign = |power: usize| if power.is_multiple_of(2) { 1.0 } else { -1.0 };
         let [ly1, ly2, ly3] = self.ly;
         let lx = [self.lx1, self.lx2];
         let mut suspension_k = DMatrix::zeros(n, n);

@@ -929,13 +929,13 @@ pub(crate) fn validate_mesh_bridge(context: &Context<'_>, input: &MeshBridgeInpu
         model.add_beam([id(&element.nodes[0]), id(&element.nodes[1])], *section, *orientation, mass);
         beam_groups.push(*group_index);
     }
-    if let Some(deck) = &input.deck_group {
-        if !input.shells.iter().any(|s| &s.group == deck) {
-            return Err(context.error(
-                &format!("{base}.deck_group"),
-                format!("`{deck}` is not one of the [[bridge.mesh.shells]] groups"),
-            ));
-        }
+    if let Some(deck) = &input.deck_group
+        && !input.shells.iter().any(|s| &s.group == deck)
+    {
+        return Err(context.error(
+            &format!("{base}.deck_group"),
+            format!("`{deck}` is not one of the [[bridge.mesh.shells]] groups"),
+        ));
     }
     // Node groups: every node must belong to a shell or a beam.
     let node_group = |field: &str, name: &str| -> Result<Vec<NodeId>, InputError> {
@@ -1062,10 +1062,10 @@ pub(crate) fn validate_mesh_bridge(context: &Context<'_>, input: &MeshBridgeInpu
             .fold([f64::INFINITY, f64::NEG_INFINITY], |[low, high], p| [low.min(p[axis]), high.max(p[axis])])
     };
     let (deck_x_range, deck_y_range) = (range(0), range(1));
-    if let Some([low, high]) = input.carriageway_y_m {
-        if !(low.is_finite() && high.is_finite() && low < high) {
-            return Err(context.error(&format!("{base}.carriageway_y_m"), "give [y_min, y_max] with y_min < y_max"));
-        }
+    if let Some([low, high]) = input.carriageway_y_m
+        && !(low.is_finite() && high.is_finite() && low < high)
+    {
+        return Err(context.error(&format!("{base}.carriageway_y_m"), "give [y_min, y_max] with y_min < y_max"));
     }
     Ok(MeshBridge {
         model,

@@ -964,10 +964,10 @@ fn reaction_output(
         let restrained = if fixed_here {
             match &scenario.bridge {
                 GeneratedBridge::Beam(_) => {
-                    if let Some(index) = axis_nodes.iter().position(|n| n == node) {
-                        if dof == Dof::TranslationZ {
-                            direct.push((index, 0));
-                        }
+                    if let Some(index) = axis_nodes.iter().position(|n| n == node)
+                        && dof == Dof::TranslationZ
+                    {
+                        direct.push((index, 0));
                     }
                 }
                 // The mesh deck numbers its nodes as the model does.

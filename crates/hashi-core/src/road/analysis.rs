@@ -75,7 +75,7 @@ pub fn welch_psd(samples: &[f64], spacing_m: f64, segment_samples: usize) -> Roa
         .iter()
         .enumerate()
         .map(|(k, sum)| {
-            let is_edge = k == 0 || (length % 2 == 0 && k == bins - 1);
+            let is_edge = k == 0 || (length.is_multiple_of(2) && k == bins - 1);
             let factor = if is_edge { 1.0 } else { 2.0 };
             factor * sum * scale
         })

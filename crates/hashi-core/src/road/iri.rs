@@ -254,14 +254,14 @@ pub fn international_roughness_index(
             segment_steps += 1;
         }
     }
-    if let Some(length) = segment_length {
-        if segment_steps > 0 {
-            segments.push(IriSegment {
-                start_x_m: start_x_m + segment_index as f64 * length,
-                end_x_m: (start_x_m + (segment_index + 1) as f64 * length).min(start_x_m + steps as f64 * spacing_m),
-                iri_m_per_km: 1000.0 * segment_sum / segment_steps as f64,
-            });
-        }
+    if let Some(length) = segment_length
+        && segment_steps > 0
+    {
+        segments.push(IriSegment {
+            start_x_m: start_x_m + segment_index as f64 * length,
+            end_x_m: (start_x_m + (segment_index + 1) as f64 * length).min(start_x_m + steps as f64 * spacing_m),
+            iri_m_per_km: 1000.0 * segment_sum / segment_steps as f64,
+        });
     }
     Ok(IriResult { iri_m_per_km: 1000.0 * total / steps as f64, segments })
 }

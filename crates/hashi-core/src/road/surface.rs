@@ -24,10 +24,10 @@ impl Surface {
         let track_count = roughness.track_count();
         for bump in bumps {
             bump.validate()?;
-            if let super::bumps::BumpTracks::Only(track) = bump.tracks {
-                if track >= track_count {
-                    return Err(RoadError::TrackOutOfRange { track, track_count });
-                }
+            if let super::bumps::BumpTracks::Only(track) = bump.tracks
+                && track >= track_count
+            {
+                return Err(RoadError::TrackOutOfRange { track, track_count });
             }
         }
         let mut combined = roughness;

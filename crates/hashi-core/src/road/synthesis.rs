@@ -227,14 +227,14 @@ impl RoughnessParameters {
                 nyquist_cycles_per_m: nyquist,
             });
         }
-        if let SynthesisMethod::SumOfSinusoids { components, .. } = self.method {
-            if components == 0 || components > MAXIMUM_COMPONENTS {
-                return Err(RoadError::InvalidParameter {
-                    name: "components",
-                    value: components as f64,
-                    reason: "must be between 1 and 10,000,000",
-                });
-            }
+        if let SynthesisMethod::SumOfSinusoids { components, .. } = self.method
+            && (components == 0 || components > MAXIMUM_COMPONENTS)
+        {
+            return Err(RoadError::InvalidParameter {
+                name: "components",
+                value: components as f64,
+                reason: "must be between 1 and 10,000,000",
+            });
         }
         if let TrackCorrelation::Coherent(model) = self.tracks {
             model.validate()?;

@@ -92,7 +92,7 @@ pub fn amplitude_spectrum(samples: &[f64], sample_rate_hz: f64) -> Result<Spectr
         .iter()
         .enumerate()
         .map(|(k, value)| {
-            let single = k == 0 || (n % 2 == 0 && k == n / 2);
+            let single = k == 0 || (n.is_multiple_of(2) && k == n / 2);
             value.norm() * if single { 1.0 } else { 2.0 } / n as f64
         })
         .collect();
@@ -110,7 +110,7 @@ fn segment_density(segment: &[f64], window: &[f64], sample_rate_hz: f64) -> Vec<
         .iter()
         .enumerate()
         .map(|(k, value)| {
-            let single = k == 0 || (n % 2 == 0 && k == n / 2);
+            let single = k == 0 || (n.is_multiple_of(2) && k == n / 2);
             value.norm_sqr() * if single { 1.0 } else { 2.0 } / (sample_rate_hz * power)
         })
         .collect()

@@ -288,12 +288,11 @@ pub fn assemble(vehicle: &Vehicle) -> VehicleResult<AssembledVehicle> {
     let largest = eigen.eigenvalues.iter().fold(0.0_f64, |a, b| a.max(b.abs()));
     if let Some((weakest, smallest)) =
         eigen.eigenvalues.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1)).map(|(i, v)| (i, *v))
+        && smallest <= 1e-10 * largest
     {
-        if smallest <= 1e-10 * largest {
-            let vector = eigen.eigenvectors.column(weakest);
-            let dominant = (0..reduced).max_by(|a, b| vector[*a].abs().total_cmp(&vector[*b].abs())).unwrap_or(0);
-            return Err(VehicleError::Mechanism { dof: dofs[dominant].name.clone(), eigenvalue: smallest });
-        }
+        let vector = eigen.eigenvectors.column(weakest);
+        let dominant = (0..reduced).max_by(|a, b| vector[*a].abs().total_cmp(&vector[*b].abs())).unwrap_or(0);
+        return Err(VehicleError::Mechanism { dof: dofs[dominant].name.clone(), eigenvalue: smallest });
     }
 
     // Statics with Lagrange multipliers for the joints.

@@ -338,13 +338,13 @@ impl Vehicle {
             y_m: attachment.y_m,
             reason,
         };
-        if let Some(extent) = body.extent {
-            if !extent.contains(attachment.x_m, attachment.y_m) {
-                return Err(outside(format!(
-                    "the body spans x in [{}, {}] m and y in [{}, {}] m",
-                    extent.rear_x_m, extent.front_x_m, extent.right_y_m, extent.left_y_m
-                )));
-            }
+        if let Some(extent) = body.extent
+            && !extent.contains(attachment.x_m, attachment.y_m)
+        {
+            return Err(outside(format!(
+                "the body spans x in [{}, {}] m and y in [{}, {}] m",
+                extent.rear_x_m, extent.front_x_m, extent.right_y_m, extent.left_y_m
+            )));
         }
         if !body.pitch.is_free() && (attachment.x_m - body.x_m).abs() > POSITION_TOLERANCE_M {
             return Err(outside(format!(

@@ -115,11 +115,11 @@ pub fn run_on_rigid_road(
                 track_count: surface.track_count(),
             });
         }
-        if let Some(length) = tyre.footprint_length_m {
-            if !smoothed.iter().any(|(l, _)| *l == length) {
-                let profile = TyreFootprint { contact_length_m: length }.smooth(surface.profile())?;
-                smoothed.push((length, Surface::from_profile(profile)));
-            }
+        if let Some(length) = tyre.footprint_length_m
+            && !smoothed.iter().any(|(l, _)| *l == length)
+        {
+            let profile = TyreFootprint { contact_length_m: length }.smooth(surface.profile())?;
+            smoothed.push((length, Surface::from_profile(profile)));
         }
     }
     let surface_of = |index: usize| -> &Surface {
