@@ -9,6 +9,9 @@
 //! Run: `python3 bench/eigen_girder_vs_scipy.py` (builds and runs this bench first), or
 //! `cargo bench -p hashi-cli --bench eigen_girder` alone.
 
+mod common;
+use common::peak_memory_kb;
+
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -24,13 +27,6 @@ const CASES: [&str; 2] = ["ch5-full", "ch5-full-refined"];
 
 fn repository() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-/// Peak resident memory of this process (kB), from /proc/self/status (Linux).
-fn peak_memory_kb() -> Option<u64> {
-    let status = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = status.lines().find(|line| line.starts_with("VmHWM:"))?;
-    line.split_whitespace().nth(1)?.parse().ok()
 }
 
 fn run_case(case: &str) {

@@ -4,6 +4,9 @@
 //!
 //! Run: `cargo bench -p hashi-cli --bench eigen_grillage` (or through the Python script).
 
+mod common;
+use common::{cpu_seconds, peak_memory_kb};
+
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -110,27 +113,4 @@ fn main() {
         solution.eigenvalues.iter().map(|v| format!("{v:.17e}")).collect::<Vec<_>>().join(", ")
     );
     std::fs::write(directory.join("hashi.json"), json).expect("write hashi.json");
-}
-
-/// User + system CPU time of this process (s), from /proc/self/stat (Linux; clock ticks of
-/// 1/100 s), or 0 elsewhere.
-fn cpu_seconds() -> f64 {
-    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else {
-        return 0.0;
-    };
-    // Fields after the command name (which is in parentheses and may hold spaces).
-    let Some(rest) = stat.rsplit_once(')').map(|(_, rest)| rest) else {
-        return 0.0;
-    };
-    let fields: Vec<&str> = rest.split_whitespace().collect();
-    let ticks = |index: usize| fields.get(index).and_then(|v| v.parse::<f64>().ok()).unwrap_or(0.0);
-    // utime and stime are fields 14 and 15 of the whole line, 12 and 13 after the name.
-    (ticks(11) + ticks(12)) / 100.0
-}
-
-/// Peak resident memory of this process (kB), from /proc/self/status (Linux).
-fn peak_memory_kb() -> Option<u64> {
-    let status = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = status.lines().find(|line| line.starts_with("VmHWM:"))?;
-    line.split_whitespace().nth(1)?.parse().ok()
 }

@@ -7,6 +7,9 @@
 //!
 //! Run: `cargo bench -p hashi-cli --bench eigen_large` (several minutes on 2 cores).
 
+mod common;
+use common::{cpu_seconds, peak_memory_kb};
+
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -16,27 +19,6 @@ use hashi_io::model_file::parse_model_file;
 
 const EXAMPLE_MESH: &str = "mesh = { element_length_m = 2.65, element_width_m = 1.5, web_elements = 4 }";
 const LARGE_MESH: &str = "mesh = { element_length_m = 0.36, element_width_m = 0.23, web_elements = 20 }";
-
-fn peak_memory_mb() -> u64 {
-    std::fs::read_to_string("/proc/self/status")
-        .ok()
-        .and_then(|status| {
-            status
-                .lines()
-                .find(|line| line.starts_with("VmHWM:"))
-                .and_then(|line| line.split_whitespace().nth(1)?.parse().ok())
-        })
-        .map_or(0, |kb: u64| kb / 1024)
-}
-
-/// User + system CPU time of this process (s), from /proc/self/stat (clock ticks of 1/100 s).
-fn cpu_seconds() -> f64 {
-    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else { return 0.0 };
-    let Some((_, rest)) = stat.rsplit_once(')') else { return 0.0 };
-    let fields: Vec<&str> = rest.split_whitespace().collect();
-    let ticks = |index: usize| fields.get(index).and_then(|v| v.parse::<f64>().ok()).unwrap_or(0.0);
-    (ticks(11) + ticks(12)) / 100.0
-}
 
 fn main() {
     let example = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/kim2003-ch5-two-girder-full.toml");
@@ -51,7 +33,7 @@ fn main() {
         system.dofs.equation_count(),
         system.stiffness.compute_nnz(),
         start.elapsed().as_secs_f64(),
-        peak_memory_mb()
+        peak_memory_kb().map_or(0, |kb| kb / 1024)
     );
     for (label, selection) in [
         ("lowest 200 modes", ModeSelection::Lowest(200)),
@@ -74,7 +56,7 @@ fn main() {
             solution.report.max_orthonormality_error,
             solution.report.sturm.computed_below,
             solution.report.sturm.count_below,
-            peak_memory_mb()
+            peak_memory_kb().map_or(0, |kb| kb / 1024)
         );
     }
 }

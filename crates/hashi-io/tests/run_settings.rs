@@ -1,0 +1,91 @@
+//! What a scenario's settings do to a run (issue 14 and 16): `[modes] method` chooses the
+//! eigen-solver of `hashi run` (it was read but ignored), and `summary.json` carries a schema
+//! version, the unit of every output, and enums as data (it held Rust debug text such as
+//! `"Newmark { beta: 0.25, gamma: 0.5 }"`).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use std::path::Path;
+
+use hashi_core::eigen::MethodUsed;
+use hashi_io::scenario::{Scenario, parse_scenario};
+use hashi_io::transit_run::{SUMMARY_SCHEMA_VERSION, prepare_bridge, run_transit};
+use serde_json::json;
+
+/// A 30 m simply supported beam of 10 elements (59 equations: the automatic eigen-solver is
+/// dense), a moving force, the mid-span displacement and acceleration; `settings` is TOML
+/// added after `[modes] count = 6` (a `method` line, an `[analysis]` table).
+fn scenario(settings: &str) -> Result<Scenario, hashi_io::InputError> {
+    let text = format!(
+        r#"
+[bridge.continuous_beam]
+spans_m = [30.0]
+elements_per_span = 10
+supports = [{{ kind = "pin" }}, {{ kind = "roller" }}]
+
+[bridge.continuous_beam.section]
+youngs_modulus_pa = 2.1e11
+shear_modulus_pa = 8.1e10
+area_m2 = 0.1
+second_moment_vertical_m4 = 0.02
+second_moment_lateral_m4 = 0.05
+torsion_constant_m4 = 0.01
+mass_per_length_kg_per_m = 800.0
+rotary_inertia_kg_m2_per_m = 120.0
+
+[modes]
+count = 6
+{settings}
+
+[[vehicles]]
+name = "force"
+speed_kmh = 72.0
+model = {{ kind = "moving_force", load_n = 1.0e5 }}
+
+[road]
+spacing_m = 0.01
+
+[[outputs]]
+name = "midspan"
+x_m = 15.0
+
+[[outputs]]
+name = "midspan_acceleration"
+x_m = 15.0
+quantity = "acceleration"
+"#
+    );
+    parse_scenario(Path::new("scenario.toml"), &text)
+}
+
+/// Goal: the method written is the method used; automatic gives dense on this small model.
+/// The two solutions agree (1e-9 relative: both converge to round-off or the 1e-10 Ritz
+/// tolerance).
+#[test]
+fn the_scenario_modes_method_chooses_the_eigen_solver_of_a_run() {
+    let used = |line: &str| prepare_bridge(&scenario(line).unwrap()).unwrap().modes;
+    let automatic = used("");
+    let lanczos = used(r#"method = "lanczos""#);
+    let dense = used(r#"method = "dense""#);
+    assert_eq!(automatic.report.method, MethodUsed::Dense);
+    assert_eq!(lanczos.report.method, MethodUsed::Lanczos);
+    assert_eq!(dense.report.method, MethodUsed::Dense);
+    for (a, b) in dense.eigenvalues.iter().zip(&lanczos.eigenvalues) {
+        assert!((a - b).abs() <= 1e-9 * a.abs(), "{a} vs {b}");
+    }
+    let message = scenario(r#"method = "arnoldi""#).unwrap_err().to_string();
+    assert!(message.contains("scenario.toml:19") && message.contains("expected one of"), "{message}");
+}
+
+/// Goal: `schema_version`, `units` per output (m, m/s²), and the scheme and solver as tagged
+/// objects with their parameters.
+#[test]
+fn the_summary_has_a_schema_version_units_and_enums_as_data() {
+    let scenario = scenario("\n[analysis]\nscheme = { kind = \"hht\", alpha = -0.1 }").unwrap();
+    let bridge = prepare_bridge(&scenario).unwrap();
+    let outcome = run_transit(&bridge, &scenario, &mut |_, _| {}).unwrap();
+    let summary = serde_json::to_value(&outcome.summary).unwrap();
+    assert_eq!(summary["schema_version"], json!(SUMMARY_SCHEMA_VERSION));
+    assert_eq!(summary["units"], json!({"midspan": "m", "midspan_acceleration": "m/s²"}));
+    assert_eq!(summary["scheme"], json!({"kind": "hht", "alpha": -0.1}));
+    assert_eq!(summary["solver"], json!({"kind": "woodbury"}));
+}
