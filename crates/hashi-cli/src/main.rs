@@ -10,6 +10,7 @@ mod road;
 mod run;
 mod schema;
 mod spectrum;
+mod table;
 mod vehicle;
 
 use clap::{Parser, Subcommand};

@@ -10,6 +10,8 @@ use hashi_io::scenario::load_scenario;
 use hashi_io::transit_run::{RunError, prepare_bridge, run_transit};
 use hashi_io::vtk::{TransitVtkOptions, write_transit};
 
+use crate::table;
+
 /// Mode shapes drawn into a run's plots.
 const MODE_PLOTS: usize = 4;
 
@@ -120,12 +122,65 @@ pub fn run(arguments: &RunArguments) -> Result<()> {
             "{} modes (up to {:.2} Hz), {} steps of {:.2e} s",
             summary.modes, summary.highest_mode_hz, summary.steps, summary.time_step_s
         );
-        for (name, output) in &summary.outputs {
-            println!("  {name}: {}", serde_json::to_string(output)?);
-        }
-        for wheel in &summary.wheels {
-            println!("  {}", serde_json::to_string(wheel)?);
-        }
+        let rows: Vec<Vec<String>> = summary
+            .outputs
+            .iter()
+            .map(|(name, output)| {
+                vec![
+                    name.clone(),
+                    output.quantity.clone(),
+                    summary.units.get(name).copied().unwrap_or("-").to_string(),
+                    table::number(Some(output.max_dynamic)),
+                    table::number(Some(output.min_dynamic)),
+                    table::number(output.static_extreme),
+                    table::number(output.dynamic_extreme),
+                    table::number(output.dif),
+                    table::number(output.impact_factor),
+                    table::number(output.rms),
+                    table::number(output.vl_db),
+                ]
+            })
+            .collect();
+        println!();
+        println!(
+            "{}",
+            table::aligned(
+                &[
+                    "output",
+                    "quantity",
+                    "unit",
+                    "max",
+                    "min",
+                    "static",
+                    "dynamic",
+                    "DIF",
+                    "impact factor",
+                    "RMS",
+                    "VL dB"
+                ],
+                &rows
+            )
+        );
+        let rows: Vec<Vec<String>> = summary
+            .wheels
+            .iter()
+            .map(|wheel| {
+                vec![
+                    format!("{} {}", wheel.vehicle, wheel.tyre_name),
+                    table::number(Some(wheel.static_load_n)),
+                    table::number(Some(wheel.max_load_n)),
+                    table::number(Some(wheel.min_load_n)),
+                    table::number(wheel.dlc),
+                    wheel.lift_off_steps.to_string(),
+                ]
+            })
+            .collect();
+        println!();
+        println!(
+            "{}",
+            table::aligned(&["tyre", "static load N", "max load N", "min load N", "DLC", "lift-off steps"], &rows)
+        );
+        println!();
         for warning in &summary.warnings {
             println!("warning: {warning}");
         }
