@@ -14,7 +14,9 @@ bending modes).
 Then the large case (python/models/beam-25m-4000-elements.toml, 23,999 equations): Hashi's
 lowest 200 modes by the restarted Lanczos against the eigenvalues of SciPy's sparse eigsh
 (ARPACK shift-invert with SuperLU, same shift) on the exported matrices, with the same per-mode
-tolerance (bound from eigsh's vectors, sparse |K| and |M|). With 6 mm elements the lowest modes
+tolerance (bound from eigsh's vectors, sparse |K| and |M|) plus four times the spread of two
+eigsh runs from different fixed start vectors (ARPACK's own uncertainty: up to 1.3e-8 for the
+13th mode, which made a check without it fail one CI run in three). With 6 mm elements the lowest modes
 are ill-determined by the rounded matrix entries themselves: the bound reaches 2.8e-2 (16 x: 0.45), and both
 solvers' first eigenvalue lies 1.3e-3 below the converged value that 50-400 elements give
 (1309.178 rad^2/s^2, the Euler-Bernoulli closed form), Hashi's and eigsh's up to 1e-4 apart; the
@@ -84,18 +86,28 @@ def check_large(hashi):
         hashi_values = (2 * np.pi * np.array(json.loads(result.stdout)["frequencies_hz"])) ** 2
         stiffness = scipy.io.mmread(Path(directory) / "K.mtx").tocsc()
         mass = scipy.io.mmread(Path(directory) / "M.mtx").tocsc()
-    values, vectors = scipy.sparse.linalg.eigsh(stiffness, len(hashi_values), mass, sigma=-1.0, which="LM")
-    order = np.argsort(values)
-    reference, vectors = values[order], vectors[:, order]
+    # Two eigsh runs from fixed, different start vectors: ARPACK's own spread between them
+    # (up to 1.3e-8 at mode 13, where the bound is 6e-10) is part of the reference's
+    # uncertainty, so it is added to the allowance.
+    count = len(hashi_values)
+    runs = []
+    for seed in (1, 2):
+        start = np.random.default_rng(seed).uniform(-1.0, 1.0, stiffness.shape[0])
+        values, vectors = scipy.sparse.linalg.eigsh(stiffness, count, mass, sigma=-1.0, which="LM", v0=start)
+        order = np.argsort(values)
+        runs.append((values[order], vectors[:, order]))
+    (reference, vectors), (other, _) = runs
+    spread = np.abs(other - reference) / np.abs(reference)
     norms = np.einsum("ij,ij->j", vectors, mass @ vectors)
     eps = np.finfo(float).eps
     absolute = np.abs(vectors)
     bound = eps * (np.einsum("ij,ij->j", absolute, abs(stiffness) @ absolute)
                    + reference * np.einsum("ij,ij->j", absolute, abs(mass) @ absolute)) / (norms * reference)
     relative = np.abs(hashi_values - reference) / np.abs(reference)
-    allowed = TOLERANCE + 16.0 * bound
+    allowed = TOLERANCE + 16.0 * bound + 4.0 * spread
     print(f"     {int(np.sum(bound > 1e-6))} of {len(bound)} modes are fixed by the rounded matrix entries only to more "
-          f"than 1e-6 (bound up to {float(np.max(bound)):.1e}); the others are checked to 1e-9 + 16 x bound")
+          f"than 1e-6 (bound up to {float(np.max(bound)):.1e}); each mode is checked to 1e-9 + 16 x bound + 4 x the "
+          f"spread of two eigsh runs (largest spread {float(np.max(spread)):.1e})")
     ok = bool(len(hashi_values) == 200 and np.all(relative <= allowed))
     print(f"{'ok  ' if ok else 'FAIL'} {name} (lanczos, {stiffness.shape[0]} equations, {len(hashi_values)} modes "
           f"against eigsh): largest relative eigenvalue difference {float(np.max(relative)):.2e} "
