@@ -182,3 +182,17 @@ fn eigen_solution_is_bitwise_independent_of_the_thread_count() {
         }
     }
 }
+
+/// Regression: Lanczos asked for nearly as many modes as the model has (40 of a 59-equation
+/// beam: the wanted pairs plus two blocks do not fit) restarted into a basis larger than the
+/// space and panicked. Such a model is solved densely; the modes equal the dense ones (1e-10).
+#[test]
+fn lanczos_on_a_model_barely_larger_than_the_wanted_count_does_not_panic() {
+    let system = system(vec![30.0], 10, false);
+    assert_eq!(system.stiffness.nrows(), 59);
+    let dense = solve(&system, EigenOptions { method: EigenMethod::Dense, ..lanczos(ModeSelection::Lowest(40)) });
+    let asked = solve(&system, lanczos(ModeSelection::Lowest(40)));
+    for (a, b) in dense.eigenvalues.iter().zip(&asked.eigenvalues) {
+        assert!(relative(*b, *a) < 1e-10, "{a} vs {b}");
+    }
+}

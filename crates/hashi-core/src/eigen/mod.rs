@@ -366,6 +366,11 @@ fn lowest(
         other => EigenError::Linalg(other),
     })?;
     let wanted = (count + 1).min(n);
+    // A basis of the wanted pairs plus two blocks must fit in the space for a restart to make
+    // room; a model that small is solved densely (exactly), and the report says so.
+    if n < wanted + 4 * options.block_size.max(1) {
+        return dense::solve(shifted, mass, shift, count);
+    }
     let transform = lanczos::Transform::Cholesky { factor: &factor, mass };
     let krylov = lanczos::iterate(&transform, wanted, &settings(options))?;
     let theta_max = krylov.theta.iter().fold(0.0_f64, |a, b| a.max(*b));
