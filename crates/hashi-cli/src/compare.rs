@@ -81,7 +81,7 @@ pub fn run(arguments: &CompareArguments) -> Result<()> {
     let summary = comparison.summarize(&summaries, !arguments.no_case_folders);
     let json = serde_json::to_string_pretty(&summary)?;
     write_atomically(&directory.join("summary.json"), json.as_bytes())?;
-    write_atomically(&directory.join("cases.csv"), comparison.cases_csv(&summaries).as_bytes())?;
+    write_atomically(&directory.join("cases.csv"), &hashi_output::tables::cases_csv(&comparison, &summaries)?)?;
     let markdown = summary.markdown();
     write_atomically(&directory.join("comparison.md"), markdown.as_bytes())?;
     hashi_output::report::copy_inputs(

@@ -29,7 +29,7 @@ pub fn run(arguments: &RideArguments) -> Result<()> {
     std::fs::create_dir_all(&directory).with_context(|| format!("cannot create {}", directory.display()))?;
     for (index, outcome) in outcomes.iter().enumerate() {
         let name = format!("histories_{index}_{:.2}kmh.csv", outcome.speed_kmh);
-        write_atomically(&directory.join(name), outcome.histories_csv(&ride.vehicle).as_bytes())?;
+        write_atomically(&directory.join(name), &hashi_output::tables::ride_histories_csv(outcome, &ride.vehicle)?)?;
     }
     let text = serde_json::to_string_pretty(&summary)?;
     write_atomically(&directory.join("summary.json"), text.as_bytes())?;

@@ -3,11 +3,9 @@
 use std::path::PathBuf;
 
 use anyhow::{Context, Result, bail};
-use hashi_engine::core::road::{
-    Amplitudes, AnalysisOptions, CsvProfileOptions, ElevationUnit, FrequencyBand, IsoClass, RoadSpectrum,
-    RoughnessParameters, SpectralAlpha, SynthesisMethod, TrackCorrelation, analyse_profile, generate_roughness,
-    parse_profile_csv,
-};
+use hashi_engine::core::road::{ElevationUnit, IsoClass, TrackCorrelation};
+use hashi_engine::road::{GenerateRequest, ProfileSpectrum, analyse_file};
+use hashi_output::tables::road_profile_csv;
 use hashi_output::writers::write_atomically;
 
 /// Arguments of `hashi road`.
@@ -25,11 +23,40 @@ enum RoadCommand {
     Analyse(AnalyseArguments),
 }
 
+/// `--class`: an ISO 8608 road class.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+#[allow(missing_docs)]
+enum ClassArgument {
+    A,
+    B,
+    C,
+    D,
+    E,
+    F,
+    G,
+    H,
+}
+
+impl From<ClassArgument> for IsoClass {
+    fn from(class: ClassArgument) -> Self {
+        IsoClass::ALL[class as usize]
+    }
+}
+
+/// `--tracks`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+enum TracksArgument {
+    /// Two independent draws.
+    Independent,
+    /// One draw for both tracks.
+    Identical,
+}
+
 #[derive(clap::Args, Debug)]
 struct GenerateArguments {
     /// ISO 8608 class, A to H (class centre).
-    #[arg(long, conflicts_with = "power_law")]
-    class: Option<String>,
+    #[arg(long, conflicts_with = "power_law", value_enum, ignore_case = true)]
+    class: Option<ClassArgument>,
     /// The source's PSD S(W) = alpha / (W^n + beta^n): "alpha_cm2_per_cycle_per_m,beta_cycles_per_m,n".
     #[arg(long)]
     power_law: Option<String>,
@@ -42,9 +69,9 @@ struct GenerateArguments {
     /// Seed.
     #[arg(long, default_value_t = 0)]
     seed: u64,
-    /// `independent` or `identical` tracks.
-    #[arg(long, default_value = "independent")]
-    tracks: String,
+    /// Whether the two tracks are independent draws or identical.
+    #[arg(long, value_enum, default_value = "independent")]
+    tracks: TracksArgument,
     /// Output CSV file.
     #[arg(long)]
     out: PathBuf,
@@ -74,97 +101,58 @@ pub fn run(arguments: &RoadArguments) -> Result<()> {
 }
 
 fn generate(arguments: &GenerateArguments) -> Result<()> {
-    let spectrum = match (&arguments.class, &arguments.power_law) {
-        (Some(class), None) => {
-            let letter = class.trim().to_ascii_uppercase();
-            let class = IsoClass::ALL
-                .into_iter()
-                .find(|c| c.letter().to_string() == letter)
-                .with_context(|| format!("--class {class}: not an ISO 8608 class (A to H)"))?;
-            RoadSpectrum::iso_class(class)
-        }
+    let spectrum = match (arguments.class, &arguments.power_law) {
+        (Some(class), None) => ProfileSpectrum::Iso(class.into()),
         (None, Some(text)) => {
             let values: Vec<f64> = text
                 .split(',')
                 .map(|v| v.trim().parse::<f64>())
                 .collect::<Result<_, _>>()
                 .with_context(|| format!("--power-law {text}: expected three numbers alpha,beta,n"))?;
-            let [alpha, beta, exponent] = values[..] else {
+            let [alpha_cm2_per_cycle_per_m, beta_cycles_per_m, exponent] = values[..] else {
                 bail!("--power-law {text}: expected three numbers alpha,beta,n");
             };
-            RoadSpectrum::source_power_law(SpectralAlpha::SquareCentimetresPerCyclePerMetre(alpha), beta, exponent)
-                .context("--power-law")?
+            ProfileSpectrum::PowerLaw { alpha_cm2_per_cycle_per_m, beta_cycles_per_m, exponent }
         }
         _ => bail!("give --class or --power-law"),
     };
-    let tracks = match arguments.tracks.as_str() {
-        "independent" => TrackCorrelation::Independent,
-        "identical" => TrackCorrelation::Identical,
-        other => bail!("--tracks {other}: use independent or identical"),
-    };
-    let parameters = RoughnessParameters {
+    let request = GenerateRequest {
         spectrum,
-        band: FrequencyBand::new(0.011, 2.83_f64.min(0.5 / arguments.spacing)).context("--spacing")?,
-        method: SynthesisMethod::InverseFft { amplitudes: Amplitudes::Rayleigh },
-        tracks,
         length_m: arguments.length,
-        approach_length_m: 0.0,
         spacing_m: arguments.spacing,
+        seed: arguments.seed,
+        tracks: match arguments.tracks {
+            TracksArgument::Independent => TrackCorrelation::Independent,
+            TracksArgument::Identical => TrackCorrelation::Identical,
+        },
     };
-    let profile = generate_roughness(&parameters, arguments.seed, 0)?;
-    let mut csv = String::from("x_m,left_m,right_m\n");
-    for index in 0..profile.sample_count() {
-        csv.push_str(&format!(
-            "{:.6},{:.9e},{:.9e}\n",
-            profile.x_m(index),
-            profile.tracks()[0][index],
-            profile.tracks()[1][index]
-        ));
-    }
-    write_atomically(&arguments.out, csv.as_bytes())?;
+    let profile = hashi_engine::road::generate(&request)?;
+    write_atomically(&arguments.out, &road_profile_csv(&profile)?)?;
     println!("wrote {} ({} samples per track)", arguments.out.display(), profile.sample_count());
     Ok(())
 }
 
 fn analyse(arguments: &AnalyseArguments) -> Result<()> {
-    let file = arguments.file.display().to_string();
-    let text =
-        hashi_engine::input::limits::read_text_checked(&arguments.file, hashi_engine::input::limits::MAX_DATA_BYTES)?;
-    let options = CsvProfileOptions {
-        max_gap_m: 1.0,
-        elevation_unit: if arguments.millimetres { ElevationUnit::Millimetre } else { ElevationUnit::Metre },
-    };
-    let measured = parse_profile_csv(&text, &options).with_context(|| file.clone())?;
-    hashi_engine::input::limits::check_profile_ranges(&arguments.file, &text, &measured)?;
-    let profile = measured.resample(arguments.spacing).with_context(|| format!("{file}: --spacing"))?;
-    let tracks = analyse_profile(&profile, &AnalysisOptions::default()).with_context(|| file.clone())?;
-    let rows: Vec<serde_json::Value> = tracks
+    let unit = if arguments.millimetres { ElevationUnit::Millimetre } else { ElevationUnit::Metre };
+    let analysis = analyse_file(&arguments.file, arguments.spacing, unit)?;
+    if arguments.json {
+        println!("{}", serde_json::to_string_pretty(&analysis)?);
+        return Ok(());
+    }
+    println!("{}: {} samples at {} m", analysis.file, analysis.samples, analysis.spacing_m);
+    let rows: Vec<Vec<String>> = analysis
+        .tracks
         .iter()
         .map(|track| {
-            serde_json::json!({
-                "name": track.track_name,
-                "iso_class": track.iso_fit.class.letter().to_string(),
-                "gd_n0_m3": track.iso_fit.displacement_psd_at_reference_m3,
-                "rms_m": track.rms_m,
-                "iri_m_per_km": track.iri.iri_m_per_km,
-            })
+            vec![
+                track.name.clone(),
+                track.iso_class.clone(),
+                format!("{:.3e}", track.gd_n0_m3),
+                format!("{:.3}", track.rms_m * 1e3),
+                format!("{:.3}", track.iri_m_per_km),
+            ]
         })
         .collect();
-    if arguments.json {
-        println!("{}", serde_json::to_string_pretty(&serde_json::json!({ "file": file, "tracks": rows }))?);
-    } else {
-        println!("{file}: {} samples at {} m", profile.sample_count(), profile.spacing_m());
-        println!("{:<12} {:>6} {:>14} {:>12} {:>14}", "track", "class", "Gd(n0) m^3", "RMS mm", "IRI m/km");
-        for track in &tracks {
-            println!(
-                "{:<12} {:>6} {:>14.3e} {:>12.3} {:>14.3}",
-                track.track_name,
-                track.iso_fit.class.letter(),
-                track.iso_fit.displacement_psd_at_reference_m3,
-                track.rms_m * 1e3,
-                track.iri.iri_m_per_km
-            );
-        }
-    }
+    println!("{}", crate::table::aligned(&["track", "class", "Gd(n0) m^3", "RMS mm", "IRI m/km"], &rows));
     Ok(())
 }

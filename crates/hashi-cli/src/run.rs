@@ -1,4 +1,4 @@
-//! `hashi run SCENARIO [--out DIR] [--json] [--no-plots] [--vtk [DIR]]`: a coupled
+//! `hashi run SCENARIO [--out DIR] [--json] [--no-plots] [--npy] [--vtk [DIR]]`: a coupled
 //! vehicle-bridge transit; `--vtk` adds the animated deformed bridge with the vehicles as
 //! markers for ParaView (`DIR/transit.pvd`, default DIR = the output folder's `paraview/`).
 
@@ -8,6 +8,8 @@ use anyhow::{Context, Result};
 use hashi_engine::input::scenario::load_scenario;
 use hashi_engine::transit_run::{RunError, prepare_bridge_observed, run_transit};
 use hashi_output::output_folder::FolderLock;
+use hashi_output::run_folder::{write_run_folder, write_run_mode_plots};
+use hashi_output::tables::write_histories_npy;
 use hashi_output::vtk::{TransitVtkOptions, write_transit};
 
 use crate::table;
@@ -29,6 +31,10 @@ pub struct RunArguments {
     /// Do not write the plots (DIR/plots/*.png and *.svg).
     #[arg(long)]
     no_plots: bool,
+    /// Also write the histories as NPY arrays: DIR/histories/time_s.npy and one NAME.npy per
+    /// column of histories.csv (float64; `numpy.load`).
+    #[arg(long)]
+    npy: bool,
     /// Write the deformed bridge and the vehicles over time for ParaView: VTK_DIR/transit.pvd
     /// (default VTK_DIR: the output folder's paraview/). Put it after the scenario.
     #[arg(long, value_name = "VTK_DIR", num_args = 0..=1)]
@@ -67,31 +73,14 @@ pub fn run(arguments: &RunArguments) -> Result<()> {
     // everything is written: a second process writing the folder meanwhile is refused.
     let _lock = FolderLock::acquire(&directory)?;
     let started = std::time::Instant::now();
-    let written = hashi_output::run_folder::write_run_folder(
-        &directory,
-        &outcome,
-        &[arguments.scenario.as_path()],
-        !arguments.no_plots,
-    )?;
+    let written = write_run_folder(&directory, &outcome, &[arguments.scenario.as_path()], !arguments.no_plots)?;
     let (text, mut plots) = (written.summary_json, written.plots);
     if !arguments.no_plots {
-        // The first retained modes as 3-D views (plots/mode_01 ...), labelled as `hashi modes` does.
-        let modes = &bridge.modes;
-        let count = modes.count().min(MODE_PLOTS);
-        let labels: Vec<String> = hashi_engine::core::modal::label_modes(&bridge.system, modes.shapes.as_ref(), count)
-            .iter()
-            .map(ToString::to_string)
-            .collect();
-        plots.extend(hashi_output::plots::write_mode_shape_plots(
-            &scenario.bridge,
-            &bridge.system.dofs,
-            modes.shapes.as_ref(),
-            &modes.frequencies_hz(),
-            &labels,
-            count,
-            &directory.join("plots"),
-            &[hashi_output::plots::PlotFormat::Png, hashi_output::plots::PlotFormat::Svg],
-        )?);
+        // The first retained modes as 3-D views (plots/mode_01 ...).
+        plots.extend(write_run_mode_plots(&directory, &scenario.bridge, &bridge, MODE_PLOTS)?);
+    }
+    if arguments.npy {
+        write_histories_npy(&directory.join("histories"), &outcome)?;
     }
     let summary = &outcome.summary;
     let animation = match &arguments.vtk {
@@ -188,7 +177,8 @@ pub fn run(arguments: &RunArguments) -> Result<()> {
         println!(
             "bridge (assembly, checks, modes, static factor) {prepare_seconds:.3} s; transit and outputs {transit_seconds:.3} s"
         );
-        println!("wrote {}/summary.json and histories.csv", directory.display());
+        let npy = if arguments.npy { " and histories/*.npy" } else { "" };
+        println!("wrote {}/summary.json, histories.csv{npy}", directory.display());
         if !plots.is_empty() {
             println!(
                 "wrote {} plots into {}/plots (files written in {write_seconds:.3} s)",

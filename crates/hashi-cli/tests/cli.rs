@@ -199,9 +199,10 @@ fn run_warns_about_a_coarse_time_step_and_rejects_an_unknown_point() {
     let json: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
     let warnings = json["warnings"].as_array().unwrap();
     assert!(
-        warnings
-            .iter()
-            .any(|w| w.as_str().unwrap().contains("time step 0.002 s") && w.as_str().unwrap().contains("use at most")),
+        warnings.iter().any(|w| w["kind"] == "coarse_step_for_mode"
+            && w["time_step_s"] == 0.002
+            && w["message"].as_str().unwrap().contains("time step 0.002 s")
+            && w["message"].as_str().unwrap().contains("use at most")),
         "{warnings:?}"
     );
     std::fs::write(&coarse, example.replace("time_step_s = 0.0002", "time_step_s = 0.01")).unwrap();

@@ -893,8 +893,9 @@ pub struct CaseSummary {
     pub highest_mode_hz: f64,
     /// The table's columns.
     pub values: BTreeMap<String, Option<f64>>,
-    /// The run's warnings.
-    pub warnings: Vec<String>,
+    /// The run's warnings (each stored with its message).
+    #[serde(serialize_with = "crate::warning::serialize_warnings")]
+    pub warnings: Vec<crate::warning::Warning>,
 }
 
 /// `summary.json` of a comparison.
@@ -1196,43 +1197,6 @@ impl Comparison {
             correlations,
             reductions,
         }
-    }
-
-    /// `cases.csv`: `case`, `name`, one column per axis (the level label), then every column of
-    /// [`Comparison::all_columns`] (numbers in Rust's shortest exact form; empty = not defined).
-    pub fn cases_csv(&self, summaries: &[TransitSummary]) -> String {
-        let quote = |text: &str| {
-            if text.contains([',', '"', '\n']) {
-                format!("\"{}\"", text.replace('"', "\"\""))
-            } else {
-                text.to_string()
-            }
-        };
-        let mut csv = String::from("case,name");
-        for axis in &self.axes {
-            csv.push(',');
-            csv.push_str(&quote(&axis.name));
-        }
-        for column in &self.all_columns {
-            csv.push(',');
-            csv.push_str(&quote(&column.text()));
-        }
-        csv.push('\n');
-        for (index, (case, summary)) in self.cases.iter().zip(summaries).enumerate() {
-            csv.push_str(&format!("{},{}", index + 1, quote(&case.name)));
-            for (axis, level) in self.axes.iter().zip(&case.levels) {
-                csv.push(',');
-                csv.push_str(&quote(&axis.labels[*level]));
-            }
-            for column in &self.all_columns {
-                csv.push(',');
-                if let Some(value) = column.value(summary) {
-                    csv.push_str(&format!("{value}"));
-                }
-            }
-            csv.push('\n');
-        }
-        csv
     }
 }
 

@@ -8,9 +8,11 @@ pub mod compare;
 pub mod modes;
 pub mod progress;
 pub mod ride;
+pub mod road;
 pub mod spectra;
 pub mod study;
 pub mod transit_run;
+pub mod warning;
 
 /// The numerics the engine runs on, re-exported so that a program built on the engine (the
 /// command-line program, the Python package) needs no other Hashi crate for their types.

@@ -232,26 +232,6 @@ pub struct RideRunOutcome {
     pub response: RigidRoadResponse,
 }
 
-impl RideRunOutcome {
-    /// The wheel loads as CSV: `time_s`, `x_m` (the reference point), one column per tyre (N).
-    pub fn histories_csv(&self, vehicle: &AssembledVehicle) -> String {
-        let mut csv = String::from("time_s,x_m");
-        for tyre in &vehicle.tyres {
-            csv.push(',');
-            csv.push_str(&tyre.name.replace([' ', ','], "_"));
-        }
-        csv.push('\n');
-        for (sample, time) in self.response.time_s.iter().enumerate() {
-            csv.push_str(&format!("{time},{}", self.response.reference_x_m[sample]));
-            for loads in &self.response.wheel_loads_n {
-                csv.push_str(&format!(",{}", loads[sample]));
-            }
-            csv.push('\n');
-        }
-        csv
-    }
-}
-
 fn error(ride: &Ride, field: &str, message: impl Into<String>) -> InputError {
     Context::error_in_file(&ride.path, field, message)
 }

@@ -24,6 +24,7 @@ use hashi_core::signal::{
 };
 use serde::Serialize;
 
+use crate::warning::Warning;
 use hashi_input::error::InputError;
 use hashi_input::model_file::GeneratedBridge;
 use hashi_input::scenario::{Quantity, ReactionAt, Scenario};
@@ -436,8 +437,9 @@ pub struct TransitSummary {
     pub outputs: BTreeMap<String, OutputSummary>,
     /// Per tyre.
     pub wheels: Vec<WheelSummary>,
-    /// Warnings.
-    pub warnings: Vec<String>,
+    /// What limits this run's figures (typed; `summary.json` stores each with its message).
+    #[serde(serialize_with = "crate::warning::serialize_warnings")]
+    pub warnings: Vec<Warning>,
 }
 
 /// A transit's results.
@@ -455,26 +457,6 @@ pub struct RunOutcome {
     pub traffic: Vec<hashi_core::interaction::Traveller>,
     /// The road surface the tyres ran on (elevations in m).
     pub road: hashi_core::road::Surface,
-}
-
-impl RunOutcome {
-    /// The histories as CSV text (`time_s` then one column per history).
-    pub fn histories_csv(&self) -> String {
-        let mut csv = String::from("time_s");
-        for (name, _) in &self.columns {
-            csv.push(',');
-            csv.push_str(name);
-        }
-        csv.push('\n');
-        for (step, time) in self.times.iter().enumerate() {
-            csv.push_str(&format!("{time:.9}"));
-            for (_, values) in &self.columns {
-                csv.push_str(&format!(",{:.9e}", values[step]));
-            }
-            csv.push('\n');
-        }
-        csv
-    }
 }
 
 /// Runs the scenario's transit on a prepared bridge, reporting each step to `observer`
@@ -591,7 +573,7 @@ pub fn run_transit(
             let dynamic = scale(force.dynamic_history(&bridge.modal, &result, &quasi_static_raw));
             let mut summary = OutputSummary::new(output.quantity.name(), output.x, output.y, &dynamic);
             if let Err(error) = summary.add_impact(&dynamic, &static_history, sample_rate) {
-                warnings.push(format!("output `{}`: no impact metrics ({error})", output.name));
+                warnings.push(Warning::NoImpactMetrics { output: output.name.clone(), reason: error.to_string() });
             }
             columns.push((output.name.clone(), dynamic));
             columns.push((format!("{}_static", output.name), static_history));
@@ -637,7 +619,7 @@ pub fn run_transit(
                 let field = InfluenceField::new(&bridge.factor, &distribution);
                 let static_history = field.static_history(deck, &traffic, &result.times);
                 if let Err(error) = summary.add_impact(&dynamic, &static_history, sample_rate) {
-                    warnings.push(format!("output `{}`: no impact metrics ({error})", output.name));
+                    warnings.push(Warning::NoImpactMetrics { output: output.name.clone(), reason: error.to_string() });
                 }
                 columns.push((format!("{}_static", output.name), static_history));
             }
@@ -655,7 +637,8 @@ pub fn run_transit(
                         summary.oal_db = Some(overall_level_db(&band_levels));
                         summary.dominant_frequency_hz = dominant_frequency_hz(&spectrum);
                     }
-                    Err(error) => warnings.push(format!("output `{}`: no vibration levels ({error})", output.name)),
+                    Err(error) => warnings
+                        .push(Warning::NoVibrationLevels { output: output.name.clone(), reason: error.to_string() }),
                 }
                 // Running levels as a level meter reads them, over the whole record, unweighted
                 // (issue 18): ISO 2631-1's MTVV (1 s linear running RMS) and the largest
@@ -671,9 +654,8 @@ pub fn run_transit(
                             integration_s: ISO_2631_MTVV_INTEGRATION_S,
                         });
                     }
-                    Err(error) => {
-                        warnings.push(format!("output `{}`: no running vibration levels ({error})", output.name))
-                    }
+                    Err(error) => warnings
+                        .push(Warning::NoRunningLevels { output: output.name.clone(), reason: error.to_string() }),
                 }
             }
             Quantity::Velocity
@@ -691,12 +673,11 @@ pub fn run_transit(
         output.affected_by_tension = tension;
     }
     if result.unsettled_contact_steps > 0 {
-        warnings.push(format!(
-            "the unilateral contact did not settle in {} steps (first at t = {:.4} s) within {} passes: those steps keep the last contact set; a smaller time step helps",
-            result.unsettled_contact_steps,
-            result.first_unsettled_contact_time.unwrap_or(f64::NAN),
-            hashi_core::interaction::MAX_CONTACT_PASSES
-        ));
+        warnings.push(Warning::UnsettledContact {
+            steps: result.unsettled_contact_steps,
+            first_time_s: result.first_unsettled_contact_time,
+            passes: hashi_core::interaction::MAX_CONTACT_PASSES,
+        });
     }
     let mut wheels = Vec::new();
     for (index, (vehicle, traveller)) in scenario.vehicles.iter().zip(&traffic).enumerate() {
@@ -708,10 +689,11 @@ pub fn run_transit(
             let lift_off = result.lift_off_steps[index][tyre_index];
             let tyre_name = tyre_names.get(tyre_index).cloned().unwrap_or_else(|| format!("tyre {tyre_index}"));
             if lift_off > 0 {
-                warnings.push(format!(
-                    "vehicle `{}` tyre `{tyre_name}`: the wheel load went into tension in {lift_off} steps (the tyre would lift off; the linear model kept it in contact, so every figure of this run is marked affected_by_tension; rerun with [analysis] tyre_contact = \"unilateral\")",
-                    vehicle.name
-                ));
+                warnings.push(Warning::TyreTension {
+                    vehicle: vehicle.name.clone(),
+                    tyre: tyre_name.clone(),
+                    steps: lift_off,
+                });
             }
             wheels.push(WheelSummary {
                 vehicle: vehicle.name.clone(),
@@ -780,7 +762,7 @@ struct TransitPlan {
     time_step: f64,
     steps: usize,
     end_time: f64,
-    warnings: Vec<String>,
+    warnings: Vec<Warning>,
 }
 
 /// Places the traffic (checked on the deck again: a study may have drawn a lateral offset after
@@ -1020,7 +1002,7 @@ fn check_time_step(
     time_step: f64,
     highest_hz: f64,
     fastest: f64,
-    warnings: &mut Vec<String>,
+    warnings: &mut Vec<Warning>,
 ) -> Result<(), RunError> {
     let given = if scenario.time_step.is_some() { "" } else { " (the automatic step)" };
     let refuse = |message: String| -> RunError {
@@ -1037,11 +1019,11 @@ fn check_time_step(
         )));
     }
     if per_period < ADVISED_STEPS * (1.0 - 1e-9) {
-        warnings.push(format!(
-            "time step {time_step} s is more than 1/10 of the period of the highest retained mode ({highest_hz:.2} Hz): \
-             its response is distorted; use at most {:.2e} s or fewer modes",
-            1.0 / (ADVISED_STEPS * highest_hz)
-        ));
+        warnings.push(Warning::CoarseStepForMode {
+            time_step_s: time_step,
+            highest_mode_hz: highest_hz,
+            advised_step_s: 1.0 / (ADVISED_STEPS * highest_hz),
+        });
     }
     if let Some(length) = scenario.shortest_bump
         && fastest > 0.0
@@ -1058,12 +1040,13 @@ fn check_time_step(
             )));
         }
         if per_bump < ADVISED_STEPS * (1.0 - 1e-9) {
-            warnings.push(format!(
-                "time step {time_step} s gives {per_bump:.2} steps over the passage of the shortest bump ({length} m at \
-                 {:.2} km/h): its pulse is resolved inaccurately; use at most {:.2e} s",
-                fastest * 3.6,
-                passage / ADVISED_STEPS
-            ));
+            warnings.push(Warning::CoarseStepForBump {
+                time_step_s: time_step,
+                steps_per_passage: per_bump,
+                bump_length_m: length,
+                speed_kmh: fastest * 3.6,
+                advised_step_s: passage / ADVISED_STEPS,
+            });
         }
     }
     Ok(())

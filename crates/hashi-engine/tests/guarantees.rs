@@ -6,6 +6,7 @@
 use std::path::Path;
 
 use hashi_engine::transit_run::{RunError, prepare_bridge, run_transit};
+use hashi_engine::warning::Warning;
 use hashi_input::InputError;
 use hashi_input::scenario::{Scenario, VehicleModel, load_scenario, parse_scenario};
 
@@ -172,7 +173,10 @@ fn a_time_step_that_misses_a_bump_or_the_highest_mode_is_refused() {
     // 0.004 s: 6.25 steps, a warning.
     let outcome = run(&parse(&with_step("0.004")).unwrap()).unwrap_or_else(|error| panic!("{error}"));
     assert!(
-        outcome.summary.warnings.iter().any(|w| w.contains("6.25 steps over the passage")),
+        outcome.summary.warnings.iter().any(|warning| matches!(
+            warning,
+            Warning::CoarseStepForBump { steps_per_passage, .. } if (steps_per_passage - 6.25).abs() < 1e-9
+        ) && warning.to_string().contains("6.25 steps over the passage")),
         "{:?}",
         outcome.summary.warnings
     );

@@ -14,6 +14,7 @@ use std::path::Path;
 
 use hashi_engine::progress::Silent;
 use hashi_engine::transit_run::{prepare_bridge, run_transit};
+use hashi_engine::warning::Warning;
 use hashi_input::scenario::{Scenario, parse_scenario};
 
 fn scenario(contact: &str) -> Result<Scenario, hashi_input::InputError> {
@@ -60,7 +61,12 @@ fn a_tyre_in_tension_marks_the_run_and_a_unilateral_tyre_flies_instead() {
     assert!(linear.outputs.values().all(|output| output.affected_by_tension));
     let wheel = &linear.wheels[0];
     assert!(wheel.lift_off_steps > 0 && wheel.min_load_n < 0.0 && wheel.affected_by_tension, "{wheel:?}");
-    assert!(linear.warnings.iter().any(|w| w.contains("affected_by_tension")), "{:?}", linear.warnings);
+    assert!(
+        linear.warnings.iter().any(|warning| matches!(warning, Warning::TyreTension { steps, .. } if *steps > 0)
+            && warning.to_string().contains("affected_by_tension")),
+        "{:?}",
+        linear.warnings
+    );
 
     let unilateral = run(r#"tyre_contact = "unilateral""#);
     assert_eq!(unilateral.contact.model, "unilateral");

@@ -11,5 +11,6 @@ pub mod plots;
 pub mod report;
 pub mod run_folder;
 pub mod study_folder;
+pub mod tables;
 pub mod vtk;
 pub mod writers;

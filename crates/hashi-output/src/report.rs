@@ -389,6 +389,15 @@ fn comparison_sections(summary: &Value, html: &mut String) {
     }
 }
 
+/// A warning's sentence: its `message` as `summary.json` stores warnings, or the string itself
+/// (folders written before warnings were typed).
+fn warning_text(warning: &Value) -> String {
+    match warning {
+        Value::String(text) => text.clone(),
+        other => other.get("message").and_then(Value::as_str).map_or_else(|| other.to_string(), str::to_string),
+    }
+}
+
 fn statistics_cells(statistics: Option<&Value>) -> Vec<String> {
     ["count", "mean", "std", "min", "max"].iter().map(|key| cell(statistics.and_then(|s| s.get(*key)))).collect()
 }
@@ -549,7 +558,7 @@ pub fn render_report(directory: &Path) -> Result<String, ReportError> {
         for case in summary.get("cases").and_then(Value::as_array).into_iter().flatten() {
             let name = case.get("name").and_then(Value::as_str).unwrap_or("");
             for warning in case.get("warnings").and_then(Value::as_array).into_iter().flatten() {
-                warnings.push(Value::String(format!("{name}: {}", warning.as_str().unwrap_or(""))));
+                warnings.push(Value::String(format!("{name}: {}", warning_text(warning))));
             }
         }
     } else {
@@ -561,7 +570,7 @@ pub fn render_report(directory: &Path) -> Result<String, ReportError> {
     } else {
         html.push_str("<ul id=\"warnings\">\n");
         for warning in &warnings {
-            let _ = writeln!(html, "<li class=\"warning\">{}</li>", escape(warning.as_str().unwrap_or("")));
+            let _ = writeln!(html, "<li class=\"warning\">{}</li>", escape(&warning_text(warning)));
         }
         html.push_str("</ul>\n");
     }

@@ -39,7 +39,8 @@ pub enum FolderError {
 /// The files and folders a run folder's writers own (`hashi run` and a `hashi compare` case):
 /// the results, the copied inputs, the plots, the default ParaView folder of `--vtk` and the
 /// report of `hashi report`. [`write_run_folder`] removes them before writing.
-pub const RUN_FOLDER_OWNED: [&str; 6] = ["histories.csv", "summary.json", "inputs", "plots", "paraview", "report.html"];
+pub const RUN_FOLDER_OWNED: [&str; 7] =
+    ["histories.csv", "histories", "summary.json", "inputs", "plots", "paraview", "report.html"];
 
 /// What [`write_run_folder`] wrote.
 #[derive(Clone, Debug, Default)]
@@ -64,13 +65,15 @@ pub fn write_run_folder(
     std::fs::create_dir_all(directory)
         .map_err(|source| FolderError::Write { path: directory.to_path_buf(), source })?;
     clear_owned(directory, &RUN_FOLDER_OWNED)?;
-    let write = |name: &str, text: &str| {
+    let write = |name: &str, bytes: &[u8]| {
         let path = directory.join(name);
-        write_atomically(&path, text.as_bytes()).map_err(|source| FolderError::Write { path, source })
+        write_atomically(&path, bytes).map_err(|source| FolderError::Write { path, source })
     };
-    write("histories.csv", &outcome.histories_csv())?;
+    let histories = crate::tables::histories_csv(outcome)
+        .map_err(|source| FolderError::Write { path: directory.join("histories.csv"), source })?;
+    write("histories.csv", &histories)?;
     let summary_json = serde_json::to_string_pretty(&outcome.summary)?;
-    write("summary.json", &summary_json)?;
+    write("summary.json", summary_json.as_bytes())?;
     copy_inputs(directory, inputs)?;
     let plots = if plots {
         write_transit_plots(
@@ -84,4 +87,31 @@ pub fn write_run_folder(
         Vec::new()
     };
     Ok(WrittenRun { summary_json, plots })
+}
+
+/// Draws the lowest `count` retained modes of a run's bridge as 3-D views into
+/// `directory/plots/` (`mode_01.png`, `mode_01.svg`, ...), labelled as `hashi modes` labels
+/// them. Returns the files written.
+pub fn write_run_mode_plots(
+    directory: &Path,
+    bridge_input: &hashi_engine::input::model_file::GeneratedBridge,
+    bridge: &hashi_engine::transit_run::PreparedBridge,
+    count: usize,
+) -> Result<Vec<PathBuf>, PlotError> {
+    let modes = &bridge.modes;
+    let count = modes.count().min(count);
+    let labels: Vec<String> = hashi_engine::core::modal::label_modes(&bridge.system, modes.shapes.as_ref(), count)
+        .iter()
+        .map(ToString::to_string)
+        .collect();
+    crate::plots::write_mode_shape_plots(
+        bridge_input,
+        &bridge.system.dofs,
+        modes.shapes.as_ref(),
+        &modes.frequencies_hz(),
+        &labels,
+        count,
+        &directory.join("plots"),
+        &[PlotFormat::Png, PlotFormat::Svg],
+    )
 }

@@ -546,7 +546,7 @@ impl PyTransitResult {
     /// The run's warnings (the time step, tyre tension, ...).
     #[getter]
     fn warnings(&self) -> Vec<String> {
-        self.outcome.summary.warnings.clone()
+        self.outcome.summary.warnings.iter().map(ToString::to_string).collect()
     }
 
     /// Retained modes and highest retained frequency (Hz).

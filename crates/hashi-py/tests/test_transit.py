@@ -38,7 +38,7 @@ def test_summary_equals_the_cli(cli_run, result):
     assert result.summary == printed
     assert result.summary == json.loads((out / "summary.json").read_text())
     assert result.wheels == printed["wheels"]
-    assert result.warnings == printed["warnings"]
+    assert result.warnings == [warning["message"] for warning in printed["warnings"]]
 
 
 def test_written_folder_equals_the_cli(cli_run, result, tmp_path, in_root):
@@ -67,6 +67,22 @@ def test_histories_are_numpy_and_match_the_csv(cli_run, result):
     midspan = result.histories["midspan"]
     assert midspan.min() == result.summary["outputs"]["midspan"]["min_dynamic"]
     assert midspan.max() == result.summary["outputs"]["midspan"]["max_dynamic"]
+
+
+def test_cli_npy_histories_are_the_python_histories_bit_for_bit(hashi_bin, result, tmp_path):
+    """`hashi run --npy` writes histories/NAME.npy per column of histories.csv (float64,
+    exact, unlike the CSV's 10 digits): the same bits as hashi.run's arrays (one engine call)."""
+    out = tmp_path / "npy-run"
+    cli(hashi_bin, "run", TRANSIT, "--out", str(out), "--no-plots", "--npy")
+    folder = out / "histories"
+    names = ["time_s", *result.histories]
+    assert sorted(path.stem for path in folder.glob("*.npy")) == sorted(names)
+    time_s = np.load(folder / "time_s.npy")
+    assert time_s.dtype == np.float64 and time_s.tobytes() == result.time_s.tobytes()
+    for name, values in result.histories.items():
+        loaded = np.load(folder / f"{name}.npy")
+        assert loaded.dtype == np.float64 and loaded.shape == values.shape, name
+        assert loaded.tobytes() == values.tobytes(), name
 
 
 def test_to_pandas(result):

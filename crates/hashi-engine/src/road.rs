@@ -1,0 +1,152 @@
+//! Road profiles on their own (`hashi road generate`, `hashi road analyse`, `hashi.road` in
+//! Python): a random two-track profile from a spectrum, and the analysis of a measured one
+//! (RMS, ISO 8608 fit and class, IRI). Lengths in m, elevations in m (positive up), spatial
+//! frequencies in cycles/m.
+
+use std::path::Path;
+
+use hashi_core::road::{
+    Amplitudes, AnalysisOptions, CsvProfileOptions, ElevationUnit, FrequencyBand, IsoClass, Profile, RoadError,
+    RoadSpectrum, RoughnessParameters, SpectralAlpha, SynthesisMethod, TrackCorrelation, analyse_profile,
+    generate_roughness, parse_profile_csv,
+};
+use hashi_input::InputError;
+use hashi_input::limits::{MAX_DATA_BYTES, check_profile_ranges, read_text_checked};
+use serde::Serialize;
+
+/// The lowest spatial frequency (cycles/m) of a generated profile: wavelengths up to 91 m, as
+/// the transits' roughness uses.
+pub const LOWEST_CYCLES_PER_M: f64 = 0.011;
+/// The highest spatial frequency (cycles/m) of a generated profile when the spacing allows it
+/// (wavelengths down to 0.35 m); at most the Nyquist frequency 0.5 / spacing.
+pub const HIGHEST_CYCLES_PER_M: f64 = 2.83;
+
+/// The spectrum a profile is drawn from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ProfileSpectrum {
+    /// An ISO 8608 class at its class centre.
+    Iso(IsoClass),
+    /// The source's S(Ω) = α / (Ωⁿ + βⁿ), α in cm²/(cycle/m), β in cycles/m.
+    PowerLaw {
+        /// α (cm²/(cycle/m)).
+        alpha_cm2_per_cycle_per_m: f64,
+        /// β (cycles/m).
+        beta_cycles_per_m: f64,
+        /// n (-).
+        exponent: f64,
+    },
+}
+
+/// What `hashi road generate` draws.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GenerateRequest {
+    /// The spectrum.
+    pub spectrum: ProfileSpectrum,
+    /// Length (m), from x = 0.
+    pub length_m: f64,
+    /// Sample spacing (m).
+    pub spacing_m: f64,
+    /// Seed of the random phases (and Rayleigh amplitudes).
+    pub seed: u64,
+    /// Whether the two tracks are independent draws or one.
+    pub tracks: TrackCorrelation,
+}
+
+/// Draws a two-track profile (inverse FFT with Rayleigh amplitudes) between
+/// [`LOWEST_CYCLES_PER_M`] and the lower of [`HIGHEST_CYCLES_PER_M`] and 0.5 / spacing.
+pub fn generate(request: &GenerateRequest) -> Result<Profile, RoadError> {
+    let spectrum = match request.spectrum {
+        ProfileSpectrum::Iso(class) => RoadSpectrum::iso_class(class),
+        ProfileSpectrum::PowerLaw { alpha_cm2_per_cycle_per_m, beta_cycles_per_m, exponent } => {
+            RoadSpectrum::source_power_law(
+                SpectralAlpha::SquareCentimetresPerCyclePerMetre(alpha_cm2_per_cycle_per_m),
+                beta_cycles_per_m,
+                exponent,
+            )?
+        }
+    };
+    let parameters = RoughnessParameters {
+        spectrum,
+        band: FrequencyBand::new(LOWEST_CYCLES_PER_M, HIGHEST_CYCLES_PER_M.min(0.5 / request.spacing_m))?,
+        method: SynthesisMethod::InverseFft { amplitudes: Amplitudes::Rayleigh },
+        tracks: request.tracks,
+        length_m: request.length_m,
+        approach_length_m: 0.0,
+        spacing_m: request.spacing_m,
+    };
+    generate_roughness(&parameters, request.seed, 0)
+}
+
+/// The analysis of one track, as `hashi road analyse --json` prints it.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TrackRecord {
+    /// The track's column name.
+    pub name: String,
+    /// The ISO 8608 class of the fit.
+    pub iso_class: String,
+    /// Gd(n0), the fitted displacement PSD at n0 = 0.1 cycles/m (m³).
+    pub gd_n0_m3: f64,
+    /// RMS elevation about the mean (m).
+    pub rms_m: f64,
+    /// International Roughness Index (m/km).
+    pub iri_m_per_km: f64,
+}
+
+/// The analysis of a profile file.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ProfileAnalysis {
+    /// The file, as given.
+    pub file: String,
+    /// Samples per track after resampling.
+    #[serde(skip)]
+    pub samples: usize,
+    /// The resampled spacing (m).
+    #[serde(skip)]
+    pub spacing_m: f64,
+    /// Per track.
+    pub tracks: Vec<TrackRecord>,
+}
+
+/// Why a profile file could not be analysed.
+#[derive(Debug, thiserror::Error)]
+pub enum AnalyseError {
+    /// The file could not be read or has values out of range.
+    #[error(transparent)]
+    Input(#[from] InputError),
+    /// The profile is not analysable (too short, a gap, a bad spacing).
+    #[error("{file}: {source}")]
+    Road {
+        /// The file.
+        file: String,
+        /// The reason.
+        source: RoadError,
+    },
+}
+
+/// Reads a profile CSV (a header, then x (m) and one elevation column per track, in `unit`),
+/// resamples it at `spacing_m` and analyses every track.
+pub fn analyse_file(path: &Path, spacing_m: f64, unit: ElevationUnit) -> Result<ProfileAnalysis, AnalyseError> {
+    let file = path.display().to_string();
+    let road = |source: RoadError| AnalyseError::Road { file: file.clone(), source };
+    let text = read_text_checked(path, MAX_DATA_BYTES)?;
+    let measured =
+        parse_profile_csv(&text, &CsvProfileOptions { max_gap_m: 1.0, elevation_unit: unit }).map_err(road)?;
+    check_profile_ranges(path, &text, &measured)?;
+    let profile = measured.resample(spacing_m).map_err(road)?;
+    let tracks = analyse_profile(&profile, &AnalysisOptions::default()).map_err(road)?;
+    Ok(ProfileAnalysis {
+        file: file.clone(),
+        samples: profile.sample_count(),
+        spacing_m: profile.spacing_m(),
+        tracks: tracks
+            .into_iter()
+            .map(|track| TrackRecord {
+                name: track.track_name,
+                iso_class: track.iso_fit.class.letter().to_string(),
+                gd_n0_m3: track.iso_fit.displacement_psd_at_reference_m3,
+                rms_m: track.rms_m,
+                iri_m_per_km: track.iri.iri_m_per_km,
+            })
+            .collect(),
+    })
+}
