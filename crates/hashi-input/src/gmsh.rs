@@ -412,6 +412,44 @@ impl NumberReader<'_> {
     }
 }
 
+/// Refuses a `$Nodes` or `$Elements` header (blocks, count, smallest tag, largest tag) with no
+/// entries or a smallest tag above the largest: mshio computes `largest - smallest` and
+/// `count - 1` unchecked (a panic in a debug build, a wrapped number otherwise).
+fn check_section_counts(file: &Path, bytes: &[u8], binary: bool, little_endian: bool) -> Result<(), GmshError> {
+    for (tag, what) in [(&b"$Nodes"[..], "nodes"), (&b"$Elements"[..], "elements")] {
+        let Some(start) = section_start(bytes, tag) else { continue };
+        let mut reader = NumberReader { bytes, position: start, binary, little_endian };
+        let mut header = [0u64; 4];
+        for value in &mut header {
+            // A malformed header is left to mshio's located message.
+            let Some(read) = reader.size() else { return Ok(()) };
+            *value = read;
+        }
+        let [_, count, smallest, largest] = header;
+        let message = if count == 0 {
+            format!("the {} section has no {what}", String::from_utf8_lossy(tag))
+        } else if smallest > largest {
+            format!(
+                "the {} section's smallest tag {smallest} is above its largest {largest}",
+                String::from_utf8_lossy(tag)
+            )
+        } else {
+            continue;
+        };
+        return Err(if what == "nodes" {
+            GmshError::Nodes { file: file.to_path_buf(), message }
+        } else {
+            GmshError::Parse {
+                file: file.to_path_buf(),
+                offset: start,
+                line: (!binary).then(|| line_of(bytes, start)),
+                message,
+            }
+        });
+    }
+    Ok(())
+}
+
 /// The node tags of each `$Nodes` block, read by us: mshio keeps them only when they are sparse.
 fn read_node_tags(file: &Path, bytes: &[u8], binary: bool, little_endian: bool) -> Result<Vec<Vec<u64>>, GmshError> {
     let error = |message: &str| GmshError::Nodes { file: file.to_path_buf(), message: message.to_string() };
@@ -456,6 +494,9 @@ pub fn parse_gmsh(path: &Path, bytes: &[u8]) -> Result<GmshMesh, GmshError> {
     let file = path.to_path_buf();
     let header = read_header(path, bytes)?;
     let physical_groups = read_physical_names(path, bytes)?;
+    // A binary file writes the int 1 after the header line, in its own byte order.
+    let little_endian = !header.binary || bytes.get(header.end_of_line..header.end_of_line + 4) == Some(&[1, 0, 0, 0]);
+    check_section_counts(path, bytes, header.binary, little_endian)?;
     let parsed = mshio::parse_msh_bytes(bytes).map_err(|error| {
         let backtrace = error.filtered_backtrace();
         let offset = backtrace.first().map_or(0, |(rest, _)| bytes.len() - rest.len());
@@ -471,8 +512,6 @@ pub fn parse_gmsh(path: &Path, bytes: &[u8]) -> Result<GmshMesh, GmshError> {
         };
         GmshError::Parse { file: file.clone(), offset, line: (!header.binary).then(|| line_of(bytes, offset)), message }
     })?;
-    // A binary file writes the int 1 after the header line, in its own byte order.
-    let little_endian = !header.binary || bytes.get(header.end_of_line..header.end_of_line + 4) == Some(&[1, 0, 0, 0]);
     let tag_blocks = read_node_tags(path, bytes, header.binary, little_endian)?;
     let mut nodes = Vec::new();
     let mut node_tags = Vec::new();
