@@ -459,8 +459,23 @@ pub(crate) fn validate_girder_bridge(
     if density.element_length_m > 0.0 && density.element_width_m > 0.0 {
         let length: f64 = input.spans_m.iter().map(|span| span.abs()).sum();
         let along = (length / density.element_length_m).ceil();
-        let across = (input.deck.width_m.abs() / density.element_width_m).ceil()
+        let mut across = (input.deck.width_m.abs() / density.element_width_m).ceil()
             + input.girders.positions_y_m.len() as f64 * (density.web_elements as f64 + 4.0);
+        // In full fidelity a rectangular parapet is a wall of shells in rows of about the web's
+        // element size (a parapet 4e9 m high used to be meshed for minutes before any check).
+        if let (FidelityInput::Full, Some(section)) = (input.fidelity, input.girders.sections.first()) {
+            let depth = section.top_flange_thickness_m.abs() / 2.0
+                + section.web_height_m.abs()
+                + section.bottom_flange_thickness_m.abs() / 2.0;
+            let row = depth / density.web_elements.max(1) as f64;
+            for rail in &input.rails {
+                if let Some(rectangle) = &rail.rectangle
+                    && row > 0.0
+                {
+                    across += ((input.deck.thickness_m.abs() / 2.0 + rectangle.height_m.abs()) / row).ceil();
+                }
+            }
+        }
         let shells = along * across;
         let estimate = crate::limits::assembly_bytes(shells, &[(shells, 24)]);
         crate::limits::check_memory(estimate, &format!("about {shells:e} shell elements")).map_err(|message| {

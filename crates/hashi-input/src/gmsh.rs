@@ -333,7 +333,9 @@ fn read_physical_names(file: &Path, bytes: &[u8]) -> Result<Vec<PhysicalGroup>, 
     let (count_line, count_text) = lines.next().ok_or_else(|| error(first_line, "missing the count".into()))?;
     let count: usize =
         count_text.trim().parse().map_err(|_| error(count_line, format!("`{}` is not a count", count_text.trim())))?;
-    let mut groups = Vec::with_capacity(count);
+    // The count is the file's word: a name takes a line, so no more than the file has lines
+    // are reserved (a count of 2^63 used to abort on the allocation).
+    let mut groups = Vec::with_capacity(count.min(bytes.len() / 2));
     for _ in 0..count {
         let (line, content) =
             lines.next().ok_or_else(|| error(count_line, format!("{count} names announced, fewer given")))?;
@@ -421,8 +423,10 @@ fn check_section_counts(file: &Path, bytes: &[u8], binary: bool, little_endian: 
         let mut reader = NumberReader { bytes, position: start, binary, little_endian };
         let mut header = [0u64; 4];
         for value in &mut header {
-            // A malformed header is left to mshio's located message.
-            let Some(read) = reader.size() else { return Ok(()) };
+            // As mshio reads an ASCII number: its leading digits (`1e` is 1). A header without
+            // them is left to mshio's located message.
+            let read = if binary { reader.size() } else { leading_digits(&mut reader) };
+            let Some(read) = read else { return Ok(()) };
             *value = read;
         }
         let [_, count, smallest, largest] = header;
@@ -448,6 +452,24 @@ fn check_section_counts(file: &Path, bytes: &[u8], binary: bool, little_endian: 
         });
     }
     Ok(())
+}
+
+/// The leading digits of the next ASCII token as a number (`1e` and `8\u{e7}` are 1 and 8),
+/// as mshio reads it; the reader moves past the token.
+fn leading_digits(reader: &mut NumberReader<'_>) -> Option<u64> {
+    let bytes = reader.bytes;
+    while reader.position < bytes.len() && bytes[reader.position].is_ascii_whitespace() {
+        reader.position += 1;
+    }
+    let start = reader.position;
+    while reader.position < bytes.len() && bytes[reader.position].is_ascii_digit() {
+        reader.position += 1;
+    }
+    let number = std::str::from_utf8(&bytes[start..reader.position]).ok()?.parse().ok();
+    while reader.position < bytes.len() && !bytes[reader.position].is_ascii_whitespace() {
+        reader.position += 1;
+    }
+    number
 }
 
 /// The node tags of each `$Nodes` block, read by us: mshio keeps them only when they are sparse.

@@ -207,8 +207,12 @@ pub fn out_dir() -> PathBuf {
 }
 
 fn save(kind: &str, format: Format, bytes: &[u8]) -> PathBuf {
+    save_as(&format!("{kind}-{:016x}", fnv(bytes)), format, bytes)
+}
+
+fn save_as(name: &str, format: Format, bytes: &[u8]) -> PathBuf {
     let dir = out_dir().join(format.name());
-    let path = dir.join(format!("{kind}-{:016x}", fnv(bytes)));
+    let path = dir.join(name);
     if let Err(error) = std::fs::create_dir_all(&dir).and_then(|()| std::fs::write(&path, bytes)) {
         eprintln!("!! could not save {}: {error}", path.display());
     }
@@ -315,6 +319,7 @@ pub fn fuzz_format(format: Format, seed: u64, budget: Duration) -> Report {
     let mut report = Report::default();
     let current = Arc::new(Mutex::new(Current { format, bytes: Vec::new(), started, done: false }));
     watchdog(Arc::clone(&current));
+    let save_each = std::env::var_os("HASHI_FUZZ_SAVE_EACH").is_some();
     while started.elapsed() < budget {
         let base = &pool[(rng.next_u64() % pool.len() as u64) as usize];
         let count = 16 + (rng.next_u64() % 240) as usize;
@@ -323,6 +328,11 @@ pub fn fuzz_format(format: Format, seed: u64, budget: Duration) -> Report {
         if let Ok(mut current) = current.lock() {
             current.bytes.clone_from(&input);
             current.started = Instant::now();
+        }
+        if save_each {
+            // An allocation failure aborts the process: with HASHI_FUZZ_SAVE_EACH=1 the input
+            // of every case is written first, so the one that aborted is on disk.
+            save_as("current", format, &input);
         }
         let case_started = Instant::now();
         let result = execute(format, &input);

@@ -41,14 +41,24 @@ fn every_seed_is_accepted() {
 }
 
 /// Every input that once failed (`fuzz/regressions/<format>/`) now runs without a panic or a
-/// broken invariant.
+/// broken invariant, in under 10 s.
 #[test]
 fn regressions_run_without_a_panic() {
     let mut problems = Vec::new();
     for format in Format::ALL {
         for entry in regressions(format) {
+            let started = Instant::now();
             if let Err(failure) = execute(format, &entry.bytes) {
                 problems.push(format!("{} {}: {} {}", format.name(), entry.origin, failure.kind, failure.message));
+            }
+            // Some regressions once hung (a model meshed for minutes): each must be quick now.
+            if started.elapsed() > Duration::from_secs(10) {
+                problems.push(format!(
+                    "{} {}: took {:.1} s",
+                    format.name(),
+                    entry.origin,
+                    started.elapsed().as_secs_f64()
+                ));
             }
         }
     }
