@@ -333,7 +333,9 @@ fn read_physical_names(file: &Path, bytes: &[u8]) -> Result<Vec<PhysicalGroup>, 
     let (count_line, count_text) = lines.next().ok_or_else(|| error(first_line, "missing the count".into()))?;
     let count: usize =
         count_text.trim().parse().map_err(|_| error(count_line, format!("`{}` is not a count", count_text.trim())))?;
-    let mut groups = Vec::with_capacity(count);
+    // The count is the file's word: a name takes a line, so no more than the file has lines
+    // are reserved (a count of 2^63 used to abort on the allocation).
+    let mut groups = Vec::with_capacity(count.min(bytes.len() / 2));
     for _ in 0..count {
         let (line, content) =
             lines.next().ok_or_else(|| error(count_line, format!("{count} names announced, fewer given")))?;
@@ -412,6 +414,64 @@ impl NumberReader<'_> {
     }
 }
 
+/// Refuses a `$Nodes` or `$Elements` header (blocks, count, smallest tag, largest tag) with no
+/// entries or a smallest tag above the largest: mshio computes `largest - smallest` and
+/// `count - 1` unchecked (a panic in a debug build, a wrapped number otherwise).
+fn check_section_counts(file: &Path, bytes: &[u8], binary: bool, little_endian: bool) -> Result<(), GmshError> {
+    for (tag, what) in [(&b"$Nodes"[..], "nodes"), (&b"$Elements"[..], "elements")] {
+        let Some(start) = section_start(bytes, tag) else { continue };
+        let mut reader = NumberReader { bytes, position: start, binary, little_endian };
+        let mut header = [0u64; 4];
+        for value in &mut header {
+            // As mshio reads an ASCII number: its leading digits (`1e` is 1). A header without
+            // them is left to mshio's located message.
+            let read = if binary { reader.size() } else { leading_digits(&mut reader) };
+            let Some(read) = read else { return Ok(()) };
+            *value = read;
+        }
+        let [_, count, smallest, largest] = header;
+        let message = if count == 0 {
+            format!("the {} section has no {what}", String::from_utf8_lossy(tag))
+        } else if smallest > largest {
+            format!(
+                "the {} section's smallest tag {smallest} is above its largest {largest}",
+                String::from_utf8_lossy(tag)
+            )
+        } else {
+            continue;
+        };
+        return Err(if what == "nodes" {
+            GmshError::Nodes { file: file.to_path_buf(), message }
+        } else {
+            GmshError::Parse {
+                file: file.to_path_buf(),
+                offset: start,
+                line: (!binary).then(|| line_of(bytes, start)),
+                message,
+            }
+        });
+    }
+    Ok(())
+}
+
+/// The leading digits of the next ASCII token as a number (`1e` and `8\u{e7}` are 1 and 8),
+/// as mshio reads it; the reader moves past the token.
+fn leading_digits(reader: &mut NumberReader<'_>) -> Option<u64> {
+    let bytes = reader.bytes;
+    while reader.position < bytes.len() && bytes[reader.position].is_ascii_whitespace() {
+        reader.position += 1;
+    }
+    let start = reader.position;
+    while reader.position < bytes.len() && bytes[reader.position].is_ascii_digit() {
+        reader.position += 1;
+    }
+    let number = std::str::from_utf8(&bytes[start..reader.position]).ok()?.parse().ok();
+    while reader.position < bytes.len() && !bytes[reader.position].is_ascii_whitespace() {
+        reader.position += 1;
+    }
+    number
+}
+
 /// The node tags of each `$Nodes` block, read by us: mshio keeps them only when they are sparse.
 fn read_node_tags(file: &Path, bytes: &[u8], binary: bool, little_endian: bool) -> Result<Vec<Vec<u64>>, GmshError> {
     let error = |message: &str| GmshError::Nodes { file: file.to_path_buf(), message: message.to_string() };
@@ -456,6 +516,9 @@ pub fn parse_gmsh(path: &Path, bytes: &[u8]) -> Result<GmshMesh, GmshError> {
     let file = path.to_path_buf();
     let header = read_header(path, bytes)?;
     let physical_groups = read_physical_names(path, bytes)?;
+    // A binary file writes the int 1 after the header line, in its own byte order.
+    let little_endian = !header.binary || bytes.get(header.end_of_line..header.end_of_line + 4) == Some(&[1, 0, 0, 0]);
+    check_section_counts(path, bytes, header.binary, little_endian)?;
     let parsed = mshio::parse_msh_bytes(bytes).map_err(|error| {
         let backtrace = error.filtered_backtrace();
         let offset = backtrace.first().map_or(0, |(rest, _)| bytes.len() - rest.len());
@@ -471,8 +534,6 @@ pub fn parse_gmsh(path: &Path, bytes: &[u8]) -> Result<GmshMesh, GmshError> {
         };
         GmshError::Parse { file: file.clone(), offset, line: (!header.binary).then(|| line_of(bytes, offset)), message }
     })?;
-    // A binary file writes the int 1 after the header line, in its own byte order.
-    let little_endian = !header.binary || bytes.get(header.end_of_line..header.end_of_line + 4) == Some(&[1, 0, 0, 0]);
     let tag_blocks = read_node_tags(path, bytes, header.binary, little_endian)?;
     let mut nodes = Vec::new();
     let mut node_tags = Vec::new();
