@@ -7,9 +7,11 @@
 //! deviation after every sample) and `probability_papers.csv` (the points on the normal,
 //! lognormal and extreme type I papers with the fitted lines), all computed from `samples.csv`
 //! and written atomically (see `hashi_engine::study::Study::tables`). `--resume` checks the rows
-//! already there against the study (header, sample, variant and the inputs drawn), drops a torn
+//! already there against the study (header, sample, variant and the inputs drawn; the result
+//! columns of the first, last and one other kept row by running them again), drops a torn
 //! last line and runs the remaining jobs. `merge` checks that the shards are of one study,
-//! complete and cover every job once, and writes the rows of one run.
+//! complete and cover every job once (and runs three of the study's rows again), and writes
+//! the rows of one run.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -17,7 +19,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, anyhow, bail};
 use hashi_engine::core::montecarlo::{RunnerError, Shard};
 use hashi_engine::study::{MergeError, Study, TABLE_FILES, load_study, normalise_samples_text};
-use hashi_engine::transit_run::prepare_bridge_observed;
+use hashi_engine::transit_run::{PreparedBridge, prepare_bridge_observed};
 use hashi_output::output_folder::{FolderLock, clear_owned};
 use hashi_output::study_folder::{STUDY_OWNED, shard_record, write_study_results};
 use hashi_output::writers::write_atomically;
@@ -132,6 +134,7 @@ fn run_study(arguments: &StudyArguments) -> Result<()> {
     let record = shard_record(&study, shard);
 
     let mut done = 0u64;
+    let mut bridge = None;
     if arguments.resume && csv_path.exists() {
         if record_path.exists() {
             let found: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&record_path)?)?;
@@ -159,6 +162,15 @@ fn run_study(arguments: &StudyArguments) -> Result<()> {
         if rows > jobs.end - jobs.start {
             bail!("{} has {rows} rows, more than the {} jobs of this shard", csv_path.display(), jobs.end - jobs.start);
         }
+        // A few kept rows run again (first, last, one between): an edited result value there is refused.
+        let recomputed = study.rows_to_recompute(jobs.start, rows);
+        if !recomputed.is_empty() {
+            let ready = prepare(&study)?;
+            study.recompute_rows(&ready, &text[..length], jobs.start, &recomputed).map_err(|error| {
+                anyhow!("{}: {error}; pass --overwrite to start afresh (or use another --out)", csv_path.display())
+            })?;
+            bridge = Some(ready);
+        }
         if length < text.len() {
             eprintln!("note: dropping a torn last line of {} ({} bytes)", csv_path.display(), text.len() - length);
         }
@@ -184,10 +196,11 @@ fn run_study(arguments: &StudyArguments) -> Result<()> {
 
     let remaining = (jobs.start + done)..jobs.end;
     if !remaining.is_empty() {
+        let bridge = match bridge {
+            Some(bridge) => bridge,
+            None => prepare(&study)?,
+        };
         let mut bars = crate::progress::Bars::new();
-        let bridge = prepare_bridge_observed(&study.scenario, &mut bars)
-            .with_context(|| study.scenario.path.display().to_string());
-        let bridge = bridge?;
         let mut file = std::fs::OpenOptions::new().append(true).open(&csv_path)?;
         // Estimated from the base scenario (the jobs' draws change it a little).
         let per_job = hashi_engine::transit_run::transit_memory_bytes(&bridge, &study.scenario).ok();
@@ -230,6 +243,14 @@ fn run_study(arguments: &StudyArguments) -> Result<()> {
     Ok(())
 }
 
+/// The study's bridge, prepared with progress bars.
+fn prepare(study: &Study) -> Result<PreparedBridge> {
+    let mut bars = crate::progress::Bars::new();
+    let bridge = prepare_bridge_observed(&study.scenario, &mut bars);
+    bars.finish();
+    bridge.with_context(|| study.scenario.path.display().to_string())
+}
+
 fn merge(arguments: &MergeArguments) -> Result<()> {
     let mut parts = Vec::new();
     for directory in &arguments.shards {
@@ -264,7 +285,7 @@ fn merge(arguments: &MergeArguments) -> Result<()> {
     }
     let texts: Vec<(u64, String)> =
         parts.iter().map(|(_, record, text)| (record["shard"].as_u64().unwrap_or(0), text.clone())).collect();
-    let merged = study.merge_shard_rows(count, &texts).map_err(|error| {
+    let located = |error: MergeError| {
         let folder = match &error {
             MergeError::Rows { index, .. } | MergeError::Incomplete { index, .. } => parts
                 .iter()
@@ -273,7 +294,10 @@ fn merge(arguments: &MergeArguments) -> Result<()> {
             MergeError::Shards { .. } => None,
         };
         anyhow!("{}{error}", folder.unwrap_or_default())
-    })?;
+    };
+    let merged = study.merge_shard_rows(count, &texts).map_err(located)?;
+    // A few rows run again (the study's first, last and one between): an edited result is refused.
+    study.recompute_shard_rows(&prepare(&study)?, count, &texts).map_err(located)?;
     let _lock = FolderLock::acquire(&arguments.out)?;
     refuse_shard_folder(&arguments.out, &arguments.shards)?;
     clear_owned(&arguments.out, &STUDY_OWNED)?;

@@ -446,3 +446,83 @@ fn bad_study_files_give_located_errors() {
         assert!(stderr.contains(message), "case {index}: {stderr}");
     }
 }
+
+/// `samples.csv` with field `column` of row `row` (0-based, after the header) changed in its
+/// last digit, and the file cut after that row (as if the study had been killed there).
+fn edited_and_cut(samples: &str, row: usize, column: usize) -> String {
+    let mut lines: Vec<String> = samples.lines().take(row + 2).map(String::from).collect();
+    let mut fields: Vec<String> = lines[row + 1].split(',').map(String::from).collect();
+    let last = fields[column].pop().unwrap();
+    assert!(last.is_ascii_digit(), "field {column} of row {row} does not end in a digit");
+    fields[column].push(if last == '9' { '8' } else { '9' });
+    lines[row + 1] = fields.join(",");
+    lines.join("\n") + "\n"
+}
+
+/// A result value edited by hand in a kept row (the last one kept) is refused by `--resume`,
+/// naming the line, the column and `--overwrite`, and nothing is changed; the same rows unedited
+/// resume to the file of one run.
+#[test]
+fn resume_refuses_a_kept_row_whose_result_was_edited() {
+    let directory = study_folder("edited-result", 2);
+    let study = directory.join("study.toml");
+    let out = directory.join("out");
+    let csv = out.join("samples.csv");
+    run_ok(&["mcs", text(&study), "--out", text(&out), "--threads", "1"]);
+    let whole = read(&csv);
+    let header: Vec<&str> = whole.lines().next().unwrap().split(',').collect();
+    let column = header.iter().position(|name| *name == "midspan_dif").unwrap();
+    // Row 1 (job 1) edited, rows after it gone.
+    let edited = edited_and_cut(&whole, 1, column);
+    assert_ne!(edited, whole[..edited.len()]);
+    std::fs::write(&csv, &edited).unwrap();
+    let output = hashi(&["mcs", text(&study), "--out", text(&out), "--resume"]);
+    assert!(!output.status.success(), "an edited result was accepted");
+    let message = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        message.contains("samples.csv line 3")
+            && message.contains("job 1")
+            && message.contains("`midspan_dif`")
+            && message.contains("--overwrite"),
+        "{message}"
+    );
+    assert_eq!(read(&csv), edited, "a refused resume changed samples.csv");
+    // The first kept row is checked too.
+    let edited = edited_and_cut(&whole, 0, column + 1);
+    let edited = edited + whole.lines().nth(2).unwrap() + "\n";
+    std::fs::write(&csv, &edited).unwrap();
+    let output = hashi(&["mcs", text(&study), "--out", text(&out), "--resume"]);
+    assert!(!output.status.success(), "an edited first row was accepted");
+    assert!(String::from_utf8_lossy(&output.stderr).contains("samples.csv line 2"));
+    // Unedited, the same two rows resume to the file of one run.
+    let kept: String = whole.lines().take(3).map(|line| format!("{line}\n")).collect();
+    std::fs::write(&csv, &kept).unwrap();
+    run_ok(&["mcs", text(&study), "--out", text(&out), "--resume", "--threads", "1"]);
+    assert_eq!(read(&csv), whole);
+}
+
+/// `hashi mcs merge` runs the study's last row again and refuses the shard whose copy of it was
+/// edited, naming its folder.
+#[test]
+fn merge_refuses_a_shard_whose_result_was_edited() {
+    let directory = study_folder("edited-shard", 2);
+    let study = directory.join("study.toml");
+    let parts: Vec<PathBuf> = (1..=2).map(|i| directory.join(format!("part{i}"))).collect();
+    for (i, part) in parts.iter().enumerate() {
+        run_ok(&["mcs", text(&study), "--out", text(part), "--shard", &format!("{}/2", i + 1), "--threads", "1"]);
+    }
+    let csv = parts[1].join("samples.csv");
+    let rows = read(&csv);
+    let column = rows.lines().next().unwrap().split(',').position(|name| name == "quarter_static_extreme").unwrap();
+    // The last shard's last row is the study's last job.
+    let edited = edited_and_cut(&rows, rows.lines().count() - 2, column);
+    std::fs::write(&csv, &edited).unwrap();
+    let merged = directory.join("merged");
+    let output = hashi(&["mcs", "merge", text(&parts[0]), text(&parts[1]), "--out", text(&merged)]);
+    assert!(!output.status.success(), "an edited shard was merged");
+    let message = String::from_utf8_lossy(&output.stderr);
+    assert!(message.contains(text(&parts[1])) && message.contains("`quarter_static_extreme`"), "{message}");
+    assert!(!merged.join("samples.csv").exists());
+    std::fs::write(&csv, &rows).unwrap();
+    run_ok(&["mcs", "merge", text(&parts[0]), text(&parts[1]), "--out", text(&merged)]);
+}

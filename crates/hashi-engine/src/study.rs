@@ -1244,6 +1244,26 @@ impl Study {
         Ok(merged)
     }
 
+    /// [`Study::recompute_rows`] for the rows of a merge (the shards' texts as given to
+    /// [`Study::merge_shard_rows`], which has accepted them): the jobs of
+    /// [`Study::rows_to_recompute`] over the whole study, each checked in its shard's text. A
+    /// row that differs is [`MergeError::Rows`] of its shard.
+    pub fn recompute_shard_rows(
+        &self,
+        bridge: &PreparedBridge,
+        count: u64,
+        parts: &[(u64, String)],
+    ) -> Result<(), MergeError> {
+        let recomputed = self.rows_to_recompute(0, self.job_count());
+        for (index, text) in parts {
+            let jobs = Shard { index: *index, count }.jobs(self.job_count());
+            let mine: Vec<u64> = recomputed.iter().copied().filter(|job| jobs.contains(job)).collect();
+            self.recompute_rows(bridge, &normalise_samples_text(text), jobs.start, &mine)
+                .map_err(|source| MergeError::Rows { index: *index, count, source })?;
+        }
+        Ok(())
+    }
+
     /// Runs the jobs `shard.start + done .. shard.end` on `threads` worker threads (0: one per
     /// core) and hands each job's `samples.csv` row ([`Study::csv_row`]) to `sink` in job order,
     /// on the calling thread; after each row it reports [`Phase::Samples`] (`done` of the shard's
@@ -1338,7 +1358,80 @@ impl Study {
         }
         Ok((length, rows))
     }
+
+    /// The jobs of `rows` kept rows (jobs `first_job..first_job + rows`) that
+    /// [`Study::recompute_rows`] runs again when a study is resumed or merged: the first, the
+    /// last and one between them chosen by a seed derived from the study's seed and the rows
+    /// (so a longer file checks another middle row), at most [`RECOMPUTED_ROWS`] in all.
+    pub fn rows_to_recompute(&self, first_job: u64, rows: u64) -> Vec<u64> {
+        let mut jobs = Vec::new();
+        if rows == 0 {
+            return jobs;
+        }
+        jobs.push(first_job);
+        if rows > 2 {
+            let seed = derived_seed(derived_seed(self.seed, 2), first_job.wrapping_add(rows));
+            jobs.push(first_job + 1 + seed % (rows - 2));
+        }
+        if rows > 1 {
+            jobs.push(first_job + rows - 1);
+        }
+        jobs
+    }
+
+    /// Runs the jobs `jobs` again on `bridge` and requires each one's row in `text` (a
+    /// `samples.csv` text of the rows from `first_job`, already accepted by
+    /// [`Study::check_rows`]) to be byte for byte the row the run gives ([`Study::csv_row`]):
+    /// the engine is deterministic, so a result value edited by hand (or damaged) in one of
+    /// these rows is refused, naming the line, the job and the column. Rows not in `jobs` are
+    /// not recomputed. A job outside the text's complete rows is an error.
+    pub fn recompute_rows(
+        &self,
+        bridge: &PreparedBridge,
+        text: &str,
+        first_job: u64,
+        jobs: &[u64],
+    ) -> Result<(), StudyError> {
+        let header = self.csv_header();
+        let body = text.strip_prefix(header.as_str()).unwrap_or(text);
+        let lines: Vec<&str> = body.split_inclusive('\n').filter(|line| line.ends_with('\n')).collect();
+        let columns: Vec<&str> = header.trim_end().split(',').collect();
+        for &job in jobs {
+            let index = job.checked_sub(first_job).filter(|index| *index < lines.len() as u64);
+            let line = index.map_or(0, |index| index as usize + 2);
+            let Some(found) = index.map(|index| lines[index as usize]) else {
+                return Err(StudyError::Rows { line, message: format!("job {job} has no complete row to check") });
+            };
+            let expected = self.csv_row(&self.run_job(bridge, job)?);
+            if found == expected {
+                continue;
+            }
+            let (found_fields, expected_fields): (Vec<&str>, Vec<&str>) =
+                (found.trim_end().split(',').collect(), expected.trim_end().split(',').collect());
+            let column = (0..found_fields.len().max(expected_fields.len()))
+                .find(|&k| found_fields.get(k) != expected_fields.get(k))
+                .unwrap_or(0);
+            let (sample, variant) = self.job_place(job);
+            return Err(StudyError::Rows {
+                line,
+                message: format!(
+                    "job {job} (sample {sample}, variant `{}`) run again gives `{}` in column `{}`, the row has \
+                     `{}`: the row was edited or damaged (or computed on a machine whose floating-point arithmetic \
+                     differs)",
+                    self.variants[variant].name,
+                    expected_fields.get(column).unwrap_or(&""),
+                    columns.get(column).unwrap_or(&"?"),
+                    found_fields.get(column).unwrap_or(&""),
+                ),
+            });
+        }
+        Ok(())
+    }
 }
+
+/// At most this many kept rows are run again by [`Study::rows_to_recompute`] (the first, the
+/// last and one between).
+pub const RECOMPUTED_ROWS: u64 = 3;
 
 /// A `samples.csv` text as [`Study::check_rows`] reads it: CRLF line endings made LF (an
 /// editor or another platform may have rewritten the file) and blank lines at the end dropped.

@@ -513,3 +513,47 @@ fn the_engine_runs_rows_in_order_with_progress_resume_and_cancel() {
     assert!(report.stopped);
     assert_eq!(delivered, 3);
 }
+
+/// Resume and merge run a few kept rows again: the first, the last and one between (at most
+/// three); rows as the runner wrote them pass, and a result value changed in one of them is
+/// refused naming the line and the column.
+#[test]
+fn recomputed_rows_must_be_byte_identical_to_a_new_run() {
+    use hashi_engine::transit_run::prepare_bridge;
+    let text = STUDY.replace("samples = 10", "samples = 2");
+    let study = study(&text);
+    assert!(study.rows_to_recompute(3, 0).is_empty());
+    assert_eq!(study.rows_to_recompute(3, 1), [3]);
+    assert_eq!(study.rows_to_recompute(3, 2), [3, 4]);
+    let picked = study.rows_to_recompute(3, 10);
+    assert_eq!((picked.len(), picked[0], picked[2]), (3, 3, 12));
+    assert!((4..12).contains(&picked[1]), "{picked:?}");
+
+    let bridge = prepare_bridge(&study.scenario).unwrap();
+    let rows: Vec<String> =
+        (0..study.job_count()).map(|job| study.csv_row(&study.run_job(&bridge, job).unwrap())).collect();
+    let samples = study.csv_header() + &rows.concat();
+    let all: Vec<u64> = (0..study.job_count()).collect();
+    study.recompute_rows(&bridge, &samples, 0, &all).unwrap();
+    // Rows from job 2 on (a shard's text) are checked against their own jobs.
+    let shard = study.csv_header() + &rows[2..].concat();
+    study.recompute_rows(&bridge, &shard, 2, &[2, 3]).unwrap();
+
+    let fields: Vec<&str> = rows[3].trim_end().split(',').collect();
+    let column = study.csv_header().trim_end().split(',').position(|name| name == "midspan_dynamic_extreme").unwrap();
+    let value: f64 = fields[column].parse().unwrap();
+    let mut changed: Vec<String> = fields.iter().map(ToString::to_string).collect();
+    changed[column] = format!("{}", value * (1.0 + 1e-12));
+    assert_ne!(changed[column], fields[column]);
+    let edited = study.csv_header() + &rows[..3].concat() + &changed.join(",") + "\n";
+    // The rows before it still pass; the edited one does not.
+    study.recompute_rows(&bridge, &edited, 0, &[0, 1, 2]).unwrap();
+    let error = study.recompute_rows(&bridge, &edited, 0, &[0, 3]).unwrap_err().to_string();
+    assert!(
+        error.starts_with("samples.csv line 5: job 3 ") && error.contains("column `midspan_dynamic_extreme`"),
+        "{error}"
+    );
+    assert!(error.contains(&format!("the row has `{}`", changed[column])), "{error}");
+    // A job without a complete row is an error, not a pass.
+    assert!(study.recompute_rows(&bridge, &edited, 0, &[4]).is_err());
+}
