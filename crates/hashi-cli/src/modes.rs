@@ -7,6 +7,7 @@ use anyhow::{Context, Result, bail};
 use hashi_engine::core::eigen::{EigenMethod, MethodUsed, ModeSelection};
 use hashi_engine::input::model_file::load_model_file;
 use hashi_engine::modes::{MasterDofs, ModesRequest, assemble_model, solve_modes};
+use hashi_output::output_folder::{ClaimedFolders, MODES_OWNED};
 use hashi_output::writers::write_matrix_market;
 
 /// `--method`: the eigen-solver.
@@ -110,8 +111,10 @@ pub fn run(arguments: &ModesArguments) -> Result<()> {
     let method = arguments.method.map_or(model.method, EigenMethod::from);
     let file = arguments.file.display();
     let system = assemble_model(&model).with_context(|| file.to_string())?;
+    // Each output folder locked and cleared of an earlier `hashi modes`' files when first written.
+    let mut folders = ClaimedFolders::new(MODES_OWNED);
     if let Some(directory) = &arguments.export_matrices {
-        std::fs::create_dir_all(directory).with_context(|| format!("cannot create {}", directory.display()))?;
+        folders.claim(directory)?;
         let comment = format!(
             "Hashi {}: {} ({} equations)",
             env!("CARGO_PKG_VERSION"),
@@ -142,6 +145,7 @@ pub fn run(arguments: &ModesArguments) -> Result<()> {
     let reduction = result.reduction.map(|reduction| (reduction.masters.name(), reduction.master_equations));
     let frequencies = solution.frequencies_hz();
     if let Some(directory) = &arguments.vtk {
+        folders.claim(directory)?;
         let written = hashi_output::vtk::write_modes(
             directory,
             &model.bridge,
@@ -154,6 +158,7 @@ pub fn run(arguments: &ModesArguments) -> Result<()> {
     }
     let labels = &result.labels;
     if let Some(directory) = &arguments.plots {
+        folders.claim(directory)?;
         let written = hashi_output::plots::write_mode_shape_plots(
             &model.bridge,
             &system.dofs,

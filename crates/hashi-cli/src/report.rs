@@ -14,6 +14,8 @@ pub struct ReportArguments {
 
 /// Runs `hashi report`.
 pub fn run(arguments: &ReportArguments) -> Result<()> {
+    // Not while a run writes the folder (nothing is cleared: the report adds a file).
+    let _lock = hashi_output::output_folder::FolderLock::acquire_existing(&arguments.directory)?;
     let path = hashi_output::report::write_report(&arguments.directory)?;
     println!("wrote {}", path.display());
     Ok(())

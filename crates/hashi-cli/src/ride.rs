@@ -4,7 +4,8 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use hashi_engine::ride::{load_ride, run_ride};
-use hashi_output::writers::write_atomically;
+use hashi_output::output_folder::FolderLock;
+use hashi_output::ride_folder::write_ride_folder;
 
 /// Arguments of `hashi ride`.
 #[derive(clap::Args, Debug)]
@@ -26,13 +27,9 @@ pub fn run(arguments: &RideArguments) -> Result<()> {
     let (summary, outcomes) = run_ride(&ride).with_context(|| file.clone())?;
     let stem = arguments.ride.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "ride".into());
     let directory = arguments.out.clone().unwrap_or_else(|| PathBuf::from("out").join(stem));
-    std::fs::create_dir_all(&directory).with_context(|| format!("cannot create {}", directory.display()))?;
-    for (index, outcome) in outcomes.iter().enumerate() {
-        let name = format!("histories_{index}_{:.2}kmh.csv", outcome.speed_kmh);
-        write_atomically(&directory.join(name), outcome.histories_csv(&ride.vehicle).as_bytes())?;
-    }
-    let text = serde_json::to_string_pretty(&summary)?;
-    write_atomically(&directory.join("summary.json"), text.as_bytes())?;
+    // Held until everything is written; an earlier ride's files are removed first.
+    let _lock = FolderLock::acquire(&directory)?;
+    let text = write_ride_folder(&directory, &ride, &summary, &outcomes)?;
     if arguments.json {
         println!("{text}");
         return Ok(());

@@ -1,7 +1,8 @@
 //! Output folders (issue 15, bullet 6): a folder being written by one process is refused to
 //! every other writer (`hashi run`, `hashi mcs` with and without `--resume` and `--shard`,
-//! `hashi mcs merge`, `hashi compare`) with a message naming it; a run into the folder of an
-//! earlier run leaves none of the earlier run's files; `hashi mcs merge` does not write into a
+//! `hashi mcs merge`, `hashi compare`, `hashi ride`, `hashi modes` with `--vtk`,
+//! `--export-matrices` or `--plots`, `hashi report`) with a message naming it; a run (or ride,
+//! or modes) into the folder of an earlier one leaves none of the earlier one's files; `hashi mcs merge` does not write into a
 //! shard's folder.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
@@ -79,6 +80,15 @@ target = "vehicles[0].speed_kmh"
 values = [36, 72]
 "#;
 
+const RIDE: &str = r#"
+title = "smooth"
+vehicle = { kind = "preset", name = "kim2003-two-axle" }
+speeds_kmh = [40.0, 80.0]
+distance_m = 50.0
+[road]
+spacing_m = 0.01
+"#;
+
 fn scratch(name: &str) -> PathBuf {
     let directory = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("output-folders").join(name);
     let _ = std::fs::remove_dir_all(&directory);
@@ -86,6 +96,9 @@ fn scratch(name: &str) -> PathBuf {
     std::fs::write(directory.join("scenario.toml"), SCENARIO).unwrap();
     std::fs::write(directory.join("study.toml"), STUDY).unwrap();
     std::fs::write(directory.join("comparison.toml"), COMPARISON).unwrap();
+    std::fs::write(directory.join("ride.toml"), RIDE).unwrap();
+    // The scenario's bridge, modes and damping: a model file for `hashi modes`.
+    std::fs::write(directory.join("model.toml"), SCENARIO.split("[[vehicles]]").next().unwrap()).unwrap();
     directory
 }
 
@@ -119,6 +132,7 @@ fn a_locked_output_folder_is_refused_to_every_writer_naming_the_folder() {
     let directory = scratch("locked");
     let (scenario, study, comparison) =
         (directory.join("scenario.toml"), directory.join("study.toml"), directory.join("comparison.toml"));
+    let (ride, model) = (directory.join("ride.toml"), directory.join("model.toml"));
     let shards = [directory.join("shard-1"), directory.join("shard-2")];
     for (i, shard) in shards.iter().enumerate() {
         run_ok(&["mcs", text(&study), "--out", text(shard), "--shard", &format!("{}/2", i + 1), "--threads", "1"]);
@@ -133,6 +147,11 @@ fn a_locked_output_folder_is_refused_to_every_writer_naming_the_folder() {
         vec!["mcs", text(&study), "--out", text(&out), "--threads", "1", "--shard", "1/2"],
         vec!["mcs", "merge", text(&shards[0]), text(&shards[1]), "--out", text(&out)],
         vec!["compare", text(&comparison), "--out", text(&out), "--threads", "1"],
+        vec!["ride", text(&ride), "--out", text(&out)],
+        vec!["modes", text(&model), "--vtk", text(&out)],
+        vec!["modes", text(&model), "--export-matrices", text(&out)],
+        vec!["modes", text(&model), "--plots", text(&out)],
+        vec!["report", text(&out)],
     ];
     for command in &commands {
         let output = hashi(command);
@@ -259,4 +278,87 @@ fn a_failed_run_leaves_no_output_folder() {
         String::from_utf8_lossy(&output.stderr)
     );
     assert!(!out.exists(), "the failed run created {}", out.display());
+}
+
+/// A ride into an earlier ride's folder removes that ride's histories (here one of a speed no
+/// longer run) and keeps the user's own files, histories-like names included.
+#[test]
+fn a_ride_into_an_earlier_rides_folder_leaves_no_stale_file() {
+    let directory = scratch("stale-ride");
+    let (ride, out) = (directory.join("ride.toml"), directory.join("out"));
+    run_ok(&["ride", text(&ride), "--out", text(&out)]);
+    let fresh = names(&out);
+    assert_eq!(fresh, [LOCK_FILE, "histories_0_40.00kmh.csv", "histories_1_80.00kmh.csv", "summary.json"]);
+    std::fs::write(out.join("histories_2_120.00kmh.csv"), "stale").unwrap();
+    std::fs::write(out.join("histories_1_80.00kmh.csv"), "stale").unwrap();
+    std::fs::write(out.join("histories_mine.csv"), "mine").unwrap();
+    std::fs::write(out.join("my-notes.txt"), "mine").unwrap();
+    run_ok(&["ride", text(&ride), "--out", text(&out)]);
+    let mut expected = fresh.clone();
+    expected.extend(["histories_mine.csv".to_string(), "my-notes.txt".to_string()]);
+    expected.sort();
+    assert_eq!(names(&out), expected);
+    assert_ne!(std::fs::read_to_string(out.join("histories_1_80.00kmh.csv")).unwrap(), "stale");
+    assert_eq!(std::fs::read_to_string(out.join("histories_mine.csv")).unwrap(), "mine");
+}
+
+/// `hashi modes` with one folder for `--vtk`, `--export-matrices` and `--plots` locks it once;
+/// run again with fewer modes and only `--vtk`, it removes the earlier run's matrices, plots
+/// and the grids of the modes no longer computed, and keeps the user's files.
+#[test]
+fn modes_into_an_earlier_folder_leave_no_stale_file() {
+    let directory = scratch("stale-modes");
+    let (model, out) = (directory.join("model.toml"), directory.join("out"));
+    let out_text = text(&out);
+    run_ok(&[
+        "modes",
+        text(&model),
+        "--count",
+        "4",
+        "--vtk",
+        out_text,
+        "--export-matrices",
+        out_text,
+        "--plots",
+        out_text,
+    ]);
+    let first = names(&out);
+    for name in ["K.mtx", "M.mtx", "modes.pvd", "groups.json", "mode_0004.vtu", "mode_04.png", "mode_04.svg"] {
+        assert!(first.iter().any(|found| found == name), "{name} not in {first:?}");
+    }
+    std::fs::write(out.join("my-notes.txt"), "mine").unwrap();
+    std::fs::write(out.join("mode_sketch.png"), "mine").unwrap();
+    run_ok(&["modes", text(&model), "--count", "2", "--vtk", out_text]);
+    assert_eq!(
+        names(&out),
+        [LOCK_FILE, "groups.json", "mode_0001.vtu", "mode_0002.vtu", "mode_sketch.png", "modes.pvd", "my-notes.txt"]
+    );
+}
+
+/// `hashi report` takes the folder's lock: refused while a run holds it (and writes no
+/// report), written once it is released, and it removes nothing; a missing folder is refused
+/// without being created.
+#[test]
+fn a_report_waits_for_no_run_and_clears_nothing() {
+    let directory = scratch("report-lock");
+    let out = directory.join("out");
+    run_ok(&["run", text(&directory.join("scenario.toml")), "--out", text(&out), "--no-plots"]);
+    std::fs::write(out.join("my-notes.txt"), "mine").unwrap();
+    let before = names(&out);
+    let lock = FolderLock::acquire(&out).unwrap();
+    let output = hashi(&["report", text(&out)]);
+    assert!(!output.status.success(), "a report was written into a locked folder");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains(&format!("{} is being written by another hashi process", out.display())), "{stderr}");
+    assert_eq!(names(&out), before);
+    drop(lock);
+    run_ok(&["report", text(&out)]);
+    let mut expected = before;
+    expected.push("report.html".into());
+    expected.sort();
+    assert_eq!(names(&out), expected);
+    let missing = directory.join("missing");
+    let output = hashi(&["report", text(&missing)]);
+    assert!(!output.status.success());
+    assert!(!missing.exists(), "the report created {}", missing.display());
 }

@@ -9,6 +9,7 @@ pub mod labels;
 pub mod output_folder;
 pub mod plots;
 pub mod report;
+pub mod ride_folder;
 pub mod run_folder;
 pub mod study_folder;
 pub mod vtk;
