@@ -1,5 +1,6 @@
-//! `hashi`: the command-line program. A thin layer: arguments are parsed, validated into typed
-//! values by `hashi-io`, computed by `hashi-core`, and written by `hashi-io`.
+//! `hashi`: the command-line program. A thin layer: arguments are parsed (clap), read and
+//! validated into typed values by `hashi-input`, computed by `hashi-engine` (on `hashi-core`),
+//! written by `hashi-output`; this crate draws progress bars and prints tables.
 
 mod compare;
 mod mcs;
@@ -15,6 +16,7 @@ mod table;
 mod vehicle;
 
 use clap::{Parser, Subcommand};
+use hashi_engine::threads::{capped_threads, memory_capped_threads};
 
 /// Hashi: three-dimensional vehicle-bridge interaction.
 #[derive(Parser, Debug)]
@@ -48,18 +50,6 @@ enum Command {
     Vehicle(vehicle::VehicleArguments),
 }
 
-/// The worker threads to use for `--threads requested` (0: one per core) on a machine with
-/// `cores` cores: at most one per core (more only compete for the same cores and, in the
-/// hundreds of thousands, exhaust the system), with a notice when the request was lowered.
-pub(crate) fn capped_threads(requested: usize, cores: usize) -> (usize, Option<String>) {
-    let cores = cores.max(1);
-    if requested > cores {
-        (cores, Some(format!("notice: --threads {requested} lowered to {cores}, the number of cores of this machine")))
-    } else {
-        (requested, None)
-    }
-}
-
 /// [`capped_threads`] for this machine (`std::thread::available_parallelism`), printing the
 /// notice on stderr.
 pub(crate) fn worker_threads(requested: usize) -> usize {
@@ -69,35 +59,6 @@ pub(crate) fn worker_threads(requested: usize) -> usize {
         eprintln!("{notice}");
     }
     threads
-}
-
-/// The worker threads for `threads` (0: one per core) parallel jobs of `per_job` bytes each
-/// when `free` bytes are free: at most as many as the free memory holds (at least one; a job
-/// that does not fit alone is refused by the run itself), with a notice when lowered.
-pub(crate) fn memory_capped_threads(
-    threads: usize,
-    cores: usize,
-    per_job: f64,
-    free: Option<u64>,
-) -> (usize, Option<String>) {
-    let effective = if threads == 0 { cores.max(1) } else { threads };
-    let Some(free) = free else { return (threads, None) };
-    if per_job.is_nan() || per_job <= 0.0 {
-        return (threads, None);
-    }
-    let fit = ((free as f64 / per_job).floor() as usize).max(1);
-    if fit < effective {
-        let notice = format!(
-            "notice: {effective} transits at once would need about {} of memory ({} each), more than the {} \
-             free: running {fit} at a time",
-            hashi_engine::input::limits::human_bytes(per_job * effective as f64),
-            hashi_engine::input::limits::human_bytes(per_job),
-            hashi_engine::input::limits::human_bytes(free as f64)
-        );
-        (fit, Some(notice))
-    } else {
-        (threads, None)
-    }
 }
 
 /// [`worker_threads`] lowered further by [`memory_capped_threads`] for jobs of `per_job` bytes
@@ -155,37 +116,5 @@ fn main() -> std::process::ExitCode {
             eprintln!("error: {error:#}");
             std::process::ExitCode::FAILURE
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::capped_threads;
-
-    /// `--threads` above the core count is lowered to it with a notice; 0 (one per core) and
-    /// counts within it are kept silently.
-    #[test]
-    fn threads_are_capped_at_the_core_count() {
-        let (threads, notice) = capped_threads(100_000, 2);
-        assert_eq!(threads, 2);
-        assert!(notice.is_some_and(|text| text.contains("--threads 100000 lowered to 2")));
-        assert_eq!(capped_threads(2, 2), (2, None));
-        assert_eq!(capped_threads(0, 2), (0, None));
-        assert_eq!(capped_threads(3, 0).0, 1);
-    }
-
-    /// Parallel transits are limited to as many as the free memory holds, with a notice; one
-    /// always runs (the run refuses it alone if it does not fit), and unknown memory limits
-    /// nothing.
-    #[test]
-    fn parallel_transits_are_limited_by_the_free_memory() {
-        use super::memory_capped_threads;
-        let (threads, notice) = memory_capped_threads(8, 8, 3.0e9, Some(10_000_000_000));
-        assert_eq!(threads, 3);
-        assert!(notice.is_some_and(|text| text.contains("running 3 at a time")));
-        assert_eq!(memory_capped_threads(0, 2, 3.0e9, Some(10_000_000_000)), (0, None));
-        assert_eq!(memory_capped_threads(0, 4, 3.0e9, Some(10_000_000_000)).0, 3);
-        assert_eq!(memory_capped_threads(4, 4, 3.0e12, Some(10_000_000_000)).0, 1);
-        assert_eq!(memory_capped_threads(4, 4, 3.0e12, None), (4, None));
     }
 }

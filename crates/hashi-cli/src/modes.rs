@@ -4,11 +4,11 @@
 use std::path::PathBuf;
 
 use anyhow::{Context, Result, bail};
-use hashi_engine::core::eigen::{EigenMethod, MethodUsed, ModeSelection};
+use hashi_engine::core::eigen::{EigenMethod, ModeSelection};
 use hashi_engine::input::model_file::load_model_file;
 use hashi_engine::modes::{MasterDofs, ModesRequest, assemble_model, solve_modes};
 use hashi_output::output_folder::{ClaimedFolders, MODES_OWNED};
-use hashi_output::writers::write_matrix_market;
+use hashi_output::writers::write_system_matrices;
 
 /// `--method`: the eigen-solver.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -115,22 +115,7 @@ pub fn run(arguments: &ModesArguments) -> Result<()> {
     let mut folders = ClaimedFolders::new(MODES_OWNED);
     if let Some(directory) = &arguments.export_matrices {
         folders.claim(directory)?;
-        let comment = format!(
-            "Hashi {}: {} ({} equations)",
-            env!("CARGO_PKG_VERSION"),
-            model.title,
-            system.dofs.equation_count()
-        );
-        write_matrix_market(
-            &directory.join("K.mtx"),
-            system.stiffness.as_ref(),
-            &format!("stiffness (N/m, N, N m) of {comment}"),
-        )?;
-        write_matrix_market(
-            &directory.join("M.mtx"),
-            system.mass.as_ref(),
-            &format!("mass (kg, kg m, kg m^2) of {comment}"),
-        )?;
+        write_system_matrices(directory, &system, &model.title)?;
     }
     let threads = match crate::worker_threads(arguments.threads) {
         0 => None,
@@ -142,7 +127,6 @@ pub fn run(arguments: &ModesArguments) -> Result<()> {
     bars.finish();
     let result = result?;
     let solution = &result.solution;
-    let reduction = result.reduction.map(|reduction| (reduction.masters.name(), reduction.master_equations));
     let frequencies = solution.frequencies_hz();
     if let Some(directory) = &arguments.vtk {
         folders.claim(directory)?;
@@ -171,41 +155,19 @@ pub fn run(arguments: &ModesArguments) -> Result<()> {
         )?;
         eprintln!("wrote {} mode shape plots into {}", written.len() / 2, directory.display());
     }
-    let damping = &result.damping_ratios;
-    let report = &solution.report;
-    let method_name = match report.method {
-        MethodUsed::Dense => "dense",
-        MethodUsed::Lanczos => "lanczos",
-    };
+    let summary = result.summary(&model.title, system.dofs.equation_count());
     if arguments.json {
-        let mut object = serde_json::json!({
-            "title": model.title,
-            "equations": system.dofs.equation_count(),
-            "count": solution.count(),
-            "frequencies_hz": frequencies,
-            "mode_labels": labels,
-            "max_relative_residual": report.max_relative_residual,
-            "max_orthonormality_error": report.max_orthonormality_error,
-            "method": method_name,
-            "sturm_check": {
-                "shift_rad2_per_s2": report.sturm.shift,
-                "eigenvalues_below_shift": report.sturm.count_below,
-                "computed_below_shift": report.sturm.computed_below,
-            },
-        });
-        if let Some((choice, masters)) = &reduction {
-            object["guyan_reduction"] = serde_json::json!({ "masters": choice, "master_equations": masters });
-        }
-        if let Some(ratios) = &damping {
-            object["damping_ratios"] = serde_json::json!(ratios);
-        }
-        println!("{}", serde_json::to_string_pretty(&object)?);
+        println!("{}", serde_json::to_string_pretty(&summary)?);
         return Ok(());
     }
+    let (method_name, damping, report) = (summary.method, &summary.damping_ratios, &solution.report);
     println!("{}", if model.title.is_empty() { arguments.file.display().to_string() } else { model.title.clone() });
     println!("{} equations, {} modes ({method_name})", system.dofs.equation_count(), solution.count());
-    if let Some((choice, masters)) = &reduction {
-        println!("Guyan-reduced onto {masters} master equations ({choice}); frequencies are upper bounds");
+    if let Some(reduction) = &summary.guyan_reduction {
+        println!(
+            "Guyan-reduced onto {} master equations ({}); frequencies are upper bounds",
+            reduction.master_equations, reduction.masters
+        );
     }
     println!();
     match damping {

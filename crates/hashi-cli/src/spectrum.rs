@@ -3,11 +3,9 @@
 use std::path::PathBuf;
 
 use anyhow::{Context, Result, anyhow};
-use hashi_engine::core::signal::{
-    FrequencyWeighting, ThirdOctaveOptions, dominant_frequency_hz, overall_level_db, periodogram, third_octave_levels,
-    vibration_level_db,
-};
+use hashi_engine::core::signal::FrequencyWeighting;
 use hashi_engine::input::history_csv::load_time_histories;
+use hashi_engine::spectra::analyse_signal;
 
 /// Arguments of `hashi spectrum`.
 #[derive(clap::Args, Debug)]
@@ -59,19 +57,10 @@ pub fn run(arguments: &SpectrumArguments) -> Result<()> {
         WeightingArgument::None => FrequencyWeighting::None,
     };
     let fs = histories.sample_rate_hz;
-    let spectrum = periodogram(signal, fs).with_context(|| format!("{file}: column `{}`", arguments.column))?;
-    let dominant = dominant_frequency_hz(&spectrum);
-    let mean_square: f64 = spectrum
-        .frequencies_hz
-        .iter()
-        .zip(&spectrum.density)
-        .map(|(f, d)| d * weighting.gain(*f).powi(2) * spectrum.resolution_hz)
-        .sum();
-    let rms = mean_square.sqrt();
-    let options = ThirdOctaveOptions { weighting, ..Default::default() };
-    let bands = third_octave_levels(signal, fs, &options)?;
-    let audible: Vec<f64> = bands.iter().filter(|b| b.rms > 0.0).map(|b| b.level_db).collect();
-    let overall = overall_level_db(&audible);
+    let analysed =
+        analyse_signal(signal, fs, weighting).with_context(|| format!("{file}: column `{}`", arguments.column))?;
+    let (spectrum, dominant, rms, overall, bands) =
+        (&analysed.spectrum, analysed.dominant_frequency_hz, analysed.rms, analysed.oal_db, &analysed.bands);
     if arguments.json {
         let third_octave: Vec<serde_json::Value> = bands
             .iter()
@@ -84,7 +73,7 @@ pub fn run(arguments: &SpectrumArguments) -> Result<()> {
             "weighting": arguments.weighting.name(),
             "dominant_frequency_hz": dominant,
             "rms": rms,
-            "vl_db": vibration_level_db(rms),
+            "vl_db": analysed.vl_db,
             "oal_db": overall,
             "third_octave": third_octave,
         });
@@ -103,13 +92,10 @@ pub fn run(arguments: &SpectrumArguments) -> Result<()> {
         }
         None => println!("dominant frequency: none"),
     }
-    println!(
-        "RMS (mean removed): {rms:.6e}; VL = {:.2} dB re 1e-5; OAL (1-100 Hz) = {overall:.2} dB",
-        vibration_level_db(rms)
-    );
+    println!("RMS (mean removed): {rms:.6e}; VL = {:.2} dB re 1e-5; OAL (1-100 Hz) = {overall:.2} dB", analysed.vl_db);
     println!();
     println!("{:>10}  {:>10}", "centre Hz", "VAL dB");
-    for band in &bands {
+    for band in bands {
         if band.rms > 0.0 {
             println!("{:>10.3}  {:>10.2}", band.centre_hz, band.level_db);
         } else {

@@ -11,6 +11,7 @@ pub mod ride;
 pub mod road;
 pub mod spectra;
 pub mod study;
+pub mod threads;
 pub mod transit_run;
 pub mod warning;
 

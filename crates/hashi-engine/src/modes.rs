@@ -13,6 +13,8 @@ use hashi_core::linalg::LinalgError;
 use hashi_core::modal::{DampingError, label_modes};
 use hashi_input::model_file::{GeneratedBridge, ValidatedModel};
 
+use serde::Serialize;
+
 use crate::progress::{self, Observer, Phase};
 
 /// The master DOFs of a Guyan reduction. Frequencies of the reduced model are upper bounds of
@@ -74,6 +76,86 @@ pub struct ModesResult {
     pub damping_ratios: Option<Vec<f64>>,
     /// The Guyan reduction, if one was asked for.
     pub reduction: Option<Reduction>,
+}
+
+/// The modes of a model as `hashi modes --json` prints them. Frequencies in Hz, shifts in
+/// rad²/s², residuals relative (|K φ − λ M φ| / |K φ|).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ModesSummary {
+    /// The model's title.
+    pub title: String,
+    /// Equations of the full model.
+    pub equations: usize,
+    /// Modes computed.
+    pub count: usize,
+    /// Natural frequencies (Hz), ascending.
+    pub frequencies_hz: Vec<f64>,
+    /// Each mode's motion in words.
+    pub mode_labels: Vec<String>,
+    /// The largest relative residual of any mode.
+    pub max_relative_residual: f64,
+    /// The largest |Φᵀ M Φ − I| entry.
+    pub max_orthonormality_error: f64,
+    /// `dense` or `lanczos`.
+    pub method: &'static str,
+    /// The Sylvester inertia check: no mode below the shift was missed.
+    pub sturm_check: SturmRecord,
+    /// The Guyan reduction, if one was asked for.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub guyan_reduction: Option<ReductionRecord>,
+    /// Each mode's damping ratio (–), if the file has a `[damping]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub damping_ratios: Option<Vec<f64>>,
+}
+
+/// The Sylvester check of [`ModesSummary`].
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct SturmRecord {
+    /// The shift σ (rad²/s²).
+    pub shift_rad2_per_s2: f64,
+    /// Eigenvalues below σ by the inertia of K − σM.
+    pub eigenvalues_below_shift: usize,
+    /// Computed eigenvalues below σ.
+    pub computed_below_shift: usize,
+}
+
+/// The reduction of [`ModesSummary`].
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct ReductionRecord {
+    /// The master choice (`vertical`, ...).
+    pub masters: &'static str,
+    /// Master equations.
+    pub master_equations: usize,
+}
+
+impl ModesResult {
+    /// The summary of these modes of the model titled `title` with `equations` equations.
+    pub fn summary(&self, title: &str, equations: usize) -> ModesSummary {
+        let report = &self.solution.report;
+        ModesSummary {
+            title: title.to_string(),
+            equations,
+            count: self.solution.count(),
+            frequencies_hz: self.solution.frequencies_hz(),
+            mode_labels: self.labels.clone(),
+            max_relative_residual: report.max_relative_residual,
+            max_orthonormality_error: report.max_orthonormality_error,
+            method: match report.method {
+                hashi_core::eigen::MethodUsed::Dense => "dense",
+                hashi_core::eigen::MethodUsed::Lanczos => "lanczos",
+            },
+            sturm_check: SturmRecord {
+                shift_rad2_per_s2: report.sturm.shift,
+                eigenvalues_below_shift: report.sturm.count_below,
+                computed_below_shift: report.sturm.computed_below,
+            },
+            guyan_reduction: self.reduction.map(|reduction| ReductionRecord {
+                masters: reduction.masters.name(),
+                master_equations: reduction.master_equations,
+            }),
+            damping_ratios: self.damping_ratios.clone(),
+        }
+    }
 }
 
 /// Why the modes could not be computed.

@@ -12,6 +12,7 @@ pub mod report;
 pub mod ride_folder;
 pub mod run_folder;
 pub mod study_folder;
+pub mod study_run;
 pub mod tables;
 pub mod vtk;
 pub mod writers;

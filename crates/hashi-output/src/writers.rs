@@ -61,6 +61,27 @@ pub fn write_matrix_market(path: &Path, matrix: SparseColMatRef<'_, usize, f64>,
     write_atomically(path, matrix_market(matrix, comment).as_bytes())
 }
 
+/// Writes a model's constrained stiffness and mass as `directory/K.mtx` and `directory/M.mtx`
+/// (Matrix Market, the lower triangle; units N/m, N, N m and kg, kg m, kg m²), each with a
+/// comment naming Hashi's version, the model's `title` and its equations.
+pub fn write_system_matrices(
+    directory: &Path,
+    system: &hashi_engine::core::fem::AssembledSystem,
+    title: &str,
+) -> std::io::Result<()> {
+    let comment = format!("Hashi {}: {title} ({} equations)", env!("CARGO_PKG_VERSION"), system.dofs.equation_count());
+    write_matrix_market(
+        &directory.join("K.mtx"),
+        system.stiffness.as_ref(),
+        &format!("stiffness (N/m, N, N m) of {comment}"),
+    )?;
+    write_matrix_market(
+        &directory.join("M.mtx"),
+        system.mass.as_ref(),
+        &format!("mass (kg, kg m, kg m^2) of {comment}"),
+    )
+}
+
 #[cfg(test)]
 mod tests {
     #![allow(clippy::unwrap_used)]

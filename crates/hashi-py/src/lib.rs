@@ -13,15 +13,13 @@ use std::time::{Duration, Instant};
 
 use hashi_engine::core::eigen::{EigenMethod, MethodUsed, ModeSelection};
 use hashi_engine::core::montecarlo::{RunnerError, Shard};
-use hashi_engine::core::signal::{
-    FrequencyWeighting, ThirdOctaveOptions, dominant_frequency_hz, overall_level_db, periodogram, third_octave_levels,
-    vibration_level_db,
-};
+use hashi_engine::core::signal::FrequencyWeighting;
 use hashi_engine::input::error::InputError as EngineInputError;
 use hashi_engine::input::model_file::{ValidatedModel, load_model_file};
 use hashi_engine::input::scenario::{Scenario, parse_scenario};
 use hashi_engine::modes::{ModesError, ModesRequest, ModesResult, assemble_model, solve_modes};
 use hashi_engine::progress::{Control, Observer, Phase, Progress};
+use hashi_engine::spectra::analyse_signal;
 use hashi_engine::study::{Study, StudyError, load_study};
 use hashi_engine::transit_run::{PreparedBridge, RunError, RunOutcome, prepare_bridge_observed, run_transit};
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
@@ -741,27 +739,14 @@ fn spectrum(py: Python<'_>, signal: Vec<f64>, dt: f64, weighting: &str) -> PyRes
         other => return Err(PyValueError::new_err(format!("weighting `{other}`: expected `none`, `wk` or `wd`"))),
     };
     let fs = 1.0 / dt;
-    let computed = py.detach(|| {
-        let spectrum = periodogram(&signal, fs).map_err(|e| e.to_string())?;
-        let bands = third_octave_levels(&signal, fs, &ThirdOctaveOptions { weighting: kind, ..Default::default() })
-            .map_err(|e| e.to_string())?;
-        Ok::<_, String>((spectrum, bands))
-    });
-    let (spectrum, bands) = computed.map_err(SolverError::new_err)?;
-    let mean_square: f64 = spectrum
-        .frequencies_hz
-        .iter()
-        .zip(&spectrum.density)
-        .map(|(f, d)| d * kind.gain(*f).powi(2) * spectrum.resolution_hz)
-        .sum();
-    let rms = mean_square.sqrt();
-    let audible: Vec<f64> = bands.iter().filter(|b| b.rms > 0.0).map(|b| b.level_db).collect();
+    let analysed = py.detach(|| analyse_signal(&signal, fs, kind)).map_err(|e| SolverError::new_err(e.to_string()))?;
+    let (spectrum, bands) = (analysed.spectrum, analysed.bands);
     Ok(PySpectrum {
-        dominant_frequency_hz: dominant_frequency_hz(&spectrum),
+        dominant_frequency_hz: analysed.dominant_frequency_hz,
         resolution_hz: spectrum.resolution_hz,
-        rms,
-        vl_db: vibration_level_db(rms),
-        oal_db: overall_level_db(&audible),
+        rms: analysed.rms,
+        vl_db: analysed.vl_db,
+        oal_db: analysed.oal_db,
         band_centres_hz: PyArray1::from_vec(py, bands.iter().map(|b| b.centre_hz).collect()).unbind(),
         band_rms: PyArray1::from_vec(py, bands.iter().map(|b| b.rms).collect()).unbind(),
         band_levels_db: PyArray1::from_vec(

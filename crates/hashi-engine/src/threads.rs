@@ -1,0 +1,71 @@
+//! How many worker threads a command uses: at most one per core, and no more parallel
+//! transits than the free memory holds. Pure functions of the request and the machine's
+//! figures, so they are tested without the machine; the notices are for the user.
+
+/// The worker threads to use for `--threads requested` (0: one per core) on a machine with
+/// `cores` cores: at most one per core (more only compete for the same cores and, in the
+/// hundreds of thousands, exhaust the system), with a notice when the request was lowered.
+pub fn capped_threads(requested: usize, cores: usize) -> (usize, Option<String>) {
+    let cores = cores.max(1);
+    if requested > cores {
+        (cores, Some(format!("notice: --threads {requested} lowered to {cores}, the number of cores of this machine")))
+    } else {
+        (requested, None)
+    }
+}
+
+/// The worker threads for `threads` (0: one per core) parallel jobs of `per_job` bytes each
+/// when `free` bytes are free: at most as many as the free memory holds (at least one; a job
+/// that does not fit alone is refused by the run itself), with a notice when lowered.
+pub fn memory_capped_threads(threads: usize, cores: usize, per_job: f64, free: Option<u64>) -> (usize, Option<String>) {
+    let effective = if threads == 0 { cores.max(1) } else { threads };
+    let Some(free) = free else { return (threads, None) };
+    if per_job.is_nan() || per_job <= 0.0 {
+        return (threads, None);
+    }
+    let fit = ((free as f64 / per_job).floor() as usize).max(1);
+    if fit < effective {
+        let notice = format!(
+            "notice: {effective} transits at once would need about {} of memory ({} each), more than the {} \
+             free: running {fit} at a time",
+            hashi_input::limits::human_bytes(per_job * effective as f64),
+            hashi_input::limits::human_bytes(per_job),
+            hashi_input::limits::human_bytes(free as f64)
+        );
+        (fit, Some(notice))
+    } else {
+        (threads, None)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::capped_threads;
+
+    /// `--threads` above the core count is lowered to it with a notice; 0 (one per core) and
+    /// counts within it are kept silently.
+    #[test]
+    fn threads_are_capped_at_the_core_count() {
+        let (threads, notice) = capped_threads(100_000, 2);
+        assert_eq!(threads, 2);
+        assert!(notice.is_some_and(|text| text.contains("--threads 100000 lowered to 2")));
+        assert_eq!(capped_threads(2, 2), (2, None));
+        assert_eq!(capped_threads(0, 2), (0, None));
+        assert_eq!(capped_threads(3, 0).0, 1);
+    }
+
+    /// Parallel transits are limited to as many as the free memory holds, with a notice; one
+    /// always runs (the run refuses it alone if it does not fit), and unknown memory limits
+    /// nothing.
+    #[test]
+    fn parallel_transits_are_limited_by_the_free_memory() {
+        use super::memory_capped_threads;
+        let (threads, notice) = memory_capped_threads(8, 8, 3.0e9, Some(10_000_000_000));
+        assert_eq!(threads, 3);
+        assert!(notice.is_some_and(|text| text.contains("running 3 at a time")));
+        assert_eq!(memory_capped_threads(0, 2, 3.0e9, Some(10_000_000_000)), (0, None));
+        assert_eq!(memory_capped_threads(0, 4, 3.0e9, Some(10_000_000_000)).0, 3);
+        assert_eq!(memory_capped_threads(4, 4, 3.0e12, Some(10_000_000_000)).0, 1);
+        assert_eq!(memory_capped_threads(4, 4, 3.0e12, None), (4, None));
+    }
+}
