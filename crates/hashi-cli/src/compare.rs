@@ -15,8 +15,8 @@ use hashi_output::writers::write_atomically;
 
 /// The files and folders `hashi compare` writes (and removes before writing): the tables, the
 /// copied inputs, the plots, the case folders and the report of `hashi report`.
-const COMPARISON_OWNED: [&str; 7] =
-    ["summary.json", "cases.csv", "comparison.md", "plots", "inputs", "cases", "report.html"];
+const COMPARISON_OWNED: [&str; 8] =
+    ["summary.json", "cases.csv", "comparison.md", "plots", "inputs", "cases", "report.html", "manifest.json"];
 
 /// Arguments of `hashi compare`.
 #[derive(clap::Args, Debug)]
@@ -100,6 +100,11 @@ pub fn run(arguments: &CompareArguments) -> Result<()> {
             &[hashi_output::plots::PlotFormat::Png, hashi_output::plots::PlotFormat::Svg],
         )?
     };
+    let mut files: Vec<PathBuf> =
+        ["summary.json", "cases.csv", "comparison.md"].iter().map(|name| directory.join(name)).collect();
+    files.extend(hashi_output::manifest::input_files(&directory));
+    files.extend(plots.iter().cloned());
+    hashi_output::manifest::write_manifest(&directory, "comparison", &files, &|name: &str| format!("`{name}`"))?;
     if arguments.json {
         println!("{json}");
     } else {

@@ -8,7 +8,7 @@ use anyhow::{Context, Result};
 use hashi_engine::input::scenario::load_scenario;
 use hashi_engine::transit_run::{RunError, prepare_bridge_observed, run_transit};
 use hashi_output::output_folder::FolderLock;
-use hashi_output::run_folder::{write_run_folder, write_run_mode_plots};
+use hashi_output::run_folder::{write_run_folder, write_run_manifest, write_run_mode_plots};
 use hashi_output::tables::write_histories_npy;
 use hashi_output::vtk::{TransitVtkOptions, write_transit};
 
@@ -74,13 +74,15 @@ pub fn run(arguments: &RunArguments) -> Result<()> {
     let _lock = FolderLock::acquire(&directory)?;
     let started = std::time::Instant::now();
     let written = write_run_folder(&directory, &outcome, &[arguments.scenario.as_path()], !arguments.no_plots)?;
-    let (text, mut plots) = (written.summary_json, written.plots);
+    let (text, mut plots, mut files) = (written.summary_json, written.plots, written.files);
     if !arguments.no_plots {
         // The first retained modes as 3-D views (plots/mode_01 ...).
-        plots.extend(write_run_mode_plots(&directory, &scenario.bridge, &bridge, MODE_PLOTS)?);
+        let modes = write_run_mode_plots(&directory, &scenario.bridge, &bridge, MODE_PLOTS)?;
+        files.extend(modes.iter().cloned());
+        plots.extend(modes);
     }
     if arguments.npy {
-        write_histories_npy(&directory.join("histories"), &outcome)?;
+        files.extend(write_histories_npy(&directory.join("histories"), &outcome)?);
     }
     let summary = &outcome.summary;
     let animation = match &arguments.vtk {
@@ -92,6 +94,10 @@ pub fn run(arguments: &RunArguments) -> Result<()> {
         }
         None => None,
     };
+    // The ParaView collection inside the run folder is the run's; a folder elsewhere is not listed.
+    files
+        .extend(animation.iter().map(|written| written.collection.clone()).filter(|path| path.starts_with(&directory)));
+    write_run_manifest(&directory, summary, &files)?;
     let write_seconds = started.elapsed().as_secs_f64();
     if arguments.json {
         println!("{text}");

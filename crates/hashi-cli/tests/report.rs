@@ -185,7 +185,23 @@ fn teaching_run_writes_plots_and_report_holds_the_summary() {
         .collect();
     assert_eq!(embedded.len(), expected_pngs(&plots));
     assert!(embedded.contains(&std::fs::read(plots.join("psd_midspan_acceleration.png")).unwrap()));
-    assert!(!html.contains("src=\"plots/") && !html.contains("href=\""));
+    assert!(!html.contains("src=\"plots/"));
+    assert!(html.matches("href=\"").count() == html.matches("href=\"#").count(), "only links within the page");
+    // Sections a reader expects, listed in a table of contents, each figure captioned in words
+    // (the manifest of the run: nothing else in plots/ is shown).
+    for (id, heading) in [
+        ("what-was-run", "What was run"),
+        ("time-histories", "Time histories"),
+        ("spectra-and-levels", "Spectra and vibration levels"),
+        ("wheel-loads-plots", "Wheel loads"),
+        ("modes", "Mode shapes"),
+        ("input-files", "Input files"),
+    ] {
+        assert!(html.contains(&format!("<h2 id=\"{id}\">{heading}</h2>")), "no section {heading}");
+        assert!(html.contains(&format!("<li><a href=\"#{id}\">{heading}</a></li>")), "{heading} not in the contents");
+    }
+    assert!(html.contains("<figcaption>Time history of the vertical displacement at midspan (m), with its static counterpart dashed where it has one <span class=\"file\">(plots/history_midspan.png)</span></figcaption>"));
+    assert!(html.contains("<figcaption>Power spectral density of the vertical acceleration at midspan (m/s²)"));
     // Inputs, version and seed.
     assert!(html.contains("title = &quot;Teaching: sprung mass over a simply supported beam with a bump&quot;"));
     assert!(
@@ -198,7 +214,13 @@ fn teaching_run_writes_plots_and_report_holds_the_summary() {
     run_ok(&["run", text(&scenario), "--out", text(&bare), "--no-plots"]);
     assert!(!bare.join("plots").exists());
     run_ok(&["report", text(&bare)]);
-    assert!(std::fs::read_to_string(bare.join("report.html")).unwrap().contains("No plots in plots/"));
+    assert!(std::fs::read_to_string(bare.join("report.html")).unwrap().contains("<p>No plots (written by"));
+    // A plot another program (or an older run) left in plots/ is not the run's: not shown.
+    std::fs::create_dir_all(bare.join("plots")).unwrap();
+    std::fs::copy(plots.join("psd_midspan_acceleration.png"), bare.join("plots/stale.png")).unwrap();
+    run_ok(&["report", text(&bare)]);
+    let html = std::fs::read_to_string(bare.join("report.html")).unwrap();
+    assert!(!html.contains("stale.png") && !html.contains("data:image/png"), "a file outside the manifest is shown");
 }
 
 fn expected_pngs(plots: &Path) -> usize {

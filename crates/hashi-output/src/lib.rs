@@ -6,6 +6,7 @@ pub mod bitmap_text;
 pub mod chart_style;
 pub mod comparison_plots;
 pub mod labels;
+pub mod manifest;
 pub mod output_folder;
 pub mod plots;
 pub mod report;

@@ -13,6 +13,7 @@ use std::path::{Path, PathBuf};
 use base64::Engine as _;
 use serde_json::Value;
 
+use crate::manifest::{MANIFEST, Manifest, ManifestEntry, Section};
 use crate::writers::write_atomically;
 
 /// A report that could not be written.
@@ -226,7 +227,7 @@ fn files(directory: &Path, extensions: &[&str]) -> Result<Vec<PathBuf>, ReportEr
 }
 
 fn run_sections(summary: &Value, html: &mut String) {
-    html.push_str("<h2>Run</h2>\n");
+    html.push_str("<h2 id=\"what-was-run\">What was run</h2>\n");
     html.push_str(&facts(
         "run",
         summary,
@@ -574,39 +575,162 @@ pub fn render_report(directory: &Path) -> Result<String, ReportError> {
         }
         html.push_str("</ul>\n");
     }
-    html.push_str("<h2>Plots</h2>\n");
+    let manifest = read_manifest(directory)?;
+    match &manifest {
+        Some(manifest) => manifest_sections(directory, manifest, &mut html)?,
+        None => legacy_sections(directory, &inputs, &mut html)?,
+    }
+    html.push_str("</body></html>\n");
+    Ok(with_contents(&html))
+}
+
+/// `directory/manifest.json`, if the folder has one.
+fn read_manifest(directory: &Path) -> Result<Option<Manifest>, ReportError> {
+    let path = directory.join(MANIFEST);
+    if !path.exists() {
+        return Ok(None);
+    }
+    serde_json::from_str(&read(&path)?)
+        .map(Some)
+        .map_err(|error| ReportError::Json { path, message: error.to_string() })
+}
+
+/// The figure of one plot file (PNG embedded as base64, SVG inline) with its caption.
+fn figure(path: &Path, relative: &str, caption: &str, html: &mut String) -> Result<(), ReportError> {
+    if relative.ends_with(".png") {
+        let bytes = std::fs::read(path).map_err(|source| ReportError::Read { path: path.to_path_buf(), source })?;
+        let _ = writeln!(
+            html,
+            "<figure><img alt=\"{}\" src=\"data:image/png;base64,{}\"><figcaption>{} <span class=\"file\">({})</span></figcaption></figure>",
+            escape(caption),
+            base64::engine::general_purpose::STANDARD.encode(&bytes),
+            escape(caption),
+            escape(relative)
+        );
+    } else {
+        let text = read(path)?;
+        let body = text.find("<svg").map_or(text.as_str(), |start| &text[start..]);
+        let _ = writeln!(
+            html,
+            "<figure>{body}<figcaption>{} <span class=\"file\">({})</span></figcaption></figure>",
+            escape(caption),
+            escape(relative)
+        );
+    }
+    Ok(())
+}
+
+/// The figures, result files and inputs the manifest lists, section by section; a plot drawn
+/// as PNG and SVG is shown once (the PNG).
+fn manifest_sections(directory: &Path, manifest: &Manifest, html: &mut String) -> Result<(), ReportError> {
+    let is_plot = |path: &str| path.ends_with(".png") || path.ends_with(".svg");
+    let mut sections: Vec<Section> = manifest.files.iter().map(|entry| entry.section).collect();
+    sections.sort();
+    sections.dedup();
+    for section in sections {
+        let entries: Vec<&ManifestEntry> = manifest
+            .files
+            .iter()
+            .filter(|entry| entry.section == section)
+            .filter(|entry| {
+                !(entry.path.ends_with(".svg")
+                    && manifest.files.iter().any(|other| other.path == entry.path.replace(".svg", ".png")))
+            })
+            .collect();
+        let _ = writeln!(html, "<h2 id=\"{}\">{}</h2>", section.id(), section.heading());
+        match section {
+            Section::Inputs => {
+                for entry in entries {
+                    let text = read(&directory.join(&entry.path))?;
+                    let _ = writeln!(html, "<h3>{}</h3>\n<pre>{}</pre>", escape(&entry.path), escape(&text));
+                }
+            }
+            _ => {
+                let (plots, others): (Vec<&ManifestEntry>, Vec<&ManifestEntry>) =
+                    entries.into_iter().partition(|entry| is_plot(&entry.path));
+                for entry in plots {
+                    figure(&directory.join(&entry.path), &entry.path, &entry.caption, html)?;
+                }
+                if !others.is_empty() {
+                    let rows: Vec<(String, Vec<String>)> = others
+                        .iter()
+                        .map(|entry| (entry.path.clone(), vec![format!("<td>{}</td>", escape(&entry.caption))]))
+                        .collect();
+                    html.push_str(&table(section.id(), &["file", "contents"], &rows));
+                }
+            }
+        }
+    }
+    if !manifest.files.iter().any(|entry| is_plot(&entry.path)) {
+        html.push_str("<p>No plots (written by <code>hashi run</code>, <code>hashi mcs</code> and <code>hashi compare</code> unless <code>--no-plots</code>).</p>\n");
+    }
+    Ok(())
+}
+
+/// A folder written before manifests: every plot in `plots/` and every input in `inputs/`,
+/// captioned by file name.
+fn legacy_sections(directory: &Path, inputs: &[(String, String)], html: &mut String) -> Result<(), ReportError> {
+    html.push_str("<h2>Plots</h2>\n<p>This folder has no manifest.json (an older Hashi wrote it): every file in plots/ is shown.</p>\n");
     let plots = directory.join("plots");
     let pngs = files(&plots, &["png"])?;
     let svgs = files(&plots, &["svg"])?;
     if pngs.is_empty() && svgs.is_empty() {
         html.push_str("<p>No plots in plots/ (written by <code>hashi run</code> and <code>hashi mcs</code> unless <code>--no-plots</code>).</p>\n");
     }
-    for path in &pngs {
-        let bytes = std::fs::read(path).map_err(|source| ReportError::Read { path: path.clone(), source })?;
+    for path in pngs.iter().chain(svgs.iter().filter(|svg| !pngs.contains(&svg.with_extension("png")))) {
         let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-        let _ = writeln!(
-            html,
-            "<figure><img alt=\"{}\" src=\"data:image/png;base64,{}\"><figcaption>plots/{}</figcaption></figure>",
-            escape(&name),
-            base64::engine::general_purpose::STANDARD.encode(&bytes),
-            escape(&name)
-        );
-    }
-    for path in svgs.iter().filter(|svg| !pngs.contains(&svg.with_extension("png"))) {
-        let text = read(path)?;
-        let body = text.find("<svg").map_or(text.as_str(), |start| &text[start..]);
-        let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-        let _ = writeln!(html, "<figure>{body}<figcaption>plots/{}</figcaption></figure>", escape(&name));
+        figure(path, &format!("plots/{name}"), &format!("plots/{name}"), html)?;
     }
     html.push_str("<h2>Inputs</h2>\n");
     if inputs.is_empty() {
         html.push_str("<p>No copies of the input files in inputs/.</p>\n");
     }
-    for (name, text) in &inputs {
+    for (name, text) in inputs {
         let _ = writeln!(html, "<h3>inputs/{}</h3>\n<pre>{}</pre>", escape(name), escape(text));
     }
-    html.push_str("</body></html>\n");
-    Ok(html)
+    Ok(())
+}
+
+/// The page with a table of contents (after the provenance line) of its `<h2>` sections, each
+/// given an id if it has none; the links are to anchors in the page only.
+fn with_contents(html: &str) -> String {
+    let mut body = String::with_capacity(html.len());
+    let mut contents = Vec::new();
+    let mut rest = html;
+    while let Some(start) = rest.find("<h2") {
+        body.push_str(&rest[..start]);
+        let Some(open_end) = rest[start..].find('>').map(|i| start + i + 1) else { break };
+        let Some(close) = rest[open_end..].find("</h2>").map(|i| open_end + i) else { break };
+        let heading = &rest[open_end..close];
+        let tag = &rest[start..open_end];
+        let id = match tag.find("id=\"") {
+            Some(at) => tag[at + 4..].split('"').next().unwrap_or_default().to_string(),
+            None => format!(
+                "section-{}",
+                heading
+                    .to_lowercase()
+                    .chars()
+                    .map(|c| if c.is_ascii_alphanumeric() { c } else { '-' })
+                    .collect::<String>()
+            ),
+        };
+        let _ = write!(body, "<h2 id=\"{id}\">{heading}</h2>");
+        contents.push((id, heading.to_string()));
+        rest = &rest[close + 5..];
+    }
+    body.push_str(rest);
+    let mut nav = String::from("<nav id=\"contents\"><h2>Contents</h2><ol>\n");
+    for (id, heading) in &contents {
+        let _ = writeln!(nav, "<li><a href=\"#{id}\">{heading}</a></li>");
+    }
+    nav.push_str("</ol></nav>\n");
+    match body.find("</p>\n").filter(|_| body.contains("id=\"provenance\"")) {
+        Some(at) => {
+            body.insert_str(at + 5, &nav);
+            body
+        }
+        None => nav + &body,
+    }
 }
 
 /// Writes `directory/report.html`; returns its path.

@@ -39,8 +39,8 @@ pub enum FolderError {
 /// The files and folders a run folder's writers own (`hashi run` and a `hashi compare` case):
 /// the results, the copied inputs, the plots, the default ParaView folder of `--vtk` and the
 /// report of `hashi report`. [`write_run_folder`] removes them before writing.
-pub const RUN_FOLDER_OWNED: [&str; 7] =
-    ["histories.csv", "histories", "summary.json", "inputs", "plots", "paraview", "report.html"];
+pub const RUN_FOLDER_OWNED: [&str; 8] =
+    ["histories.csv", "histories", "summary.json", "inputs", "plots", "paraview", "report.html", "manifest.json"];
 
 /// What [`write_run_folder`] wrote.
 #[derive(Clone, Debug, Default)]
@@ -49,6 +49,8 @@ pub struct WrittenRun {
     pub summary_json: String,
     /// The plot files.
     pub plots: Vec<PathBuf>,
+    /// Every file written (listed in `manifest.json`).
+    pub files: Vec<PathBuf>,
 }
 
 /// Removes what an earlier run left in `directory` ([`RUN_FOLDER_OWNED`]; other files are
@@ -86,7 +88,26 @@ pub fn write_run_folder(
     } else {
         Vec::new()
     };
-    Ok(WrittenRun { summary_json, plots })
+    let mut files = vec![directory.join("histories.csv"), directory.join("summary.json")];
+    files.extend(crate::manifest::input_files(directory));
+    files.extend(plots.iter().cloned());
+    write_run_manifest(directory, &outcome.summary, &files)
+        .map_err(|source| FolderError::Write { path: directory.join(crate::manifest::MANIFEST), source })?;
+    Ok(WrittenRun { summary_json, plots, files })
+}
+
+/// Writes `directory/manifest.json` of a run listing `files` (what the run wrote), each output
+/// worded by its quantity (`the vertical displacement at midspan (m)`).
+pub fn write_run_manifest(
+    directory: &Path,
+    summary: &hashi_engine::transit_run::TransitSummary,
+    files: &[PathBuf],
+) -> std::io::Result<()> {
+    let describe_output = |name: &str| match summary.outputs.get(name) {
+        Some(output) => format!("the {}", crate::labels::quantity_label(&output.quantity, name)),
+        None => format!("`{name}`"),
+    };
+    crate::manifest::write_manifest(directory, "run", files, &describe_output)
 }
 
 /// Draws the lowest `count` retained modes of a run's bridge as 3-D views into

@@ -14,8 +14,17 @@ use crate::writers::write_atomically;
 /// The files and folders a study run or a merge writes (and removes before a fresh start; a
 /// resume keeps them): the rows and their record, the summary and tables, the copied inputs,
 /// the plots and the report of `hashi report`.
-pub const STUDY_OWNED: [&str; 8] =
-    ["samples.csv", "shard.json", "summary.json", TABLE_FILES[0], TABLE_FILES[1], "inputs", "plots", "report.html"];
+pub const STUDY_OWNED: [&str; 9] = [
+    "samples.csv",
+    "shard.json",
+    "summary.json",
+    TABLE_FILES[0],
+    TABLE_FILES[1],
+    "inputs",
+    "plots",
+    "report.html",
+    crate::manifest::MANIFEST,
+];
 
 /// Why a study's results could not be written.
 #[derive(Debug, thiserror::Error)]
@@ -87,9 +96,14 @@ pub fn write_study_results(
     })?;
     write("summary.json", rendered.as_bytes())?;
     copy_inputs(directory, &[study.path.as_path(), study.scenario.path.as_path()])?;
+    let mut files: Vec<PathBuf> = ["samples.csv", "shard.json", "summary.json", TABLE_FILES[0], TABLE_FILES[1]]
+        .iter()
+        .map(|name| directory.join(name))
+        .collect();
+    files.extend(crate::manifest::input_files(directory));
     if plots {
         let variants: Vec<String> = study.variants.iter().map(|variant| variant.name.clone()).collect();
-        write_study_plots(
+        files.extend(write_study_plots(
             samples_text,
             &tables,
             &directory.join("samples.csv"),
@@ -98,7 +112,10 @@ pub fn write_study_results(
             &variants,
             &directory.join("plots"),
             &[PlotFormat::Png, PlotFormat::Svg],
-        )?;
+        )?);
     }
+    let describe_output = |name: &str| format!("`{name}`'s {}", study.assessment.metric.name());
+    crate::manifest::write_manifest(directory, "study", &files, &describe_output)
+        .map_err(|source| StudyFolderError::Write { path: directory.join(crate::manifest::MANIFEST), source })?;
     Ok((summary, rendered))
 }
