@@ -39,13 +39,13 @@ fn example(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples").join(name)
 }
 
-/// Checks a PNG file: signature, 1000 x 600, decodes, and is not blank (some pixels far from
+/// Checks a PNG file: signature, 2000 x 1200 (1000 x 600 logical pixels at 2x), decodes, and is not blank (some pixels far from
 /// white, and more than two colours).
 fn check_png(path: &Path) {
     let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{}", path.display());
     let image = image::load_from_memory(&bytes).unwrap().to_rgb8();
-    assert_eq!((image.width(), image.height()), (1000, 600), "{}", path.display());
+    assert_eq!((image.width(), image.height()), (2000, 1200), "{}", path.display());
     let dark = image.pixels().filter(|p| p.0.iter().map(|c| *c as u32).sum::<u32>() < 3 * 128).count();
     assert!(dark > 2000, "{}: only {dark} dark pixels", path.display());
     let mut colours: Vec<[u8; 3]> = image.pixels().map(|p| p.0).collect();

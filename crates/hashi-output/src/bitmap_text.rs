@@ -92,15 +92,50 @@ fn rasterise(text: &str, size: f64, mut ink: impl FnMut(i32, i32, f32)) {
     }
 }
 
-/// Plotters' bitmap backend with the text of this module.
+/// Plotters' bitmap backend with the text of this module, drawing at `scale` device pixels per
+/// logical pixel (2 for high-DPI screens): plotters lays a chart out in logical pixels
+/// ([`DrawingBackend::get_size`] is the logical size), and every coordinate, line width, radius
+/// and text size is multiplied by the scale here, so lines and glyphs are drawn sharp at the
+/// device resolution rather than enlarged.
 pub struct PngCanvas<'a> {
     inner: BitMapBackend<'a>,
+    scale: i32,
 }
 
 impl<'a> PngCanvas<'a> {
-    /// A canvas on an RGB buffer of `size` pixels.
+    /// A canvas on an RGB buffer of `size` device pixels, drawn at 1 device pixel per logical one.
     pub fn with_buffer(buffer: &'a mut [u8], size: (u32, u32)) -> PngCanvas<'a> {
-        PngCanvas { inner: BitMapBackend::with_buffer(buffer, size) }
+        PngCanvas { inner: BitMapBackend::with_buffer(buffer, size), scale: 1 }
+    }
+
+    /// A canvas on an RGB buffer of `logical` × `scale` device pixels (3 bytes each) whose
+    /// charts are laid out in `logical` pixels.
+    pub fn scaled(buffer: &'a mut [u8], logical: (u32, u32), scale: u32) -> PngCanvas<'a> {
+        let scale = scale.max(1);
+        PngCanvas {
+            inner: BitMapBackend::with_buffer(buffer, (logical.0 * scale, logical.1 * scale)),
+            scale: scale as i32,
+        }
+    }
+
+    fn at(&self, point: BackendCoord) -> BackendCoord {
+        (point.0 * self.scale, point.1 * self.scale)
+    }
+}
+
+/// A style with its stroke width multiplied by the canvas scale.
+struct Scaled<'s, S> {
+    style: &'s S,
+    scale: u32,
+}
+
+impl<S: BackendStyle> BackendStyle for Scaled<'_, S> {
+    fn color(&self) -> BackendColor {
+        self.style.color()
+    }
+
+    fn stroke_width(&self) -> u32 {
+        self.style.stroke_width() * self.scale
     }
 }
 
@@ -110,7 +145,8 @@ impl DrawingBackend for PngCanvas<'_> {
     type ErrorType = <BitMapBackend<'static> as DrawingBackend>::ErrorType;
 
     fn get_size(&self) -> (u32, u32) {
-        self.inner.get_size()
+        let (width, height) = self.inner.get_size();
+        (width / self.scale as u32, height / self.scale as u32)
     }
 
     fn ensure_prepared(&mut self) -> Result<(), Failure> {
@@ -122,11 +158,18 @@ impl DrawingBackend for PngCanvas<'_> {
     }
 
     fn draw_pixel(&mut self, point: BackendCoord, color: BackendColor) -> Result<(), Failure> {
-        self.inner.draw_pixel(point, color)
+        let (x, y) = self.at(point);
+        for dy in 0..self.scale {
+            for dx in 0..self.scale {
+                self.inner.draw_pixel((x + dx, y + dy), color)?;
+            }
+        }
+        Ok(())
     }
 
     fn draw_line<S: BackendStyle>(&mut self, from: BackendCoord, to: BackendCoord, style: &S) -> Result<(), Failure> {
-        self.inner.draw_line(from, to, style)
+        let style = Scaled { style, scale: self.scale as u32 };
+        self.inner.draw_line(self.at(from), self.at(to), &style)
     }
 
     fn draw_rect<S: BackendStyle>(
@@ -136,7 +179,11 @@ impl DrawingBackend for PngCanvas<'_> {
         style: &S,
         fill: bool,
     ) -> Result<(), Failure> {
-        self.inner.draw_rect(upper_left, bottom_right, style, fill)
+        let corner = self.at(bottom_right);
+        // A filled rectangle covers its last logical pixel's whole device block.
+        let corner = if fill { (corner.0 + self.scale - 1, corner.1 + self.scale - 1) } else { corner };
+        let style = Scaled { style, scale: self.scale as u32 };
+        self.inner.draw_rect(self.at(upper_left), corner, &style, fill)
     }
 
     fn draw_path<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
@@ -144,7 +191,9 @@ impl DrawingBackend for PngCanvas<'_> {
         path: I,
         style: &S,
     ) -> Result<(), Failure> {
-        self.inner.draw_path(path, style)
+        let scale = self.scale;
+        let style = Scaled { style, scale: scale as u32 };
+        self.inner.draw_path(path.into_iter().map(|(x, y)| (x * scale, y * scale)), &style)
     }
 
     fn draw_circle<S: BackendStyle>(
@@ -154,7 +203,8 @@ impl DrawingBackend for PngCanvas<'_> {
         style: &S,
         fill: bool,
     ) -> Result<(), Failure> {
-        self.inner.draw_circle(center, radius, style, fill)
+        let style = Scaled { style, scale: self.scale as u32 };
+        self.inner.draw_circle(self.at(center), radius * self.scale as u32, &style, fill)
     }
 
     fn fill_polygon<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
@@ -162,11 +212,25 @@ impl DrawingBackend for PngCanvas<'_> {
         vert: I,
         style: &S,
     ) -> Result<(), Failure> {
-        self.inner.fill_polygon(vert, style)
+        let scale = self.scale;
+        let style = Scaled { style, scale: scale as u32 };
+        self.inner.fill_polygon(vert.into_iter().map(|(x, y)| (x * scale, y * scale)), &style)
     }
 
     fn blit_bitmap(&mut self, pos: BackendCoord, size: (u32, u32), src: &[u8]) -> Result<(), Failure> {
-        self.inner.blit_bitmap(pos, size, src)
+        if self.scale == 1 {
+            return self.inner.blit_bitmap(pos, size, src);
+        }
+        // Each source pixel becomes a block of scale × scale device pixels.
+        for y in 0..size.1 as usize {
+            for x in 0..size.0 as usize {
+                let at = 3 * (y * size.0 as usize + x);
+                let Some(rgb) = src.get(at..at + 3) else { continue };
+                let color = BackendColor { alpha: 1.0, rgb: (rgb[0], rgb[1], rgb[2]) };
+                self.draw_pixel((pos.0 + x as i32, pos.1 + y as i32), color)?;
+            }
+        }
+        Ok(())
     }
 
     fn draw_text<T: BackendTextStyle>(&mut self, text: &str, style: &T, pos: BackendCoord) -> Result<(), Failure> {
@@ -174,7 +238,7 @@ impl DrawingBackend for PngCanvas<'_> {
         if color.alpha == 0.0 {
             return Ok(());
         }
-        let size = style.size();
+        let size = style.size() * f64::from(self.scale);
         let width = text_width(text, size);
         let dx = match style.anchor().h_pos {
             HPos::Left => 0.0,
@@ -189,6 +253,7 @@ impl DrawingBackend for PngCanvas<'_> {
         };
         let (dx, dy) = (dx.round() as i32, baseline.round() as i32);
         let transform = style.transform();
+        let pos = self.at(pos);
         let mut result = Ok(());
         rasterise(text, size, |x, y, coverage| {
             if result.is_ok() {
@@ -211,9 +276,16 @@ impl DrawingBackend for PngCanvas<'_> {
 /// through the PNG plots' text path; returns the buffer (3 bytes per pixel, rows top down).
 /// For checking the glyphs' placement.
 pub fn render_label(text: &str, size: f64, width: u32, height: u32) -> Vec<u8> {
-    let mut buffer = vec![255u8; (width * height * 3) as usize];
+    render_label_scaled(text, size, width, height, 1)
+}
+
+/// [`render_label`] on a canvas of `scale` device pixels per logical pixel: the buffer is
+/// `width × scale` by `height × scale` pixels.
+pub fn render_label_scaled(text: &str, size: f64, width: u32, height: u32, scale: u32) -> Vec<u8> {
+    let scale = scale.max(1);
+    let mut buffer = vec![255u8; (width * height * scale * scale * 3) as usize];
     {
-        let root = PngCanvas::with_buffer(&mut buffer, (width, height)).into_drawing_area();
+        let root = PngCanvas::scaled(&mut buffer, (width, height), scale).into_drawing_area();
         crate::chart_style::register_font().ok();
         let style = TextStyle::from((crate::chart_style::FAMILY, size).into_font())
             .pos(plotters::style::text_anchor::Pos::new(HPos::Left, VPos::Center));

@@ -732,6 +732,10 @@ fn draw_figure<DB: DrawingBackend>(
     }
 }
 
+/// Device pixels per logical pixel of the PNG plots: 2, for high-DPI screens (a 1000 × 600
+/// chart is a 2000 × 1200 PNG, drawn sharp, not enlarged; the SVG keeps the logical size).
+pub const PNG_SCALE: u32 = 2;
+
 /// Writes `figure` to `stem.png` and/or `stem.svg`; returns the files written.
 fn write_figure(figure: &Figure, stem: &Path, formats: &[PlotFormat]) -> Result<Vec<PathBuf>, PlotError> {
     register_font()?;
@@ -753,12 +757,13 @@ fn write_figure(figure: &Figure, stem: &Path, formats: &[PlotFormat]) -> Result<
                     .map_err(|source| PlotError::Write { path: path.clone(), source })?;
             }
             PlotFormat::Png => {
-                let mut buffer = vec![255u8; (size.0 * size.1 * 3) as usize];
+                let pixels = (size.0 * PNG_SCALE, size.1 * PNG_SCALE);
+                let mut buffer = vec![255u8; (pixels.0 * pixels.1 * 3) as usize];
                 {
-                    let root = PngCanvas::with_buffer(&mut buffer, size).into_drawing_area();
+                    let root = PngCanvas::scaled(&mut buffer, size, PNG_SCALE).into_drawing_area();
                     draw_figure(&root, figure, &path)?;
                 }
-                let bytes = encode_png(&buffer, size).map_err(|e| draw_error(&path, e))?;
+                let bytes = encode_png(&buffer, pixels).map_err(|e| draw_error(&path, e))?;
                 write_atomically(&path, &bytes).map_err(|source| PlotError::Write { path: path.clone(), source })?;
             }
         }

@@ -596,12 +596,16 @@ fn read_manifest(directory: &Path) -> Result<Option<Manifest>, ReportError> {
 }
 
 /// The figure of one plot file (PNG embedded as base64, SVG inline) with its caption.
-fn figure(path: &Path, relative: &str, caption: &str, html: &mut String) -> Result<(), ReportError> {
+/// A PNG of a manifest is drawn at [`PNG_SCALE`](crate::plots::PNG_SCALE) device pixels per
+/// logical pixel and shown at its logical width (`scale`); older folders' PNGs at 1.
+fn figure(path: &Path, relative: &str, caption: &str, scale: u32, html: &mut String) -> Result<(), ReportError> {
     if relative.ends_with(".png") {
         let bytes = std::fs::read(path).map_err(|source| ReportError::Read { path: path.to_path_buf(), source })?;
+        // The IHDR chunk's width (bytes 16 to 19, big-endian).
+        let width = bytes.get(16..20).map_or(0, |b| u32::from_be_bytes([b[0], b[1], b[2], b[3]])) / scale.max(1);
         let _ = writeln!(
             html,
-            "<figure><img alt=\"{}\" src=\"data:image/png;base64,{}\"><figcaption>{} <span class=\"file\">({})</span></figcaption></figure>",
+            "<figure><img width=\"{width}\" alt=\"{}\" src=\"data:image/png;base64,{}\"><figcaption>{} <span class=\"file\">({})</span></figcaption></figure>",
             escape(caption),
             base64::engine::general_purpose::STANDARD.encode(&bytes),
             escape(caption),
@@ -649,7 +653,7 @@ fn manifest_sections(directory: &Path, manifest: &Manifest, html: &mut String) -
                 let (plots, others): (Vec<&ManifestEntry>, Vec<&ManifestEntry>) =
                     entries.into_iter().partition(|entry| is_plot(&entry.path));
                 for entry in plots {
-                    figure(&directory.join(&entry.path), &entry.path, &entry.caption, html)?;
+                    figure(&directory.join(&entry.path), &entry.path, &entry.caption, crate::plots::PNG_SCALE, html)?;
                 }
                 if !others.is_empty() {
                     let rows: Vec<(String, Vec<String>)> = others
@@ -679,7 +683,7 @@ fn legacy_sections(directory: &Path, inputs: &[(String, String)], html: &mut Str
     }
     for path in pngs.iter().chain(svgs.iter().filter(|svg| !pngs.contains(&svg.with_extension("png")))) {
         let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-        figure(path, &format!("plots/{name}"), &format!("plots/{name}"), html)?;
+        figure(path, &format!("plots/{name}"), &format!("plots/{name}"), 1, html)?;
     }
     html.push_str("<h2>Inputs</h2>\n");
     if inputs.is_empty() {

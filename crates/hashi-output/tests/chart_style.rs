@@ -2,7 +2,7 @@
 //! logarithmic axes by decades, true minus signs, labels in words with units, and PNG text on
 //! one baseline (the decimal point of `0.2` level with the digits' feet).
 
-use hashi_output::bitmap_text::{font_has, render_label};
+use hashi_output::bitmap_text::{font_has, render_label, render_label_scaled};
 use hashi_output::chart_style::{Axis, MINUS, TickFormat, linear_ticks, logarithmic_ticks, with_minus};
 use hashi_output::labels::{metric_label, quantity_label};
 
@@ -30,6 +30,36 @@ fn glyph_columns(buffer: &[u8], width: u32, height: u32) -> Vec<(u32, u32, u32, 
     }
     groups.extend(current);
     groups
+}
+
+/// PNGs are drawn at 2 device pixels per logical pixel (issue 19 item 6): a label on a 2x
+/// canvas has its glyphs where the 1x canvas has them, twice as large (each glyph's ink box
+/// within 2 device px of twice the 1x box: the outlines are rasterised at the device size,
+/// so the two differ by the rounding of each edge), and still on one baseline.
+#[test]
+fn png_text_at_twice_the_resolution_is_twice_as_large_and_sharp() {
+    let (width, height) = (120, 50);
+    let label = "0.25";
+    let single = glyph_columns(&render_label(label, 15.0, width, height), width, height);
+    let double = glyph_columns(&render_label_scaled(label, 15.0, width, height, 2), 2 * width, 2 * height);
+    assert_eq!(single.len(), 4, "{single:?}");
+    assert_eq!(double.len(), 4, "{double:?}");
+    for (one, two) in single.iter().zip(&double) {
+        for (a, b) in [(one.0, two.0), (one.1, two.1), (one.2, two.2), (one.3, two.3)] {
+            assert!((2 * a).abs_diff(b) <= 2, "{single:?} against {double:?}");
+        }
+    }
+    // Sharp, not enlarged: the 2x glyphs have partly covered (grey) edge pixels of their own,
+    // which a pixel-doubled 1x label would have only in 2 x 2 blocks.
+    let buffer = render_label_scaled(label, 15.0, width, height, 2);
+    let odd_edges = (0..2 * height)
+        .flat_map(|y| (0..2 * width).map(move |x| (x, y)))
+        .filter(|(x, y)| {
+            let at = |x: u32, y: u32| buffer[((y * 2 * width + x) * 3) as usize];
+            x % 2 == 0 && *x + 1 < 2 * width && at(*x, *y) != at(*x + 1, *y)
+        })
+        .count();
+    assert!(odd_edges > 10, "the 2x label looks pixel-doubled ({odd_edges} split blocks)");
 }
 
 /// The decimal point's lowest ink row is within 1 px of the digits' lowest ink row, at every
