@@ -2,6 +2,7 @@
 //!
 //! Each function cites its source. Units: SI (m, kg, N, Pa, s, Hz).
 
+pub mod influence;
 pub mod levels;
 
 use std::f64::consts::PI;
