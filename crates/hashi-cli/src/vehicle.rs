@@ -4,9 +4,9 @@
 
 use std::path::PathBuf;
 
-use anyhow::{Context, Result, bail};
-use hashi_engine::core::vehicle::{PRESETS, Vehicle, modal_analysis, preset};
-use hashi_engine::input::vehicle_file::load_vehicle_file;
+use anyhow::{Result, bail};
+use hashi_engine::core::vehicle::PRESETS;
+use hashi_engine::vehicle::{VehicleDescription, VehicleSource, describe_vehicle};
 
 /// Arguments of `hashi vehicle`.
 #[derive(clap::Args, Debug)]
@@ -39,17 +39,12 @@ pub fn run(arguments: &VehicleArguments) -> Result<()> {
         }
         return Ok(());
     }
-    let vehicle: Vehicle = match (&arguments.file, &arguments.preset) {
-        (Some(file), None) => load_vehicle_file(file)?,
-        (None, Some(name)) => preset(name)?,
+    let source = match (&arguments.file, &arguments.preset) {
+        (Some(file), None) => VehicleSource::File(file),
+        (None, Some(name)) => VehicleSource::Preset(name),
         _ => bail!("give a vehicle file or --preset NAME (or --list)"),
     };
-    let origin = match &arguments.file {
-        Some(file) => file.display().to_string(),
-        None => format!("preset {}", vehicle.name),
-    };
-    let assembled = vehicle.assemble().with_context(|| origin.clone())?;
-    let modes = modal_analysis(&assembled).with_context(|| origin.clone())?;
+    let VehicleDescription { vehicle, assembled, modes } = describe_vehicle(source)?;
     let labels: Vec<String> = modes.labels.iter().map(|label| label.text.clone()).collect();
     let loads = assembled.static_wheel_loads_n();
     if arguments.json {

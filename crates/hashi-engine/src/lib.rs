@@ -12,6 +12,7 @@ pub mod road;
 pub mod spectra;
 pub mod study;
 pub mod transit_run;
+pub mod vehicle;
 pub mod warning;
 
 /// The numerics the engine runs on, re-exported so that a program built on the engine (the
