@@ -6,8 +6,8 @@
 use std::path::Path;
 
 use hashi_core::road::{
-    Amplitudes, AnalysisOptions, CsvProfileOptions, ElevationUnit, FrequencyBand, IsoClass, Profile, RoadError,
-    RoadSpectrum, RoughnessParameters, SpectralAlpha, SynthesisMethod, TrackCorrelation, analyse_profile,
+    Amplitudes, AnalysisOptions, CsvProfileOptions, ElevationUnit, FrequencyBand, IsoClass, MeasuredProfile, Profile,
+    RoadError, RoadSpectrum, RoughnessParameters, SpectralAlpha, SynthesisMethod, TrackCorrelation, analyse_profile,
     generate_roughness, parse_profile_csv,
 };
 use hashi_input::InputError;
@@ -123,19 +123,30 @@ pub enum AnalyseError {
     },
 }
 
-/// Reads a profile CSV (a header, then x (m) and one elevation column per track, in `unit`),
-/// resamples it at `spacing_m` and analyses every track.
-pub fn analyse_file(path: &Path, spacing_m: f64, unit: ElevationUnit) -> Result<ProfileAnalysis, AnalyseError> {
-    let file = path.display().to_string();
-    let road = |source: RoadError| AnalyseError::Road { file: file.clone(), source };
-    let text = read_text_checked(path, MAX_DATA_BYTES)?;
-    let measured =
-        parse_profile_csv(&text, &CsvProfileOptions { max_gap_m: 1.0, elevation_unit: unit }).map_err(road)?;
-    check_profile_ranges(path, &text, &measured)?;
-    let profile = measured.resample(spacing_m).map_err(road)?;
-    let tracks = analyse_profile(&profile, &AnalysisOptions::default()).map_err(road)?;
-    Ok(ProfileAnalysis {
-        file: file.clone(),
+/// The analysis of a profile given as samples: every track resampled, then analysed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SamplesAnalysis {
+    /// Samples per track after resampling.
+    pub samples: usize,
+    /// The resampled spacing (m).
+    pub spacing_m: f64,
+    /// Per track.
+    pub tracks: Vec<TrackRecord>,
+}
+
+/// Analyses a profile given as samples: positions `x_m` (m, strictly increasing, possibly
+/// non-uniform) and named tracks of elevations (m, one per position), resampled at `spacing_m`
+/// (m) by linear interpolation; per track its RMS about the mean, ISO 8608 fit (Gd(n0)) and
+/// class, and IRI. What `analyse_file` does after reading a file.
+pub fn analyse_samples(
+    x_m: Vec<f64>,
+    tracks: Vec<(String, Vec<f64>)>,
+    spacing_m: f64,
+) -> Result<SamplesAnalysis, RoadError> {
+    let (names, elevations) = tracks.into_iter().unzip();
+    let profile = MeasuredProfile::new(x_m, names, elevations)?.resample(spacing_m)?;
+    let tracks = analyse_profile(&profile, &AnalysisOptions::default())?;
+    Ok(SamplesAnalysis {
         samples: profile.sample_count(),
         spacing_m: profile.spacing_m(),
         tracks: tracks
@@ -148,5 +159,27 @@ pub fn analyse_file(path: &Path, spacing_m: f64, unit: ElevationUnit) -> Result<
                 iri_m_per_km: track.iri.iri_m_per_km,
             })
             .collect(),
+    })
+}
+
+/// Reads a profile CSV (a header, then x (m) and one elevation column per track, in `unit`),
+/// resamples it at `spacing_m` and analyses every track ([`analyse_samples`]).
+pub fn analyse_file(path: &Path, spacing_m: f64, unit: ElevationUnit) -> Result<ProfileAnalysis, AnalyseError> {
+    let file = path.display().to_string();
+    let road = |source: RoadError| AnalyseError::Road { file: file.clone(), source };
+    let text = read_text_checked(path, MAX_DATA_BYTES)?;
+    let measured =
+        parse_profile_csv(&text, &CsvProfileOptions { max_gap_m: 1.0, elevation_unit: unit }).map_err(road)?;
+    check_profile_ranges(path, &text, &measured)?;
+    let mut tracks = Vec::with_capacity(measured.track_names().len());
+    for (index, name) in measured.track_names().iter().enumerate() {
+        tracks.push((name.clone(), measured.track(index).map_err(road)?.to_vec()));
+    }
+    let analysis = analyse_samples(measured.positions_m().to_vec(), tracks, spacing_m).map_err(road)?;
+    Ok(ProfileAnalysis {
+        file: file.clone(),
+        samples: analysis.samples,
+        spacing_m: analysis.spacing_m,
+        tracks: analysis.tracks,
     })
 }

@@ -5,7 +5,7 @@
 //! trimmed; blank lines and lines starting with `#` are skipped. Line and column numbers in
 //! errors are 1-based and count every line of the text.
 
-use super::error::{RoadError, RoadResult, require_positive};
+use super::error::{RoadError, RoadResult, require_finite, require_positive};
 use super::profile::{Profile, sample_count_covering};
 
 /// The unit of the elevation columns of a CSV profile (x is always in m).
@@ -46,6 +46,40 @@ pub struct MeasuredProfile {
 }
 
 impl MeasuredProfile {
+    /// A measured profile from its positions (m, finite, strictly increasing, at least 2), one
+    /// name per track and each track's elevations (m, finite, one per position), as arrays
+    /// rather than a file (no largest gap: the positions are interpolated linearly however far
+    /// apart).
+    pub fn new(
+        positions_m: Vec<f64>,
+        track_names: Vec<String>,
+        elevations_m: Vec<Vec<f64>>,
+    ) -> RoadResult<MeasuredProfile> {
+        let invalid =
+            |name: &'static str, value: f64, reason: &'static str| RoadError::InvalidParameter { name, value, reason };
+        if positions_m.len() < 2 {
+            return Err(RoadError::TooFewSamples { what: "measured profile", samples: positions_m.len(), required: 2 });
+        }
+        if track_names.is_empty() || track_names.len() != elevations_m.len() {
+            return Err(invalid("track_names", track_names.len() as f64, "need one name per track, at least one"));
+        }
+        for (index, x) in positions_m.iter().enumerate() {
+            require_finite("positions_m", *x)?;
+            if index > 0 && *x <= positions_m[index - 1] {
+                return Err(invalid("positions_m", *x, "must be strictly increasing"));
+            }
+        }
+        for track in &elevations_m {
+            if track.len() != positions_m.len() {
+                return Err(invalid("elevations_m", track.len() as f64, "need one elevation per position"));
+            }
+            for z in track {
+                require_finite("elevations_m", *z)?;
+            }
+        }
+        Ok(MeasuredProfile { positions_m, track_names, elevations_m })
+    }
+
     /// Positions x, m.
     pub fn positions_m(&self) -> &[f64] {
         &self.positions_m
