@@ -22,8 +22,8 @@
 pub mod dense;
 pub mod lanczos;
 
-use faer::Mat;
 use faer::sparse::SparseColMatRef;
+use faer::{Mat, MatRef};
 
 use crate::linalg::{
     FactorKind, LinalgError, SparseFactor, for_column_pieces, linear_combination, symmetric_product, transpose_product,
@@ -630,18 +630,8 @@ fn finish(
     let count = raw.eigenvalues.len();
     let k_phi = symmetric_product(stiffness, raw.shapes.as_ref());
     let m_phi = symmetric_product(mass, raw.shapes.as_ref());
-    let mut max_relative_residual: f64 = 0.0;
-    for mode in 0..count {
-        let lambda = raw.eigenvalues[mode];
-        let mut residual = 0.0;
-        let mut norm = 0.0;
-        for i in 0..k_phi.nrows() {
-            residual += (k_phi[(i, mode)] - lambda * m_phi[(i, mode)]).powi(2);
-            norm += k_phi[(i, mode)].powi(2);
-        }
-        let relative = if norm > 0.0 { (residual / norm).sqrt() } else { residual.sqrt() };
-        max_relative_residual = max_relative_residual.max(relative);
-    }
+    let max_relative_residual =
+        residuals_of_products(k_phi.as_ref(), m_phi.as_ref(), &raw.eigenvalues).into_iter().fold(0.0, f64::max);
     let gram = transpose_product(raw.shapes.as_ref(), m_phi.as_ref());
     let mut max_orthonormality_error: f64 = 0.0;
     for i in 0..count {
@@ -692,6 +682,37 @@ fn finish(
             slices: raw.slices,
         },
     })
+}
+
+/// Each mode's relative residual ‖K φ − λ M φ‖ / ‖K φ‖ (Euclidean norms over the equations;
+/// ‖K φ − λ M φ‖ itself when K φ = 0), for `eigenvalues` λ (rad²/s²) and the columns φ of
+/// `shapes`: the figures whose largest is [`EigenReport::max_relative_residual`].
+pub fn relative_residuals(
+    stiffness: SparseColMatRef<'_, usize, f64>,
+    mass: SparseColMatRef<'_, usize, f64>,
+    eigenvalues: &[f64],
+    shapes: MatRef<'_, f64>,
+) -> Vec<f64> {
+    let k_phi = symmetric_product(stiffness, shapes);
+    let m_phi = symmetric_product(mass, shapes);
+    residuals_of_products(k_phi.as_ref(), m_phi.as_ref(), eigenvalues)
+}
+
+/// [`relative_residuals`] from the products K Φ and M Φ.
+fn residuals_of_products(k_phi: MatRef<'_, f64>, m_phi: MatRef<'_, f64>, eigenvalues: &[f64]) -> Vec<f64> {
+    eigenvalues
+        .iter()
+        .enumerate()
+        .map(|(mode, lambda)| {
+            let mut residual = 0.0;
+            let mut norm = 0.0;
+            for i in 0..k_phi.nrows() {
+                residual += (k_phi[(i, mode)] - lambda * m_phi[(i, mode)]).powi(2);
+                norm += k_phi[(i, mode)].powi(2);
+            }
+            if norm > 0.0 { (residual / norm).sqrt() } else { residual.sqrt() }
+        })
+        .collect()
 }
 
 /// M-normalises the columns of `shapes` in place (x / sqrt(xᵀ M x)).
