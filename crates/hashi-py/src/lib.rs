@@ -11,20 +11,24 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use hashi_engine::core::eigen::{EigenMethod, MethodUsed, ModeSelection};
+use hashi_engine::core::eigen::{EigenMethod, MethodUsed, ModeSelection, relative_residuals};
 use hashi_engine::core::montecarlo::{RunnerError, Shard};
+use hashi_engine::core::road::{IsoClass, TrackCorrelation};
 use hashi_engine::core::signal::{
     FrequencyWeighting, ThirdOctaveOptions, dominant_frequency_hz, overall_level_db, periodogram, third_octave_levels,
     vibration_level_db,
 };
+use hashi_engine::core::vehicle::PRESETS;
 use hashi_engine::input::error::InputError as EngineInputError;
 use hashi_engine::input::model_file::{ValidatedModel, load_model_file};
 use hashi_engine::input::scenario::{Scenario, parse_scenario};
 use hashi_engine::modes::{ModesError, ModesRequest, ModesResult, assemble_model, solve_modes};
 use hashi_engine::progress::{Control, Observer, Phase, Progress};
-use hashi_engine::study::{Study, StudyError, load_study};
+use hashi_engine::road::{GenerateRequest, ProfileSpectrum, analyse_samples};
+use hashi_engine::study::{Study, StudyError, load_study, normalise_samples_text};
 use hashi_engine::transit_run::{PreparedBridge, RunError, RunOutcome, prepare_bridge_observed, run_transit};
-use numpy::{PyArray1, PyArray2, PyArrayMethods};
+use hashi_engine::vehicle::{VehicleDescribeError, VehicleDescription, VehicleSource, describe_vehicle};
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};
 use pyo3::create_exception;
 use pyo3::exceptions::{PyException, PyKeyboardInterrupt, PyOSError, PyValueError};
 use pyo3::prelude::*;
@@ -352,6 +356,11 @@ struct PyModes {
     /// Each mode's damping ratio (-) from the file's `[damping]`, or None.
     #[pyo3(get)]
     damping_ratios: Option<Py<PyArray1<f64>>>,
+    /// Each mode's relative residual |K φ - λ M φ| / |K φ| (Euclidean norms over the
+    /// equations, λ = ω² in rad²/s², φ the M-orthonormal shape; dimensionless): float64 array
+    /// of shape (modes,).
+    #[pyo3(get)]
+    residuals: Py<PyArray1<f64>>,
     /// Largest relative residual |K φ - λ M φ| / |K φ| over the modes.
     #[pyo3(get)]
     max_relative_residual: f64,
@@ -453,12 +462,19 @@ fn modes(
     };
     let request = ModesRequest { selection, method, threads: None, reduce: None };
     let mut observer = PyObserver::new(progress);
-    let outcome = py.detach(|| -> Result<(ModesResult, usize), ModesError> {
+    let outcome = py.detach(|| -> Result<(ModesResult, usize, Vec<f64>), ModesError> {
         let system = assemble_model(&model)?;
         let result = solve_modes(&model, &system, &request, &mut observer)?;
-        Ok((result, system.dofs.equation_count()))
+        let solution = &result.solution;
+        let residuals = relative_residuals(
+            system.stiffness.as_ref(),
+            system.mass.as_ref(),
+            &solution.eigenvalues,
+            solution.shapes.as_ref(),
+        );
+        Ok((result, system.dofs.equation_count(), residuals))
     });
-    let (result, equations) = outcome.map_err(|error| modes_error(error, &path, observer.error.take()))?;
+    let (result, equations, residuals) = outcome.map_err(|error| modes_error(error, &path, observer.error.take()))?;
     let solution = &result.solution;
     let shapes = &solution.shapes;
     let array = numpy::ndarray::Array2::from_shape_fn((shapes.nrows(), shapes.ncols()), |(i, j)| shapes[(i, j)]);
@@ -469,6 +485,7 @@ fn modes(
         shapes: PyArray2::from_owned_array(py, array).unbind(),
         labels: result.labels.clone(),
         damping_ratios: result.damping_ratios.clone().map(|ratios| PyArray1::from_vec(py, ratios).unbind()),
+        residuals: PyArray1::from_vec(py, residuals).unbind(),
         max_relative_residual: report.max_relative_residual,
         max_orthonormality_error: report.max_orthonormality_error,
         method: match report.method {
@@ -776,6 +793,183 @@ fn spectrum(py: Python<'_>, signal: Vec<f64>, dt: f64, weighting: &str) -> PyRes
 }
 
 // ---------------------------------------------------------------------------------------------
+// Vehicles
+
+/// A vehicle on its own (`hashi.vehicle`), as `hashi vehicle` describes it: its DOFs, tyres and
+/// static tyre loads, and its modes on a rigid road (tyre springs and dampers to the ground).
+#[pyclass(module = "hashi", name = "Vehicle", frozen)]
+struct PyVehicle {
+    /// The vehicle's name.
+    #[pyo3(get)]
+    name: String,
+    /// Its description (may be empty).
+    #[pyo3(get)]
+    description: String,
+    /// Names of the DOFs (bounce in m, roll and pitch in rad), the rows of the matrices.
+    #[pyo3(get)]
+    dofs: Vec<String>,
+    /// Names of the tyres (wheel positions).
+    #[pyo3(get)]
+    tyres: Vec<String>,
+    /// Static load of each tyre (N, compression positive), float64 array.
+    #[pyo3(get)]
+    static_loads_n: Py<PyArray1<f64>>,
+    /// Gross weight (N).
+    #[pyo3(get)]
+    gross_weight_n: f64,
+    /// Undamped natural frequencies on a rigid road (Hz), ascending, float64 array.
+    #[pyo3(get)]
+    frequencies_hz: Py<PyArray1<f64>>,
+    /// Each mode's damping ratio (dimensionless), float64 array.
+    #[pyo3(get)]
+    damping_ratios: Py<PyArray1<f64>>,
+    /// Each mode's damped natural frequency (Hz; 0 when overdamped), float64 array.
+    #[pyo3(get)]
+    damped_frequencies_hz: Py<PyArray1<f64>>,
+    /// Each mode's motion in words (`bounce`, `pitch`, `front axle hop`, ...).
+    #[pyo3(get)]
+    mode_labels: Vec<String>,
+    /// Mass matrix M (kg, kg m² on rotations) over `dofs`, float64 array (dofs, dofs).
+    #[pyo3(get)]
+    mass: Py<PyArray2<f64>>,
+    /// Stiffness on a rigid road K_v + Σ k_j g_j g_jᵀ (N/m, N m/rad), suspensions and tyres,
+    /// float64 array (dofs, dofs): the matrix of the modes.
+    #[pyo3(get)]
+    stiffness: Py<PyArray2<f64>>,
+    /// Damping on a rigid road C_v + Σ c_j g_j g_jᵀ (N s/m, N m s/rad), float64 array
+    /// (dofs, dofs).
+    #[pyo3(get)]
+    damping: Py<PyArray2<f64>>,
+}
+
+#[pymethods]
+impl PyVehicle {
+    fn __repr__(&self, py: Python<'_>) -> String {
+        let frequencies: Vec<f64> = self.frequencies_hz.bind(py).to_vec().unwrap_or_default();
+        let shown: Vec<String> = frequencies.iter().map(|f| format!("{f:.3}")).collect();
+        format!("Vehicle({:?}, {} DOFs, {} Hz)", self.name, self.dofs.len(), shown.join(", "))
+    }
+}
+
+/// A (rows, columns) float64 array of `value(i, j)`.
+fn matrix(py: Python<'_>, rows: usize, columns: usize, value: impl Fn(usize, usize) -> f64) -> Py<PyArray2<f64>> {
+    let array = numpy::ndarray::Array2::from_shape_fn((rows, columns), |(i, j)| value(i, j));
+    PyArray2::from_owned_array(py, array).unbind()
+}
+
+/// A vehicle from a preset name (`hashi vehicle --list`, the names scenarios use in
+/// `model = { kind = "preset", name = ... }`, e.g. `kim2003-veh-ex`) or a vehicle file (TOML;
+/// str or os.PathLike): its DOFs, tyres and static tyre loads (N), and its natural frequencies
+/// (Hz), damping ratios and mode labels on a rigid road, with M, K and C as numpy arrays; the
+/// numbers `hashi vehicle --json` prints. Raises `hashi.InputError` for a bad file, ValueError
+/// for a name that is neither a preset nor a file, `hashi.ModelError` when the vehicle cannot
+/// be analysed.
+#[pyfunction]
+fn vehicle(py: Python<'_>, preset_or_path: &Bound<'_, PyAny>) -> PyResult<PyVehicle> {
+    let name: Option<String> = preset_or_path.extract().ok();
+    let path: PathBuf = preset_or_path.extract()?;
+    let is_preset = name.as_deref().is_some_and(|name| PRESETS.iter().any(|preset| preset.name == name));
+    let source = match &name {
+        Some(name) if is_preset => VehicleSource::Preset(name),
+        Some(name) if !path.exists() => {
+            let known: Vec<&str> = PRESETS.iter().map(|preset| preset.name).collect();
+            return Err(PyValueError::new_err(format!(
+                "`{name}` is neither a preset nor a file; presets: {}",
+                known.join(", ")
+            )));
+        }
+        _ => VehicleSource::File(&path),
+    };
+    let described = py.detach(|| describe_vehicle(source)).map_err(|error| match error {
+        VehicleDescribeError::Input(error) => input_error(py, &error),
+        VehicleDescribeError::Preset(error) => PyValueError::new_err(error.to_string()),
+        error @ VehicleDescribeError::Analysis { .. } => ModelError::new_err(error.to_string()),
+    })?;
+    let VehicleDescription { vehicle, assembled, modes } = described;
+    let (n, stiffness, damping) =
+        (assembled.dof_count(), assembled.rigid_road_stiffness(), assembled.rigid_road_damping());
+    Ok(PyVehicle {
+        name: vehicle.name.clone(),
+        description: vehicle.description.clone(),
+        dofs: assembled.dofs.iter().map(|dof| dof.name.clone()).collect(),
+        tyres: assembled.tyres.iter().map(|tyre| tyre.name.clone()).collect(),
+        static_loads_n: PyArray1::from_vec(py, assembled.static_wheel_loads_n()).unbind(),
+        gross_weight_n: assembled.gross_weight_n,
+        frequencies_hz: PyArray1::from_vec(py, modes.frequencies_hz.clone()).unbind(),
+        damping_ratios: PyArray1::from_vec(py, modes.damping_ratios.clone()).unbind(),
+        damped_frequencies_hz: PyArray1::from_vec(py, modes.damped_frequencies_hz.clone()).unbind(),
+        mode_labels: modes.labels.iter().map(|label| label.text.clone()).collect(),
+        mass: matrix(py, n, n, |i, j| assembled.mass[(i, j)]),
+        stiffness: matrix(py, n, n, |i, j| stiffness[(i, j)]),
+        damping: matrix(py, n, n, |i, j| damping[(i, j)]),
+    })
+}
+
+// ---------------------------------------------------------------------------------------------
+// Road profiles (the native half of `hashi.road`)
+
+/// A generated profile as numpy arrays: x (m) and the tracks (m), shape (2, samples).
+type GeneratedProfile<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray2<f64>>);
+
+/// `hashi.road.generate`'s native call: (x (m), tracks (m) as a (2, samples) array).
+#[pyfunction]
+#[pyo3(signature = (iso_class, power_law, length_m, spacing_m, seed, tracks))]
+fn road_generate<'py>(
+    py: Python<'py>,
+    iso_class: Option<&str>,
+    power_law: Option<(f64, f64, f64)>,
+    length_m: f64,
+    spacing_m: f64,
+    seed: u64,
+    tracks: &str,
+) -> PyResult<GeneratedProfile<'py>> {
+    let spectrum = match (iso_class, power_law) {
+        (Some(letter), None) => {
+            let class = IsoClass::ALL
+                .into_iter()
+                .find(|class| class.letter().to_string().eq_ignore_ascii_case(letter))
+                .ok_or_else(|| PyValueError::new_err(format!("iso_class `{letter}`: expected A to H")))?;
+            ProfileSpectrum::Iso(class)
+        }
+        (None, Some((alpha_cm2_per_cycle_per_m, beta_cycles_per_m, exponent))) => {
+            ProfileSpectrum::PowerLaw { alpha_cm2_per_cycle_per_m, beta_cycles_per_m, exponent }
+        }
+        _ => return Err(PyValueError::new_err("give iso_class or power_law, not both")),
+    };
+    let tracks = match tracks {
+        "independent" => TrackCorrelation::Independent,
+        "identical" => TrackCorrelation::Identical,
+        other => {
+            return Err(PyValueError::new_err(format!("tracks `{other}`: expected `independent` or `identical`")));
+        }
+    };
+    let request = GenerateRequest { spectrum, length_m, spacing_m, seed, tracks };
+    let profile =
+        py.detach(|| hashi_engine::road::generate(&request)).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let x: Vec<f64> = (0..profile.sample_count()).map(|index| profile.x_m(index)).collect();
+    let elevations = profile.tracks();
+    let array =
+        numpy::ndarray::Array2::from_shape_fn((elevations.len(), profile.sample_count()), |(t, i)| elevations[t][i]);
+    Ok((PyArray1::from_vec(py, x), PyArray2::from_owned_array(py, array)))
+}
+
+/// `hashi.road.analyse`'s native call: (samples, spacing (m), per track a dict).
+#[pyfunction]
+fn road_analyse<'py>(
+    py: Python<'py>,
+    x_m: PyReadonlyArray1<'py, f64>,
+    tracks: Vec<(String, PyReadonlyArray1<'py, f64>)>,
+    spacing_m: f64,
+) -> PyResult<(usize, f64, Bound<'py, PyAny>)> {
+    let x_m = x_m.as_array().to_vec();
+    let tracks: Vec<(String, Vec<f64>)> =
+        tracks.into_iter().map(|(name, values)| (name, values.as_array().to_vec())).collect();
+    let analysis =
+        py.detach(|| analyse_samples(x_m, tracks, spacing_m)).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    Ok((analysis.samples, analysis.spacing_m, json_to_python(py, &analysis.tracks)?))
+}
+
+// ---------------------------------------------------------------------------------------------
 // Monte Carlo studies
 
 /// A validated Monte Carlo study (a TOML file of `hashi mcs`).
@@ -822,14 +1016,137 @@ fn run_jobs(
     {
         return Err(error);
     }
-    outcome.map_err(|error| {
-        let cancel = observer.error.take();
-        match error {
-            JobsFailure::Study(error) => study_error(py, error, &study.path, cancel),
-            JobsFailure::Run(error) => run_error(py, error, &study.scenario.path, cancel),
-            JobsFailure::Pool(message) => SolverError::new_err(message),
+    outcome.map_err(|error| jobs_error(py, study, error, observer.error.take()))
+}
+
+/// The exception of a study's jobs that did not all run.
+fn jobs_error(py: Python<'_>, study: &Study, error: JobsFailure, cancel: Option<PyErr>) -> PyErr {
+    match error {
+        JobsFailure::Study(error) => study_error(py, error, &study.path, cancel),
+        JobsFailure::Run(error) => run_error(py, error, &study.scenario.path, cancel),
+        JobsFailure::Pool(message) => SolverError::new_err(message),
+    }
+}
+
+/// Why a study could not be resumed in its folder.
+enum ResumeFailure {
+    /// The jobs (or the bridge's preparation) failed.
+    Jobs(JobsFailure),
+    /// The folder is not this study's, or its rows are refused (the message).
+    Refused(String),
+    /// A file could not be read or written.
+    Io(WriteError),
+}
+
+/// A failed read or write as a [`ResumeFailure`].
+fn io_failure(error: impl Into<WriteError>) -> ResumeFailure {
+    ResumeFailure::Io(error.into())
+}
+
+/// Continues the study in `directory` as `hashi mcs --resume --out DIR` does: the folder
+/// locked for the whole call; shard.json must be this study's (the fingerprint) and of the
+/// whole study; the kept rows of samples.csv are checked (`check_rows`), three of them run
+/// again (`rows_to_recompute`, `recompute_rows`), a torn last line dropped; the remaining jobs'
+/// rows are appended as they finish; then the summary, tables and plots are written. A folder
+/// without samples.csv starts afresh. Returns the whole samples.csv text.
+fn resume_study(
+    study: &Study,
+    directory: &Path,
+    threads: usize,
+    plots: bool,
+    observer: &mut PyObserver,
+) -> Result<String, ResumeFailure> {
+    use hashi_output::output_folder::{FolderLock, clear_owned};
+    use hashi_output::study_folder::{STUDY_OWNED, shard_record, write_study_results};
+    use hashi_output::writers::write_atomically;
+    use std::io::Write;
+    let _lock = FolderLock::acquire(directory).map_err(io_failure)?;
+    let jobs = Shard::WHOLE.jobs(study.job_count());
+    let (csv_path, record_path) = (directory.join("samples.csv"), directory.join("shard.json"));
+    let record = shard_record(study, Shard::WHOLE);
+    let refused = |message: String| ResumeFailure::Refused(format!("{}: {message}", directory.display()));
+    let mut done = 0;
+    let mut bridge = None;
+    if csv_path.exists() {
+        if record_path.exists() {
+            let found: serde_json::Value =
+                serde_json::from_str(&std::fs::read_to_string(&record_path).map_err(io_failure)?)
+                    .map_err(io_failure)?;
+            if found["shard"] != record["shard"] || found["shards"] != record["shards"] {
+                return Err(refused(format!("is from another study or shard ({found}), not this one ({record})")));
+            }
+            if found["fingerprint"] != record["fingerprint"] {
+                return Err(refused(format!(
+                    "was written by this study with other inputs (fingerprint {}, now {}); its rows would not be \
+                     this study's",
+                    found["fingerprint"], record["fingerprint"]
+                )));
+            }
         }
-    })
+        let original = std::fs::read_to_string(&csv_path).map_err(|error| io_failure(cannot_read(&csv_path, error)))?;
+        let text = normalise_samples_text(&original);
+        let rows_error = |error: StudyError| ResumeFailure::Refused(format!("{}: {error}", csv_path.display()));
+        let (length, rows) = study.check_rows(&text, jobs.start).map_err(rows_error)?;
+        if rows > jobs.end - jobs.start {
+            return Err(rows_error(StudyError::Rows {
+                line: 1,
+                message: format!("{rows} rows, more than the {} jobs of this study", jobs.end - jobs.start),
+            }));
+        }
+        let recomputed = study.rows_to_recompute(jobs.start, rows);
+        if !recomputed.is_empty() {
+            let ready = prepare_bridge_observed(&study.scenario, observer)
+                .map_err(|error| ResumeFailure::Jobs(JobsFailure::Run(error)))?;
+            study.recompute_rows(&ready, &text[..length], jobs.start, &recomputed).map_err(rows_error)?;
+            bridge = Some(ready);
+        }
+        if text.len() == original.len() {
+            std::fs::OpenOptions::new()
+                .write(true)
+                .open(&csv_path)
+                .and_then(|file| file.set_len(length as u64))
+                .map_err(io_failure)?;
+        } else {
+            write_atomically(&csv_path, &text.as_bytes()[..length]).map_err(io_failure)?;
+        }
+        done = rows;
+    } else {
+        clear_owned(directory, &STUDY_OWNED).map_err(io_failure)?;
+        std::fs::write(&csv_path, study.csv_header()).map_err(io_failure)?;
+    }
+    let rendered = serde_json::to_string_pretty(&record).map_err(io_failure)?;
+    write_atomically(&record_path, rendered.as_bytes()).map_err(io_failure)?;
+    if done < jobs.end - jobs.start {
+        let bridge = match bridge {
+            Some(bridge) => bridge,
+            None => prepare_bridge_observed(&study.scenario, observer)
+                .map_err(|error| ResumeFailure::Jobs(JobsFailure::Run(error)))?,
+        };
+        let mut file = std::fs::OpenOptions::new().append(true).open(&csv_path).map_err(io_failure)?;
+        let result = study.run_rows(&bridge, jobs, done, threads, observer, |_, row| -> std::io::Result<()> {
+            file.write_all(row.as_bytes())?;
+            file.flush()
+        });
+        match result {
+            Ok(report) if report.stopped => {
+                return Err(ResumeFailure::Jobs(JobsFailure::Run(RunError::Cancelled { phase: Phase::Samples })));
+            }
+            Ok(_) => {}
+            Err(RunnerError::Job { error, .. }) => return Err(ResumeFailure::Jobs(JobsFailure::Study(error))),
+            Err(RunnerError::Sink { error, .. }) => return Err(io_failure(cannot_write(&csv_path, error))),
+            Err(error @ RunnerError::ThreadPool { .. }) => {
+                return Err(ResumeFailure::Jobs(JobsFailure::Pool(error.to_string())));
+            }
+        }
+    }
+    let text = std::fs::read_to_string(&csv_path).map_err(|error| io_failure(cannot_read(&csv_path, error)))?;
+    write_study_results(directory, study, &text, plots).map_err(io_failure)?;
+    Ok(text)
+}
+
+/// A file that could not be read, with its path.
+fn cannot_read(path: &Path, error: std::io::Error) -> WriteError {
+    Box::new(std::io::Error::new(error.kind(), format!("cannot read {}: {error}", path.display())))
 }
 
 /// Why a study's jobs did not all run.
@@ -886,10 +1203,42 @@ impl PyStudy {
     /// rows do not depend on it) and returns the `StudyResult`, whose samples.csv is the one
     /// `hashi mcs` writes. `progress(phase, done, total)` is called about every 0.1 s; Ctrl-C
     /// stops the study (KeyboardInterrupt). The GIL is released meanwhile.
-    #[pyo3(signature = (threads = None, progress = None))]
-    fn run(&self, py: Python<'_>, threads: Option<usize>, progress: Option<Py<PyAny>>) -> PyResult<PyStudyResult> {
-        let rows = run_jobs(py, &self.inner, 0..self.inner.job_count(), threads, progress)?;
-        Ok(PyStudyResult { study: self.inner.clone(), text: self.inner.csv_header() + &rows })
+    ///
+    /// With `resume_dir`, continues the study folder `hashi mcs --out DIR` (or
+    /// `StudyResult.write(DIR)`) wrote, as `hashi mcs --resume` does: shard.json must be this
+    /// study's as it is now (its fingerprint) and of the whole study, the kept rows are checked
+    /// (header, sample, variant and inputs; the first, last and one other row are run again and
+    /// must be byte for byte the same), a torn last line is dropped, and the remaining rows are
+    /// appended to samples.csv as the jobs finish (a kill loses none); then the summary, the
+    /// tables and, with `plots`, the plots are written. A folder without samples.csv starts
+    /// afresh. Refused rows or folders raise `hashi.HashiError`.
+    #[pyo3(signature = (threads = None, progress = None, resume_dir = None, plots = true))]
+    fn run(
+        &self,
+        py: Python<'_>,
+        threads: Option<usize>,
+        progress: Option<Py<PyAny>>,
+        resume_dir: Option<PathBuf>,
+        plots: bool,
+    ) -> PyResult<PyStudyResult> {
+        let Some(directory) = resume_dir else {
+            let rows = run_jobs(py, &self.inner, 0..self.inner.job_count(), threads, progress)?;
+            return Ok(PyStudyResult { study: self.inner.clone(), text: self.inner.csv_header() + &rows });
+        };
+        let mut observer = PyObserver::new(progress);
+        let study = &self.inner;
+        let outcome = py.detach(|| resume_study(study, &directory, threads.unwrap_or(0), plots, &mut observer));
+        if outcome.is_ok()
+            && let Some(error) = observer.error.take()
+        {
+            return Err(error);
+        }
+        let text = outcome.map_err(|error| match error {
+            ResumeFailure::Jobs(error) => jobs_error(py, study, error, observer.error.take()),
+            ResumeFailure::Refused(message) => HashiError::new_err(message),
+            ResumeFailure::Io(error) => os_error(error),
+        })?;
+        Ok(PyStudyResult { study: self.inner.clone(), text })
     }
 
     /// Runs shard `index` of `count` (1-based; the jobs `hashi mcs --shard index/count` runs)
@@ -1097,7 +1446,11 @@ fn _hashi(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PySpectrum>()?;
     m.add_class::<PyStudy>()?;
     m.add_class::<PyStudyResult>()?;
+    m.add_class::<PyVehicle>()?;
     m.add_function(wrap_pyfunction!(modes, m)?)?;
+    m.add_function(wrap_pyfunction!(vehicle, m)?)?;
+    m.add_function(wrap_pyfunction!(road_generate, m)?)?;
+    m.add_function(wrap_pyfunction!(road_analyse, m)?)?;
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(spectrum, m)?)?;
     Ok(())

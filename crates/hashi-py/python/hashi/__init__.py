@@ -2,7 +2,8 @@
 
 The engine of the ``hashi`` command-line program as a library: load a scenario, compute its
 modes, run a transit and get numpy arrays; run Monte Carlo studies on threads, split them into
-picklable shard tasks, or run them on a Dask cluster (:mod:`hashi.dask`).
+picklable shard tasks, or run them on a Dask cluster (:mod:`hashi.dask`); describe a vehicle
+(:func:`vehicle`) and generate or analyse road profiles (:mod:`hashi.road`).
 
 Units are SI throughout: m, s, kg, N, Hz; speeds in the input files in km/h; vibration levels
 in dB re 1e-5 m/s².
@@ -35,11 +36,14 @@ from ._hashi import (
     Study,
     StudyResult,
     TransitResult,
+    Vehicle,
     __version__,
     modes,
     run,
     spectrum,
+    vehicle,
 )
+from . import road
 
 __all__ = [
     "HashiError",
@@ -55,10 +59,13 @@ __all__ = [
     "Study",
     "StudyResult",
     "TransitResult",
+    "Vehicle",
     "__version__",
     "modes",
+    "road",
     "run",
     "spectrum",
+    "vehicle",
 ]
 
 

@@ -7,6 +7,8 @@ from typing import Any, Callable, Literal, Optional, Sequence, Union
 import numpy as np
 import numpy.typing as npt
 
+from . import road as road
+
 __version__: str
 
 PathLike = Union[str, os.PathLike[str]]
@@ -83,6 +85,9 @@ class Modes:
     """Each mode's motion in words (`vertical bending 1`, ...)."""
     damping_ratios: Optional[npt.NDArray[np.float64]]
     """Damping ratio of each mode (-), from the file's [damping]."""
+    residuals: npt.NDArray[np.float64]
+    """Each mode's relative residual |K φ - λ M φ| / |K φ| (Euclidean norms, λ in rad²/s², φ
+    M-orthonormal; dimensionless), shape (modes,); its maximum is `max_relative_residual`."""
     max_relative_residual: float
     """Largest |K φ - λ M φ| / |K φ|."""
     max_orthonormality_error: float
@@ -103,6 +108,37 @@ def modes(
 ) -> Modes:
     """The lowest `count` modes, or all below `up_to_hz` (Hz); default: the file's [modes]
     (a model file without one: 10). Releases the GIL; Ctrl-C raises KeyboardInterrupt."""
+
+class Vehicle:
+    """A vehicle on its own, as `hashi vehicle` describes it (modes on a rigid road)."""
+
+    name: str
+    description: str
+    dofs: list[str]
+    """DOF names (bounce in m, roll/pitch in rad): the rows and columns of the matrices."""
+    tyres: list[str]
+    static_loads_n: npt.NDArray[np.float64]
+    """Static load of each tyre (N, compression positive), shape (tyres,)."""
+    gross_weight_n: float
+    """Gross weight (N)."""
+    frequencies_hz: npt.NDArray[np.float64]
+    """Undamped natural frequencies on a rigid road (Hz), ascending, shape (dofs,)."""
+    damping_ratios: npt.NDArray[np.float64]
+    """Each mode's damping ratio (-)."""
+    damped_frequencies_hz: npt.NDArray[np.float64]
+    """Each mode's damped natural frequency (Hz; 0 when overdamped)."""
+    mode_labels: list[str]
+    """Each mode's motion in words (`bounce`, `pitch`, `front axle hop`, ...)."""
+    mass: npt.NDArray[np.float64]
+    """M (kg, kg m²), shape (dofs, dofs)."""
+    stiffness: npt.NDArray[np.float64]
+    """K on a rigid road, suspensions and tyres (N/m, N m/rad), shape (dofs, dofs)."""
+    damping: npt.NDArray[np.float64]
+    """C on a rigid road (N s/m, N m s/rad), shape (dofs, dofs)."""
+
+def vehicle(preset_or_path: PathLike) -> Vehicle:
+    """A preset (`hashi vehicle --list`, e.g. `kim2003-veh-ex`) or a vehicle file (TOML).
+    Raises InputError (bad file), ValueError (neither a preset nor a file), ModelError."""
 
 class TransitResult:
     """The results of a transit."""
@@ -178,8 +214,18 @@ class Study:
     def fingerprint(self) -> str:
         """16 hex digits: everything the rows depend on."""
     def csv_header(self) -> str: ...
-    def run(self, threads: Optional[int] = None, progress: Optional[ProgressCallback] = None) -> StudyResult:
-        """Runs every job on `threads` threads (default: one per core; rows do not depend on it)."""
+    def run(
+        self,
+        threads: Optional[int] = None,
+        progress: Optional[ProgressCallback] = None,
+        resume_dir: Optional[PathLike] = None,
+        plots: bool = True,
+    ) -> StudyResult:
+        """Runs every job on `threads` threads (default: one per core; rows do not depend on it).
+        With `resume_dir`: continues that folder of `hashi mcs` / `StudyResult.write` as
+        `hashi mcs --resume` does (fingerprint, kept rows checked and three run again, torn last
+        line dropped, rows appended as jobs finish; then summary, tables and, with `plots`,
+        plots); refused folders or rows raise HashiError."""
     def run_shard(
         self, index: int, count: int, threads: Optional[int] = None, progress: Optional[ProgressCallback] = None
     ) -> tuple[str, str]:
