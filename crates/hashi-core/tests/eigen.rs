@@ -6,7 +6,7 @@ mod common;
 
 use common::relative;
 use hashi_core::bridges::BeamSupport;
-use hashi_core::eigen::{EigenMethod, EigenOptions, ModeSelection, count_below, solve_eigen};
+use hashi_core::eigen::{EigenMethod, EigenOptions, ModeSelection, count_below, relative_residuals, solve_eigen};
 use hashi_core::fem::{AssembledSystem, MassKind, assemble};
 
 fn system(spans: Vec<f64>, elements: usize, supports: Vec<BeamSupport>, mass: MassKind) -> AssembledSystem {
@@ -265,4 +265,27 @@ fn guyan_1965_reduction_onto_vertical_translations_keeps_the_bending_frequencies
         assert!(reduced_omega >= full_omega * (1.0 - 1e-10), "mode {n}: not an upper bound");
         assert!(relative(reduced_omega, exact) < 1e-5, "mode {n}");
     }
+}
+
+/// Goal: the per-mode residuals ‖Kφ−λMφ‖/‖Kφ‖ of `relative_residuals` are those the report
+/// summarises (their maximum is `max_relative_residual`, bit for bit: one computation), and they
+/// measure a wrong eigenvalue: λ(1 + ε) with the exact shape gives ε, since Kφ = λMφ.
+/// Tolerance: 1e-6 relative on ε = 1e-3 (the pair's own residual, < 1e-7, adds to it).
+#[test]
+fn per_mode_residuals_are_the_reports_and_measure_a_wrong_eigenvalue() {
+    let system = system(vec![30.0], 40, vec![BeamSupport::Pin, BeamSupport::Roller], MassKind::Consistent);
+    let solution = solve_eigen(
+        system.stiffness.as_ref(),
+        system.mass.as_ref(),
+        &options(ModeSelection::Lowest(8), EigenMethod::Lanczos),
+    )
+    .unwrap();
+    let (stiffness, mass) = (system.stiffness.as_ref(), system.mass.as_ref());
+    let residuals = relative_residuals(stiffness, mass, &solution.eigenvalues, solution.shapes.as_ref());
+    assert_eq!(residuals.len(), 8);
+    assert_eq!(residuals.iter().copied().fold(0.0, f64::max), solution.report.max_relative_residual);
+    assert!(residuals.iter().all(|r| *r < 1e-7), "{residuals:?}");
+    let first = solution.shapes.as_ref().subcols(0, 1);
+    let wrong = relative_residuals(stiffness, mass, &[solution.eigenvalues[0] * (1.0 + 1e-3)], first);
+    assert!(relative(wrong[0], 1e-3) < 1e-6, "{wrong:?}");
 }

@@ -243,4 +243,29 @@ mod tests {
         assert!((right[1] - 0.001).abs() < 1e-15);
         assert!((right[4] + 0.006).abs() < 1e-15);
     }
+
+    #[test]
+    fn a_profile_from_arrays_is_the_one_read_from_its_csv() {
+        let text = "x_m, left, right\n0, 0, 1\n0.3, 3, 1\n1.0, 10, -6\n";
+        let options = CsvProfileOptions { max_gap_m: 1.0, elevation_unit: ElevationUnit::Metre };
+        let read = parse_profile_csv(text, &options).unwrap();
+        let names = vec!["left".to_string(), "right".to_string()];
+        let built =
+            MeasuredProfile::new(vec![0.0, 0.3, 1.0], names.clone(), vec![vec![0.0, 3.0, 10.0], vec![1.0, 1.0, -6.0]])
+                .unwrap();
+        assert_eq!(built, read);
+        let refused = |x: Vec<f64>, z: Vec<Vec<f64>>| MeasuredProfile::new(x, names.clone(), z).unwrap_err();
+        let flat = || vec![vec![0.0; 3]; 2];
+        assert!(matches!(
+            refused(vec![0.0, 0.3, 0.3], flat()),
+            RoadError::InvalidParameter { name: "positions_m", .. }
+        ));
+        assert!(matches!(refused(vec![0.0, f64::NAN, 1.0], flat()), RoadError::InvalidParameter { .. }));
+        assert!(matches!(
+            refused(vec![0.0, 0.3, 1.0], vec![vec![0.0; 3], vec![0.0; 2]]),
+            RoadError::InvalidParameter { name: "elevations_m", .. }
+        ));
+        assert!(matches!(refused(vec![0.0], vec![vec![0.0]; 2]), RoadError::TooFewSamples { .. }));
+        assert!(MeasuredProfile::new(vec![0.0, 1.0], vec![], vec![]).is_err());
+    }
 }
