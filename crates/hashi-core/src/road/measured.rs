@@ -5,7 +5,7 @@
 //! trimmed; blank lines and lines starting with `#` are skipped. Line and column numbers in
 //! errors are 1-based and count every line of the text.
 
-use super::error::{RoadError, RoadResult, require_positive};
+use super::error::{RoadError, RoadResult, require_finite, require_positive};
 use super::profile::{Profile, sample_count_covering};
 
 /// The unit of the elevation columns of a CSV profile (x is always in m).
@@ -46,6 +46,40 @@ pub struct MeasuredProfile {
 }
 
 impl MeasuredProfile {
+    /// A measured profile from its positions (m, finite, strictly increasing, at least 2), one
+    /// name per track and each track's elevations (m, finite, one per position), as arrays
+    /// rather than a file (no largest gap: the positions are interpolated linearly however far
+    /// apart).
+    pub fn new(
+        positions_m: Vec<f64>,
+        track_names: Vec<String>,
+        elevations_m: Vec<Vec<f64>>,
+    ) -> RoadResult<MeasuredProfile> {
+        let invalid =
+            |name: &'static str, value: f64, reason: &'static str| RoadError::InvalidParameter { name, value, reason };
+        if positions_m.len() < 2 {
+            return Err(RoadError::TooFewSamples { what: "measured profile", samples: positions_m.len(), required: 2 });
+        }
+        if track_names.is_empty() || track_names.len() != elevations_m.len() {
+            return Err(invalid("track_names", track_names.len() as f64, "need one name per track, at least one"));
+        }
+        for (index, x) in positions_m.iter().enumerate() {
+            require_finite("positions_m", *x)?;
+            if index > 0 && *x <= positions_m[index - 1] {
+                return Err(invalid("positions_m", *x, "must be strictly increasing"));
+            }
+        }
+        for track in &elevations_m {
+            if track.len() != positions_m.len() {
+                return Err(invalid("elevations_m", track.len() as f64, "need one elevation per position"));
+            }
+            for z in track {
+                require_finite("elevations_m", *z)?;
+            }
+        }
+        Ok(MeasuredProfile { positions_m, track_names, elevations_m })
+    }
+
     /// Positions x, m.
     pub fn positions_m(&self) -> &[f64] {
         &self.positions_m
@@ -208,5 +242,30 @@ mod tests {
         let right = profile.track(1).unwrap();
         assert!((right[1] - 0.001).abs() < 1e-15);
         assert!((right[4] + 0.006).abs() < 1e-15);
+    }
+
+    #[test]
+    fn a_profile_from_arrays_is_the_one_read_from_its_csv() {
+        let text = "x_m, left, right\n0, 0, 1\n0.3, 3, 1\n1.0, 10, -6\n";
+        let options = CsvProfileOptions { max_gap_m: 1.0, elevation_unit: ElevationUnit::Metre };
+        let read = parse_profile_csv(text, &options).unwrap();
+        let names = vec!["left".to_string(), "right".to_string()];
+        let built =
+            MeasuredProfile::new(vec![0.0, 0.3, 1.0], names.clone(), vec![vec![0.0, 3.0, 10.0], vec![1.0, 1.0, -6.0]])
+                .unwrap();
+        assert_eq!(built, read);
+        let refused = |x: Vec<f64>, z: Vec<Vec<f64>>| MeasuredProfile::new(x, names.clone(), z).unwrap_err();
+        let flat = || vec![vec![0.0; 3]; 2];
+        assert!(matches!(
+            refused(vec![0.0, 0.3, 0.3], flat()),
+            RoadError::InvalidParameter { name: "positions_m", .. }
+        ));
+        assert!(matches!(refused(vec![0.0, f64::NAN, 1.0], flat()), RoadError::InvalidParameter { .. }));
+        assert!(matches!(
+            refused(vec![0.0, 0.3, 1.0], vec![vec![0.0; 3], vec![0.0; 2]]),
+            RoadError::InvalidParameter { name: "elevations_m", .. }
+        ));
+        assert!(matches!(refused(vec![0.0], vec![vec![0.0]; 2]), RoadError::TooFewSamples { .. }));
+        assert!(MeasuredProfile::new(vec![0.0, 1.0], vec![], vec![]).is_err());
     }
 }
