@@ -127,6 +127,12 @@ pub enum StudyRunError {
     /// The worker threads could not be started.
     #[error("{0}")]
     Threads(String),
+    /// The observer cancelled the run; the rows finished before are kept.
+    #[error("cancelled after {done} of the shard's jobs")]
+    Cancelled {
+        /// Rows in `samples.csv` when it stopped.
+        done: u64,
+    },
     /// Shards that do not make one study.
     #[error("{prefix}{source}")]
     Merge {
@@ -299,6 +305,10 @@ impl StudyFolder {
             file.flush()
         });
         match result {
+            Ok(report) if report.stopped => {
+                let rows = read(&self.samples)?;
+                Err(StudyRunError::Cancelled { done: rows.lines().count().saturating_sub(1) as u64 })
+            }
             Ok(_) => Ok(()),
             Err(RunnerError::Job { error, .. }) => Err(StudyRunError::Job { path: study.path.clone(), source: error }),
             Err(RunnerError::Sink { error, .. }) => Err(io(error)),

@@ -23,7 +23,7 @@ use hashi_engine::modes::{ModesError, ModesRequest, ModesResult, assemble_model,
 use hashi_engine::progress::{Control, Observer, Phase, Progress};
 use hashi_engine::road::{GenerateRequest, ProfileSpectrum, analyse_samples};
 use hashi_engine::spectra::analyse_signal;
-use hashi_engine::study::{Study, StudyError, load_study, normalise_samples_text};
+use hashi_engine::study::{Study, StudyError, load_study};
 use hashi_engine::transit_run::{PreparedBridge, RunError, RunOutcome, prepare_bridge_observed, run_transit};
 use hashi_engine::vehicle::{VehicleDescribeError, VehicleDescription, VehicleSource, describe_vehicle};
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};
@@ -1041,97 +1041,23 @@ fn resume_study(
     plots: bool,
     observer: &mut PyObserver,
 ) -> Result<String, ResumeFailure> {
-    use hashi_output::output_folder::{FolderLock, clear_owned};
-    use hashi_output::study_folder::{STUDY_OWNED, shard_record, write_study_results};
-    use hashi_output::writers::write_atomically;
-    use std::io::Write;
-    let _lock = FolderLock::acquire(directory).map_err(io_failure)?;
-    let jobs = Shard::WHOLE.jobs(study.job_count());
-    let (csv_path, record_path) = (directory.join("samples.csv"), directory.join("shard.json"));
-    let record = shard_record(study, Shard::WHOLE);
-    let refused = |message: String| ResumeFailure::Refused(format!("{}: {message}", directory.display()));
-    let mut done = 0;
-    let mut bridge = None;
-    if csv_path.exists() {
-        if record_path.exists() {
-            let found: serde_json::Value =
-                serde_json::from_str(&std::fs::read_to_string(&record_path).map_err(io_failure)?)
-                    .map_err(io_failure)?;
-            if found["shard"] != record["shard"] || found["shards"] != record["shards"] {
-                return Err(refused(format!("is from another study or shard ({found}), not this one ({record})")));
-            }
-            if found["fingerprint"] != record["fingerprint"] {
-                return Err(refused(format!(
-                    "was written by this study with other inputs (fingerprint {}, now {}); its rows would not be \
-                     this study's",
-                    found["fingerprint"], record["fingerprint"]
-                )));
-            }
+    use hashi_output::study_folder::write_study_results;
+    use hashi_output::study_run::{Existing, StudyFolder, StudyRunError};
+    let failure = |error: StudyRunError| match error {
+        StudyRunError::Prepare { source, .. } => ResumeFailure::Jobs(JobsFailure::Run(*source)),
+        StudyRunError::Job { source, .. } => ResumeFailure::Jobs(JobsFailure::Study(source)),
+        StudyRunError::Threads(message) => ResumeFailure::Jobs(JobsFailure::Pool(message)),
+        StudyRunError::Cancelled { .. } => {
+            ResumeFailure::Jobs(JobsFailure::Run(RunError::Cancelled { phase: Phase::Samples }))
         }
-        let original = std::fs::read_to_string(&csv_path).map_err(|error| io_failure(cannot_read(&csv_path, error)))?;
-        let text = normalise_samples_text(&original);
-        let rows_error = |error: StudyError| ResumeFailure::Refused(format!("{}: {error}", csv_path.display()));
-        let (length, rows) = study.check_rows(&text, jobs.start).map_err(rows_error)?;
-        if rows > jobs.end - jobs.start {
-            return Err(rows_error(StudyError::Rows {
-                line: 1,
-                message: format!("{rows} rows, more than the {} jobs of this study", jobs.end - jobs.start),
-            }));
-        }
-        let recomputed = study.rows_to_recompute(jobs.start, rows);
-        if !recomputed.is_empty() {
-            let ready = prepare_bridge_observed(&study.scenario, observer)
-                .map_err(|error| ResumeFailure::Jobs(JobsFailure::Run(error)))?;
-            study.recompute_rows(&ready, &text[..length], jobs.start, &recomputed).map_err(rows_error)?;
-            bridge = Some(ready);
-        }
-        if text.len() == original.len() {
-            std::fs::OpenOptions::new()
-                .write(true)
-                .open(&csv_path)
-                .and_then(|file| file.set_len(length as u64))
-                .map_err(io_failure)?;
-        } else {
-            write_atomically(&csv_path, &text.as_bytes()[..length]).map_err(io_failure)?;
-        }
-        done = rows;
-    } else {
-        clear_owned(directory, &STUDY_OWNED).map_err(io_failure)?;
-        std::fs::write(&csv_path, study.csv_header()).map_err(io_failure)?;
-    }
-    let rendered = serde_json::to_string_pretty(&record).map_err(io_failure)?;
-    write_atomically(&record_path, rendered.as_bytes()).map_err(io_failure)?;
-    if done < jobs.end - jobs.start {
-        let bridge = match bridge {
-            Some(bridge) => bridge,
-            None => prepare_bridge_observed(&study.scenario, observer)
-                .map_err(|error| ResumeFailure::Jobs(JobsFailure::Run(error)))?,
-        };
-        let mut file = std::fs::OpenOptions::new().append(true).open(&csv_path).map_err(io_failure)?;
-        let result = study.run_rows(&bridge, jobs, done, threads, observer, |_, row| -> std::io::Result<()> {
-            file.write_all(row.as_bytes())?;
-            file.flush()
-        });
-        match result {
-            Ok(report) if report.stopped => {
-                return Err(ResumeFailure::Jobs(JobsFailure::Run(RunError::Cancelled { phase: Phase::Samples })));
-            }
-            Ok(_) => {}
-            Err(RunnerError::Job { error, .. }) => return Err(ResumeFailure::Jobs(JobsFailure::Study(error))),
-            Err(RunnerError::Sink { error, .. }) => return Err(io_failure(cannot_write(&csv_path, error))),
-            Err(error @ RunnerError::ThreadPool { .. }) => {
-                return Err(ResumeFailure::Jobs(JobsFailure::Pool(error.to_string())));
-            }
-        }
-    }
-    let text = std::fs::read_to_string(&csv_path).map_err(|error| io_failure(cannot_read(&csv_path, error)))?;
+        error @ (StudyRunError::Io { .. } | StudyRunError::Lock(_) | StudyRunError::Clear(_)) => io_failure(error),
+        refused => ResumeFailure::Refused(refused.to_string()),
+    };
+    let mut folder = StudyFolder::claim(directory, study, Shard::WHOLE, Existing::Resume, observer).map_err(failure)?;
+    folder.run_remaining(study, |_| threads, observer).map_err(failure)?;
+    let text = folder.rows().map_err(failure)?;
     write_study_results(directory, study, &text, plots).map_err(io_failure)?;
     Ok(text)
-}
-
-/// A file that could not be read, with its path.
-fn cannot_read(path: &Path, error: std::io::Error) -> WriteError {
-    Box::new(std::io::Error::new(error.kind(), format!("cannot read {}: {error}", path.display())))
 }
 
 /// Why a study's jobs did not all run.
