@@ -101,6 +101,9 @@ pub fn run(arguments: &RunArguments) -> Result<()> {
             "{} modes (up to {:.2} Hz), {} steps of {:.2e} s",
             summary.modes, summary.highest_mode_hz, summary.steps, summary.time_step_s
         );
+        if let Some(reason) = &summary.settings.modes.reason {
+            println!("modes: {reason}");
+        }
         let rows: Vec<Vec<String>> = summary
             .outputs
             .iter()

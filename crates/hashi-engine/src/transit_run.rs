@@ -6,7 +6,7 @@
 use std::collections::BTreeMap;
 use std::ops::ControlFlow;
 
-use hashi_core::eigen::{EigenError, EigenOptions, EigenSolution, solve_eigen_observed};
+use hashi_core::eigen::{EigenError, EigenOptions, EigenSolution, ModeSelection, solve_eigen_observed};
 use hashi_core::fem::{
     AssembledSystem, Dof, ModelError, NodeId, ShellResultant, assemble, check_connectivity, check_stiffness,
     restraint_row,
@@ -96,6 +96,8 @@ pub struct PreparedBridge {
     pub periods: Vec<f64>,
     /// Highest retained frequency (Hz).
     pub highest_hz: f64,
+    /// The modes' selection and, for the default, why (`summary.json`'s `settings.modes`).
+    pub modes_used: ModesRecord,
 }
 
 /// Assembles, checks and analyses the scenario's bridge.
@@ -106,6 +108,12 @@ pub fn prepare_bridge(scenario: &Scenario) -> Result<PreparedBridge, RunError> {
 /// [`prepare_bridge`] reporting to `observer`: assembly, the eigen-analysis (converged modes of
 /// the wanted count, at each Lanczos convergence check) and the static solutions; the observer
 /// can cancel ([`RunError::Cancelled`]).
+///
+/// When the scenario omits `[modes]`, the modes are chosen here ([`default_cut_off_hz`]): all
+/// below a cut-off that covers the run's excitation, doubled (at most
+/// [`MAX_DEFAULT_DOUBLINGS`] times, at most [`MAX_DEFAULT_MODES`] modes) while some deck
+/// output's [`modal static ratio`](modal_static_ratio) is off by more than
+/// [`MODAL_STATIC_TOLERANCE`]; [`PreparedBridge::modes_used`] says what was chosen and why.
 pub fn prepare_bridge_observed(scenario: &Scenario, observer: &mut dyn Observer) -> Result<PreparedBridge, RunError> {
     let cancelled = |phase| RunError::Cancelled { phase };
     let model = scenario.bridge.model();
@@ -113,7 +121,83 @@ pub fn prepare_bridge_observed(scenario: &Scenario, observer: &mut dyn Observer)
     check_connectivity(model)?;
     let system = assemble(model)?;
     check_stiffness(&system)?;
-    let options = EigenOptions { selection: scenario.selection, method: scenario.method, ..Default::default() };
+    let factor = stiffness_factor(&system)?;
+    if !scenario.defaulted.modes {
+        let analysis = analyse_modes(scenario, &system, scenario.selection, observer)?;
+        let modes_used = ModesRecord::given(scenario.selection);
+        return Ok(analysis.into_bridge(system, factor, modes_used));
+    }
+    let (mut cut_off, mut reason) = default_cut_off_hz(scenario);
+    let mut analysis = analyse_modes(scenario, &system, ModeSelection::UpToFrequency(cut_off), observer)?;
+    let mut selection = ModeSelection::UpToFrequency(cut_off);
+    for _ in 0..MAX_DEFAULT_DOUBLINGS {
+        // The check needs the run's traffic and times; a plan that fails (a given time step
+        // too coarse, a vehicle that stops) fails again, with its message, in the run.
+        let Ok(failing) = failing_outputs(scenario, &system, &factor, &analysis) else { break };
+        let Some((worst, ratio)) = failing else { break };
+        if analysis.modes.count() >= MAX_DEFAULT_MODES {
+            break;
+        }
+        let mut next_selection = ModeSelection::UpToFrequency(2.0 * cut_off);
+        let mut next = analyse_modes(scenario, &system, next_selection, observer)?;
+        let capped = next.modes.count() > MAX_DEFAULT_MODES;
+        if capped {
+            next_selection = ModeSelection::Lowest(MAX_DEFAULT_MODES);
+            next = analyse_modes(scenario, &system, next_selection, observer)?;
+        }
+        // A raised set the run would refuse (a given time step too coarse for it) is not used.
+        if plan_transit_parts(&*next.deck, &next.periods, next.highest_hz, scenario).is_err() {
+            break;
+        }
+        reason.push_str(&format!(
+            "; raised to {} because output `{worst}` had modal_static_ratio {ratio:.4}",
+            if capped { format!("the lowest {MAX_DEFAULT_MODES} modes") } else { format!("{:.4} Hz", 2.0 * cut_off) }
+        ));
+        cut_off *= 2.0;
+        analysis = next;
+        selection = next_selection;
+        if capped {
+            break;
+        }
+    }
+    let modes_used = ModesRecord { default: true, reason: Some(reason), ..ModesRecord::given(selection) };
+    Ok(analysis.into_bridge(system, factor, modes_used))
+}
+
+/// The modes of one selection, with what the transit needs of them.
+struct ModalAnalysis {
+    modes: EigenSolution,
+    deck: Box<dyn Deck>,
+    modal: ModalProperties,
+    periods: Vec<f64>,
+    highest_hz: f64,
+}
+
+impl ModalAnalysis {
+    fn into_bridge(self, system: AssembledSystem, factor: SparseFactor, modes_used: ModesRecord) -> PreparedBridge {
+        PreparedBridge {
+            system,
+            modes: self.modes,
+            deck: self.deck,
+            modal: self.modal,
+            factor,
+            periods: self.periods,
+            highest_hz: self.highest_hz,
+            modes_used,
+        }
+    }
+}
+
+/// The eigen-analysis of `selection`, the damping and the deck seen through the modes.
+fn analyse_modes(
+    scenario: &Scenario,
+    system: &AssembledSystem,
+    selection: ModeSelection,
+    observer: &mut dyn Observer,
+) -> Result<ModalAnalysis, RunError> {
+    let cancelled = |phase| RunError::Cancelled { phase };
+    let model = scenario.bridge.model();
+    let options = EigenOptions { selection, method: scenario.method, ..Default::default() };
     let modes = solve_eigen_observed(system.stiffness.as_ref(), system.mass.as_ref(), &options, &mut |eigen| {
         match progress::report(observer, Phase::EigenAnalysis, eigen.converged as u64, Some(eigen.wanted as u64)) {
             Ok(()) => ControlFlow::Continue(()),
@@ -172,16 +256,223 @@ pub fn prepare_bridge_observed(scenario: &Scenario, observer: &mut dyn Observer)
     };
     let periods: Vec<f64> = omega.iter().map(|w| 2.0 * std::f64::consts::PI / w).collect();
     let highest_hz = omega.iter().copied().fold(0.0, f64::max) / (2.0 * std::f64::consts::PI);
-    let factor = stiffness_factor(&system)?;
-    Ok(PreparedBridge {
-        system,
+    Ok(ModalAnalysis {
         modes,
         deck,
         modal: ModalProperties { circular_frequencies: omega, damping_ratios: ratios },
-        factor,
         periods,
         highest_hz,
     })
+}
+
+/// The largest |modal_static_ratio − 1| of a deck output accepted without a
+/// [`Warning::ModalTruncation`]: the retained modes must give the output's exact static
+/// response to within 2 %.
+pub const MODAL_STATIC_TOLERANCE: f64 = 0.02;
+/// The floor of the default cut-off (Hz) when `[modes]` is omitted.
+pub const DEFAULT_CUT_OFF_HZ: f64 = 30.0;
+/// The default cut-off covers this multiple of the vehicles' highest natural frequency (on a
+/// rigid road), so that the bridge modes the vehicles drive are retained.
+pub const VEHICLE_FREQUENCY_FACTOR: f64 = 1.5;
+/// The shortest roughness wavelength (m) the default cut-off covers at the run's speed: shorter
+/// wavelengths carry little of a road spectrum's power and are smoothed by the tyre's contact
+/// patch (0.2 to 0.3 m long).
+pub const SHORT_ROUGHNESS_WAVELENGTH_M: f64 = 1.0;
+/// At most this many doublings of the default cut-off to pass the modal static check.
+pub const MAX_DEFAULT_DOUBLINGS: usize = 4;
+/// The default mode set never has more modes than this (it is then the lowest this many).
+pub const MAX_DEFAULT_MODES: usize = 200;
+
+/// The starting cut-off (Hz) of the default mode set and why: the largest of
+/// [`DEFAULT_CUT_OFF_HZ`], [`VEHICLE_FREQUENCY_FACTOR`] × the vehicles' highest natural
+/// frequency (on a rigid road), the passage frequency v / l of the shortest bump and, on a rough
+/// road, v / [`SHORT_ROUGHNESS_WAVELENGTH_M`], at the highest initial (or tabulated) speed v.
+pub fn default_cut_off_hz(scenario: &Scenario) -> (f64, String) {
+    let mut cut_off = DEFAULT_CUT_OFF_HZ;
+    let mut reason = format!("default: the modes below {DEFAULT_CUT_OFF_HZ} Hz");
+    let mut cover = |hz: f64, what: String| {
+        if hz.is_finite() && hz > cut_off {
+            cut_off = hz;
+            reason = format!("default: the modes below {hz:.4} Hz ({what})");
+        }
+    };
+    let vehicle_hz = scenario
+        .vehicles
+        .iter()
+        .flat_map(|vehicle| vehicle_frequencies_hz(&vehicle.model.transit_vehicle()))
+        .fold(0.0, f64::max);
+    cover(
+        VEHICLE_FREQUENCY_FACTOR * vehicle_hz,
+        format!("{VEHICLE_FREQUENCY_FACTOR} x the vehicles' highest frequency {vehicle_hz:.4} Hz"),
+    );
+    let fastest = scenario.vehicles.iter().map(|vehicle| highest_speed(&vehicle.speed, 0.0)).fold(0.0, f64::max);
+    if let Some(length) = scenario.shortest_bump {
+        cover(fastest / length, format!("the passage of the {length} m bump at {:.2} km/h", 3.6 * fastest));
+    }
+    if scenario.road.roughness.is_some() || scenario.road.measured.is_some() {
+        cover(
+            fastest / SHORT_ROUGHNESS_WAVELENGTH_M,
+            format!("roughness of {SHORT_ROUGHNESS_WAVELENGTH_M} m wavelength at {:.2} km/h", 3.6 * fastest),
+        );
+    }
+    (cut_off, reason)
+}
+
+/// The natural frequencies (Hz) of a vehicle on a rigid road: of (K_v + Σ k_t d dᵀ, M_v).
+fn vehicle_frequencies_hz(vehicle: &hashi_core::interaction::TransitVehicle) -> Vec<f64> {
+    if vehicle.dof_count() == 0 {
+        return Vec::new();
+    }
+    let mut stiffness = vehicle.stiffness.clone();
+    for tyre in &vehicle.tyres {
+        stiffness += &tyre.displacement_map * tyre.displacement_map.transpose() * tyre.stiffness;
+    }
+    let Some(cholesky) = vehicle.mass.clone().cholesky() else { return Vec::new() };
+    let Some(inverse) = cholesky.l().try_inverse() else { return Vec::new() };
+    let reduced = &inverse * stiffness * inverse.transpose();
+    let symmetric = (&reduced + reduced.transpose()) * 0.5;
+    symmetric
+        .symmetric_eigenvalues()
+        .iter()
+        .filter(|value| **value > 0.0)
+        .map(|value| value.sqrt() / (2.0 * std::f64::consts::PI))
+        .collect()
+}
+
+/// The retained modes and how they were chosen, as `summary.json` echoes them.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ModesRecord {
+    /// `count` or `up_to_hz`.
+    pub selection: &'static str,
+    /// The lowest this many modes (`selection = "count"`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub count: Option<usize>,
+    /// All modes below this frequency (Hz; `selection = "up_to_hz"`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub up_to_hz: Option<f64>,
+    /// The scenario omitted `[modes]` and the engine chose them.
+    pub default: bool,
+    /// Why the default is what it is (the excitation it covers, and any raise for the modal
+    /// static check).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reason: Option<String>,
+}
+
+impl ModesRecord {
+    fn given(selection: ModeSelection) -> ModesRecord {
+        let (name, count, up_to_hz) = match selection {
+            ModeSelection::Lowest(count) => ("count", Some(count), None),
+            ModeSelection::UpToFrequency(hz) => ("up_to_hz", None, Some(hz)),
+        };
+        ModesRecord { selection: name, count, up_to_hz, default: false, reason: None }
+    }
+}
+
+/// Coefficients over the model's equations.
+type Terms = Vec<(usize, f64)>;
+
+/// The deck outputs whose static shape the modal check reads: their equations (a node's
+/// expansion or the deck's distribution at the point) and their modal values.
+fn shape_terms(
+    output: &hashi_input::scenario::ScenarioOutput,
+    system: &AssembledSystem,
+    deck: &dyn Deck,
+    modes: &EigenSolution,
+) -> Option<(Terms, Vec<f64>)> {
+    let internal_force = output.section.is_some() || output.member.is_some() || output.shell.is_some();
+    let shape_quantity =
+        matches!(output.quantity, Quantity::Displacement | Quantity::Velocity | Quantity::Acceleration);
+    if output.support.is_some() || internal_force || !shape_quantity {
+        return None;
+    }
+    let (m, shapes) = (modes.count(), &modes.shapes);
+    let terms = match output.node {
+        Some((node, dof)) => system.dofs.expansion(node, dof).to_vec(),
+        None => deck.distribution(output.x, output.y)?,
+    };
+    let mut phi = vec![0.0; m];
+    match output.node {
+        Some(_) => {
+            for (mode, value) in phi.iter_mut().enumerate() {
+                *value = terms.iter().map(|(eq, c)| c * shapes[(*eq, mode)]).sum();
+            }
+        }
+        None => {
+            let mut slope = vec![0.0; m];
+            deck.modal_vectors(output.x, output.y, &mut phi, &mut slope);
+        }
+    }
+    Some((terms, phi))
+}
+
+/// The modal static ratio of an output: its static response from the retained modes,
+/// r_modal = Σ_i (cᵀφ_i)(φ_iᵀ f)/ω_i² (M-normalised φ_i), over the exact one r = cᵀK⁻¹f, both
+/// under the vehicles' static wheel loads f at the time of the exact static extreme (the
+/// largest |r| of `exact`, the output's static counterpart history at `times`). `phi` holds
+/// cᵀφ_i. None when the exact history is zero throughout.
+pub fn modal_static_ratio(
+    deck: &dyn Deck,
+    modes: &EigenSolution,
+    circular_frequencies: &[f64],
+    phi: &[f64],
+    traffic: &[hashi_core::interaction::Traveller],
+    times: &[f64],
+    exact: &[f64],
+) -> Option<f64> {
+    let (step, peak) =
+        exact.iter().copied().enumerate().max_by(|a, b| a.1.abs().total_cmp(&b.1.abs())).filter(|(_, v)| *v != 0.0)?;
+    let time = times[step];
+    let weights: Vec<f64> = phi.iter().zip(circular_frequencies).map(|(p, w)| p / (w * w)).collect();
+    let mut modal = 0.0;
+    for traveller in traffic {
+        for tyre in &traveller.vehicle.tyres {
+            let (x, y) = traveller.tyre_position(tyre, time);
+            let Some(terms) = deck.distribution(x, y) else { continue };
+            // A downward load W at (x, y): generalised force −W ψᵀφ_i on mode i.
+            let response: f64 = weights
+                .iter()
+                .enumerate()
+                .map(|(mode, weight)| weight * terms.iter().map(|(eq, c)| c * modes.shapes[(*eq, mode)]).sum::<f64>())
+                .sum();
+            modal -= tyre.static_load * response;
+        }
+    }
+    Some(modal / peak)
+}
+
+/// The deck output of the modal check whose ratio is furthest from 1, if it is off by more
+/// than [`MODAL_STATIC_TOLERANCE`], for the run `scenario` would make with `analysis`.
+fn failing_outputs(
+    scenario: &Scenario,
+    system: &AssembledSystem,
+    factor: &SparseFactor,
+    analysis: &ModalAnalysis,
+) -> Result<Option<(String, f64)>, RunError> {
+    let plan = plan_transit_parts(&*analysis.deck, &analysis.periods, analysis.highest_hz, scenario)?;
+    let times: Vec<f64> = (0..=plan.steps).map(|step| step as f64 * plan.time_step).collect();
+    let shapes = &analysis.modes;
+    let mut worst: Option<(String, f64)> = None;
+    for output in &scenario.outputs {
+        let Some((terms, phi)) = shape_terms(output, system, &*analysis.deck, shapes) else { continue };
+        let exact = InfluenceField::new(factor, &terms).static_history(&*analysis.deck, &plan.traffic, &times);
+        let Some(ratio) = modal_static_ratio(
+            &*analysis.deck,
+            shapes,
+            &analysis.modal.circular_frequencies,
+            &phi,
+            &plan.traffic,
+            &times,
+            &exact,
+        ) else {
+            continue;
+        };
+        if (ratio - 1.0).abs() > MODAL_STATIC_TOLERANCE
+            && worst.as_ref().is_none_or(|(_, other)| (ratio - 1.0).abs() > (other - 1.0).abs())
+        {
+            worst = Some((output.name.clone(), ratio));
+        }
+    }
+    Ok(worst)
 }
 
 /// Summary of one deck output.
@@ -241,6 +532,15 @@ pub struct OutputSummary {
     /// The time window and meter settings of `mtvv_m_per_s2` and `vl_max_db`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub level_window: Option<LevelWindowRecord>,
+    /// The output's static response from the retained modes over its exact static solution,
+    /// both under the static wheel loads at the time of the exact static extreme
+    /// ([`modal_static_ratio`]); 1 when the modes miss nothing, warned
+    /// ([`Warning::ModalTruncation`]) when off by more than [`MODAL_STATIC_TOLERANCE`].
+    /// Displacements, velocities and accelerations of a deck point or node read the point's
+    /// displacement shape; null for reactions and internal forces (their static part is the
+    /// exact static solution whatever the modes: the mode-acceleration method) and where the
+    /// static response is zero throughout.
+    pub modal_static_ratio: Option<f64>,
     /// Every figure of this output is affected by a tyre in tension: with the linear contact
     /// (the source's model) a tyre pulled the bridge down where it would have lifted off, so
     /// the run is not the physical one there (rerun with `tyre_contact = "unilateral"`).
@@ -401,6 +701,96 @@ impl From<StepSolver> for SolverRecord {
     }
 }
 
+/// A setting's value as used and whether it is the default (the scenario omitted it).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct SettingRecord {
+    /// The value used.
+    pub value: f64,
+    /// The scenario omitted the setting: this is its default (`docs/scenario-reference.toml`).
+    pub default: bool,
+}
+
+/// The modal damping as used.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct DampingRecord {
+    /// `uniform`, `rayleigh` or `per_mode`.
+    pub kind: &'static str,
+    /// The ratios given (uniform: one; Rayleigh: those of its two modes; per mode: one a mode).
+    pub ratios: Vec<f64>,
+    /// Rayleigh: the two reference modes (1-based).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub modes: Option<[usize; 2]>,
+    /// The ratio of each retained mode, in mode order.
+    pub mode_ratios: Vec<f64>,
+    /// `[damping]` was omitted: 2 % in every mode.
+    pub default: bool,
+}
+
+/// The time step as used.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct TimeStepRecord {
+    /// The step (s).
+    pub value: f64,
+    /// `analysis.time_step_s` was omitted: the automatic step, 1/20 of the highest retained
+    /// mode's period and at most 1/10 of the shortest bump's passage at the highest speed.
+    pub default: bool,
+}
+
+/// Every setting that has a default, with the value used (`summary.json`'s `settings`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SettingsRecord {
+    /// The retained modes and how they were chosen.
+    pub modes: ModesRecord,
+    /// The modal damping.
+    pub damping: DampingRecord,
+    /// The time step.
+    pub time_step_s: TimeStepRecord,
+    /// The road run before the bridge of a vehicle without a placement (m).
+    pub approach_m: SettingRecord,
+    /// The run after the last tyre leaves the bridge (s).
+    pub run_out_s: SettingRecord,
+    /// The gravity (m/s²) of each vehicle whose wheel loads come from its masses (moving forces
+    /// give their load), by vehicle name: 9.80665 unless a vehicle file gives `gravity_m_per_s2`.
+    pub gravity_m_per_s2: BTreeMap<String, f64>,
+}
+
+impl SettingsRecord {
+    fn new(bridge: &PreparedBridge, scenario: &Scenario, time_step: f64) -> SettingsRecord {
+        use hashi_core::modal::ModalDamping;
+        use hashi_input::scenario::VehicleModel;
+        let (kind, ratios, modes) = match &scenario.damping {
+            ModalDamping::Uniform(ratio) => ("uniform", vec![*ratio], None),
+            ModalDamping::Rayleigh { modes, ratios } => ("rayleigh", ratios.to_vec(), Some(*modes)),
+            ModalDamping::PerMode(ratios) => ("per_mode", ratios.clone(), None),
+        };
+        let gravity = scenario
+            .vehicles
+            .iter()
+            .filter_map(|vehicle| match &vehicle.model {
+                VehicleModel::MovingForce(_) => None,
+                VehicleModel::SprungMass { .. } => {
+                    Some((vehicle.name.clone(), hashi_core::vehicle::STANDARD_GRAVITY_M_PER_S2))
+                }
+                VehicleModel::Multibody { vehicle: model, .. } => Some((vehicle.name.clone(), model.gravity_m_per_s2)),
+            })
+            .collect();
+        SettingsRecord {
+            modes: bridge.modes_used.clone(),
+            damping: DampingRecord {
+                kind,
+                ratios,
+                modes,
+                mode_ratios: bridge.modal.damping_ratios.clone(),
+                default: scenario.defaulted.damping,
+            },
+            time_step_s: TimeStepRecord { value: time_step, default: scenario.time_step.is_none() },
+            approach_m: SettingRecord { value: scenario.approach, default: scenario.defaulted.approach },
+            run_out_s: SettingRecord { value: scenario.run_out, default: scenario.defaulted.run_out },
+            gravity_m_per_s2: gravity,
+        }
+    }
+}
+
 /// The summary of a transit (`summary.json`).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct TransitSummary {
@@ -437,6 +827,8 @@ pub struct TransitSummary {
     pub outputs: BTreeMap<String, OutputSummary>,
     /// Per tyre.
     pub wheels: Vec<WheelSummary>,
+    /// Every setting that has a default, with the value used and whether it was defaulted.
+    pub settings: SettingsRecord,
     /// What limits this run's figures (typed; `summary.json` stores each with its message).
     #[serde(serialize_with = "crate::warning::serialize_warnings")]
     pub warnings: Vec<Warning>,
@@ -610,14 +1002,36 @@ pub fn run_transit(
         let dynamic = result.superpose(&phi, derivative);
         columns.push((output.name.clone(), dynamic.clone()));
         let mut summary = OutputSummary::new(output.quantity.name(), output.x, output.y, &dynamic);
+        // The exact static history of the point's displacement, and the modal check against it.
+        let exact_static = shape_terms(output, &bridge.system, deck, &bridge.modes).map(|(terms, shape)| {
+            let exact = InfluenceField::new(&bridge.factor, &terms).static_history(deck, &traffic, &result.times);
+            let circular = &bridge.modal.circular_frequencies;
+            let ratio = modal_static_ratio(deck, &bridge.modes, circular, &shape, &traffic, &result.times, &exact);
+            (exact, ratio)
+        });
+        summary.modal_static_ratio = exact_static.as_ref().and_then(|(_, ratio)| *ratio);
+        if let Some(ratio) = summary.modal_static_ratio
+            && (ratio - 1.0).abs() > MODAL_STATIC_TOLERANCE
+        {
+            warnings.push(Warning::ModalTruncation {
+                output: output.name.clone(),
+                ratio,
+                modes: m,
+                highest_mode_hz: bridge.highest_hz,
+            });
+        }
         match output.quantity {
             Quantity::Displacement => {
-                let distribution = match &node_terms {
-                    Some(terms) => terms.clone(),
-                    None => deck.distribution(output.x, output.y).unwrap_or_default(),
+                let static_history = match exact_static {
+                    Some((history, _)) => history,
+                    None => {
+                        let distribution = match &node_terms {
+                            Some(terms) => terms.clone(),
+                            None => deck.distribution(output.x, output.y).unwrap_or_default(),
+                        };
+                        InfluenceField::new(&bridge.factor, &distribution).static_history(deck, &traffic, &result.times)
+                    }
                 };
-                let field = InfluenceField::new(&bridge.factor, &distribution);
-                let static_history = field.static_history(deck, &traffic, &result.times);
                 if let Err(error) = summary.add_impact(&dynamic, &static_history, sample_rate) {
                     warnings.push(Warning::NoImpactMetrics { output: output.name.clone(), reason: error.to_string() });
                 }
@@ -748,6 +1162,7 @@ pub fn run_transit(
         units,
         outputs,
         wheels,
+        settings: SettingsRecord::new(bridge, scenario, time_step),
         warnings,
     };
     check_distinct_columns(scenario, &columns)?;
@@ -768,12 +1183,20 @@ struct TransitPlan {
 /// Places the traffic (checked on the deck again: a study may have drawn a lateral offset after
 /// reading), finds the duration and the time step and checks the step ([`check_time_step`]).
 fn plan_transit(bridge: &PreparedBridge, scenario: &Scenario) -> Result<TransitPlan, RunError> {
-    let deck: &dyn Deck = &*bridge.deck;
+    plan_transit_parts(&*bridge.deck, &bridge.periods, bridge.highest_hz, scenario)
+}
+
+/// [`plan_transit`] on a deck, the modes' periods (s) and the highest retained frequency (Hz).
+fn plan_transit_parts(
+    deck: &dyn Deck,
+    periods: &[f64],
+    highest_hz: f64,
+    scenario: &Scenario,
+) -> Result<TransitPlan, RunError> {
     hashi_input::scenario::check_vehicles_on_deck(&scenario.bridge, &scenario.vehicles, &|field, message| {
         hashi_input::model_file::Context::error_in_file(&scenario.path, field, message)
     })?;
-    let traffic = scenario.traffic(deck.extent_x(), &bridge.periods)?;
-    let highest_hz = bridge.highest_hz;
+    let traffic = scenario.traffic(deck.extent_x(), periods)?;
     let mut warnings = Vec::new();
     let mut end_time: f64 = 0.0;
     for (vehicle, traveller) in scenario.vehicles.iter().zip(&traffic) {
@@ -945,6 +1368,7 @@ fn check_finite_outcome(
             ("dominant_frequency_hz", output.dominant_frequency_hz),
             ("inertia_rms", output.inertia_rms),
             ("inertia_max_abs", output.inertia_max_abs),
+            ("modal_static_ratio", output.modal_static_ratio),
         ];
         if let Some((metric, _)) = metrics.iter().find(|(_, value)| value.is_some_and(|v| !v.is_finite())) {
             return Err(RunError::NonFinite {

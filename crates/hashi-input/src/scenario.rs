@@ -701,7 +701,8 @@ pub struct Scenario {
     pub title: String,
     /// The bridge (a continuous beam or a girder bridge).
     pub bridge: GeneratedBridge,
-    /// Modes to retain (default: all below 30 Hz).
+    /// Modes to retain (default: all below 30 Hz; when [`DefaultedSettings::modes`], the engine
+    /// raises the cut-off to cover the run, see `docs/scenario-reference.toml`).
     pub selection: ModeSelection,
     /// Eigen-solver, from `[modes] method` (default automatic: dense up to 600 equations, else
     /// Lanczos).
@@ -730,6 +731,24 @@ pub struct Scenario {
     pub outputs: Vec<ScenarioOutput>,
     /// Shortest bump length (m), for the automatic time step.
     pub shortest_bump: Option<f64>,
+    /// Which settings were omitted and take their default (echoed in `summary.json`).
+    pub defaulted: DefaultedSettings,
+}
+
+/// The settings a scenario omitted, so that their defaults apply (every default is written in
+/// `docs/scenario-reference.toml`; `summary.json` echoes the value used).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct DefaultedSettings {
+    /// `[modes]` gave neither `count` nor `up_to_hz`: the engine chooses the modes (the
+    /// [`Scenario::selection`] of 30 Hz is only its starting cut-off; see
+    /// `hashi_engine::transit_run::default_cut_off_hz`).
+    pub modes: bool,
+    /// `[damping]` was omitted: 2 % in every mode.
+    pub damping: bool,
+    /// `[analysis] approach_m` was omitted: 10 m.
+    pub approach: bool,
+    /// `[analysis] run_out_s` was omitted: 0.5 s.
+    pub run_out: bool,
 }
 
 /// The fewest road samples over a bump's length (refused below: the bump is not resolved, and
@@ -1156,9 +1175,11 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
     let context = Context { file: path, source };
     let (bridge, selection, damping) =
         validate_model_bridge(&context, &file.bridge, &file.modes, file.damping.as_ref())?;
+    let damping_defaulted = damping.is_none();
     if file.vehicles.is_empty() {
         return Err(context.error("vehicles", "at least one [[vehicles]] entry is needed"));
     }
+    let approach_defaulted = file.analysis.approach_m.is_none();
     let approach = file.analysis.approach_m.unwrap_or(10.0);
     if !(approach.is_finite() && approach >= 0.0) {
         return Err(context.error("analysis.approach_m", "must be zero or positive"));
@@ -1246,6 +1267,7 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
     if let Some(step) = analysis.time_step_s {
         positive(&context, "analysis.time_step_s", step)?;
     }
+    let run_out_defaulted = analysis.run_out_s.is_none();
     let run_out = analysis.run_out_s.unwrap_or(0.5);
     if !(run_out.is_finite() && run_out >= 0.0) {
         return Err(context.error("analysis.run_out_s", "must be zero or positive"));
@@ -1501,6 +1523,12 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
         },
         outputs,
         shortest_bump,
+        defaulted: DefaultedSettings {
+            modes: selection.is_none(),
+            damping: damping_defaulted,
+            approach: approach_defaulted,
+            run_out: run_out_defaulted,
+        },
     })
 }
 

@@ -162,9 +162,31 @@ pub fn rigid_bar_on_springs_hz(mass: f64, pitch_inertia: f64, springs: [f64; 2],
     [low.sqrt() / (2.0 * PI), high.sqrt() / (2.0 * PI)]
 }
 
+/// The share of the exact static mid-span deflection of a simply supported Euler-Bernoulli
+/// beam under a point load at mid-span that its lowest `modes` bending modes give. By the
+/// modal series of the static deflection (mass-normalised sine modes φ_k = √(2/(m L))
+/// sin(kπx/L), ω_k² = (kπ/L)⁴ EI/m), w(L/2) = (2 P L³/(π⁴ E I)) Σ_k sin²(kπ/2)/k⁴, whose
+/// terms vanish for even k; against the exact P L³/(48 E I) the ratio is
+/// (96/π⁴) Σ_{k odd ≤ modes} 1/k⁴ (1 mode: 0.985534; 3 modes: 0.997701; → 1 as modes → ∞,
+/// since Σ_{k odd} 1/k⁴ = π⁴/96).
+pub fn simply_supported_midspan_modal_static_ratio(modes: usize) -> f64 {
+    let sum: f64 = (1..=modes).filter(|k| k % 2 == 1).map(|k| 1.0 / (k as f64).powi(4)).sum();
+    96.0 / PI.powi(4) * sum
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The modal static series of the mid-span deflection: 96/π⁴ with one mode, the next odd
+    /// term 1/81 with three, and the whole series sums to 1 (Σ_{k odd} 1/k⁴ = π⁴/96).
+    #[test]
+    fn midspan_modal_static_series() {
+        assert!((simply_supported_midspan_modal_static_ratio(1) - 0.985_534).abs() < 1e-6);
+        assert_eq!(simply_supported_midspan_modal_static_ratio(2), simply_supported_midspan_modal_static_ratio(1));
+        assert!((simply_supported_midspan_modal_static_ratio(3) - 0.997_701).abs() < 1e-6);
+        assert!((simply_supported_midspan_modal_static_ratio(2001) - 1.0).abs() < 1e-9);
+    }
 
     /// Blevins (1979), Table 8-1: tabulated λ = β L to 8 digits.
     #[test]
