@@ -127,9 +127,10 @@ impl std::fmt::Display for Warning {
             Self::ModalTruncation { output, ratio, modes, highest_mode_hz } => write!(
                 f,
                 "output `{output}`: the {modes} retained modes (up to {highest_mode_hz:.2} Hz) give {:.1} % of its \
-                 exact static response (modal_static_ratio {ratio:.4}); its dynamic figures miss the rest; retain more \
-                 modes ([modes] count or up_to_hz)",
-                100.0 * ratio
+                 exact static response (modal_static_ratio {ratio:.4}, off by more than {:.0} %): the modes misrepresent \
+                 its static shape and its dynamic figures with it; retain more modes ([modes] count or up_to_hz)",
+                100.0 * ratio,
+                100.0 * crate::transit_run::MODAL_STATIC_TOLERANCE
             ),
         }
     }
