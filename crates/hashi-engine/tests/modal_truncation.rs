@@ -218,3 +218,35 @@ fn the_midspan_ratio_is_the_euler_bernoulli_series() {
         assert!(truncation_warnings(&outcome).is_empty());
     }
 }
+
+/// The default cut-off covers the run's excitation: 30 Hz at least, 1.5 × the vehicle's
+/// frequency on a rigid road (a 5 t mass on a 2e9 N/m tyre: 100.66 Hz → 150.99 Hz), the
+/// passage of the shortest bump (0.1 m at 72 km/h: 200 Hz) and a 1 m roughness wavelength
+/// (20 Hz at 72 km/h, below 30 Hz); each is named in the reason.
+#[test]
+fn the_default_cut_off_covers_the_vehicle_and_the_bump() {
+    let cut_off = |source: &str| {
+        let scenario = parse_scenario(Path::new("scenario.toml"), source).unwrap_or_else(|error| panic!("{error}"));
+        hashi_engine::transit_run::default_cut_off_hz(&scenario)
+    };
+    let (hz, reason) = cut_off(&stiff_beam(""));
+    assert_eq!(hz, 30.0, "{reason}");
+    let stiff_tyre = stiff_beam("").replace("stiffness_n_per_m = 2.0e6", "stiffness_n_per_m = 2.0e9");
+    let (hz, reason) = cut_off(&stiff_tyre);
+    let expected = 1.5 * (2.0e9_f64 / 5000.0).sqrt() / (2.0 * std::f64::consts::PI);
+    assert!((hz - expected).abs() < 1e-9 * expected, "{hz} against {expected}");
+    assert!(reason.contains("vehicles' highest frequency"), "{reason}");
+    let bump = stiff_tyre.replace(
+        "spacing_m = 0.01",
+        "spacing_m = 0.01\nbumps = [{ shape = \"half_sine\", start_m = 5.0, height_m = 0.01, length_m = 0.1 }]",
+    );
+    let (hz, reason) = cut_off(&bump);
+    assert!((hz - 200.0).abs() < 1e-9, "{hz}: {reason}");
+    assert!(reason.contains("0.1 m bump"), "{reason}");
+    let rough =
+        stiff_beam("").replace("spacing_m = 0.01", "spacing_m = 0.01\nroughness = { iso_class = \"A\", seed = 1 }");
+    assert_eq!(cut_off(&rough).0, 30.0);
+    let fast = rough.replace("speed_kmh = 72.0", "speed_kmh = 144.0");
+    let (hz, reason) = cut_off(&fast);
+    assert!((hz - 40.0).abs() < 1e-9 && reason.contains("roughness"), "{hz}: {reason}");
+}
