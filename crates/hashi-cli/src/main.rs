@@ -3,6 +3,7 @@
 //! written by `hashi-output`; this crate draws progress bars and prints tables.
 
 mod compare;
+mod influence;
 mod mcs;
 mod modes;
 mod progress;
@@ -30,6 +31,8 @@ struct Arguments {
 enum Command {
     /// Deterministic cases (the product of a comparison file's axes) run as one command and tabulated.
     Compare(compare::CompareArguments),
+    /// The influence line of a transit output along the vehicles' tyre tracks (a unit load moved along the bridge).
+    Influence(influence::InfluenceArguments),
     /// A Monte Carlo study of impact factors (`hashi mcs STUDY`), or `hashi mcs merge DIR...` of its shards.
     Mcs(mcs::McsArguments),
     /// Natural modes of a bridge model: frequencies, labels, damping and solver checks.
@@ -100,6 +103,7 @@ fn main() -> std::process::ExitCode {
     let arguments = Arguments::parse();
     let result = match arguments.command {
         Command::Compare(arguments) => compare::run(&arguments),
+        Command::Influence(arguments) => influence::run(&arguments),
         Command::Mcs(arguments) => mcs::run(&arguments),
         Command::Modes(arguments) => modes::run(&arguments),
         Command::Report(arguments) => report::run(&arguments),

@@ -325,3 +325,32 @@ spacing_m = 0.01
     std::fs::remove_file(file).unwrap();
     std::fs::remove_dir_all(out).unwrap();
 }
+
+/// `hashi influence`: the influence line of the teaching example's mid-span deflection along its
+/// vehicle's track, as CSV (x_m, one column per track) and a plot; it is zero over the
+/// bearings, negative (downward) between them and largest at mid-span (a simple span).
+#[test]
+fn influence_writes_the_line_of_an_output_along_the_track() {
+    let out = std::env::temp_dir().join(format!("hashi-cli-influence-{}", std::process::id()));
+    let scenario = repository_root().join("examples/teaching-sprung-mass-beam.toml");
+    let output =
+        hashi(&["influence", scenario.to_str().unwrap(), "--output", "midspan", "--out", out.to_str().unwrap()]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let text = std::fs::read_to_string(out.join("influence_midspan.csv")).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("x_m,sprung_mass_y_0"));
+    let rows: Vec<(f64, f64)> = lines
+        .map(|line| {
+            let (x, v) = line.split_once(',').unwrap();
+            (x.parse().unwrap(), v.parse().unwrap())
+        })
+        .collect();
+    assert_eq!(rows.first().map(|r| r.1), Some(0.0));
+    assert!(rows.last().unwrap().1.abs() < 1e-15);
+    let lowest = rows.iter().cloned().fold((0.0, 0.0), |low, row| if row.1 < low.1 { row } else { low });
+    assert!((lowest.0 - 15.0).abs() < 1e-9 && lowest.1 < 0.0, "{lowest:?}");
+    assert!(out.join("influence_midspan.png").exists() && out.join("influence_midspan.svg").exists());
+    let refused = hashi(&["influence", scenario.to_str().unwrap(), "--output", "midspan_acceleration"]);
+    assert!(!refused.status.success());
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("no static response"));
+}

@@ -5,6 +5,7 @@
 //! depends on plotting, VTK or image crates.
 
 pub mod compare;
+pub mod influence;
 pub mod modes;
 pub mod progress;
 pub mod ride;

@@ -908,56 +908,7 @@ pub fn run_transit(
     for output in &scenario.outputs {
         // Internal forces: a row over the equations, read by the reaction machinery (exact
         // static part by reciprocity, modal inertia correction), times a sign.
-        let internal_force = match (output.quantity, output.section, output.shell, &scenario.bridge) {
-            (quantity, Some((segment, end)), _, GeneratedBridge::Beam(beam)) => {
-                let (component, sign) = section_component(quantity, end);
-                let beam_index = beam
-                    .model
-                    .beams
-                    .iter()
-                    .position(|b| b.nodes == [beam.axis_nodes[segment], beam.axis_nodes[segment + 1]])
-                    .ok_or(RunError::NoSectionElement { x_m: output.x })?;
-                let (row, rotation) =
-                    hashi_core::fem::beam_end_force_row(&beam.model, &bridge.system.dofs, beam_index, end, component)?;
-                let force = ReactionOutput::section_force(
-                    &row,
-                    &bridge.factor,
-                    bridge.modes.shapes.as_ref(),
-                    segment,
-                    rotation,
-                );
-                Some((force, sign))
-            }
-            (quantity, _, _, GeneratedBridge::Girder(girder)) if output.member.is_some() => {
-                let (beam_index, end) = output.member.unwrap_or_default();
-                let (component, sign) = section_component(quantity, end);
-                // Tyre loads reach the girder's deck nodes only: no load acts inside the element,
-                // so its end force is K_e u_e + M_e ü_e without a fixed-end share.
-                let (row, _) = hashi_core::fem::beam_end_force_row(
-                    &girder.model,
-                    &bridge.system.dofs,
-                    beam_index,
-                    end,
-                    component,
-                )?;
-                Some((ReactionOutput::new(&row, &bridge.factor, bridge.modes.shapes.as_ref(), None), sign))
-            }
-            (Quantity::DeckResultant(resultant), _, Some(shell), bridge_model) => {
-                let model = bridge_model.model();
-                let row = hashi_core::fem::shell_resultant_row(
-                    model,
-                    &bridge.system.dofs,
-                    shell,
-                    resultant,
-                    [1.0, 0.0, 0.0],
-                )?;
-                Some((
-                    ReactionOutput::new(&row, &bridge.factor, bridge.modes.shapes.as_ref(), None),
-                    deck_resultant_sign(model, shell, resultant),
-                ))
-            }
-            _ => None,
-        };
+        let internal_force = internal_force_output(bridge, scenario, output)?;
         if let Some((force, sign)) = internal_force {
             let scale = |values: Vec<f64>| values.into_iter().map(|v| sign * v).collect::<Vec<f64>>();
             let static_history = scale(force.static_history(deck, &traffic, &result.times));
@@ -1479,16 +1430,55 @@ fn check_time_step(
 /// Histories named by a column suffix.
 type NamedHistories = Vec<(&'static str, Vec<f64>)>;
 
-/// The histories (total, static, quasi-static, inertia part; column suffixes) and summary of a
-/// reaction output at bearing line `support` in direction `dof`.
-fn reaction_output(
+/// The row of an internal-force output (a beam's or girder's section force, a deck shell's
+/// resultant) read by the reaction machinery, and the sign that turns it into the output's
+/// convention; `None` for any other output.
+fn internal_force_output(
     bridge: &PreparedBridge,
     scenario: &Scenario,
-    traffic: &[hashi_core::interaction::Traveller],
-    result: &TransitResult,
-    at: ReactionAt,
-    sample_rate: f64,
-) -> Result<(NamedHistories, OutputSummary), RunError> {
+    output: &hashi_input::scenario::ScenarioOutput,
+) -> Result<Option<(ReactionOutput, f64)>, RunError> {
+    let force = match (output.quantity, output.section, output.shell, &scenario.bridge) {
+        (quantity, Some((segment, end)), _, GeneratedBridge::Beam(beam)) => {
+            let (component, sign) = section_component(quantity, end);
+            let beam_index = beam
+                .model
+                .beams
+                .iter()
+                .position(|b| b.nodes == [beam.axis_nodes[segment], beam.axis_nodes[segment + 1]])
+                .ok_or(RunError::NoSectionElement { x_m: output.x })?;
+            let (row, rotation) =
+                hashi_core::fem::beam_end_force_row(&beam.model, &bridge.system.dofs, beam_index, end, component)?;
+            let force =
+                ReactionOutput::section_force(&row, &bridge.factor, bridge.modes.shapes.as_ref(), segment, rotation);
+            Some((force, sign))
+        }
+        (quantity, _, _, GeneratedBridge::Girder(girder)) if output.member.is_some() => {
+            let (beam_index, end) = output.member.unwrap_or_default();
+            let (component, sign) = section_component(quantity, end);
+            // Tyre loads reach the girder's deck nodes only: no load acts inside the element,
+            // so its end force is K_e u_e + M_e ü_e without a fixed-end share.
+            let (row, _) =
+                hashi_core::fem::beam_end_force_row(&girder.model, &bridge.system.dofs, beam_index, end, component)?;
+            Some((ReactionOutput::new(&row, &bridge.factor, bridge.modes.shapes.as_ref(), None), sign))
+        }
+        (Quantity::DeckResultant(resultant), _, Some(shell), bridge_model) => {
+            let model = bridge_model.model();
+            let row =
+                hashi_core::fem::shell_resultant_row(model, &bridge.system.dofs, shell, resultant, [1.0, 0.0, 0.0])?;
+            Some((
+                ReactionOutput::new(&row, &bridge.factor, bridge.modes.shapes.as_ref(), None),
+                deck_resultant_sign(model, shell, resultant),
+            ))
+        }
+        _ => None,
+    };
+    Ok(force)
+}
+
+/// The reaction of support line `at` (a beam's support, a girder's bearing, a mesh support
+/// group): the restrained DOFs' rows, exact static part by reciprocity.
+fn reaction_force(bridge: &PreparedBridge, scenario: &Scenario, at: ReactionAt) -> Result<ReactionOutput, RunError> {
     let model = scenario.bridge.model();
     let (support, dof) = (at.line, at.dof);
     let (nodes, axis_nodes): (Vec<NodeId>, &[NodeId]) = match &scenario.bridge {
@@ -1545,8 +1535,64 @@ fn reaction_output(
         let node = nodes.first().copied().unwrap_or(NodeId(0));
         return Err(ModelError::NotRestrained { node, dof }.into());
     }
-    let reaction =
-        ReactionOutput::new(&row, &bridge.factor, bridge.modes.shapes.as_ref(), None).with_direct_supports(direct);
+    Ok(ReactionOutput::new(&row, &bridge.factor, bridge.modes.shapes.as_ref(), None).with_direct_supports(direct))
+}
+
+/// An output's exact static response to a load on the deck: the solution of K u = ψ the static
+/// counterparts use (one solve per output by reciprocity).
+pub enum StaticResponse {
+    /// A displacement (up positive, m) at a deck point or node.
+    Displacement(InfluenceField),
+    /// A reaction or internal force, times the sign of the output's convention.
+    Force(ReactionOutput, f64),
+}
+
+impl StaticResponse {
+    /// The output under a unit downward force (1 N) at (x, y) on the deck (output's unit per N).
+    pub fn unit_load_response(&self, deck: &dyn Deck, x: f64, y: f64) -> f64 {
+        match self {
+            StaticResponse::Displacement(field) => field.unit_load_response(deck, x, y),
+            StaticResponse::Force(force, sign) => sign * force.unit_load_response(deck, x, y),
+        }
+    }
+}
+
+/// The exact static response of `output` on the prepared bridge: displacements (and the
+/// displacement shape of a velocity or acceleration is not one: `None`), reactions and internal
+/// forces.
+pub fn static_response(
+    bridge: &PreparedBridge,
+    scenario: &Scenario,
+    output: &hashi_input::scenario::ScenarioOutput,
+) -> Result<Option<StaticResponse>, RunError> {
+    if let Some((force, sign)) = internal_force_output(bridge, scenario, output)? {
+        return Ok(Some(StaticResponse::Force(force, sign)));
+    }
+    if let Some(at) = output.support {
+        return Ok(Some(StaticResponse::Force(reaction_force(bridge, scenario, at)?, 1.0)));
+    }
+    if output.quantity != Quantity::Displacement {
+        return Ok(None);
+    }
+    let terms = match output.node {
+        Some((node, dof)) => bridge.system.dofs.expansion(node, dof).to_vec(),
+        None => bridge.deck.distribution(output.x, output.y).unwrap_or_default(),
+    };
+    Ok(Some(StaticResponse::Displacement(InfluenceField::new(&bridge.factor, &terms))))
+}
+
+/// The histories (total, static, quasi-static, inertia part; column suffixes) and summary of a
+/// reaction output at bearing line `support` in direction `dof`.
+fn reaction_output(
+    bridge: &PreparedBridge,
+    scenario: &Scenario,
+    traffic: &[hashi_core::interaction::Traveller],
+    result: &TransitResult,
+    at: ReactionAt,
+    sample_rate: f64,
+) -> Result<(NamedHistories, OutputSummary), RunError> {
+    let support = at.line;
+    let reaction = reaction_force(bridge, scenario, at)?;
     let static_history = reaction.static_history(&*bridge.deck, traffic, &result.times);
     let quasi_static = reaction.quasi_static_history(&*bridge.deck, traffic, result);
     let dynamic = reaction.dynamic_history(&bridge.modal, result, &quasi_static);

@@ -97,6 +97,18 @@ pub fn road_profile_csv(profile: &Profile) -> std::io::Result<Vec<u8>> {
     finish(csv)
 }
 
+/// An output's influence lines: `x_m` (m), then one column per tyre track (the output's unit
+/// per N, 10 significant digits).
+pub fn influence_csv(lines: &hashi_engine::influence::InfluenceLines) -> std::io::Result<Vec<u8>> {
+    let mut csv = writer();
+    csv.write_record(std::iter::once("x_m").chain(lines.tracks.iter().map(|track| track.name.as_str()))).map_err(io)?;
+    for (index, x) in lines.x_m.iter().enumerate() {
+        let values = lines.tracks.iter().map(|track| format!("{:.9e}", track.values[index]));
+        csv.write_record(std::iter::once(format!("{x:.6}")).chain(values)).map_err(io)?;
+    }
+    finish(csv)
+}
+
 /// Writes a transit's histories as NPY files in `folder` (created if needed): `time_s.npy`
 /// and one `NAME.npy` per column of `histories.csv` (little-endian float64, one value per time
 /// step; names are identifier-like, so they are valid file names), each written atomically.
