@@ -418,15 +418,30 @@ impl NumberReader<'_> {
 /// entries or a smallest tag above the largest: mshio computes `largest - smallest` and
 /// `count - 1` unchecked (a panic in a debug build, a wrapped number otherwise).
 fn check_section_counts(file: &Path, bytes: &[u8], binary: bool, little_endian: bool) -> Result<(), GmshError> {
-    for (tag, what) in [(&b"$Nodes"[..], "nodes"), (&b"$Elements"[..], "elements")] {
-        let Some(start) = section_start(bytes, tag) else { continue };
+    // Every header of each kind: a file may repeat a section, and mshio reads them all.
+    let headers = [(&b"$Nodes"[..], "nodes"), (&b"$Elements"[..], "elements")].into_iter().flat_map(|(tag, what)| {
+        let mut starts = Vec::new();
+        let mut from = 0;
+        // Anywhere, not only at a line's start: mshio reads `$EndNodes$Elements` as two tags.
+        while let Some(at) = bytes.get(from..).and_then(|rest| rest.windows(tag.len()).position(|w| w == tag)) {
+            let after = from + at + tag.len();
+            let end = bytes[after..].iter().position(|b| *b == b'\n').map_or(bytes.len(), |end| after + end);
+            if bytes[after..end].iter().all(|b| b.is_ascii_whitespace()) {
+                starts.push((tag, what, (end + 1).min(bytes.len())));
+            }
+            from = after;
+        }
+        starts
+    });
+    'sections: for (tag, what, start) in headers {
         let mut reader = NumberReader { bytes, position: start, binary, little_endian };
         let mut header = [0u64; 4];
         for value in &mut header {
             // As mshio reads an ASCII number: its leading digits (`1e` is 1). A header without
-            // them is left to mshio's located message.
+            // them is left to mshio's located message; the next section is still checked (a
+            // `$Nodes` without numbers once let an empty `$Elements` through to mshio).
             let read = if binary { reader.size() } else { leading_digits(&mut reader) };
-            let Some(read) = read else { return Ok(()) };
+            let Some(read) = read else { continue 'sections };
             *value = read;
         }
         let [_, count, smallest, largest] = header;
