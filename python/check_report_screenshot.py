@@ -103,9 +103,10 @@ def main():
             assert row, f"no row for output {name}"
             shown = [float(v) for v in re.findall(r'data-value="([^"]+)"', row.group(1))]
             # The report's table shows the classic figures; the running levels (mtvv_m_per_s2,
-            # vl_max_db) and the affected_by_tension flag are in summary.json but not yet in it.
+            # vl_max_db), the modal_static_ratio and the affected_by_tension flag are in
+            # summary.json but not yet in it.
             expected = [v for k, v in output.items() if isinstance(v, (int, float)) and not isinstance(v, bool)
-                        and k not in ("dif_increment_ratio", "mtvv_m_per_s2", "vl_max_db")]
+                        and k not in ("dif_increment_ratio", "mtvv_m_per_s2", "vl_max_db", "modal_static_ratio")]
             assert shown == expected, (name, shown, expected)
         assert dom.count("data:image/png;base64,") >= 5, "fewer than 5 embedded plots"
 
