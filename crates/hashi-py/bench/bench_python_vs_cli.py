@@ -6,16 +6,17 @@
     several repetitions, medians and their ratio; also `hashi.run` followed by `.write(DIR,
     plots=False)`, the same work as the CLI's.
 (b) A Dask study on a LocalCluster (2 worker processes, 1 thread each) against
-    `hashi mcs --threads 2` on the chapter-4 study with 50 samples x 4 variants = 200 jobs:
-    jobs per second and their ratio (the cluster's start-up is not counted; its workers'
-    CPU time is read from them).
+    `hashi mcs --threads 2` on the chapter-4 study with 200 samples x 4 variants = 800 jobs,
+    then 1 worker against `--threads 1`: jobs per second, medians of interleaved repetitions,
+    and their ratio (the cluster's start-up is not counted; its workers' CPU time is read from
+    them). Each repetition also checks that the merged samples.csv equals the CLI's.
 
 Printed with each figure: the load average (os.getloadavg) before and after, and the CPU time
 each side had (resource.getrusage of the children for the CLI; process times for Python and the
 Dask workers), so that a result taken on a busy machine can be told from an idle one.
 
 Usage: python crates/hashi-py/bench/bench_python_vs_cli.py [--hashi target/release/hashi]
-       [--repetitions 5]
+       [--repetitions 5] [--study-repetitions 3]
 Needs: the `hashi` package, dask[distributed], a release `hashi` binary.
 """
 
@@ -36,7 +37,7 @@ import hashi
 ROOT = pathlib.Path(__file__).resolve().parents[3]
 TRANSIT = ROOT / "examples" / "kim2003-ch4-three-axle-transit.toml"
 STUDY = ROOT / "examples" / "kim2003-ch4-deck-impact-mcs.toml"
-SAMPLES = 50  # x 4 variants = 200 jobs
+SAMPLES = 200  # the issue's 200 samples, x 4 variants = 800 jobs
 
 
 def load() -> str:
@@ -90,7 +91,7 @@ def transit(binary: str, repetitions: int, scratch: pathlib.Path) -> None:
     )
 
 
-def study(binary: str, scratch: pathlib.Path) -> None:
+def study(binary: str, scratch: pathlib.Path, repetitions: int) -> None:
     from dask.distributed import Client, LocalCluster
 
     import hashi.dask
@@ -101,37 +102,46 @@ def study(binary: str, scratch: pathlib.Path) -> None:
     path = scratch / "study.toml"
     path.write_text(text)
     jobs = hashi.Study.load(path).job_count
-    print(f"(b) study {STUDY.relative_to(ROOT)} with {SAMPLES} samples: {jobs} jobs; {load()}")
-    wall, cpu = run_cli([binary, "mcs", str(path), "--out", str(scratch / "mcs"), "--threads", "2", "--no-plots"])
-    cli_rate = jobs / wall
-    print(f"  hashi mcs --threads 2: {wall:.2f} s wall, {cpu:.2f} s CPU, {cli_rate:.2f} jobs/s")
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
-        with Client(cluster) as client:
-            client.wait_for_workers(2)
-            worker_cpu = lambda: sum(client.run(own_cpu).values())  # noqa: E731
-            before_workers, before_own, start = worker_cpu(), own_cpu(), time.perf_counter()
-            result = hashi.dask.run_study(path, client)
-            wall = time.perf_counter() - start
-            workers = worker_cpu() - before_workers
-            own = own_cpu() - before_own
-    same = result.csv() == (scratch / "mcs" / "samples.csv").read_text()
-    dask_rate = jobs / wall
-    print(
-        f"  hashi.dask on 2 workers x 1 thread: {wall:.2f} s wall, {workers:.2f} s CPU in the workers "
-        f"(+{own:.2f} s in this process), {dask_rate:.2f} jobs/s; samples.csv equal to the CLI's: {same}"
-    )
-    print(f"  Dask / CLI throughput ratio: {dask_rate / cli_rate:.3f}; {load()}")
+    print(f"(b) study {STUDY.relative_to(ROOT)} with {SAMPLES} samples: {jobs} jobs, {repetitions} repetitions; {load()}")
+    for workers in (2, 1):  # both sides' default (two threads, two workers), then one thread each
+        cli_rates, dask_rates, same = [], [], True
+        with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+            with Client(cluster) as client:
+                client.wait_for_workers(workers)
+                worker_cpu = lambda: sum(client.run(own_cpu).values())  # noqa: E731
+                for repetition in range(repetitions):  # interleaved, so a change of load hits both
+                    out = scratch / f"mcs-{workers}-{repetition}"
+                    wall, cpu = run_cli([binary, "mcs", str(path), "--out", str(out), "--threads", str(workers), "--no-plots"])
+                    cli_rates.append(jobs / wall)
+                    print(f"  hashi mcs --threads {workers}: {wall:.2f} s wall, {cpu:.2f} s CPU, {jobs / wall:.1f} jobs/s")
+                    before_workers, before_own, start = worker_cpu(), own_cpu(), time.perf_counter()
+                    result = hashi.dask.run_study(path, client)
+                    wall = time.perf_counter() - start
+                    spent, own = worker_cpu() - before_workers, own_cpu() - before_own
+                    dask_rates.append(jobs / wall)
+                    same = same and result.csv() == (out / "samples.csv").read_text()
+                    print(
+                        f"  hashi.dask on {workers} worker(s) x 1 thread: {wall:.2f} s wall, {spent:.2f} s CPU in the "
+                        f"workers (+{own:.2f} s in this process), {jobs / wall:.1f} jobs/s"
+                    )
+        cli_rate, dask_rate = statistics.median(cli_rates), statistics.median(dask_rates)
+        print(
+            f"  {workers} thread(s): median {cli_rate:.1f} (CLI) and {dask_rate:.1f} (Dask) jobs/s; "
+            f"Dask / CLI throughput ratio {dask_rate / cli_rate:.3f}; samples.csv equal to the CLI's every time: {same}; "
+            f"{load()}"
+        )
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--hashi", default=os.environ.get("HASHI_BIN", str(ROOT / "target" / "release" / "hashi")))
     parser.add_argument("--repetitions", type=int, default=5)
+    parser.add_argument("--study-repetitions", type=int, default=3)
     arguments = parser.parse_args()
     print(f"hashi {hashi.__version__}; {arguments.hashi}")
     with tempfile.TemporaryDirectory() as scratch:
         transit(arguments.hashi, arguments.repetitions, pathlib.Path(scratch))
-        study(arguments.hashi, pathlib.Path(scratch))
+        study(arguments.hashi, pathlib.Path(scratch), arguments.study_repetitions)
 
 
 if __name__ == "__main__":
