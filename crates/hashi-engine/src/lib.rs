@@ -11,6 +11,7 @@ pub mod progress;
 pub mod ride;
 pub mod road;
 pub mod spectra;
+pub mod statics;
 pub mod study;
 pub mod threads;
 pub mod transit_run;

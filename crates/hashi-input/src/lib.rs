@@ -11,6 +11,7 @@ pub mod limits;
 pub mod locate;
 pub mod model_file;
 pub mod scenario;
+pub mod static_loads;
 pub mod toml_path;
 pub mod vehicle_file;
 

@@ -56,6 +56,12 @@ pub struct ModelFile {
     pub modes: ModesInput,
     /// Damping of the modes.
     pub damping: Option<DampingInput>,
+    /// Static load cases (`hashi static`, see [`crate::static_loads`]); other commands ignore them.
+    #[serde(default)]
+    pub load_cases: Vec<crate::static_loads::LoadCaseInput>,
+    /// Factored combinations of the load cases (`hashi static`).
+    #[serde(default)]
+    pub combinations: Vec<crate::static_loads::CombinationInput>,
 }
 
 /// The bridge: one generator (`continuous_beam`, `girder_bridge` or `mesh`).

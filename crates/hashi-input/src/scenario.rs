@@ -114,6 +114,12 @@ pub struct ScenarioFile {
     /// The outputs.
     #[serde(default)]
     pub outputs: Vec<OutputInput>,
+    /// Static load cases (`hashi static`, see [`crate::static_loads`]); other commands ignore them.
+    #[serde(default)]
+    pub load_cases: Vec<crate::static_loads::LoadCaseInput>,
+    /// Factored combinations of the load cases (`hashi static`).
+    #[serde(default)]
+    pub combinations: Vec<crate::static_loads::CombinationInput>,
 }
 
 /// A vehicle of the traffic as written.

@@ -60,12 +60,12 @@ impl Collector<'_> {
 }
 
 /// A callback receiving an element's nodes and global stiffness and mass (column-major).
-type ElementVisitor<'a> = dyn FnMut(&[NodeId], &[f64], Option<&[f64]>) + 'a;
+pub(super) type ElementVisitor<'a> = dyn FnMut(&[NodeId], &[f64], Option<&[f64]>) + 'a;
 
 /// Calls `visit(nodes, stiffness, mass)` for every element's global matrices (column-major,
 /// 6 DOFs per node in `nodes` order; `mass` is `None` for massless elements). Point masses and
 /// ground springs are one-node elements.
-fn visit_elements(model: &Model, visit: &mut ElementVisitor<'_>) -> Result<(), ModelError> {
+pub(super) fn visit_elements(model: &Model, visit: &mut ElementVisitor<'_>) -> Result<(), ModelError> {
     for (index, beam) in model.beams.iter().enumerate() {
         let (k, m) = beam_global_matrices(model, beam)
             .ok_or(ModelError::OrientationParallelToAxis { entity: Entity::Beam(index) })?;

@@ -15,6 +15,7 @@ mod check;
 mod dofmap;
 mod error;
 mod guyan;
+mod loads;
 mod model;
 pub mod shell;
 mod spring;
@@ -29,6 +30,10 @@ pub use check::{check_connectivity, check_stiffness};
 pub use dofmap::DofMap;
 pub use error::{Entity, ModelError};
 pub use guyan::{GuyanReduction, guyan_reduce};
+pub use loads::{
+    AssembledLoads, CaseSolution, LineLoad, LineLoadAxes, LoadCase, LoadError, PressureDirection, PressureLoad,
+    PressureValue, Reaction, STANDARD_GRAVITY, Settlement, assemble_loads, beam_uniform_load_local, solve_load_cases,
+};
 pub use model::{
     Beam, Dof, DofSet, GroundSpring, MassKind, Model, NodeId, PointMass, RigidLink, SpringAxes, SpringLink, Support,
     Tie,
