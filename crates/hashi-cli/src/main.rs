@@ -13,6 +13,7 @@ mod road;
 mod run;
 mod schema;
 mod spectrum;
+mod statics;
 mod table;
 mod vehicle;
 
@@ -47,6 +48,8 @@ enum Command {
     Run(run::RunArguments),
     /// The scenario format: an annotated reference scenario (every key, unit and alternative).
     Schema(schema::SchemaArguments),
+    /// Linear statics of a model's `[[load_cases]]`: self-weight, pressure, line and nodal loads, settlements, combinations.
+    Static(statics::StaticArguments),
     /// Spectrum of a signal in a time-history CSV: dominant frequency, RMS, VL, OAL, 1/3-octave levels.
     Spectrum(spectrum::SpectrumArguments),
     /// A vehicle model: natural frequencies with mode labels, damping, static wheel loads.
@@ -111,6 +114,7 @@ fn main() -> std::process::ExitCode {
         Command::Road(arguments) => road::run(&arguments),
         Command::Run(arguments) => run::run(&arguments),
         Command::Schema(arguments) => schema::run(&arguments),
+        Command::Static(arguments) => statics::run(&arguments),
         Command::Spectrum(arguments) => spectrum::run(&arguments),
         Command::Vehicle(arguments) => vehicle::run(&arguments),
     };

@@ -63,7 +63,7 @@ pub struct StaticRequest {
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum StaticError {
     /// The model is invalid or singular.
-    #[error("{0}")]
+    #[error(transparent)]
     Model(#[from] ModelError),
     /// A load case's loads are invalid.
     #[error("load case `{case}`: {error}")]
@@ -462,9 +462,9 @@ pub fn run_static_file(path: &std::path::Path) -> Result<StaticResults, StaticFi
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum StaticFileError {
     /// The file is invalid (located).
-    #[error("{0}")]
+    #[error(transparent)]
     Input(#[from] hashi_input::InputError),
     /// The analysis failed.
-    #[error("{0}")]
+    #[error(transparent)]
     Static(#[from] StaticError),
 }

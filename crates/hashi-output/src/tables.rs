@@ -142,6 +142,43 @@ pub fn npy_bytes(values: &[f64]) -> std::io::Result<Vec<u8>> {
     Ok(bytes)
 }
 
+/// `hashi static`'s points table: one row per load case or combination and named point:
+/// `result, kind, point, node, ux_m, uy_m, uz_m, rx_rad, ry_rad, rz_rad` (10 significant digits).
+pub fn static_points_csv(results: &hashi_engine::statics::StaticResults) -> std::io::Result<Vec<u8>> {
+    let mut csv = writer();
+    csv.write_record(["result", "kind", "point", "node", "ux_m", "uy_m", "uz_m", "rx_rad", "ry_rad", "rz_rad"])
+        .map_err(io)?;
+    for result in &results.results {
+        for point in &result.points {
+            let mut row =
+                vec![result.name.clone(), result.kind.to_string(), point.name.clone(), point.node.to_string()];
+            row.extend(point.displacement_m.iter().chain(&point.rotation_rad).map(|v| format!("{v:.9e}")));
+            csv.write_record(&row).map_err(io)?;
+        }
+    }
+    finish(csv)
+}
+
+/// `hashi static`'s reactions table: one row per load case or combination and fixed DOF:
+/// `result, kind, node, dof, value` (N or N m, on the structure, global axes).
+pub fn static_reactions_csv(results: &hashi_engine::statics::StaticResults) -> std::io::Result<Vec<u8>> {
+    let mut csv = writer();
+    csv.write_record(["result", "kind", "node", "dof", "value"]).map_err(io)?;
+    for result in &results.results {
+        for reaction in &result.reactions {
+            csv.write_record([
+                result.name.clone(),
+                result.kind.to_string(),
+                reaction.node.to_string(),
+                reaction.dof.clone(),
+                format!("{:.9e}", reaction.value),
+            ])
+            .map_err(io)?;
+        }
+    }
+    finish(csv)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
