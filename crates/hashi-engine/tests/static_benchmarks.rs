@@ -70,7 +70,7 @@ fn one_case(model: &Model, case: LoadCase, points: Vec<(String, NodeId)>) -> Sta
         cases: vec![NamedLoadCase { name: "case".into(), case }],
         points,
         beam_forces: !model.beams.is_empty(),
-        shell_resultants: false,
+        shell_resultants: !model.shells.is_empty(),
         ..Default::default()
     };
     solve_statics(model, "test", &request).unwrap()
@@ -231,7 +231,9 @@ fn plate_centre(
 /// E = 2.1e11 Pa, ν = 0.3, q = 1000 Pa; in-plane DOFs and drilling rotations held.
 /// Tolerance: 1 % at 32 × 32 (the issue's); the tables give three digits (0.00126 stands for
 /// 0.001265, 0.4 % off; 0.00406 for Navier's 0.004062), so the simply supported plate is also
-/// held to Navier's series within 0.5 % at 32 × 32.
+/// held to Navier's series within 0.5 % at 32 × 32; its quadrilaterals' bending moments from
+/// the engine's shell resultants within 2e-3 of the centre moment at the four centre cells
+/// (measured 6.4e-4 in crates/hashi-core/tests/shell.rs).
 #[test]
 fn timoshenko_1959_square_plates_under_uniform_pressure() {
     let (q, a): (f64, f64) = (1000.0, 1.0);
@@ -253,6 +255,28 @@ fn timoshenko_1959_square_plates_under_uniform_pressure() {
                 errors.push(relative(w / scale, alpha));
                 if n == 32 && edges == Edges::SimplySupported {
                     assert!(relative(w, navier) < 5e-3, "{element:?}: {w} vs Navier {navier}");
+                }
+                if n == 32 && edges == Edges::SimplySupported && element == Element::Quad {
+                    // The engine's shell resultants at the four centre cells against Navier's
+                    // series at each cell's centroid (Hashi's M = ∫σ z dz, z up, is minus
+                    // Timoshenko's sagging-positive M); crates/hashi-core/tests/shell.rs measured
+                    // 6.4e-4 of the centre moment at 32 × 32.
+                    let plate = NavierPlate { length_x: a, length_y: a, rigidity, poisson_ratio: 0.3, load: q };
+                    let centre_moment = plate.response(0.5, 0.5, 399).moments[0];
+                    let h = a / n as f64;
+                    for (i, j) in [(n / 2 - 1, n / 2 - 1), (n / 2, n / 2 - 1), (n / 2 - 1, n / 2), (n / 2, n / 2)] {
+                        let shell = &results.results[0].shell_resultants[j * n + i];
+                        let exact = plate.response((i as f64 + 0.5) * h, (j as f64 + 0.5) * h, 399).moments;
+                        for axis in 0..2 {
+                            let error = (shell.bending_moments[axis] + exact[axis]).abs() / centre_moment;
+                            println!("centre cell ({i}, {j}) M[{axis}]: error {error:e} of the centre moment");
+                            assert!(
+                                error < 2e-3,
+                                "cell ({i}, {j}) M[{axis}]: {:?} vs {exact:?}",
+                                shell.bending_moments
+                            );
+                        }
+                    }
                 }
             }
             assert!(errors[2] < 0.01, "{edges:?} {element:?}: errors {errors:?}");
