@@ -243,9 +243,10 @@ pub fn solve_statics(model: &Model, title: &str, request: &StaticRequest) -> Res
             assemble_loads(model, &named.case).map_err(|error| StaticError::Load { case: named.name.clone(), error })
         })
         .collect::<Result<Vec<_>, _>>()?;
+    // The loads were checked case by case above; the solve itself fails only on the model.
     let solutions = solve_load_cases(model, &system, &loads).map_err(|error| match error {
         LoadError::Model(error) => StaticError::Model(error),
-        error => StaticError::Load { case: request.cases[0].name.clone(), error },
+        error => StaticError::Load { case: "(all cases)".to_string(), error },
     })?;
 
     // Element operators once.

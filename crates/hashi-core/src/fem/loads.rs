@@ -548,7 +548,7 @@ pub fn solve_load_cases(
     let with_settlements: Vec<usize> =
         (0..cases.len()).filter(|c| cases[*c].prescribed.iter().flatten().any(|v| *v != 0.0)).collect();
     if !with_settlements.is_empty() {
-        apply_stiffness(model, cases, &with_settlements, |case| &cases[case].prescribed, &mut nodal_rhs, -1.0)?;
+        apply_stiffness(model, &with_settlements, |case| &cases[case].prescribed, &mut nodal_rhs, -1.0)?;
     }
     let mut rhs = Mat::<f64>::zeros(n, cases.len());
     for (case, nodal) in nodal_rhs.iter().enumerate() {
@@ -586,7 +586,7 @@ pub fn solve_load_cases(
     let mut residual: Vec<Vec<[f64; 6]>> =
         cases.iter().map(|case| case.forces.iter().map(|f| f.map(|v| -v)).collect()).collect();
     let all: Vec<usize> = (0..cases.len()).collect();
-    apply_stiffness(model, cases, &all, |case| &displacements[case], &mut residual, 1.0)?;
+    apply_stiffness(model, &all, |case| &displacements[case], &mut residual, 1.0)?;
     let order = follower_order(model);
     for forces in residual.iter_mut() {
         for &(index, rigid) in order.iter().rev() {
@@ -638,7 +638,6 @@ pub fn solve_load_cases(
 /// nodal field `field(case)`.
 fn apply_stiffness<'a>(
     model: &Model,
-    _cases: &[AssembledLoads],
     which: &[usize],
     field: impl Fn(usize) -> &'a Vec<[f64; 6]>,
     targets: &mut [Vec<[f64; 6]>],
