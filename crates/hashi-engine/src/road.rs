@@ -11,7 +11,9 @@ use hashi_core::road::{
     generate_roughness, parse_profile_csv,
 };
 use hashi_input::InputError;
-use hashi_input::limits::{MAX_DATA_BYTES, check_profile_ranges, read_text_checked};
+use hashi_input::limits::{
+    MAX_COORDINATE_M, MAX_DATA_BYTES, MAX_ROAD_ELEVATION_M, check_profile_ranges, read_text_checked,
+};
 use serde::Serialize;
 
 /// The lowest spatial frequency (cycles/m) of a generated profile: wavelengths up to 91 m, as
@@ -134,17 +136,37 @@ pub struct SamplesAnalysis {
     pub tracks: Vec<TrackRecord>,
 }
 
+/// The largest gap (m) between consecutive positions of a measured profile, in a file as in
+/// arrays, unless the caller gives another.
+pub const DEFAULT_MAX_GAP_M: f64 = 1.0;
+
 /// Analyses a profile given as samples: positions `x_m` (m, strictly increasing, possibly
-/// non-uniform) and named tracks of elevations (m, one per position), resampled at `spacing_m`
-/// (m) by linear interpolation; per track its RMS about the mean, ISO 8608 fit (Gd(n0)) and
-/// class, and IRI. What `analyse_file` does after reading a file.
+/// non-uniform, consecutive ones at most `max_gap_m` apart, each within ±1e6 m) and named
+/// tracks of elevations (m, positive up, one per position, each within ±1e4 m: the limits of
+/// a profile file, see `docs/guarantees.md`), resampled at `spacing_m` (m) by linear
+/// interpolation; per track its RMS about the mean, ISO 8608 fit (Gd(n0)) and class, and IRI.
+/// What `analyse_file` does after reading a file. Errors name the sample (0-based) at fault.
 pub fn analyse_samples(
     x_m: Vec<f64>,
     tracks: Vec<(String, Vec<f64>)>,
     spacing_m: f64,
+    max_gap_m: f64,
 ) -> Result<SamplesAnalysis, RoadError> {
+    let beyond = |array: &str, index: usize, value_m: f64, limit_m: f64, hint: &'static str| {
+        RoadError::SampleOutOfRange { array: array.to_string(), index, value_m, limit_m, hint }
+    };
+    if let Some((index, x)) = x_m.iter().enumerate().find(|(_, x)| x.abs() > MAX_COORDINATE_M) {
+        return Err(beyond("x_m", index, *x, MAX_COORDINATE_M, ""));
+    }
+    for (name, elevations) in &tracks {
+        if let Some((index, z)) = elevations.iter().enumerate().find(|(_, z)| z.abs() > MAX_ROAD_ELEVATION_M) {
+            return Err(beyond(name, index, *z, MAX_ROAD_ELEVATION_M, " (are the units right? elevations are in m)"));
+        }
+    }
     let (names, elevations) = tracks.into_iter().unzip();
-    let profile = MeasuredProfile::new(x_m, names, elevations)?.resample(spacing_m)?;
+    let measured = MeasuredProfile::new(x_m, names, elevations)?;
+    measured.check_largest_gap(max_gap_m)?;
+    let profile = measured.resample(spacing_m)?;
     let tracks = analyse_profile(&profile, &AnalysisOptions::default())?;
     Ok(SamplesAnalysis {
         samples: profile.sample_count(),
@@ -168,14 +190,15 @@ pub fn analyse_file(path: &Path, spacing_m: f64, unit: ElevationUnit) -> Result<
     let file = path.display().to_string();
     let road = |source: RoadError| AnalyseError::Road { file: file.clone(), source };
     let text = read_text_checked(path, MAX_DATA_BYTES)?;
-    let measured =
-        parse_profile_csv(&text, &CsvProfileOptions { max_gap_m: 1.0, elevation_unit: unit }).map_err(road)?;
+    let measured = parse_profile_csv(&text, &CsvProfileOptions { max_gap_m: DEFAULT_MAX_GAP_M, elevation_unit: unit })
+        .map_err(road)?;
     check_profile_ranges(path, &text, &measured)?;
     let mut tracks = Vec::with_capacity(measured.track_names().len());
     for (index, name) in measured.track_names().iter().enumerate() {
         tracks.push((name.clone(), measured.track(index).map_err(road)?.to_vec()));
     }
-    let analysis = analyse_samples(measured.positions_m().to_vec(), tracks, spacing_m).map_err(road)?;
+    let analysis =
+        analyse_samples(measured.positions_m().to_vec(), tracks, spacing_m, DEFAULT_MAX_GAP_M).map_err(road)?;
     Ok(ProfileAnalysis {
         file: file.clone(),
         samples: analysis.samples,

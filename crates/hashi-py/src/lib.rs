@@ -945,12 +945,14 @@ fn road_analyse<'py>(
     x_m: PyReadonlyArray1<'py, f64>,
     tracks: Vec<(String, PyReadonlyArray1<'py, f64>)>,
     spacing_m: f64,
+    max_gap_m: f64,
 ) -> PyResult<(usize, f64, Bound<'py, PyAny>)> {
     let x_m = x_m.as_array().to_vec();
     let tracks: Vec<(String, Vec<f64>)> =
         tracks.into_iter().map(|(name, values)| (name, values.as_array().to_vec())).collect();
-    let analysis =
-        py.detach(|| analyse_samples(x_m, tracks, spacing_m)).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let analysis = py
+        .detach(|| analyse_samples(x_m, tracks, spacing_m, max_gap_m))
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
     Ok((analysis.samples, analysis.spacing_m, json_to_python(py, &analysis.tracks)?))
 }
 

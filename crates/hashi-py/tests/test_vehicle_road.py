@@ -117,6 +117,16 @@ def test_bad_samples_raise():
         hashi.road.analyse(x[::-1], np.zeros(101))
     with pytest.raises(ValueError, match="samples per track"):
         hashi.road.analyse(x, np.zeros(100))
+    gap = np.concatenate([x[:50], x[50:] + 2.0])  # 2.1 m between samples 49 and 50
+    with pytest.raises(ValueError, match=r"sample 50: gap of 2\.\d+ m before x = 7 m exceeds the allowed 1 m"):
+        hashi.road.analyse(gap, np.zeros(101))
+    assert hashi.road.analyse(gap, 0.001 * np.sin(3.0 * gap), max_gap_m=2.5).tracks[0].rms_m > 0.0
+    with pytest.raises(ValueError, match="sample 3 of `x_m`: 10000000 m is beyond ±1e6 m"):
+        hashi.road.analyse(np.array([0.0, 1.0, 2.0, 1e7]), np.zeros(4), max_gap_m=2e7)
+    wrong_units = np.zeros(101)
+    wrong_units[7] = 2.0e6  # micrometres taken as metres
+    with pytest.raises(ValueError, match="sample 7 of `z_m`: 2000000 m is beyond .*are the units right"):
+        hashi.road.analyse(x, wrong_units)
     with pytest.raises(ValueError, match="iso_class"):
         hashi.road.generate(iso_class="Z", length_m=10.0)
     with pytest.raises(ValueError):

@@ -151,6 +151,33 @@ pub enum RoadError {
         /// The allowed gap, m.
         max_gap_m: f64,
     },
+    /// Two consecutive positions of a profile given as arrays farther apart than allowed
+    /// ([`crate::road::MeasuredProfile::check_largest_gap`]).
+    #[error("sample {index}: gap of {gap_m} m before x = {x_m} m exceeds the allowed {max_gap_m} m")]
+    SampleGapTooLarge {
+        /// Index (0-based) of the sample after the gap.
+        index: usize,
+        /// Its position, m.
+        x_m: f64,
+        /// The gap to the previous sample, m.
+        gap_m: f64,
+        /// The allowed gap, m.
+        max_gap_m: f64,
+    },
+    /// A position or an elevation of a profile given as arrays beyond the range Hashi accepts.
+    #[error("sample {index} of `{array}`: {value_m} m is beyond ±{limit_m:e} m{hint}")]
+    SampleOutOfRange {
+        /// The array: `x_m` or the track's name.
+        array: String,
+        /// Index (0-based) of the sample.
+        index: usize,
+        /// Its value, m.
+        value_m: f64,
+        /// The largest magnitude accepted, m.
+        limit_m: f64,
+        /// A hint on the likely cause (empty when none).
+        hint: &'static str,
+    },
     /// The CSV text has a header but fewer than two data lines.
     #[error("CSV: found {data_lines} data line(s), at least 2 needed")]
     NotEnoughData {

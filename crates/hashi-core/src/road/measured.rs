@@ -80,6 +80,20 @@ impl MeasuredProfile {
         Ok(MeasuredProfile { positions_m, track_names, elevations_m })
     }
 
+    /// Checks that no two consecutive positions are more than `max_gap_m` (m, > 0) apart, as
+    /// the CSV reader does for a file ([`CsvProfileOptions::max_gap_m`]): over a longer gap the
+    /// linear interpolation invents a straight road. The error names the sample after the gap.
+    pub fn check_largest_gap(&self, max_gap_m: f64) -> RoadResult<()> {
+        require_positive("max_gap_m", max_gap_m)?;
+        for (index, pair) in self.positions_m.windows(2).enumerate() {
+            let gap_m = pair[1] - pair[0];
+            if gap_m > max_gap_m {
+                return Err(RoadError::SampleGapTooLarge { index: index + 1, x_m: pair[1], gap_m, max_gap_m });
+            }
+        }
+        Ok(())
+    }
+
     /// Positions x, m.
     pub fn positions_m(&self) -> &[f64] {
         &self.positions_m
@@ -267,5 +281,19 @@ mod tests {
         ));
         assert!(matches!(refused(vec![0.0], vec![vec![0.0]; 2]), RoadError::TooFewSamples { .. }));
         assert!(MeasuredProfile::new(vec![0.0, 1.0], vec![], vec![]).is_err());
+    }
+
+    /// The largest-gap check of arrays is the CSV reader's: a gap of exactly the limit passes,
+    /// one above it names the sample after it, and a limit that is not positive is refused.
+    #[test]
+    fn a_gap_in_arrays_is_refused_as_in_a_file() {
+        let profile =
+            MeasuredProfile::new(vec![0.0, 0.5, 1.5, 3.0], vec!["z".to_string()], vec![vec![0.0; 4]]).unwrap();
+        assert_eq!(profile.check_largest_gap(1.5), Ok(()));
+        assert_eq!(
+            profile.check_largest_gap(1.0),
+            Err(RoadError::SampleGapTooLarge { index: 3, x_m: 3.0, gap_m: 1.5, max_gap_m: 1.0 })
+        );
+        assert!(matches!(profile.check_largest_gap(0.0), Err(RoadError::InvalidParameter { name: "max_gap_m", .. })));
     }
 }

@@ -95,9 +95,12 @@ def analyse(
     z,
     spacing_m: float = 0.05,
     names: Optional[Sequence[str]] = None,
+    max_gap_m: float = 1.0,
 ) -> Analysis:
     """Analyses a profile as ``hashi road analyse`` does: ``x`` positions (m, strictly
-    increasing, possibly non-uniform) and ``z`` elevations (m, up positive), 1-D (one track) or
+    increasing, possibly non-uniform, consecutive ones at most ``max_gap_m`` apart (m, 1.0 as
+    for a profile file), within ±1e6 m) and ``z`` elevations (m, up positive, within ±1e4 m),
+    1-D (one track) or
     2-D with one row per track (shape (tracks, samples)); each track is resampled at
     ``spacing_m`` (m) by linear interpolation, then its RMS about the mean (m), ISO 8608 fit
     Gd(n0) (m³) and class, and IRI (m/km) are computed. ``names`` default to ``left_m``,
@@ -117,5 +120,7 @@ def analyse(
     names = list(default if names is None else names)
     if len(names) != z.shape[0]:
         raise ValueError(f"{len(names)} names for {z.shape[0]} tracks")
-    samples, spacing, tracks = _analyse(x, [(n, np.ascontiguousarray(t)) for n, t in zip(names, z)], float(spacing_m))
+    samples, spacing, tracks = _analyse(
+        x, [(n, np.ascontiguousarray(t)) for n, t in zip(names, z)], float(spacing_m), float(max_gap_m)
+    )
     return Analysis(samples, spacing, [TrackAnalysis(**track) for track in tracks])

@@ -50,6 +50,8 @@ def analyse(
     z: npt.ArrayLike,
     spacing_m: float = 0.05,
     names: Optional[Sequence[str]] = None,
+    max_gap_m: float = 1.0,
 ) -> Analysis:
     """RMS (m), ISO 8608 class and Gd(n0) (m³), IRI (m/km) per track of z (m; 1-D or
-    (tracks, samples)), resampled at spacing_m (m), as `hashi road analyse`."""
+    (tracks, samples)), resampled at spacing_m (m), as `hashi road analyse`; ValueError for
+    positions more than max_gap_m (m) apart or values beyond ±1e6 m (x) / ±1e4 m (z)."""
