@@ -456,6 +456,31 @@ pub fn frame<'a, DB: DrawingBackend>(
     right: u32,
     descriptions: Descriptions,
 ) -> Result<ChartContext<'a, DB, Coordinates>, DrawingError> {
+    aligned_frame(area, title, title_size, x, y, right, descriptions, 0)
+}
+
+/// The width (px) of an axis' widest tick label.
+pub fn tick_label_width(axis: &Axis) -> u32 {
+    axis.tick_labels_or_categories()
+        .iter()
+        .map(|l| crate::bitmap_text::text_width(l, f64::from(TICK_SIZE)))
+        .fold(0.0, f64::max)
+        .ceil() as u32
+}
+
+/// [`frame`] with room for vertical tick labels at least `least_tick_width` px wide, so that
+/// charts stacked one above the other put their plot areas' left edges at the same place.
+#[allow(clippy::too_many_arguments)]
+pub fn aligned_frame<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    title: &str,
+    title_size: u32,
+    x: &Axis,
+    y: &Axis,
+    right: u32,
+    descriptions: Descriptions,
+    least_tick_width: u32,
+) -> Result<ChartContext<'a, DB, Coordinates>, DrawingError> {
     // The title centred over the whole area (a legend's room included), above the chart.
     let mut top = 12;
     if !title.is_empty() {
@@ -465,12 +490,7 @@ pub fn frame<'a, DB: DrawingBackend>(
         top += title_size + 10;
     }
     let mut builder = ChartBuilder::on(area);
-    let y_tick_width = y
-        .tick_labels_or_categories()
-        .iter()
-        .map(|l| crate::bitmap_text::text_width(l, f64::from(TICK_SIZE)))
-        .fold(0.0, f64::max)
-        .ceil() as u32;
+    let y_tick_width = tick_label_width(y).max(least_tick_width);
     let longest =
         x.categories.iter().map(|c| crate::bitmap_text::text_width(c, f64::from(TICK_SIZE - 1))).fold(0.0, f64::max);
     let x_label_area = if x.upright { longest.min(300.0).ceil() as u32 + 12 } else { 22 };

@@ -123,9 +123,17 @@ pub fn describe(relative: &str, describe_output: &dyn Fn(&str) -> String) -> (Se
     if in_plots {
         if let Some(output) = after("history_") {
             let words = describe_output(&output);
+            // An acceleration's history has its running vibration level below it
+            // (`plots::write_transit_plots`); a run's words begin with the quantity's label
+            // (`run_folder::write_run_manifest`).
+            let levels = if words.starts_with("the vertical acceleration at ") {
+                "; below it, its running vibration level (exponential τ = 0.63 s and 1 s linear, largest values dashed)"
+            } else {
+                ""
+            };
             return (
                 Section::TimeHistories,
-                format!("Time history of {words}, with its static counterpart dashed where it has one"),
+                format!("Time history of {words}, with its static counterpart dashed where it has one{levels}"),
             );
         }
         if let Some(output) = after("psd_") {
@@ -243,6 +251,13 @@ mod tests {
         let (section, caption) = describe("plots/history_midspan.svg", &words);
         assert_eq!(section, Section::TimeHistories);
         assert!(caption.contains("midspan (vertical displacement, m)"), "{caption}");
+        assert!(!caption.contains("running vibration level"), "{caption}");
+        let run_words = |name: &str| format!("the vertical acceleration at {name} (m/s²)");
+        let (_, caption) = describe("plots/history_V2.svg", &run_words);
+        assert!(
+            caption.contains("V2 (m/s²), with its static") && caption.contains("running vibration level"),
+            "{caption}"
+        );
         assert_eq!(describe("plots/mode_03.png", &words).0, Section::Modes);
         assert!(describe("plots/mode_03.png", &words).1.starts_with("Mode 3 "));
         assert_eq!(describe("plots/wheels_truck.png", &words).0, Section::WheelLoads);

@@ -12,7 +12,10 @@
 use std::path::{Path, PathBuf};
 
 use hashi_engine::core::fem::{Dof, DofMap, NodeId};
-use hashi_engine::core::signal::{amplitude_spectrum, periodogram};
+use hashi_engine::core::signal::{
+    ISO_2631_MTVV_INTEGRATION_S, JAPANESE_METER_TIME_CONSTANT_S, amplitude_spectrum, periodogram, running_linear_rms,
+    running_rms, vibration_level_db,
+};
 use hashi_engine::core::stats::ProbabilityPaper;
 pub use hashi_engine::core::stats::StraightLine;
 use hashi_engine::spectra::{octave_levels, spectrum_range};
@@ -23,7 +26,8 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use crate::bitmap_text::PngCanvas;
 use crate::chart_style::{
     AXIS_SIZE, Axis, BOTH_DESCRIPTIONS, Coordinates, FAMILY, LEGEND_SIZE, LegendEntry, NO_DESCRIPTIONS, SIZE, Swatch,
-    TICK_SIZE, TITLE_SIZE, colour, draw_marker, frame, legend_beside, legend_room, register_font, text,
+    TICK_SIZE, TITLE_SIZE, aligned_frame, colour, draw_marker, frame, legend_beside, legend_room, register_font, text,
+    tick_label_width,
 };
 use crate::labels::{BAND_AXIS, LEVEL_UNIT, output_words, quantity_label, quantity_words, words};
 use crate::writers::write_atomically;
@@ -397,17 +401,79 @@ fn draw_line_chart<DB: DrawingBackend>(
     path: &Path,
 ) -> Result<(), PlotError> {
     root.fill(&WHITE).map_err(|e| draw_error(path, e))?;
+    draw_line_chart_body(root, chart, None, path)?;
+    root.present().map_err(|e| draw_error(path, e))
+}
+
+/// What charts stacked one above the other share: the horizontal axis, the legend room right
+/// of the plot area (px) and the room for the vertical tick labels (px).
+struct SharedFrame {
+    x: Axis,
+    legend_room: u32,
+    tick_width: u32,
+}
+
+/// A line chart on `root` without filling or presenting it (so that several share an image),
+/// on the `shared` horizontal axis and margins when given.
+fn draw_line_chart_body<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    chart: &LineChart,
+    shared: Option<&SharedFrame>,
+    path: &Path,
+) -> Result<(), PlotError> {
     if chart.series.len() > MOST_SERIES_IN_ONE_PANEL {
         return draw_panels(root, chart, path);
     }
-    let (x, y) = line_axes(chart);
+    let (mut x, y) = line_axes(chart);
     let legend = line_legend(&chart.series);
-    let mut area = frame(root, &chart.title, TITLE_SIZE, &x, &y, legend_room(&legend), BOTH_DESCRIPTIONS)
+    let (mut right, mut tick_width) = (legend_room(&legend), 0);
+    if let Some(shared) = shared {
+        (x, right, tick_width) = (shared.x.clone(), shared.legend_room, shared.tick_width);
+    }
+    let mut area = aligned_frame(root, &chart.title, TITLE_SIZE, &x, &y, right, BOTH_DESCRIPTIONS, tick_width)
         .map_err(|e| draw_error(path, e))?;
     for (index, series) in chart.series.iter().enumerate() {
         draw_series_parts(&mut area, series, index, (&x, &y), path)?;
     }
-    legend_beside(root, &area, &legend).map_err(|e| draw_error(path, e))?;
+    legend_beside(root, &area, &legend).map_err(|e| draw_error(path, e))
+}
+
+/// Line charts one above the other in one image (e.g. an acceleration history over its
+/// running vibration level), each with its own title, vertical axis and legend, on one
+/// horizontal axis over all their points with the plot areas' edges aligned (charts of more
+/// than [`MOST_SERIES_IN_ONE_PANEL`] series keep their own small multiples).
+fn draw_stacked_line_charts<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    charts: &[LineChart],
+    path: &Path,
+) -> Result<(), PlotError> {
+    root.fill(&WHITE).map_err(|e| draw_error(path, e))?;
+    let logarithmic = charts.iter().any(|chart| chart.x_logarithmic);
+    let abscissae: Vec<f64> = charts
+        .iter()
+        .flat_map(|chart| chart.series.iter().flat_map(|s| drawn_points(s, logarithmic, chart.y_logarithmic)))
+        .map(|point| point.0)
+        .collect();
+    let label = charts.first().map_or(String::new(), |chart| chart.x_label.clone());
+    let shared = SharedFrame {
+        x: Axis::fitted(&label, abscissae.into_iter(), logarithmic),
+        legend_room: charts.iter().map(|chart| legend_room(&line_legend(&chart.series))).max().unwrap_or(0),
+        tick_width: charts.iter().map(|chart| tick_label_width(&line_axes(chart).1)).max().unwrap_or(0),
+    };
+    let heights: Vec<u32> = charts.iter().map(|chart| line_chart_size(chart).1).collect();
+    let mut rest = root.clone();
+    for (index, chart) in charts.iter().enumerate() {
+        let (panel, below) = if index + 1 < charts.len() {
+            let (top, bottom) = rest.split_vertically(heights[index]);
+            (top, Some(bottom))
+        } else {
+            (rest.clone(), None)
+        };
+        draw_line_chart_body(&panel, chart, Some(&shared), path)?;
+        if let Some(below) = below {
+            rest = below;
+        }
+    }
     root.present().map_err(|e| draw_error(path, e))
 }
 
@@ -472,7 +538,7 @@ fn draw_panels<DB: DrawingBackend>(
             .map_err(|e| draw_error(path, e))?;
         }
     }
-    root.present().map_err(|e| draw_error(path, e))
+    Ok(())
 }
 
 /// A bar chart is a grouped bar chart of one unnamed group (no legend).
@@ -706,6 +772,7 @@ fn draw_heat_map<DB: DrawingBackend>(
 /// What to draw.
 enum Figure<'a> {
     Lines(&'a LineChart),
+    Stack(&'a [LineChart]),
     Bars(&'a BarChart),
     Histogram(&'a Histogram),
     Scatter(&'a ScatterChart),
@@ -722,6 +789,7 @@ fn draw_figure<DB: DrawingBackend>(
 ) -> Result<(), PlotError> {
     match figure {
         Figure::Lines(chart) => draw_line_chart(root, chart, path),
+        Figure::Stack(charts) => draw_stacked_line_charts(root, charts, path),
         Figure::Bars(chart) => draw_bar_chart(root, chart, path),
         Figure::Histogram(chart) => draw_histogram(root, chart, path),
         Figure::Scatter(chart) => draw_scatter_chart(root, chart, path),
@@ -741,6 +809,7 @@ fn write_figure(figure: &Figure, stem: &Path, formats: &[PlotFormat]) -> Result<
     register_font()?;
     let size = match figure {
         Figure::Lines(chart) => line_chart_size(chart),
+        Figure::Stack(charts) => (SIZE.0, charts.iter().map(|chart| line_chart_size(chart).1).sum()),
         _ => SIZE,
     };
     let mut written = Vec::new();
@@ -790,6 +859,16 @@ pub fn write_heat_map(chart: &HeatMap, stem: &Path, formats: &[PlotFormat]) -> R
 /// Writes a line chart as `stem.png`/`stem.svg`.
 pub fn write_line_chart(chart: &LineChart, stem: &Path, formats: &[PlotFormat]) -> Result<Vec<PathBuf>, PlotError> {
     write_figure(&Figure::Lines(chart), stem, formats)
+}
+
+/// Writes line charts one above the other (each its own title, axes and legend, the full width
+/// and the height of a single chart) as `stem.png`/`stem.svg`.
+pub fn write_stacked_line_charts(
+    charts: &[LineChart],
+    stem: &Path,
+    formats: &[PlotFormat],
+) -> Result<Vec<PathBuf>, PlotError> {
+    write_figure(&Figure::Stack(charts), stem, formats)
 }
 
 /// Writes a bar chart as `stem.png`/`stem.svg`.
@@ -895,7 +974,14 @@ pub fn write_transit_plots(
             y_logarithmic: false,
             series: series.clone(),
         };
-        written.extend(write_line_chart(&chart, &directory.join(format!("history_{}", file_name(name))), formats)?);
+        let stem = directory.join(format!("history_{}", file_name(name)));
+        match (output.quantity == "acceleration" && sample_rate > 0.0)
+            .then(|| running_level_chart(name, &output.quantity, times, &series[0].y, sample_rate))
+            .flatten()
+        {
+            Some(levels) => written.extend(write_stacked_line_charts(&[chart, levels], &stem, formats)?),
+            None => written.extend(write_line_chart(&chart, &stem, formats)?),
+        }
         if output.quantity == "acceleration" && sample_rate > 0.0 {
             let dynamic = &series[0].y;
             let nyquist = 0.5 * sample_rate;
@@ -989,6 +1075,59 @@ pub fn write_transit_plots(
         written.extend(write_line_chart(&chart, &directory.join(format!("wheels_{}", file_name(vehicle))), formats)?);
     }
     Ok(written)
+}
+
+/// The range (dB) below its largest value over which a running level is drawn.
+const LEVEL_PLOT_RANGE_DB: f64 = 40.0;
+
+/// The running vibration level of an acceleration history (m/s², at `sample_rate` Hz) against
+/// `times` (s), as a level meter reads it, unweighted, in dB re 1e-5 m/s²: the exponentially
+/// averaged level (τ = 0.63 s, JIS C 1510) and the 1 s linear running RMS (ISO 2631-1's MTVV),
+/// each with its largest value dashed (the summary's `vl_max_db` and the MTVV as a level, the
+/// same functions over the same whole record), down to [`LEVEL_PLOT_RANGE_DB`] below it. None
+/// when the levels cannot be computed (a record shorter than a sample).
+fn running_level_chart(
+    name: &str,
+    quantity: &str,
+    times: &[f64],
+    acceleration: &[f64],
+    sample_rate: f64,
+) -> Option<LineChart> {
+    let exponential = running_rms(acceleration, sample_rate, JAPANESE_METER_TIME_CONSTANT_S).ok()?;
+    let linear = running_linear_rms(acceleration, sample_rate, ISO_2631_MTVV_INTEGRATION_S).ok()?;
+    let level = |rms: &[f64], label: String, what: &str| {
+        let mut y: Vec<f64> = rms.iter().map(|a| vibration_level_db(*a)).collect();
+        let largest = y.iter().copied().filter(|v| v.is_finite()).fold(f64::NEG_INFINITY, f64::max);
+        // The rise from silence (a zero RMS has no level) is left out below LEVEL_PLOT_RANGE_DB
+        // under the largest, as a meter's display range would.
+        for value in &mut y {
+            if value.is_nan() || *value < largest - LEVEL_PLOT_RANGE_DB {
+                *value = f64::NAN;
+            }
+        }
+        Series {
+            label,
+            x: times.to_vec(),
+            reference: largest
+                .is_finite()
+                .then(|| Reference { label: format!("{what} {largest:.1} dB"), value: largest }),
+            y,
+            band: None,
+        }
+    };
+    let tau = JAPANESE_METER_TIME_CONSTANT_S;
+    let integration = ISO_2631_MTVV_INTEGRATION_S;
+    Some(LineChart {
+        title: format!("{}: running vibration level (unweighted)", output_words(name, quantity)),
+        x_label: "time (s)".into(),
+        y_label: format!("running level ({LEVEL_UNIT})"),
+        x_logarithmic: false,
+        y_logarithmic: false,
+        series: vec![
+            level(&exponential, format!("exponential, τ = {tau} s (JIS C 1510)"), "largest VL"),
+            level(&linear, format!("linear, {integration} s (ISO 2631-1)"), "MTVV"),
+        ],
+    })
 }
 
 /// The name of an output's column in `samples.csv` (as `hashi mcs` writes it).

@@ -2,13 +2,16 @@
 //! `examples/kim2003-ch4-three-axle-transit.toml` (the three-axle truck over the 40.4 m beam):
 //!
 //! - `transit_history.png`: the mid-span displacement history (dynamic and static parts);
+//! - `acceleration_levels.png`: the mid-span acceleration history over its running vibration
+//!   level (exponential τ = 0.63 s and 1 s linear, largest values dashed);
 //! - `wheel_loads.png`: the six tyre loads with their static loads (small multiples);
 //! - `octave_comparison.png`: the mid-span acceleration's 1/3-octave band levels at 40, 60 and
 //!   80 km/h;
 //! - `study_histogram.png`: the histogram of the mid-span impact factor over 40 samples of a
 //!   Monte Carlo study (speed and road profile random), with its normal density.
 //!
-//! Ignored by default (the runs take a while); regenerate with
+//! The PNGs are drawn at 2× (`plots::PNG_SCALE`). Ignored by default (the runs take a while);
+//! regenerate with
 //! `CARGO_BUILD_JOBS=1 cargo test -p hashi-output --test docs_images -- --ignored`.
 
 use std::path::{Path, PathBuf};
@@ -52,6 +55,7 @@ fn docs_images() {
     write_transit_plots(&outcome.summary, &outcome.times, &outcome.columns, &plots, &[PlotFormat::Png])
         .expect("transit plots");
     publish(&plots, "history_midspan", "transit_history");
+    publish(&plots, "history_midspan_acceleration", "acceleration_levels");
     publish(&plots, "wheels_truck", "wheel_loads");
     // The mid-span acceleration's band levels at three speeds.
     let mut groups = Vec::new();

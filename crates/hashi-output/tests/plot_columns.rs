@@ -1,3 +1,5 @@
+//! What a transit's history plots hold.
+//!
 //! Issue 14: a transit's plots take an output's own columns only. An output named `sprung`
 //! beside a vehicle named `sprung mass` was drawn with the tyre load (`sprung_mass_tyre0_load_n`
 //! starts with `sprung_`) on its displacement axes, because plots found columns by the longest
@@ -47,21 +49,59 @@ x_m = 10.0
 /// series of the vehicle `sprung mass` (its tyre load or DOFs).
 #[test]
 fn an_output_whose_name_begins_a_vehicle_column_keeps_only_its_own_columns() {
-    let scenario = parse_scenario(Path::new("scenario.toml"), SCENARIO).expect("scenario");
+    let texts = history_texts(SCENARIO, "plot-columns", "sprung");
+    assert!(texts.iter().any(|t| t == "dynamic") && texts.iter().any(|t| t == "static"), "{texts:?}");
+    assert!(texts.iter().all(|t| !t.contains("tyre0") && !t.contains("load")), "{texts:?}");
+}
+
+/// The texts of `history_NAME.svg` of the transit of `scenario`, trimmed (plotters writes each
+/// on its own lines).
+fn history_texts(scenario: &str, folder: &str, name: &str) -> Vec<String> {
+    history_texts_and_summary(scenario, folder, name).0
+}
+
+fn history_texts_and_summary(
+    scenario: &str,
+    folder: &str,
+    name: &str,
+) -> (Vec<String>, hashi_engine::transit_run::TransitSummary) {
+    let scenario = parse_scenario(Path::new("scenario.toml"), scenario).expect("scenario");
     let bridge = prepare_bridge(&scenario).expect("bridge");
     let outcome = run_transit(&bridge, &scenario, &mut Silent).expect("transit");
     assert!(outcome.columns.iter().any(|(name, _)| name == "sprung_mass_tyre0_load_n"));
-    let directory = Path::new(env!("CARGO_TARGET_TMPDIR")).join("plot-columns");
+    let directory = Path::new(env!("CARGO_TARGET_TMPDIR")).join(folder);
     write_transit_plots(&outcome.summary, &outcome.times, &outcome.columns, &directory, &[PlotFormat::Svg])
         .expect("plots");
-    let svg = std::fs::read_to_string(directory.join("history_sprung.svg")).expect("history plot");
-    // The SVG's texts, trimmed (plotters writes each on its own lines).
-    let texts: Vec<String> = svg
+    let svg = std::fs::read_to_string(directory.join(format!("history_{name}.svg"))).expect("history plot");
+    let texts = svg
         .split("<text")
         .skip(1)
         .filter_map(|part| part.split_once('>').and_then(|(_, rest)| rest.split_once("</text>")))
         .map(|(text, _)| text.trim().to_string())
         .collect();
-    assert!(texts.iter().any(|t| t == "dynamic") && texts.iter().any(|t| t == "static"), "{texts:?}");
-    assert!(texts.iter().all(|t| !t.contains("tyre0") && !t.contains("load")), "{texts:?}");
+    (texts, outcome.summary)
+}
+
+/// Issue 19 item 4: an acceleration history has its running vibration level drawn below it, in
+/// the same figure: the exponentially averaged level (τ = 0.63 s) and the 1 s linear level, each
+/// with its largest value dashed; that largest value is the summary's `vl_max_db` (the same
+/// function over the same record), so the plot and the table cannot disagree. A displacement
+/// history has no level panel.
+#[test]
+fn an_acceleration_history_has_its_running_level_below_it() {
+    let scenario =
+        SCENARIO.replace("name = \"sprung\"\nx_m = 10.0", "name = \"sprung\"\nx_m = 10.0\nquantity = \"acceleration\"");
+    assert_ne!(scenario, SCENARIO);
+    let (texts, summary) = history_texts_and_summary(&scenario, "plot-levels", "sprung");
+    let output = &summary.outputs["sprung"];
+    let (vl_max, mtvv) = (output.vl_max_db.expect("vl_max_db"), output.mtvv_m_per_s2.expect("MTVV"));
+    let has = |wanted: &str| texts.iter().any(|t| t.contains(wanted));
+    assert!(has("running vibration level (unweighted)"), "{texts:?}");
+    assert!(has("exponential, τ = 0.63 s (JIS C 1510)") && has("linear, 1 s (ISO 2631-1)"), "{texts:?}");
+    assert!(has(&format!("largest VL {vl_max:.1} dB")), "{vl_max} not in {texts:?}");
+    let mtvv_db = hashi_engine::core::signal::vibration_level_db(mtvv);
+    assert!(has(&format!("MTVV {mtvv_db:.1} dB")), "{mtvv_db} not in {texts:?}");
+    assert!(has("running level (dB re 10⁻⁵ m/s²)"), "{texts:?}");
+    let displacement = history_texts(SCENARIO, "plot-levels-displacement", "sprung");
+    assert!(displacement.iter().all(|t| !t.contains("running")), "{displacement:?}");
 }
