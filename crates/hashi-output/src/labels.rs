@@ -16,6 +16,22 @@ pub fn unit_text(unit: &str) -> &str {
     if unit == "-" || unit.is_empty() { NO_UNIT } else { unit }
 }
 
+/// A design code's name as written in a figure (`aashto` is `AASHTO Standard`, `lrfd_fatigue` is
+/// `AASHTO LRFD, fatigue`), from the names a study's `assessment.codes` takes.
+pub fn code_words(code: &str) -> String {
+    match code {
+        "aashto" => "AASHTO Standard".into(),
+        "din1072" => "DIN 1072".into(),
+        "jshb" => "JSHB".into(),
+        "ohbdc" => "OHBDC".into(),
+        "lrfd_deck_joints" => "AASHTO LRFD, deck joints".into(),
+        "lrfd_fatigue" => "AASHTO LRFD, fatigue".into(),
+        "lrfd_other" => "AASHTO LRFD".into(),
+        "en1991_joint" => "EN 1991-2 near a joint".into(),
+        other => words(other),
+    }
+}
+
 /// A name as words: underscores are spaces.
 pub fn words(name: &str) -> String {
     name.replace('_', " ")

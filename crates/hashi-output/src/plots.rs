@@ -29,10 +29,10 @@ use crate::chart_style::{
     TICK_SIZE, TITLE_SIZE, aligned_frame, colour, draw_marker, frame, legend_beside, legend_room, register_font, text,
     tick_label_width,
 };
-use crate::labels::{BAND_AXIS, LEVEL_UNIT, output_words, quantity_label, quantity_words, words};
+use crate::labels::{BAND_AXIS, LEVEL_UNIT, code_words, output_words, quantity_label, quantity_words, words};
 use crate::writers::write_atomically;
 use hashi_engine::input::model_file::GeneratedBridge;
-use hashi_engine::study::{Metric, StudyTables};
+use hashi_engine::study::{CodeValue, Metric, StudyTables};
 use hashi_engine::transit_run::TransitSummary;
 
 /// Buckets when thinning a long history (two points each).
@@ -170,6 +170,10 @@ pub struct Histogram {
     /// A fitted density scaled to counts per bin (samples × bin width × density), with its
     /// legend text.
     pub fit: Option<Series>,
+    /// Values to compare with (e.g. the codes' impact factors), drawn as vertical dashed lines
+    /// over the whole height, each in its own colour and named with its value in the legend;
+    /// the horizontal axis includes them.
+    pub code_values: Vec<Reference>,
 }
 
 /// One group of points of a scatter chart, with an optional fitted straight line.
@@ -564,7 +568,9 @@ fn draw_histogram<DB: DrawingBackend>(
 ) -> Result<(), PlotError> {
     root.fill(&WHITE).map_err(|e| draw_error(path, e))?;
     let fit: Vec<(f64, f64)> = chart.fit.as_ref().map(|s| drawn_points(s, false, false)).unwrap_or_default();
-    let x = Axis::fitted(&chart.x_label, chart.edges.iter().copied().chain(fit.iter().map(|p| p.0)), false);
+    let codes: Vec<&Reference> = chart.code_values.iter().filter(|code| code.value.is_finite()).collect();
+    let abscissae = chart.edges.iter().copied().chain(fit.iter().map(|p| p.0)).chain(codes.iter().map(|c| c.value));
+    let x = Axis::fitted(&chart.x_label, abscissae, false);
     let most = chart.counts.iter().copied().max().unwrap_or(1).max(1) as f64;
     let top = fit.iter().map(|p| p.1).fold(most, f64::max) * 1.08;
     let y = Axis::over("samples per bin (count)", 0.0, top, false);
@@ -573,6 +579,11 @@ fn draw_histogram<DB: DrawingBackend>(
         let total: usize = chart.counts.iter().sum();
         legend.push(LegendEntry { label: format!("samples ({total})"), swatch: Swatch::Bar(colour(0)) });
         legend.push(LegendEntry { label: series.label.clone(), swatch: Swatch::Line(colour(1)) });
+    }
+    // The code values' colours follow the bars' and the fit's.
+    let code_colour = |index: usize| colour(index + 2);
+    for (index, code) in codes.iter().enumerate() {
+        legend.push(LegendEntry { label: code.label.clone(), swatch: Swatch::Dashed(code_colour(index)) });
     }
     let mut area = frame(root, &chart.title, TITLE_SIZE, &x, &y, legend_room(&legend), BOTH_DESCRIPTIONS)
         .map_err(|e| draw_error(path, e))?;
@@ -584,6 +595,11 @@ fn draw_histogram<DB: DrawingBackend>(
     .map_err(|e| draw_error(path, e))?;
     if !fit.is_empty() {
         area.draw_series(LineSeries::new(fit.iter().copied(), colour(1).stroke_width(2)))
+            .map_err(|e| draw_error(path, e))?;
+    }
+    for (index, code) in codes.iter().enumerate() {
+        let line = [(code.value, 0.0), (code.value, top)];
+        area.draw_series(DashedLineSeries::new(line, 6, 4, code_colour(index).stroke_width(2)))
             .map_err(|e| draw_error(path, e))?;
     }
     legend_beside(root, &area, &legend).map_err(|e| draw_error(path, e))?;
@@ -1252,7 +1268,8 @@ fn table_number(field: &str, path: &Path) -> Result<Option<f64>, PlotError> {
 /// `lognormal`, `extreme_type_i`: the ordered sample, the fitted distribution of `summary.json`
 /// and the least-squares line, from `tables.probability_papers`); per output the running mean
 /// and standard deviation of every variant against the sample count (`convergence_<output>`,
-/// from `tables.convergence`). `tables` are [`Study::tables`](hashi_engine::study::Study::tables) of
+/// from `tables.convergence`). Each histogram shows the `codes`' values (impact factors, the
+/// increment the metric is: DIF − 1 or the impact factor) as labelled vertical lines. `tables` are [`Study::tables`](hashi_engine::study::Study::tables) of
 /// the same samples; `path` names `samples.csv` in errors (the tables are named after it).
 pub fn write_study_plots(
     samples_csv: &str,
@@ -1260,6 +1277,7 @@ pub fn write_study_plots(
     path: &Path,
     outputs: &[String],
     metric: Metric,
+    codes: &[CodeValue],
     variants: &[String],
     directory: &Path,
     formats: &[PlotFormat],
@@ -1319,6 +1337,13 @@ pub fn write_study_plots(
                 fit: normal_density(&values, width, (low, low + bins as f64 * width)),
                 edges,
                 counts,
+                code_values: codes
+                    .iter()
+                    .map(|code| Reference {
+                        label: format!("{} {}", code_words(&code.code), tick_3(code.value)),
+                        value: code.value,
+                    })
+                    .collect(),
             };
             written.extend(write_histogram(&chart, &stem, formats)?);
             written.extend(write_study_papers(tables, &papers_path, output, variant, axis, directory, formats)?);

@@ -109,6 +109,7 @@ pub fn write_study_results(
             &directory.join("samples.csv"),
             &study.assessment.outputs,
             study.assessment.metric,
+            &study.assessment.codes,
             &variants,
             &directory.join("plots"),
             &[PlotFormat::Png, PlotFormat::Svg],

@@ -124,6 +124,7 @@ metric = "impact_factor"
         &work.join("samples.csv"),
         &study.assessment.outputs,
         study.assessment.metric,
+        &study.assessment.codes,
         &variants,
         &plots,
         &[PlotFormat::Png],

@@ -298,7 +298,8 @@ fn scatter_legend_has_the_correlation_and_is_beside_the_markers() {
     clean_up(&directory);
 }
 
-/// A histogram with its fitted density: both in the legend, the legend right of the bars.
+/// A histogram with its fitted density and two code values (vertical dashed lines): all named
+/// in the legend, the legend right of the bars and the curve.
 #[test]
 fn histogram_with_a_fitted_density() {
     let directory = directory("histogram");
@@ -310,10 +311,23 @@ fn histogram_with_a_fitted_density() {
         edges: (0..=10).map(|k| 0.05 + 0.025 * k as f64).collect(),
         counts: vec![1, 3, 8, 15, 22, 20, 15, 9, 5, 2],
         fit: Some(Series { label: "normal fit, μ = 0.170, σ = 0.0400".into(), x, y, ..Series::default() }),
+        code_values: vec![
+            Reference { label: "AASHTO Standard 0.300".into(), value: 0.3 },
+            Reference { label: "JSHB 0.250".into(), value: 0.25 },
+        ],
     };
     let svg = svg_of(&write_histogram(&chart, &directory.join("histogram"), &BOTH).expect("written"));
     let texts = svg_texts(&svg);
-    for text in ["samples (100)", "normal fit, μ = 0.170, σ = 0.0400", "samples per bin (count)", "0.10", "0.20"] {
+    for text in [
+        "samples (100)",
+        "normal fit, μ = 0.170, σ = 0.0400",
+        "samples per bin (count)",
+        "0.10",
+        "0.20",
+        "AASHTO Standard 0.300",
+        "JSHB 0.250",
+        "0.30",
+    ] {
         assert!(texts.iter().any(|t| t == text), "`{text}` missing: {texts:?}");
     }
     assert_clean_numbers(&texts);

@@ -231,6 +231,7 @@ fn study_plots_have_probability_papers_and_running_statistics() {
         &directory.join("samples.csv"),
         &study.assessment.outputs,
         study.assessment.metric,
+        &study.assessment.codes,
         &variants,
         &plots,
         &BOTH,
