@@ -53,8 +53,9 @@
 //!
 //! A column is `OUTPUT.METRIC` (metrics: `max_dynamic`, `min_dynamic`, `peak_abs`,
 //! `static_extreme`, `dynamic_extreme`, `dif`, `dif_increment` = DIF − 1, `impact_factor`, `rms`,
-//! `vl_db`, `oal_db`, `dominant_frequency_hz`, `inertia_rms`, `inertia_max_abs`; units of the
-//! output, see `hashi run`), `dlc.VEHICLE` (the mean DLC of the vehicle's tyres),
+//! `vl_db`, `oal_db`, `vl_max_db` (the largest running level, τ = 0.63 s, dB), `mtvv_m_per_s2`
+//! (ISO 2631-1's MTVV, 1 s), `dominant_frequency_hz`, `inertia_rms`, `inertia_max_abs`; units of
+//! the output, see `hashi run`), `dlc.VEHICLE` (the mean DLC of the vehicle's tyres),
 //! `dlc.VEHICLE.TYRE` or `max_wheel_load.VEHICLE` (N, the largest tyre load).
 
 use std::collections::BTreeMap;
@@ -202,7 +203,7 @@ pub struct BarChartInput {
 type MetricOf = fn(&OutputSummary) -> Option<f64>;
 
 /// The metrics of an output a column may name, and how each is read (units of the output).
-pub const OUTPUT_METRICS: [(&str, MetricOf); 14] = [
+pub const OUTPUT_METRICS: [(&str, MetricOf); 16] = [
     ("max_dynamic", |o| Some(o.max_dynamic)),
     ("min_dynamic", |o| Some(o.min_dynamic)),
     ("peak_abs", |o| Some(o.max_dynamic.abs().max(o.min_dynamic.abs()))),
@@ -214,6 +215,8 @@ pub const OUTPUT_METRICS: [(&str, MetricOf); 14] = [
     ("rms", |o| o.rms),
     ("vl_db", |o| o.vl_db),
     ("oal_db", |o| o.oal_db),
+    ("vl_max_db", |o| o.vl_max_db),
+    ("mtvv_m_per_s2", |o| o.mtvv_m_per_s2),
     ("dominant_frequency_hz", |o| o.dominant_frequency_hz),
     ("inertia_rms", |o| o.inertia_rms),
     ("inertia_max_abs", |o| o.inertia_max_abs),
@@ -644,9 +647,17 @@ pub fn parse_comparison(path: &Path, source: &str) -> Result<Comparison, InputEr
     }
     for (name, quantity) in &seen_outputs {
         let metrics: &[&str] = match quantity {
-            Quantity::Acceleration => {
-                &["max_dynamic", "min_dynamic", "peak_abs", "rms", "vl_db", "oal_db", "dominant_frequency_hz"]
-            }
+            Quantity::Acceleration => &[
+                "max_dynamic",
+                "min_dynamic",
+                "peak_abs",
+                "rms",
+                "vl_db",
+                "oal_db",
+                "vl_max_db",
+                "mtvv_m_per_s2",
+                "dominant_frequency_hz",
+            ],
             Quantity::Velocity => &["max_dynamic", "min_dynamic", "peak_abs"],
             Quantity::Reaction => &[
                 "max_dynamic",
@@ -1279,7 +1290,8 @@ pub fn column_unit(column: &Column, summaries: &[TransitSummary]) -> String {
         Column::MaxWheelLoad { .. } => "N".into(),
         Column::Output { output, metric } => match metric.as_str() {
             "dif" | "dif_increment" | "impact_factor" => "-".into(),
-            "vl_db" | "oal_db" => "dB re 1e-5 m/s²".into(),
+            "vl_db" | "oal_db" | "vl_max_db" => "dB re 1e-5 m/s²".into(),
+            "mtvv_m_per_s2" => "m/s²".into(),
             "dominant_frequency_hz" => "Hz".into(),
             "inertia_rms" | "inertia_max_abs" => "N".into(),
             _ => summaries

@@ -82,6 +82,8 @@ pub fn metric_words(metric: &str, quantity: &str) -> (String, String) {
         "rms" => (format!("RMS {quantity}"), unit),
         "vl_db" => ("vibration level VL".into(), LEVEL_UNIT.into()),
         "oal_db" => ("overall 1/3-octave level".into(), LEVEL_UNIT.into()),
+        "vl_max_db" => ("largest running level (τ = 0.63 s)".into(), LEVEL_UNIT.into()),
+        "mtvv_m_per_s2" => ("MTVV (1 s)".into(), "m/s²".into()),
         "dominant_frequency_hz" => ("dominant frequency".into(), "Hz".into()),
         "inertia_rms" => ("RMS of the reaction's inertia part".into(), "N".into()),
         "inertia_max_abs" => ("largest |inertia part of the reaction|".into(), "N".into()),
