@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use hashi_engine::input::scenario::load_scenario;
-use hashi_engine::transit_run::{RunError, prepare_bridge_observed, run_transit};
+use hashi_engine::transit_run::{Recording, RunError, prepare_bridge_observed, run_transit_recorded};
 use hashi_output::output_folder::FolderLock;
 use hashi_output::run_folder::{write_run_folder, write_run_manifest, write_run_mode_plots};
 use hashi_output::tables::write_histories_npy;
@@ -58,7 +58,9 @@ pub fn run(arguments: &RunArguments) -> Result<()> {
     let bridge = bridge?;
     let prepare_seconds = started.elapsed().as_secs_f64();
     let started = std::time::Instant::now();
-    let outcome = match run_transit(&bridge, &scenario, &mut bars) {
+    // The VTK animation reads every modal history; the folder's files only the outputs'.
+    let recording = if arguments.vtk.is_some() { Recording::Everything } else { Recording::Outputs };
+    let outcome = match run_transit_recorded(&bridge, &scenario, recording, &mut bars) {
         Ok(outcome) => outcome,
         // A located input error names the file already.
         Err(RunError::Input(error)) => return Err(error.into()),

@@ -66,7 +66,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::progress::{Control, Observer, Phase, Progress, Silent};
 use crate::transit_run::{
-    OutputSummary, RunError, TransitSummary, prepare_bridge_observed, run_transit, transit_memory_bytes,
+    OutputSummary, Recording, RunError, TransitSummary, prepare_bridge_observed, run_transit, transit_memory_bytes,
 };
 use hashi_core::montecarlo::{Flow, RunnerError, run_ordered};
 use hashi_input::error::{InputError, parse_toml, read_input};
@@ -1009,7 +1009,9 @@ impl Comparison {
                 .map_err(|error| ComparisonRunError::Case { case: first.name.clone(), error: E::from(error) })?;
             let per_case = cases
                 .iter()
-                .filter_map(|case| transit_memory_bytes(&bridge, &self.cases[*case].scenario).ok())
+                .filter_map(|case| {
+                    transit_memory_bytes(&bridge, &self.cases[*case].scenario, Recording::Everything).ok()
+                })
                 .reduce(f64::max);
             let result = run_ordered(
                 0..cases.len() as u64,

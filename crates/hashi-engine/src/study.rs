@@ -86,7 +86,7 @@ use hashi_core::vehicle::{Rotation, assemble, scale_axle_load};
 use serde::{Deserialize, Serialize};
 
 use crate::progress::{Control, Observer, Phase, Progress};
-use crate::transit_run::{PreparedBridge, RunError, TransitSummary, run_transit};
+use crate::transit_run::{PreparedBridge, Recording, RunError, TransitSummary, run_transit_recorded};
 use hashi_core::montecarlo::{Flow, RunReport, RunnerError, Shard, run_ordered};
 use hashi_input::error::InputError;
 use hashi_input::model_file::Context;
@@ -1174,13 +1174,16 @@ impl Study {
         Ok((scenario, inputs))
     }
 
-    /// Runs job `job` on the prepared bridge.
+    /// Runs job `job` on the prepared bridge, recording only what its outputs need
+    /// ([`Recording::Outputs`]: a row keeps each output's extremes, DIF and levels, so no modal
+    /// history of the sample is kept).
     pub fn run_job(&self, bridge: &PreparedBridge, job: u64) -> Result<JobOutcome, StudyError> {
         let (scenario, inputs) = self.job_scenario(job)?;
-        let outcome = run_transit(bridge, &scenario, &mut crate::progress::Silent).map_err(|error| {
-            let (sample, variant) = self.job_place(job);
-            StudyError::Run { sample, variant: self.variants[variant].name.clone(), error: Box::new(error) }
-        })?;
+        let outcome = run_transit_recorded(bridge, &scenario, Recording::Outputs, &mut crate::progress::Silent)
+            .map_err(|error| {
+                let (sample, variant) = self.job_place(job);
+                StudyError::Run { sample, variant: self.variants[variant].name.clone(), error: Box::new(error) }
+            })?;
         Ok(JobOutcome { job, inputs, summary: outcome.summary })
     }
 

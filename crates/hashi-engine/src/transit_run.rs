@@ -12,8 +12,9 @@ use hashi_core::fem::{
     restraint_row,
 };
 use hashi_core::interaction::{
-    BeamDeck, ContactModel, Deck, GridDeck, InfluenceField, MeshDeck, ModalProperties, ReactionOutput, Scheme,
-    StepSolver, TransitError, TransitOptions, TransitResult, simulate_with_progress, stiffness_factor,
+    BeamDeck, ContactModel, Deck, GridDeck, InfluenceField, MeshDeck, ModalProperties, ReactionOutput, RecordedStep,
+    Recorder, Scheme, StepSolver, TransitError, TransitOptions, TransitResult, simulate_recorded, stiffness_factor,
+    superpose_step,
 };
 use hashi_core::linalg::{LinalgError, SparseFactor};
 use hashi_core::metrics::{MajorPeriod, dynamic_load_coefficient, impact};
@@ -851,12 +852,197 @@ pub struct RunOutcome {
     pub road: hashi_core::road::Surface,
 }
 
+/// What a transit keeps of the bridge's modal response ([`run_transit_recorded`]). Every
+/// output, summary and history column is the same, bit for bit, either way; only
+/// [`RunOutcome::result`]'s modal histories differ.
+///
+/// Memory, at 8 bytes a value, for `s` recorded steps (steps + 1), `m` retained modes and `o`
+/// outputs: `Everything` holds 3 × s × m modal values (200 modes over 10,000 steps: 48 MB per
+/// transit), `Outputs` at most 2 × s × o (5 outputs over 10,000 steps: 0.8 MB). The vehicle
+/// DOFs' histories, the wheel loads and the output columns are kept by both.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Recording {
+    /// Every modal displacement, velocity and acceleration at every step
+    /// ([`TransitResult::modal_displacements`], ...): what the VTK mode animations of
+    /// `hashi run` read. The default of [`run_transit`].
+    #[default]
+    Everything,
+    /// Only what the scenario's outputs need, computed at each step as the transit goes: a
+    /// displacement, velocity or acceleration's projection of the modal state, and a reaction's
+    /// or internal force's quasi-static and dynamic value (the mode-acceleration method needs
+    /// the step's modal accelerations and wheel loads). The modal histories of
+    /// [`RunOutcome::result`] stay empty. A study sample, which keeps only each output's
+    /// extremes, DIF and levels, records this.
+    Outputs,
+}
+
+/// What an output reads of the transit, fixed before it runs.
+enum Probe {
+    /// A section force or deck resultant (the reaction machinery's row) and the sign of its
+    /// convention.
+    InternalForce(ReactionOutput, f64),
+    /// A support reaction at bearing line (support) `.1`.
+    Reaction(ReactionOutput, usize),
+    /// A displacement, velocity or acceleration: its modal participation (the shapes at the
+    /// point), which modal history it projects (0, 1, 2) and a node output's equations.
+    Modal { phi: Vec<f64>, derivative: usize, node_terms: Option<Terms> },
+}
+
+/// An output's histories as the transit gave them.
+enum Recorded {
+    /// A reaction or internal force before its sign: quasi-static and dynamic (N or N m).
+    Force { quasi_static: Vec<f64>, dynamic: Vec<f64> },
+    /// A projection of the modal response.
+    Modal(Vec<f64>),
+}
+
+/// The probes of the scenario's outputs, in output order.
+fn output_probes(bridge: &PreparedBridge, scenario: &Scenario) -> Result<Vec<Probe>, RunError> {
+    let deck: &dyn Deck = &*bridge.deck;
+    let m = bridge.modes.count();
+    // One pair of buffers for every output, as the deck fills them.
+    let (mut phi, mut slope) = (vec![0.0; m], vec![0.0; m]);
+    let mut probes = Vec::with_capacity(scenario.outputs.len());
+    for output in &scenario.outputs {
+        // Internal forces: a row over the equations, read by the reaction machinery (exact
+        // static part by reciprocity, modal inertia correction), times a sign.
+        if let Some((force, sign)) = internal_force_output(bridge, scenario, output)? {
+            probes.push(Probe::InternalForce(force, sign));
+            continue;
+        }
+        if let Some(at) = output.support {
+            probes.push(Probe::Reaction(reaction_force(bridge, scenario, at)?, at.line));
+            continue;
+        }
+        let node_terms = output.node.map(|(node, dof)| bridge.system.dofs.expansion(node, dof).to_vec());
+        match &node_terms {
+            Some(terms) => {
+                for (mode, value) in phi.iter_mut().enumerate() {
+                    *value = terms.iter().map(|(eq, c)| c * bridge.modes.shapes[(*eq, mode)]).sum();
+                }
+            }
+            None => {
+                deck.modal_vectors(output.x, output.y, &mut phi, &mut slope);
+            }
+        }
+        let derivative = match output.quantity {
+            Quantity::Displacement => 0,
+            Quantity::Velocity => 1,
+            Quantity::Acceleration
+            | Quantity::Reaction
+            | Quantity::BendingMoment
+            | Quantity::ShearForce
+            | Quantity::AxialForce
+            | Quantity::DeckResultant(_) => 2,
+        };
+        probes.push(Probe::Modal { phi: phi.clone(), derivative, node_terms });
+    }
+    Ok(probes)
+}
+
+/// The outputs' histories from a transit that kept every modal history.
+fn recorded_from_histories(
+    probes: &[Probe],
+    deck: &dyn Deck,
+    modal: &ModalProperties,
+    traffic: &[hashi_core::interaction::Traveller],
+    result: &TransitResult,
+) -> Vec<Recorded> {
+    probes
+        .iter()
+        .map(|probe| match probe {
+            Probe::InternalForce(force, _) | Probe::Reaction(force, _) => {
+                let quasi_static = force.quasi_static_history(deck, traffic, result);
+                let dynamic = force.dynamic_history(modal, result, &quasi_static);
+                Recorded::Force { quasi_static, dynamic }
+            }
+            Probe::Modal { phi, derivative, .. } => Recorded::Modal(result.superpose(phi, *derivative)),
+        })
+        .collect()
+}
+
+/// [`Recording::Outputs`]: the outputs' histories computed at each recorded step, by the same
+/// per-step sums as [`recorded_from_histories`] (so bit for bit the same), and the first
+/// non-finite modal value of each kind for [`check_finite_transit`].
+struct OutputRecorder<'a> {
+    probes: &'a [Probe],
+    deck: &'a dyn Deck,
+    modal: &'a ModalProperties,
+    traffic: &'a [hashi_core::interaction::Traveller],
+    histories: Vec<Recorded>,
+    non_finite: ModalNonFinite,
+}
+
+/// Per modal history (displacements, velocities, accelerations): the first step and mode at
+/// which it is not finite.
+type ModalNonFinite = [Option<(usize, usize)>; 3];
+
+impl<'a> OutputRecorder<'a> {
+    fn new(
+        probes: &'a [Probe],
+        deck: &'a dyn Deck,
+        modal: &'a ModalProperties,
+        traffic: &'a [hashi_core::interaction::Traveller],
+        steps: usize,
+    ) -> OutputRecorder<'a> {
+        let histories = probes
+            .iter()
+            .map(|probe| match probe {
+                Probe::InternalForce(..) | Probe::Reaction(..) => Recorded::Force {
+                    quasi_static: Vec::with_capacity(steps + 1),
+                    dynamic: Vec::with_capacity(steps + 1),
+                },
+                Probe::Modal { .. } => Recorded::Modal(Vec::with_capacity(steps + 1)),
+            })
+            .collect();
+        OutputRecorder { probes, deck, modal, traffic, histories, non_finite: [None; 3] }
+    }
+
+    fn record(&mut self, step: &RecordedStep<'_>) {
+        let sources = [step.modal_displacements, step.modal_velocities, step.modal_accelerations];
+        for (first, values) in self.non_finite.iter_mut().zip(sources) {
+            if first.is_none()
+                && let Some(mode) = values.iter().position(|value| !value.is_finite())
+            {
+                *first = Some((step.step, mode));
+            }
+        }
+        for (probe, history) in self.probes.iter().zip(&mut self.histories) {
+            match (probe, history) {
+                (
+                    Probe::InternalForce(force, _) | Probe::Reaction(force, _),
+                    Recorded::Force { quasi_static, dynamic },
+                ) => {
+                    let value = force.quasi_static_value(self.deck, self.traffic, step.time, step.wheel_loads);
+                    quasi_static.push(value);
+                    dynamic.push(force.dynamic_value(self.modal, value, step.modal_accelerations));
+                }
+                (Probe::Modal { phi, derivative, .. }, Recorded::Modal(history)) => {
+                    history.push(superpose_step(phi, sources[(*derivative).min(2)]));
+                }
+                _ => unreachable!("the histories are made from the probes"),
+            }
+        }
+    }
+}
+
 /// Runs the scenario's transit on a prepared bridge, reporting each step to `observer`
 /// ([`Phase::Transit`], `done` of `total` steps); the observer can cancel
-/// ([`RunError::Cancelled`]).
+/// ([`RunError::Cancelled`]). Keeps every modal history ([`Recording::Everything`]).
 pub fn run_transit(
     bridge: &PreparedBridge,
     scenario: &Scenario,
+    observer: &mut dyn Observer,
+) -> Result<RunOutcome, RunError> {
+    run_transit_recorded(bridge, scenario, Recording::Everything, observer)
+}
+
+/// [`run_transit`] keeping what `recording` says of the modal response; the summary and the
+/// history columns are the same, bit for bit, whatever it is.
+pub fn run_transit_recorded(
+    bridge: &PreparedBridge,
+    scenario: &Scenario,
+    recording: Recording,
     observer: &mut dyn Observer,
 ) -> Result<RunOutcome, RunError> {
     let deck: &dyn Deck = &*bridge.deck;
@@ -881,76 +1067,71 @@ pub fn run_transit(
         convective: scenario.convective,
         tyre_contact: scenario.tyre_contact,
     };
-    check_transit_memory(scenario, transit_bytes(scenario, bridge.modes.count(), steps), steps, time_step)?;
-    let result =
-        simulate_with_progress(
-            deck,
-            &bridge.modal,
-            Some(&road),
-            &traffic,
-            &options,
-            &mut |step| match progress::report(observer, Phase::Transit, step as u64, Some(steps as u64)) {
-                Ok(()) => ControlFlow::Continue(()),
-                Err(_) => ControlFlow::Break(()),
-            },
-        )
-        .map_err(|error| match error {
-            TransitError::Cancelled { .. } => RunError::Cancelled { phase: Phase::Transit },
-            other => RunError::Transit(other),
-        })?;
-    check_finite_transit(&result, scenario)?;
+    let estimate = transit_bytes(scenario, bridge.modes.count(), steps, recording);
+    check_transit_memory(scenario, estimate, steps, time_step)?;
+    let probes = output_probes(bridge, scenario)?;
+    let mut output_recorder = OutputRecorder::new(&probes, deck, &bridge.modal, &traffic, steps);
+    let mut record_step = |step: &RecordedStep<'_>| output_recorder.record(step);
+    let recorder = match recording {
+        Recording::Everything => Recorder::Everything,
+        Recording::Outputs => Recorder::Steps(&mut record_step),
+    };
+    let result = simulate_recorded(deck, &bridge.modal, Some(&road), &traffic, &options, recorder, &mut |step| {
+        match progress::report(observer, Phase::Transit, step as u64, Some(steps as u64)) {
+            Ok(()) => ControlFlow::Continue(()),
+            Err(_) => ControlFlow::Break(()),
+        }
+    })
+    .map_err(|error| match error {
+        TransitError::Cancelled { .. } => RunError::Cancelled { phase: Phase::Transit },
+        other => RunError::Transit(other),
+    })?;
+    let (recorded, modal_non_finite) = match recording {
+        Recording::Everything => {
+            (recorded_from_histories(&probes, deck, &bridge.modal, &traffic, &result), modal_non_finite_in(&result))
+        }
+        Recording::Outputs => (output_recorder.histories, output_recorder.non_finite),
+    };
+    check_finite_transit(&result, modal_non_finite, scenario)?;
     let sample_rate = 1.0 / time_step;
 
     let mut columns: Vec<(String, Vec<f64>)> = Vec::new();
     let mut outputs = BTreeMap::new();
     let m = bridge.modes.count();
-    let (mut phi, mut slope) = (vec![0.0; m], vec![0.0; m]);
-    for output in &scenario.outputs {
-        // Internal forces: a row over the equations, read by the reaction machinery (exact
-        // static part by reciprocity, modal inertia correction), times a sign.
-        let internal_force = internal_force_output(bridge, scenario, output)?;
-        if let Some((force, sign)) = internal_force {
-            let scale = |values: Vec<f64>| values.into_iter().map(|v| sign * v).collect::<Vec<f64>>();
-            let static_history = scale(force.static_history(deck, &traffic, &result.times));
-            let quasi_static_raw = force.quasi_static_history(deck, &traffic, &result);
-            let dynamic = scale(force.dynamic_history(&bridge.modal, &result, &quasi_static_raw));
-            let mut summary = OutputSummary::new(output.quantity.name(), output.x, output.y, &dynamic);
-            if let Err(error) = summary.add_impact(&dynamic, &static_history, sample_rate) {
-                warnings.push(Warning::NoImpactMetrics { output: output.name.clone(), reason: error.to_string() });
-            }
-            columns.push((output.name.clone(), dynamic));
-            columns.push((format!("{}_static", output.name), static_history));
-            outputs.insert(output.name.clone(), summary);
-            continue;
-        }
-        if let Some(at) = output.support {
-            let (dynamic, summary) = reaction_output(bridge, scenario, &traffic, &result, at, sample_rate)?;
-            columns.extend(dynamic.into_iter().map(|(suffix, values)| (format!("{}{suffix}", output.name), values)));
-            outputs.insert(output.name.clone(), summary);
-            continue;
-        }
-        let node_terms = output.node.map(|(node, dof)| bridge.system.dofs.expansion(node, dof).to_vec());
-        match &node_terms {
-            Some(terms) => {
-                for (mode, value) in phi.iter_mut().enumerate() {
-                    *value = terms.iter().map(|(eq, c)| c * bridge.modes.shapes[(*eq, mode)]).sum();
+    for ((output, probe), recorded) in scenario.outputs.iter().zip(&probes).zip(recorded) {
+        let (node_terms, dynamic) = match (probe, recorded) {
+            (Probe::InternalForce(force, sign), Recorded::Force { dynamic, .. }) => {
+                let sign = *sign;
+                let scale = |values: Vec<f64>| values.into_iter().map(|v| sign * v).collect::<Vec<f64>>();
+                let static_history = scale(force.static_history(deck, &traffic, &result.times));
+                let dynamic = scale(dynamic);
+                let mut summary = OutputSummary::new(output.quantity.name(), output.x, output.y, &dynamic);
+                if let Err(error) = summary.add_impact(&dynamic, &static_history, sample_rate) {
+                    warnings.push(Warning::NoImpactMetrics { output: output.name.clone(), reason: error.to_string() });
                 }
+                columns.push((output.name.clone(), dynamic));
+                columns.push((format!("{}_static", output.name), static_history));
+                outputs.insert(output.name.clone(), summary);
+                continue;
             }
-            None => {
-                deck.modal_vectors(output.x, output.y, &mut phi, &mut slope);
+            (Probe::Reaction(reaction, support), Recorded::Force { quasi_static, dynamic }) => {
+                let (histories, summary) = reaction_output(
+                    bridge,
+                    scenario,
+                    &traffic,
+                    &result.times,
+                    (reaction, *support),
+                    (quasi_static, dynamic),
+                    sample_rate,
+                );
+                columns
+                    .extend(histories.into_iter().map(|(suffix, values)| (format!("{}{suffix}", output.name), values)));
+                outputs.insert(output.name.clone(), summary);
+                continue;
             }
-        }
-        let derivative = match output.quantity {
-            Quantity::Displacement => 0,
-            Quantity::Velocity => 1,
-            Quantity::Acceleration
-            | Quantity::Reaction
-            | Quantity::BendingMoment
-            | Quantity::ShearForce
-            | Quantity::AxialForce
-            | Quantity::DeckResultant(_) => 2,
+            (Probe::Modal { node_terms, .. }, Recorded::Modal(dynamic)) => (node_terms, dynamic),
+            _ => unreachable!("the histories are made from the probes"),
         };
-        let dynamic = result.superpose(&phi, derivative);
         columns.push((output.name.clone(), dynamic.clone()));
         let mut summary = OutputSummary::new(output.quantity.name(), output.x, output.y, &dynamic);
         // The exact static history of the point's displacement, and the modal check against it.
@@ -1165,19 +1346,28 @@ fn plan_transit_parts(
     Ok(TransitPlan { traffic, time_step, steps, end_time, warnings })
 }
 
-/// The estimated memory (bytes) of one transit of `scenario` on `bridge` (see
-/// [`transit_bytes`]), for running several at once: the Monte Carlo and comparison runners run
+/// The estimated memory (bytes) of one transit of `scenario` on `bridge` recording
+/// `recording` (see [`transit_bytes`]), for running several at once: the Monte Carlo and comparison runners run
 /// at most as many in parallel as the free memory holds.
-pub fn transit_memory_bytes(bridge: &PreparedBridge, scenario: &Scenario) -> Result<f64, RunError> {
+pub fn transit_memory_bytes(
+    bridge: &PreparedBridge,
+    scenario: &Scenario,
+    recording: Recording,
+) -> Result<f64, RunError> {
     let plan = plan_transit(bridge, scenario)?;
-    Ok(transit_bytes(scenario, bridge.modes.count(), plan.steps))
+    Ok(transit_bytes(scenario, bridge.modes.count(), plan.steps, recording))
 }
 
-/// The estimated memory (bytes) of a transit's histories: `steps` × the modes' three
-/// histories, each vehicle DOF's three, each tyre's load, and the output columns (four per
-/// output at most) with their CSV text (about 17 characters a value).
-fn transit_bytes(scenario: &Scenario, modes: usize, steps: usize) -> f64 {
-    let mut values_per_step = 1.0 + 3.0 * modes as f64;
+/// The estimated memory (bytes) of a transit's histories: `steps` × what `recording` keeps of
+/// the bridge (the modes' three histories, or at most two per output), each vehicle DOF's three
+/// histories, each tyre's load, and the output columns (four per output at most) with their CSV
+/// text (about 17 characters a value).
+fn transit_bytes(scenario: &Scenario, modes: usize, steps: usize, recording: Recording) -> f64 {
+    let bridge_values = match recording {
+        Recording::Everything => 3.0 * modes as f64,
+        Recording::Outputs => 2.0 * scenario.outputs.len() as f64,
+    };
+    let mut values_per_step = 1.0 + bridge_values;
     let mut columns = 4.0 * scenario.outputs.len() as f64;
     for vehicle in &scenario.vehicles {
         let (dofs, tyres) = (vehicle.model.dof_names().len() as f64, vehicle.model.tyre_names().len() as f64);
@@ -1230,9 +1420,19 @@ fn first_non_finite(values: &[f64], width: usize) -> Option<(usize, usize)> {
     Some((index / width.max(1), index % width.max(1)))
 }
 
+/// The first non-finite value of each modal history a transit kept ([`Recording::Everything`]).
+fn modal_non_finite_in(result: &TransitResult) -> ModalNonFinite {
+    [&result.modal_displacements, &result.modal_velocities, &result.modal_accelerations]
+        .map(|values| first_non_finite(values, result.modes))
+}
+
 /// Stops the run at the first step where a modal coordinate, a vehicle DOF or a wheel load is
 /// NaN or infinite, naming the step, the quantity and the likely cause.
-fn check_finite_transit(result: &TransitResult, scenario: &Scenario) -> Result<(), RunError> {
+fn check_finite_transit(
+    result: &TransitResult,
+    modal_non_finite: ModalNonFinite,
+    scenario: &Scenario,
+) -> Result<(), RunError> {
     let time = |step: usize| result.times.get(step).copied().unwrap_or(f64::NAN);
     let bridge_cause = "the bridge's response overflowed: check the magnitudes of the loads, masses and \
                         stiffnesses, and that the time step resolves the highest retained mode and the vehicles";
@@ -1242,12 +1442,10 @@ fn check_finite_transit(result: &TransitResult, scenario: &Scenario) -> Result<(
             first = Some((step, quantity, cause));
         }
     };
-    for (values, kind) in [
-        (&result.modal_displacements, "modal displacement"),
-        (&result.modal_velocities, "modal velocity"),
-        (&result.modal_accelerations, "modal acceleration"),
-    ] {
-        if let Some((step, mode)) = first_non_finite(values, result.modes) {
+    for (first, kind) in
+        modal_non_finite.into_iter().zip(["modal displacement", "modal velocity", "modal acceleration"])
+    {
+        if let Some((step, mode)) = first {
             consider(step, format!("the {kind} of mode {}", mode + 1), bridge_cause.into());
         }
     }
@@ -1582,30 +1780,24 @@ pub fn static_response(
 }
 
 /// The histories (total, static, quasi-static, inertia part; column suffixes) and summary of a
-/// reaction output at bearing line `support` in direction `dof`.
+/// reaction output at bearing line `support`, from its recorded quasi-static and dynamic histories.
 fn reaction_output(
     bridge: &PreparedBridge,
     scenario: &Scenario,
     traffic: &[hashi_core::interaction::Traveller],
-    result: &TransitResult,
-    at: ReactionAt,
+    times: &[f64],
+    (reaction, support): (&ReactionOutput, usize),
+    (quasi_static, dynamic): (Vec<f64>, Vec<f64>),
     sample_rate: f64,
-) -> Result<(NamedHistories, OutputSummary), RunError> {
-    let support = at.line;
-    let reaction = reaction_force(bridge, scenario, at)?;
-    let static_history = reaction.static_history(&*bridge.deck, traffic, &result.times);
-    let quasi_static = reaction.quasi_static_history(&*bridge.deck, traffic, result);
-    let dynamic = reaction.dynamic_history(&bridge.modal, result, &quasi_static);
+) -> (NamedHistories, OutputSummary) {
+    let static_history = reaction.static_history(&*bridge.deck, traffic, times);
     let inertia: Vec<f64> = dynamic.iter().zip(&quasi_static).map(|(d, q)| d - q).collect();
     let mut summary = OutputSummary::new("reaction", scenario.bridge.support_positions()[support], 0.0, &dynamic);
     summary.inertia_rms = Some(root_mean_square(&inertia));
     summary.inertia_max_abs = Some(inertia.iter().map(|v| v.abs()).fold(0.0, f64::max));
     // A reaction that never departs from zero has no impact metrics; the summary then omits them.
     let _ = summary.add_impact(&dynamic, &static_history, sample_rate);
-    Ok((
-        vec![("", dynamic), ("_static", static_history), ("_quasi_static", quasi_static), ("_inertia", inertia)],
-        summary,
-    ))
+    (vec![("", dynamic), ("_static", static_history), ("_quasi_static", quasi_static), ("_inertia", inertia)], summary)
 }
 
 /// The sign that turns a shell resultant (moments ∫σ z dz and shear along the facet's normal n)

@@ -299,7 +299,12 @@ impl StudyFolder {
         let io = |source| StudyRunError::Io { action: "write", path: self.samples.clone(), source };
         let mut file = std::fs::OpenOptions::new().append(true).open(&self.samples).map_err(io)?;
         // Estimated from the base scenario (the jobs' draws change it a little).
-        let per_job = hashi_engine::transit_run::transit_memory_bytes(&bridge, &study.scenario).ok();
+        let per_job = hashi_engine::transit_run::transit_memory_bytes(
+            &bridge,
+            &study.scenario,
+            hashi_engine::transit_run::Recording::Outputs,
+        )
+        .ok();
         let result = study.run_rows(&bridge, self.jobs.clone(), self.done, threads(per_job), observer, |_, row| {
             file.write_all(row.as_bytes())?;
             file.flush()

@@ -34,6 +34,7 @@ pub use mesh_deck::{MeshDeck, MeshDeckError};
 pub use statics::{InfluenceField, ReactionOutput, stiffness_factor};
 pub use traffic::{Direction, SpeedProfile, TransitTyre, TransitVehicle, Traveller, critical_headway};
 pub use transit::{
-    ContactModel, MAX_CONTACT_PASSES, ModalProperties, ModalQuantity, Projection, Recorder, Scheme, StepSolver,
-    TransitError, TransitOptions, TransitResult, simulate, simulate_recorded, simulate_with_progress,
+    ContactModel, MAX_CONTACT_PASSES, ModalProperties, ModalQuantity, Projection, RecordedStep, Recorder, Scheme,
+    StepSolver, TransitError, TransitOptions, TransitResult, simulate, simulate_recorded, simulate_with_progress,
+    superpose_step,
 };

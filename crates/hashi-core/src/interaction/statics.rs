@@ -48,23 +48,28 @@ fn load_history(
     load: &dyn Fn(usize, usize, usize) -> f64,
     unit: &dyn Fn(f64, f64) -> f64,
 ) -> Vec<f64> {
-    times
-        .iter()
-        .enumerate()
-        .map(|(step, time)| {
-            let mut total = 0.0;
-            for (v, traveller) in traffic.iter().enumerate() {
-                for (t, tyre) in traveller.vehicle.tyres.iter().enumerate() {
-                    let (x, y) = traveller.tyre_position(tyre, *time);
-                    let response = unit(x, y);
-                    if response != 0.0 {
-                        total += load(v, t, step) * response;
-                    }
-                }
+    times.iter().enumerate().map(|(step, time)| load_value(traffic, *time, &|v, t| load(v, t, step), unit)).collect()
+}
+
+/// Σ over tyres of load(vehicle, tyre) × unit(x, y) at the tyre's position at `time`, in
+/// vehicle and tyre order (one step of [`load_history`]).
+fn load_value(
+    traffic: &[Traveller],
+    time: f64,
+    load: &dyn Fn(usize, usize) -> f64,
+    unit: &dyn Fn(f64, f64) -> f64,
+) -> f64 {
+    let mut total = 0.0;
+    for (v, traveller) in traffic.iter().enumerate() {
+        for (t, tyre) in traveller.vehicle.tyres.iter().enumerate() {
+            let (x, y) = traveller.tyre_position(tyre, time);
+            let response = unit(x, y);
+            if response != 0.0 {
+                total += load(v, t) * response;
             }
-            total
-        })
-        .collect()
+        }
+    }
+    total
 }
 
 /// A support reaction R (N or N m, the force of the support on the bridge along a global axis,
@@ -188,26 +193,46 @@ impl ReactionOutput {
         load_history(traffic, &result.times, &load, &|x, y| self.unit_load_response(deck, x, y))
     }
 
+    /// R at one time (s) under the wheel loads `wheel_loads` (N, every tyre of `traffic` in
+    /// order) applied statically: one step of [`ReactionOutput::quasi_static_history`], the same
+    /// sum in the same order.
+    pub fn quasi_static_value(&self, deck: &dyn Deck, traffic: &[Traveller], time: f64, wheel_loads: &[f64]) -> f64 {
+        let firsts: Vec<usize> = traffic
+            .iter()
+            .scan(0, |first, traveller| {
+                let this = *first;
+                *first += traveller.vehicle.tyres.len();
+                Some(this)
+            })
+            .collect();
+        load_value(traffic, time, &|vehicle, tyre| wheel_loads[firsts[vehicle] + tyre], &|x, y| {
+            self.unit_load_response(deck, x, y)
+        })
+    }
+
     /// The dynamic reaction R(t) by the mode-acceleration method, given the quasi-static one.
     pub fn dynamic_history(&self, modal: &ModalProperties, result: &TransitResult, quasi_static: &[f64]) -> Vec<f64> {
-        // With the damping of mode i taken as internal (stiffness-proportional within the mode,
-        // c·φ_i = (2 h_i/ω_i) k·φ_i), the damping terms of D and of the support's own damping
-        // force cancel, leaving only the inertia correction.
         let m = result.modes;
         quasi_static
             .iter()
             .enumerate()
-            .map(|(step, qs)| {
-                let mut value = *qs;
-                for i in 0..m {
-                    let omega = modal.circular_frequencies[i];
-                    let acceleration = result.modal_accelerations[step * m + i];
-                    value -= self.modal_stiffness[i] * acceleration / (omega * omega);
-                    value += self.modal_mass[i] * acceleration;
-                }
-                value
-            })
+            .map(|(step, qs)| self.dynamic_value(modal, *qs, &result.modal_accelerations[step * m..(step + 1) * m]))
             .collect()
+    }
+
+    /// The dynamic reaction at one step by the mode-acceleration method, from its quasi-static
+    /// value and the step's modal accelerations (one step of [`ReactionOutput::dynamic_history`]).
+    pub fn dynamic_value(&self, modal: &ModalProperties, quasi_static: f64, modal_accelerations: &[f64]) -> f64 {
+        // With the damping of mode i taken as internal (stiffness-proportional within the mode,
+        // c·φ_i = (2 h_i/ω_i) k·φ_i), the damping terms of D and of the support's own damping
+        // force cancel, leaving only the inertia correction.
+        let mut value = quasi_static;
+        for (i, acceleration) in modal_accelerations.iter().enumerate() {
+            let omega = modal.circular_frequencies[i];
+            value -= self.modal_stiffness[i] * acceleration / (omega * omega);
+            value += self.modal_mass[i] * acceleration;
+        }
+        value
     }
 }
 

@@ -196,13 +196,52 @@ pub struct Projection {
 
 /// What a transit keeps of the bridge's modal response at every step. Vehicle DOF histories
 /// and wheel loads are always kept.
-#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Recorder<'a> {
     /// Every modal displacement, velocity and acceleration (3 × steps × modes values).
     Everything,
     /// Only these projections (one value per step each, in [`TransitResult::projections`]);
     /// the modal histories stay empty. Memory: steps × projections instead of 3 × steps × modes.
     Projections(&'a [Projection]),
+    /// Nothing of the modal response: each recorded step (t = 0 first) is handed to this
+    /// callback, which keeps what it needs (e.g. responses that combine the modal state with
+    /// the wheel loads, as the mode-acceleration method does). The modal histories and
+    /// [`TransitResult::projections`] stay empty.
+    Steps(&'a mut dyn FnMut(&RecordedStep<'_>)),
+}
+
+impl std::fmt::Debug for Recorder<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Recorder::Everything => f.write_str("Everything"),
+            Recorder::Projections(projections) => f.debug_tuple("Projections").field(projections).finish(),
+            Recorder::Steps(_) => f.write_str("Steps(..)"),
+        }
+    }
+}
+
+/// One recorded step of a transit, as [`Recorder::Steps`] sees it.
+#[derive(Clone, Copy, Debug)]
+pub struct RecordedStep<'a> {
+    /// The row's index (0 at t = 0).
+    pub step: usize,
+    /// Time (s).
+    pub time: f64,
+    /// Modal displacements a (one per retained mode).
+    pub modal_displacements: &'a [f64],
+    /// Modal velocities a'.
+    pub modal_velocities: &'a [f64],
+    /// Modal accelerations a''.
+    pub modal_accelerations: &'a [f64],
+    /// Wheel loads P_j (N, compression positive), every tyre of the traffic in order (vehicle
+    /// by vehicle), as one row of [`TransitResult::wheel_loads`] each.
+    pub wheel_loads: &'a [f64],
+}
+
+/// A physical response y = Σ_i e_i a_i at one step: the modal participation `participation`
+/// (e.g. the mode shapes' values at one DOF) against one step's modal values `modal`, summed
+/// in mode order (the sum [`TransitResult::superpose`] makes at every step).
+pub fn superpose_step(participation: &[f64], modal: &[f64]) -> f64 {
+    modal.iter().zip(participation).map(|(a, e)| a * e).sum()
 }
 
 /// Why a transit cannot run.
@@ -352,7 +391,7 @@ impl TransitResult {
             1 => &self.modal_velocities,
             _ => &self.modal_accelerations,
         };
-        source.chunks(self.modes).map(|row| row.iter().zip(participation).map(|(a, e)| a * e).sum()).collect()
+        source.chunks(self.modes).map(|row| superpose_step(participation, row)).collect()
     }
 }
 
@@ -705,7 +744,7 @@ pub fn simulate_recorded(
     road: Option<&Surface>,
     traffic: &[Traveller],
     options: &TransitOptions,
-    recorder: Recorder<'_>,
+    mut recorder: Recorder<'_>,
     progress: &mut dyn FnMut(usize) -> std::ops::ControlFlow<()>,
 ) -> Result<TransitResult, TransitError> {
     let dt = options.time_step;
@@ -725,7 +764,7 @@ pub fn simulate_recorded(
     if deck.mode_count() != m || modal.damping_ratios.len() != m {
         return Err(TransitError::InvalidParameter { name: "modes", value: deck.mode_count() as f64 });
     }
-    if let Recorder::Projections(projections) = recorder
+    if let Recorder::Projections(projections) = &recorder
         && let Some(bad) = projections.iter().find(|p| p.participation.len() != m)
     {
         return Err(TransitError::InvalidParameter {
@@ -853,9 +892,10 @@ pub fn simulate_recorded(
     let mut next = vec![0.0; size];
     let mut woodbury = WoodburyWorkspace::new(&system, &effective);
 
-    let (modal_capacity, projection_list): (usize, &[Projection]) = match recorder {
-        Recorder::Everything => ((options.steps + 1) * m, &[]),
-        Recorder::Projections(projections) => (0, projections),
+    let (modal_capacity, projection_count) = match &recorder {
+        Recorder::Everything => ((options.steps + 1) * m, 0),
+        Recorder::Projections(projections) => (0, projections.len()),
+        Recorder::Steps(_) => (0, 0),
     };
     let mut result = TransitResult {
         times: Vec::with_capacity(options.steps + 1),
@@ -875,18 +915,19 @@ pub fn simulate_recorded(
         first_unsettled_contact_time: None,
         max_contact_passes: 1,
         max_iterations: 1,
-        projections: projection_list.iter().map(|_| Vec::with_capacity(options.steps + 1)).collect(),
+        projections: (0..projection_count).map(|_| Vec::with_capacity(options.steps + 1)).collect(),
     };
-    let record = |result: &mut TransitResult, time: f64, x: &[f64], v: &[f64], a: &[f64], loads: &[f64]| {
+    let mut record = |result: &mut TransitResult, time: f64, x: &[f64], v: &[f64], a: &[f64], loads: &[f64]| {
+        let step = result.times.len();
         result.times.push(time);
-        match recorder {
+        match &mut recorder {
             Recorder::Everything => {
                 result.modal_displacements.extend_from_slice(&x[..m]);
                 result.modal_velocities.extend_from_slice(&v[..m]);
                 result.modal_accelerations.extend_from_slice(&a[..m]);
             }
             Recorder::Projections(projections) => {
-                for (history, projection) in result.projections.iter_mut().zip(projections) {
+                for (history, projection) in result.projections.iter_mut().zip(projections.iter()) {
                     let source = match projection.quantity {
                         ModalQuantity::Displacement => x,
                         ModalQuantity::Velocity => v,
@@ -895,6 +936,14 @@ pub fn simulate_recorded(
                     history.push(dot(&projection.participation, &source[..m]));
                 }
             }
+            Recorder::Steps(callback) => callback(&RecordedStep {
+                step,
+                time,
+                modal_displacements: &x[..m],
+                modal_velocities: &v[..m],
+                modal_accelerations: &a[..m],
+                wheel_loads: loads,
+            }),
         }
         let mut tyre = 0;
         for (index, traveller) in traffic.iter().enumerate() {
