@@ -13,22 +13,21 @@ use hashi_core::fem::{
 };
 use hashi_core::interaction::{
     BeamDeck, ContactModel, Deck, GridDeck, InfluenceField, MeshDeck, ModalProperties, ReactionOutput, RecordedStep,
-    Recorder, Scheme, StepSolver, TransitError, TransitOptions, TransitResult, simulate_recorded, stiffness_factor,
-    superpose_step,
+    Recorder, Scheme, StepSolver, TransitError, TransitOptions, TransitResult, Traveller, simulate_recorded,
+    stiffness_factor, superpose_step,
 };
 use hashi_core::linalg::{LinalgError, SparseFactor};
 use hashi_core::metrics::{MajorPeriod, dynamic_load_coefficient, impact};
 use hashi_core::signal::{
-    ISO_2631_MTVV_INTEGRATION_S, JAPANESE_METER_TIME_CONSTANT_S, LevelOptions, ThirdOctaveOptions,
-    dominant_frequency_hz, overall_level_db, periodogram, root_mean_square, running_levels, third_octave_levels,
-    vibration_level_db,
+    FrequencyWeighting, LevelOptions, LevelWindow, ThirdOctaveOptions, dominant_frequency_hz, overall_level_db,
+    periodogram, root_mean_square, running_levels, third_octave_levels, vibration_level_db,
 };
 use serde::Serialize;
 
 use crate::warning::Warning;
 use hashi_input::error::InputError;
 use hashi_input::model_file::GeneratedBridge;
-use hashi_input::scenario::{Quantity, ReactionAt, Scenario};
+use hashi_input::scenario::{LevelWindowSetting, Quantity, ReactionAt, Scenario};
 
 use crate::progress::{self, Observer, Phase, Silent};
 
@@ -530,9 +529,14 @@ pub struct OutputSummary {
     /// meters; dB re 1e-5 m/s², unweighted, over `level_window`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub vl_max_db: Option<f64>,
-    /// The time window and meter settings of `mtvv_m_per_s2` and `vl_max_db`.
+    /// The time window and meter settings of every level of this output (`rms`, `vl_db`,
+    /// `oal_db`, `dominant_frequency_hz`, `mtvv_m_per_s2`, `vl_max_db` and the weighted ones).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub level_window: Option<LevelWindowRecord>,
+    /// Frequency-weighted levels asked for by `[levels] weightings`, by weighting (`wk`: ISO
+    /// 2631-1 Wk, vertical; `wd`: Wd, horizontal), over `level_window`; absent when none.
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    pub weighted_levels: BTreeMap<&'static str, WeightedLevelsRecord>,
     /// The output's static response from the retained modes over its exact static solution,
     /// both under the static wheel loads at the time of the exact static extreme
     /// ([`modal_static_ratio`]); 1 when the modes miss nothing, warned
@@ -606,6 +610,19 @@ pub struct WheelSummary {
     pub lift_off_events: usize,
     /// The tyre's figures are affected by tension (see [`OutputSummary::affected_by_tension`]).
     pub affected_by_tension: bool,
+}
+
+/// An output's frequency-weighted levels over its `level_window`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct WeightedLevelsRecord {
+    /// RMS of the weighted acceleration (m/s²).
+    pub rms_m_per_s2: f64,
+    /// Its vibration level (dB re 1e-5 m/s²).
+    pub vl_db: f64,
+    /// The largest weighted linear running RMS (m/s², ISO 2631-1's MTVV with this weighting).
+    pub mtvv_m_per_s2: f64,
+    /// The largest weighted exponentially averaged level (dB re 1e-5 m/s²).
+    pub vl_max_db: f64,
 }
 
 /// The window (s, from the start of the record) and meter settings of an output's running
@@ -1095,6 +1112,7 @@ pub fn run_transit_recorded(
     check_finite_transit(&result, modal_non_finite, scenario)?;
     let sample_rate = 1.0 / time_step;
 
+    let level_window = level_window(&scenario.levels.window, &traffic, deck.extent_x());
     let mut columns: Vec<(String, Vec<f64>)> = Vec::new();
     let mut outputs = BTreeMap::new();
     let m = bridge.modes.count();
@@ -1170,38 +1188,73 @@ pub fn run_transit_recorded(
                 columns.push((format!("{}_static", output.name), static_history));
             }
             Quantity::Acceleration => {
-                let levels = periodogram(&dynamic, sample_rate).and_then(|spectrum| {
-                    let bands = third_octave_levels(&dynamic, sample_rate, &ThirdOctaveOptions::default())?;
+                // Every level over the window `[levels]` names (default the whole record, the
+                // source's definition); the running meters run from the record's start, so
+                // their reading at the window's start includes what came before.
+                let options = LevelOptions {
+                    weighting: FrequencyWeighting::None,
+                    time_constant_s: scenario.levels.time_constant_s,
+                    integration_s: scenario.levels.integration_s,
+                    window: level_window,
+                };
+                let window = options.window.resolve(dynamic.len(), sample_rate);
+                let record = match window {
+                    Ok(window) => &dynamic[window.first..=window.last],
+                    Err(_) => &dynamic[..],
+                };
+                let levels = window.map_err(|error| error.to_string()).and_then(|_| {
+                    let spectrum = periodogram(record, sample_rate).map_err(|error| error.to_string())?;
+                    let bands = third_octave_levels(record, sample_rate, &ThirdOctaveOptions::default())
+                        .map_err(|error| error.to_string())?;
                     Ok((spectrum, bands))
                 });
                 match levels {
                     Ok((spectrum, bands)) => {
                         let band_levels: Vec<f64> = bands.iter().filter(|b| b.rms > 0.0).map(|b| b.level_db).collect();
-                        let rms = root_mean_square(&dynamic);
+                        let rms = root_mean_square(record);
                         summary.rms = Some(rms);
                         summary.vl_db = Some(vibration_level_db(rms));
                         summary.oal_db = Some(overall_level_db(&band_levels));
                         summary.dominant_frequency_hz = dominant_frequency_hz(&spectrum);
                     }
-                    Err(error) => warnings
-                        .push(Warning::NoVibrationLevels { output: output.name.clone(), reason: error.to_string() }),
+                    Err(reason) => warnings.push(Warning::NoVibrationLevels { output: output.name.clone(), reason }),
                 }
-                // Running levels as a level meter reads them, over the whole record, unweighted
-                // (issue 18): ISO 2631-1's MTVV (1 s linear running RMS) and the largest
-                // exponentially weighted level (τ = 0.63 s, JIS C 1510 meters).
-                match running_levels(&dynamic, sample_rate, &LevelOptions::default()) {
+                // Running levels as a level meter reads them (issue 18): ISO 2631-1's MTVV (the
+                // largest linear running RMS, 1 s) and the largest exponentially weighted level
+                // (τ = 0.63 s, JIS C 1510 meters), unweighted, then per asked weighting.
+                match running_levels(&dynamic, sample_rate, &options) {
                     Ok(levels) => {
                         summary.mtvv_m_per_s2 = Some(levels.mtvv);
                         summary.vl_max_db = Some(levels.vl_max_db);
                         summary.level_window = Some(LevelWindowRecord {
                             from_s: levels.window.from_s,
                             to_s: levels.window.to_s,
-                            time_constant_s: JAPANESE_METER_TIME_CONSTANT_S,
-                            integration_s: ISO_2631_MTVV_INTEGRATION_S,
+                            time_constant_s: options.time_constant_s,
+                            integration_s: options.integration_s,
                         });
                     }
                     Err(error) => warnings
                         .push(Warning::NoRunningLevels { output: output.name.clone(), reason: error.to_string() }),
+                }
+                for weighting in &scenario.levels.weightings {
+                    let weighted = LevelOptions { weighting: *weighting, ..options };
+                    match running_levels(&dynamic, sample_rate, &weighted) {
+                        Ok(levels) => {
+                            summary.weighted_levels.insert(
+                                hashi_input::scenario::weighting_name(*weighting),
+                                WeightedLevelsRecord {
+                                    rms_m_per_s2: levels.rms,
+                                    vl_db: levels.vl_db,
+                                    mtvv_m_per_s2: levels.mtvv,
+                                    vl_max_db: levels.vl_max_db,
+                                },
+                            );
+                        }
+                        Err(error) => warnings.push(Warning::NoRunningLevels {
+                            output: output.name.clone(),
+                            reason: format!("{} weighting: {error}", hashi_input::scenario::weighting_name(*weighting)),
+                        }),
+                    }
                 }
             }
             Quantity::Velocity
@@ -1310,6 +1363,21 @@ struct TransitPlan {
     steps: usize,
     end_time: f64,
     warnings: Vec<Warning>,
+}
+
+/// The level window of `[levels] window` for this traffic on a deck spanning `extent` (m) in
+/// x: `vehicle_on_bridge` runs from the first vehicle's foremost tyre reaching the deck to the
+/// last vehicle's rearmost tyre leaving it (the run's end when a vehicle never does).
+fn level_window(setting: &LevelWindowSetting, traffic: &[Traveller], extent: (f64, f64)) -> LevelWindow {
+    match *setting {
+        LevelWindowSetting::Whole => LevelWindow::Whole,
+        LevelWindowSetting::Between { from_s, to_s } => LevelWindow::Between { from_s, to_s },
+        LevelWindowSetting::VehicleOnBridge => {
+            let from_s = traffic.iter().filter_map(|t| t.time_to_enter(extent)).fold(f64::INFINITY, f64::min);
+            let to_s = traffic.iter().filter_map(|t| t.time_to_clear(extent)).fold(f64::NEG_INFINITY, f64::max);
+            LevelWindow::Between { from_s, to_s }
+        }
+    }
 }
 
 /// Places the traffic (checked on the deck again: a study may have drawn a lateral offset after

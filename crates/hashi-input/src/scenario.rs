@@ -46,6 +46,12 @@
 //! tyre_contact = "linear"           # the source's model (a tyre may pull); or "unilateral":
 //!                                   # a tyre leaves the road instead of pulling, and lands again
 //!
+//! [levels]                          # how acceleration outputs' vibration levels are read
+//! window = "whole"                  # (default) or "vehicle_on_bridge", or { from_s = 2.0, to_s = 5.0 }
+//! time_constant_s = 0.63            # exponential running level vl_max_db (JIS C 1510)
+//! integration_s = 1.0               # linear running RMS of the MTVV (ISO 2631-1)
+//! weightings = ["wk"]               # weighted levels beside the unweighted ones: "wk", "wd"
+//!
 //! [[outputs]]
 //! name = "midspan"
 //! x_m = 15.0
@@ -111,9 +117,152 @@ pub struct ScenarioFile {
     /// The analysis.
     #[serde(default)]
     pub analysis: AnalysisInput,
+    /// How acceleration outputs' vibration levels are read.
+    #[serde(default)]
+    pub levels: LevelsInput,
     /// The outputs.
     #[serde(default)]
     pub outputs: Vec<OutputInput>,
+}
+
+/// `[levels]` as written: the window and meter settings of the acceleration outputs' levels.
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LevelsInput {
+    /// `"whole"` (default), `"vehicle_on_bridge"` or `{ from_s, to_s }`.
+    pub window: Option<LevelWindowInput>,
+    /// Exponential time constant of the running level (s, default 0.63).
+    pub time_constant_s: Option<f64>,
+    /// Integration time of the MTVV's linear running RMS (s, default 1).
+    pub integration_s: Option<f64>,
+    /// Frequency-weighted levels to add beside the unweighted ones: `"wk"`, `"wd"`.
+    #[serde(default)]
+    pub weightings: Vec<String>,
+}
+
+/// A level window as written: a name or an interval.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(untagged)]
+pub enum LevelWindowInput {
+    /// `"whole"` or `"vehicle_on_bridge"`.
+    Named(String),
+    /// From `from_s` to `to_s` (s).
+    Between(BetweenInput),
+}
+
+/// An interval of time as written.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BetweenInput {
+    /// Start (s, >= 0).
+    pub from_s: f64,
+    /// End (s, > from_s).
+    pub to_s: f64,
+}
+
+/// The part of a record over which the acceleration outputs' levels are read.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum LevelWindowSetting {
+    /// The whole record, approach and run-out included (the source's definition).
+    #[default]
+    Whole,
+    /// From the moment the first vehicle's foremost tyre reaches the bridge to the moment the
+    /// last vehicle's rearmost tyre has left it.
+    VehicleOnBridge,
+    /// From `from_s` to `to_s` (s from the start of the record).
+    Between {
+        /// Start (s).
+        from_s: f64,
+        /// End (s).
+        to_s: f64,
+    },
+}
+
+/// How the acceleration outputs' vibration levels are read (`[levels]`): the window, the
+/// meters' time constants and the frequency weightings added beside the unweighted levels.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LevelSettings {
+    /// The window of every level (RMS, VL, OAL, running levels).
+    pub window: LevelWindowSetting,
+    /// Exponential time constant τ (s) of the running level `vl_max_db` (JIS C 1510: 0.63).
+    pub time_constant_s: f64,
+    /// Integration time τ_I (s) of the MTVV's linear running RMS (ISO 2631-1: 1).
+    pub integration_s: f64,
+    /// Weighted levels added per output (ISO 2631-1 Wk vertical, Wd horizontal), in order.
+    pub weightings: Vec<hashi_core::signal::FrequencyWeighting>,
+}
+
+impl Default for LevelSettings {
+    /// The whole record, τ = 0.63 s, τ_I = 1 s, unweighted only.
+    fn default() -> Self {
+        LevelSettings {
+            window: LevelWindowSetting::Whole,
+            time_constant_s: hashi_core::signal::JAPANESE_METER_TIME_CONSTANT_S,
+            integration_s: hashi_core::signal::ISO_2631_MTVV_INTEGRATION_S,
+            weightings: Vec::new(),
+        }
+    }
+}
+
+/// The name of a frequency weighting in `[levels] weightings` and in `summary.json`.
+pub fn weighting_name(weighting: hashi_core::signal::FrequencyWeighting) -> &'static str {
+    match weighting {
+        hashi_core::signal::FrequencyWeighting::None => "none",
+        hashi_core::signal::FrequencyWeighting::Wk => "wk",
+        hashi_core::signal::FrequencyWeighting::Wd => "wd",
+    }
+}
+
+/// Validates `[levels]`; errors name the field.
+fn validate_levels(context: &Context, input: &LevelsInput) -> Result<LevelSettings, InputError> {
+    let window = match &input.window {
+        None => LevelWindowSetting::Whole,
+        Some(LevelWindowInput::Named(name)) => match name.as_str() {
+            "whole" => LevelWindowSetting::Whole,
+            "vehicle_on_bridge" => LevelWindowSetting::VehicleOnBridge,
+            other => {
+                return Err(context.error(
+                    "levels.window",
+                    format!("`{other}`: use \"whole\", \"vehicle_on_bridge\" or {{ from_s = ..., to_s = ... }}"),
+                ));
+            }
+        },
+        Some(LevelWindowInput::Between(BetweenInput { from_s, to_s })) => {
+            if !(from_s.is_finite() && *from_s >= 0.0) {
+                return Err(context.error("levels.window.from_s", format!("must be zero or positive, got {from_s}")));
+            }
+            if !(to_s.is_finite() && to_s > from_s) {
+                return Err(context.error("levels.window.to_s", format!("must be after from_s = {from_s}, got {to_s}")));
+            }
+            LevelWindowSetting::Between { from_s: *from_s, to_s: *to_s }
+        }
+    };
+    let mut settings = LevelSettings { window, ..LevelSettings::default() };
+    if let Some(tau) = input.time_constant_s {
+        positive(context, "levels.time_constant_s", tau)?;
+        settings.time_constant_s = tau;
+    }
+    if let Some(integration) = input.integration_s {
+        positive(context, "levels.integration_s", integration)?;
+        settings.integration_s = integration;
+    }
+    for (index, name) in input.weightings.iter().enumerate() {
+        let weighting = match name.as_str() {
+            "wk" => hashi_core::signal::FrequencyWeighting::Wk,
+            "wd" => hashi_core::signal::FrequencyWeighting::Wd,
+            other => {
+                return Err(context.error(
+                    &format!("levels.weightings[{index}]"),
+                    format!("`{other}`: use \"wk\" (ISO 2631-1, vertical) or \"wd\" (horizontal)"),
+                ));
+            }
+        };
+        if settings.weightings.contains(&weighting) {
+            return Err(context.error(&format!("levels.weightings[{index}]"), format!("`{name}` is given twice")));
+        }
+        settings.weightings.push(weighting);
+    }
+    Ok(settings)
 }
 
 /// A vehicle of the traffic as written.
@@ -729,6 +878,8 @@ pub struct Scenario {
     pub tyre_contact: ContactModel,
     /// Outputs.
     pub outputs: Vec<ScenarioOutput>,
+    /// How the acceleration outputs' vibration levels are read (`[levels]`).
+    pub levels: LevelSettings,
     /// Shortest bump length (m), for the automatic time step.
     pub shortest_bump: Option<f64>,
     /// Which settings were omitted and take their default (echoed in `summary.json`).
@@ -1306,6 +1457,7 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
     };
 
     let (road, shortest_bump) = validate_road(&context, &file.road)?;
+    let levels = validate_levels(&context, &file.levels)?;
 
     let mut outputs = Vec::new();
     let (first, last) = bridge.deck_x_range();
@@ -1522,6 +1674,7 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
             Some(TyreContactInput::Unilateral) => ContactModel::Unilateral,
         },
         outputs,
+        levels,
         shortest_bump,
         defaulted: DefaultedSettings {
             modes: selection.is_none(),

@@ -295,6 +295,18 @@ impl Traveller {
         (self.reference_position(time) + sign * longitudinal, self.lateral_offset + sign * lateral)
     }
 
+    /// The time (s) at which the vehicle's foremost tyre reaches the near end of the x range
+    /// `extent` (m) in its direction of travel (0 if it is there or past it at t = 0), or `None`
+    /// if it stops before.
+    pub fn time_to_enter(&self, extent: (f64, f64)) -> Option<f64> {
+        let front = self.vehicle.tyre_extent().0;
+        let distance = match self.direction {
+            Direction::Increasing => extent.0 - (self.start_position + front),
+            Direction::Decreasing => (self.start_position - front) - extent.1,
+        };
+        self.speed.time_to_travel(distance)
+    }
+
     /// The time (s) at which the vehicle's rearmost tyre has passed the far end of the x range
     /// `extent` (m) in its direction of travel, or `None` if it stops before.
     pub fn time_to_clear(&self, extent: (f64, f64)) -> Option<f64> {
