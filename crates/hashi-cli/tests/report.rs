@@ -42,10 +42,16 @@ fn example(name: &str) -> PathBuf {
 /// Checks a PNG file: signature, 2000 x 1200 (1000 x 600 logical pixels at 2x), decodes, and is not blank (some pixels far from
 /// white, and more than two colours).
 fn check_png(path: &Path) {
+    check_png_of(path, (2000, 1200));
+}
+
+/// [`check_png`] for an image of `size` device pixels (an acceleration's history over its
+/// running level is two charts high: 2000 x 2400).
+fn check_png_of(path: &Path, size: (u32, u32)) {
     let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{}", path.display());
     let image = image::load_from_memory(&bytes).unwrap().to_rgb8();
-    assert_eq!((image.width(), image.height()), (2000, 1200), "{}", path.display());
+    assert_eq!((image.width(), image.height()), size, "{}", path.display());
     let dark = image.pixels().filter(|p| p.0.iter().map(|c| *c as u32).sum::<u32>() < 3 * 128).count();
     assert!(dark > 2000, "{}: only {dark} dark pixels", path.display());
     let mut colours: Vec<[u8; 3]> = image.pixels().map(|p| p.0).collect();
@@ -117,7 +123,10 @@ fn teaching_run_writes_plots_and_report_holds_the_summary() {
     let plots = out.join("plots");
     let expected = [
         ("history_midspan", vec!["time (s)", "vertical displacement at midspan (m)", "dynamic", "static"]),
-        ("history_midspan_acceleration", vec!["time (s)", "vertical acceleration at midspan (m/s²)"]),
+        (
+            "history_midspan_acceleration",
+            vec!["time (s)", "vertical acceleration at midspan (m/s²)", "running level (dB re 10⁻⁵ m/s²)"],
+        ),
         (
             "psd_midspan_acceleration",
             vec!["frequency (Hz)", "PSD of the vertical acceleration at midspan ((m/s²)²/Hz)"],
@@ -131,7 +140,8 @@ fn teaching_run_writes_plots_and_report_holds_the_summary() {
         ("mode_01", vec!["x (m)", "y (m)", "z (m)"]),
     ];
     for (stem, labels) in &expected {
-        check_png(&plots.join(format!("{stem}.png")));
+        let stacked = *stem == "history_midspan_acceleration";
+        check_png_of(&plots.join(format!("{stem}.png")), if stacked { (2000, 2400) } else { (2000, 1200) });
         let texts = svg_texts(&plots.join(format!("{stem}.svg")));
         for label in labels {
             assert!(texts.iter().any(|t| t == label), "{stem}.svg has no text `{label}`: {texts:?}");
