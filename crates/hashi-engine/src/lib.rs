@@ -10,6 +10,7 @@ pub mod modes;
 pub mod progress;
 pub mod ride;
 pub mod road;
+mod samples_csv;
 pub mod spectra;
 pub mod study;
 pub mod threads;

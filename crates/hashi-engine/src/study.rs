@@ -9,6 +9,7 @@
 //! positive; for displacements and reactions in the direction of the static extreme) and
 //! `<name>_static_extreme` (m or N), then per tyre `<vehicle>_<tyre>_dlc`. An empty field is
 //! a value that does not exist (e.g. the DIF of an acceleration).
+//! Rows are written and read through the `csv` crate (one record a line; see `samples_csv`).
 //!
 //! ```toml
 //! title = "Deck impact factors"
@@ -86,6 +87,7 @@ use hashi_core::vehicle::{Rotation, assemble, scale_axle_load};
 use serde::{Deserialize, Serialize};
 
 use crate::progress::{Control, Observer, Phase, Progress};
+use crate::samples_csv;
 use crate::transit_run::{PreparedBridge, Recording, RunError, TransitSummary, run_transit_recorded};
 use hashi_core::montecarlo::{Flow, RunReport, RunnerError, Shard, run_ordered};
 use hashi_input::error::InputError;
@@ -902,11 +904,11 @@ pub fn parse_study(path: &Path, source: &str) -> Result<Study, InputError> {
     };
     // Two columns of samples.csv with one name (a variable `midspan_dif` beside output
     // `midspan`'s DIF) would give one of them the other's statistics.
-    let header = study.csv_header();
+    let header = study.header_fields();
     let mut seen: BTreeMap<String, &str> = BTreeMap::new();
-    for column in header.trim_end().split(',') {
+    for column in &header {
         if let Some(first) = seen.insert(hashi_input::scenario::sanitised_name(column), column) {
-            let variable = study.variables.iter().position(|v| v.name == column || v.name == first);
+            let variable = study.variables.iter().position(|v| v.name == *column || v.name == first);
             let field = variable.map_or_else(|| "scenario".to_string(), |index| format!("variables[{index}].name"));
             return Err(context.error(
                 &field,
@@ -1187,8 +1189,13 @@ impl Study {
         Ok(JobOutcome { job, inputs, summary: outcome.summary })
     }
 
-    /// The header of `samples.csv` (with its line break).
+    /// The header of `samples.csv` (with its line break), written by the `csv` crate.
     pub fn csv_header(&self) -> String {
+        samples_csv::record(&self.header_fields())
+    }
+
+    /// The column names of `samples.csv`.
+    fn header_fields(&self) -> Vec<String> {
         let mut columns = vec!["sample".to_string(), "variant".to_string()];
         columns.extend(self.variables.iter().map(|v| v.name.clone()));
         for output in &self.scenario.outputs {
@@ -1201,16 +1208,21 @@ impl Study {
                 columns.push(wheel_column(&vehicle.name, &tyre));
             }
         }
-        columns.join(",") + "\n"
+        columns
     }
 
-    /// The first fields of job `job`'s row: sample, variant and the inputs (as written by
-    /// [`Study::csv_row`]); used to check rows when resuming.
+    /// The first fields of job `job`'s row as written by [`Study::csv_row`] (without a line
+    /// break): sample, variant and the inputs; [`Study::check_rows`] compares them when resuming.
     pub fn row_prefix(&self, job: u64, inputs: &[InputValue]) -> String {
+        samples_csv::record(&self.prefix_fields(job, inputs)).trim_end_matches('\n').to_string()
+    }
+
+    /// The fields of [`Study::row_prefix`].
+    fn prefix_fields(&self, job: u64, inputs: &[InputValue]) -> Vec<String> {
         let (sample, variant) = self.job_place(job);
         let mut fields = vec![sample.to_string(), self.variants[variant].name.clone()];
         fields.extend(inputs.iter().map(|v| v.to_string()));
-        fields.join(",")
+        fields
     }
 
     /// The inputs job `job` uses, without running it.
@@ -1299,12 +1311,13 @@ impl Study {
         )
     }
 
-    /// The row of `samples.csv` of a job (with its line break). Numbers are written in Rust's
-    /// shortest form that reads back to the same f64, so the summary computed from the file is
-    /// the one computed from memory; a missing value is an empty field.
+    /// The row of `samples.csv` of a job (with its line break), written by the `csv` crate (a
+    /// field is quoted only where it needs to be). Numbers are written in Rust's shortest form
+    /// that reads back to the same f64, so the summary computed from the file is the one
+    /// computed from memory; a missing value is an empty field.
     pub fn csv_row(&self, outcome: &JobOutcome) -> String {
         let number = |value: Option<f64>| value.map(|v| format!("{v}")).unwrap_or_default();
-        let mut fields = vec![self.row_prefix(outcome.job, &outcome.inputs)];
+        let mut fields = self.prefix_fields(outcome.job, &outcome.inputs);
         for output in &self.scenario.outputs {
             let summary = outcome.summary.outputs.get(&output.name);
             fields.push(number(summary.and_then(|s| s.dif)));
@@ -1323,12 +1336,13 @@ impl Study {
         for wheel in &outcome.summary.wheels {
             fields.push(number(wheel.dlc));
         }
-        fields.join(",") + "\n"
+        samples_csv::record(&fields)
     }
 
     /// Checks the rows of a `samples.csv` text against this study for jobs starting at
-    /// `first_job`: the header, then each complete line (ending in a line break) must have the
-    /// right number of fields and the sample, variant and inputs of its job. Returns the byte
+    /// `first_job`: the header, then each complete line (ending in a line break; its fields
+    /// read by the `csv` crate, one record a line) must have the right number of fields and
+    /// the sample, variant and inputs of its job. Returns the byte
     /// length of the valid part (header and good rows) and the number of good rows. A last line
     /// without a line break (torn by an interruption) is not counted; any other bad line is an
     /// error.
@@ -1341,19 +1355,21 @@ impl Study {
                 message: format!("the header is not this study's (found `{found}`, expected `{}`)", header.trim_end()),
             });
         }
-        let columns = header.split(',').count();
+        let columns = self.header_fields().len();
         let mut length = header.len();
         let mut rows = 0u64;
         for (number, line) in text[header.len()..].split_inclusive('\n').enumerate() {
             let Some(line) = line.strip_suffix('\n') else { break };
             let job = first_job + rows;
             let fail = |message: String| StudyError::Rows { line: number + 2, message };
-            if line.split(',').count() != columns {
-                return Err(fail(format!("{} fields, expected {columns}", line.split(',').count())));
+            let fields = samples_csv::fields(line);
+            if fields.len() != columns {
+                return Err(fail(format!("{} fields, expected {columns}", fields.len())));
             }
             let inputs = self.job_inputs(job).map_err(|error| fail(error.to_string()))?;
-            let prefix = self.row_prefix(job, &inputs);
-            if !line.starts_with(&prefix) || line.as_bytes().get(prefix.len()) != Some(&b',') {
+            let prefix = self.prefix_fields(job, &inputs);
+            if fields[..prefix.len()] != prefix[..] {
+                let prefix = self.row_prefix(job, &inputs);
                 return Err(fail(format!("expected job {job} starting `{prefix}`: the rows are not this study's")));
             }
             length += line.len() + 1;
@@ -1398,7 +1414,7 @@ impl Study {
         let header = self.csv_header();
         let body = text.strip_prefix(header.as_str()).unwrap_or(text);
         let lines: Vec<&str> = body.split_inclusive('\n').filter(|line| line.ends_with('\n')).collect();
-        let columns: Vec<&str> = header.trim_end().split(',').collect();
+        let columns = self.header_fields();
         for &job in jobs {
             let index = job.checked_sub(first_job).filter(|index| *index < lines.len() as u64);
             let line = index.map_or(0, |index| index as usize + 2);
@@ -1409,8 +1425,8 @@ impl Study {
             if found == expected {
                 continue;
             }
-            let (found_fields, expected_fields): (Vec<&str>, Vec<&str>) =
-                (found.trim_end().split(',').collect(), expected.trim_end().split(',').collect());
+            let (found_fields, expected_fields) =
+                (samples_csv::fields(found.trim_end()), samples_csv::fields(expected.trim_end()));
             let column = (0..found_fields.len().max(expected_fields.len()))
                 .find(|&k| found_fields.get(k) != expected_fields.get(k))
                 .unwrap_or(0);
@@ -1422,9 +1438,9 @@ impl Study {
                      `{}`: the row was edited or damaged (or computed on a machine whose floating-point arithmetic \
                      differs)",
                     self.variants[variant].name,
-                    expected_fields.get(column).unwrap_or(&""),
-                    columns.get(column).unwrap_or(&"?"),
-                    found_fields.get(column).unwrap_or(&""),
+                    expected_fields.get(column).map_or("", String::as_str),
+                    columns.get(column).map_or("?", String::as_str),
+                    found_fields.get(column).map_or("", String::as_str),
                 ),
             });
         }
@@ -1895,26 +1911,26 @@ fn fit_summary(name: &str, values: &[f64], assessment: &Assessment) -> FitSummar
     }
 }
 
-/// The rows of a `samples.csv` text, split into fields.
-struct Rows<'a> {
-    header: Vec<&'a str>,
-    rows: Vec<Vec<&'a str>>,
+/// The rows of a `samples.csv` text, split into fields by the `csv` crate (one record a line).
+struct Rows {
+    header: Vec<String>,
+    rows: Vec<Vec<String>>,
 }
 
-impl<'a> Rows<'a> {
-    fn new(text: &'a str) -> Rows<'a> {
+impl Rows {
+    fn new(text: &str) -> Rows {
         let mut lines = text.lines();
-        let header = lines.next().unwrap_or("").split(',').collect();
-        Rows { header, rows: lines.map(|line| line.split(',').collect()).collect() }
+        let header = samples_csv::fields(lines.next().unwrap_or(""));
+        Rows { header, rows: lines.map(samples_csv::fields).collect() }
     }
 
     /// The rows of a variant, in file (sample) order.
-    fn of_variant(&self, variant: &str) -> Vec<&Vec<&'a str>> {
-        self.rows.iter().filter(|row| row.get(1) == Some(&variant)).collect()
+    fn of_variant(&self, variant: &str) -> Vec<&Vec<String>> {
+        self.rows.iter().filter(|row| row.get(1).map(String::as_str) == Some(variant)).collect()
     }
 
     /// The non-empty values of column `name` in `rows` (none if there is no such column).
-    fn values(&self, rows: &[&Vec<&str>], name: &str) -> Result<Vec<f64>, StudyError> {
+    fn values(&self, rows: &[&Vec<String>], name: &str) -> Result<Vec<f64>, StudyError> {
         let Some(k) = self.header.iter().position(|h| *h == name) else { return Ok(Vec::new()) };
         let mut out = Vec::new();
         for row in rows {
@@ -1959,7 +1975,7 @@ pub const TABLE_FILES: [&str; 2] = ["convergence.csv", "probability_papers.csv"]
 
 impl Study {
     /// The assessed metric of `output` in `rows` (sample order).
-    fn metric_values(&self, table: &Rows<'_>, rows: &[&Vec<&str>], output: &str) -> Result<Vec<f64>, StudyError> {
+    fn metric_values(&self, table: &Rows, rows: &[&Vec<String>], output: &str) -> Result<Vec<f64>, StudyError> {
         Ok(match self.assessment.metric {
             Metric::ImpactFactor => table.values(rows, &output_column(output, "impact_factor"))?,
             Metric::DifIncrement => {
@@ -2059,7 +2075,7 @@ impl Study {
     pub fn summarize(&self, text: &str) -> Result<StudySummary, StudyError> {
         let table = Rows::new(text);
         let rows = &table.rows;
-        let values = |rows: &[&Vec<&str>], name: &str| table.values(rows, name);
+        let values = |rows: &[&Vec<String>], name: &str| table.values(rows, name);
         let mut variants = Vec::new();
         for variant in &self.variants {
             let mine = table.of_variant(&variant.name);
