@@ -62,22 +62,8 @@ pub fn run(arguments: &SpectrumArguments) -> Result<()> {
     let (spectrum, dominant, rms, overall, bands) =
         (&analysed.spectrum, analysed.dominant_frequency_hz, analysed.rms, analysed.oal_db, &analysed.bands);
     if arguments.json {
-        let third_octave: Vec<serde_json::Value> = bands
-            .iter()
-            .map(|b| serde_json::json!({ "centre_hz": b.centre_hz, "level_db": if b.rms > 0.0 { Some(b.level_db) } else { None }, "rms": b.rms }))
-            .collect();
-        let object = serde_json::json!({
-            "column": arguments.column,
-            "sample_rate_hz": fs,
-            "samples": signal.len(),
-            "weighting": arguments.weighting.name(),
-            "dominant_frequency_hz": dominant,
-            "rms": rms,
-            "vl_db": analysed.vl_db,
-            "oal_db": overall,
-            "third_octave": third_octave,
-        });
-        println!("{}", serde_json::to_string_pretty(&object)?);
+        let report = analysed.report(&arguments.column, fs, signal.len(), arguments.weighting.name());
+        println!("{}", serde_json::to_string_pretty(&report)?);
         return Ok(());
     }
     println!(

@@ -1,6 +1,7 @@
 //! Spectra of result histories as the plots and comparisons show them.
 
 use hashi_core::signal::{ThirdOctaveOptions, third_octave_levels};
+use serde::Serialize;
 
 /// The (frequency, value) pairs of a spectrum with 0 < f ≤ `upper_hz` (the DC bin is left out:
 /// it cannot be drawn on a log axis and says nothing of vibration).
@@ -64,4 +65,65 @@ pub fn analyse_signal(
         bands,
         spectrum,
     })
+}
+
+/// `hashi spectrum --json`: a signal's spectrum and levels as data. The fields are in
+/// alphabetical order, the order of the keys of the JSON object `hashi spectrum` has printed.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SpectrumReport {
+    /// The column analysed.
+    pub column: String,
+    /// The peak of the periodogram above DC (Hz), if any.
+    pub dominant_frequency_hz: Option<f64>,
+    /// The overall level of the non-empty 1/3-octave bands (dB re 1e-5 m/s²).
+    pub oal_db: f64,
+    /// The weighted RMS (mean removed; unit of the signal).
+    pub rms: f64,
+    /// The sample rate (Hz).
+    pub sample_rate_hz: f64,
+    /// The number of samples.
+    pub samples: usize,
+    /// The 1/3-octave bands (1-100 Hz), weighted.
+    pub third_octave: Vec<BandReport>,
+    /// The vibration level of `rms` (dB re 1e-5 m/s² for an acceleration).
+    pub vl_db: f64,
+    /// The frequency weighting: `none`, `wk` or `wd`.
+    pub weighting: &'static str,
+}
+
+/// One 1/3-octave band of a [`SpectrumReport`].
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct BandReport {
+    /// Exact centre frequency (Hz).
+    pub centre_hz: f64,
+    /// VAL (dB re 1e-5 m/s²); `None` for an empty band.
+    pub level_db: Option<f64>,
+    /// RMS in the band (unit of the signal).
+    pub rms: f64,
+}
+
+impl SignalSpectrum {
+    /// The report of this analysis of `column` (`samples` values at `sample_rate_hz`, Hz) with
+    /// the weighting named `weighting`.
+    pub fn report(&self, column: &str, sample_rate_hz: f64, samples: usize, weighting: &'static str) -> SpectrumReport {
+        SpectrumReport {
+            column: column.to_string(),
+            dominant_frequency_hz: self.dominant_frequency_hz,
+            oal_db: self.oal_db,
+            rms: self.rms,
+            sample_rate_hz,
+            samples,
+            third_octave: self
+                .bands
+                .iter()
+                .map(|band| BandReport {
+                    centre_hz: band.centre_hz,
+                    level_db: (band.rms > 0.0).then_some(band.level_db),
+                    rms: band.rms,
+                })
+                .collect(),
+            vl_db: self.vl_db,
+            weighting,
+        }
+    }
 }
