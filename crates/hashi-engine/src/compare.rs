@@ -67,7 +67,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::progress::{Control, Observer, Phase, Progress, Silent};
 use crate::transit_run::{
-    OutputSummary, Recording, RunError, TransitSummary, prepare_bridge_observed, run_transit, transit_memory_bytes,
+    OutputSummary, Recording, RunError, TransitSummary, prepare_bridge_observed, run_transit_recorded,
+    transit_memory_bytes,
 };
 use hashi_core::montecarlo::{Flow, RunnerError, run_ordered};
 use hashi_input::error::{InputError, parse_toml, read_input};
@@ -1020,9 +1021,7 @@ impl Comparison {
                 .map_err(|error| ComparisonRunError::Case { case: first.name.clone(), error: E::from(error) })?;
             let per_case = cases
                 .iter()
-                .filter_map(|case| {
-                    transit_memory_bytes(&bridge, &self.cases[*case].scenario, Recording::Everything).ok()
-                })
+                .filter_map(|case| transit_memory_bytes(&bridge, &self.cases[*case].scenario, Recording::Outputs).ok())
                 .reduce(f64::max);
             let result = run_ordered(
                 0..cases.len() as u64,
@@ -1030,7 +1029,11 @@ impl Comparison {
                 |job| {
                     let index = cases[job as usize];
                     let case = &self.cases[index];
-                    let outcome = run_transit(&bridge, &case.scenario, &mut Silent).map_err(E::from)?;
+                    // A case's folder holds its histories, spectra and wheel loads, never VTK:
+                    // the outputs' histories are all it needs (bit for bit those of
+                    // `Recording::Everything`, tests/recording.rs), not every modal history.
+                    let outcome = run_transit_recorded(&bridge, &case.scenario, Recording::Outputs, &mut Silent)
+                        .map_err(E::from)?;
                     on_case(index, case, &outcome)?;
                     let spectra = self.case_spectra(&outcome);
                     Ok::<_, E>((outcome.summary, spectra))
