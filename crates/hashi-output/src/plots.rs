@@ -33,7 +33,7 @@ use crate::labels::{BAND_AXIS, LEVEL_UNIT, code_words, output_words, quantity_la
 use crate::writers::write_atomically;
 use hashi_engine::input::model_file::GeneratedBridge;
 use hashi_engine::study::{CodeValue, Metric, StudyTables};
-use hashi_engine::transit_run::TransitSummary;
+use hashi_engine::transit_run::{LevelWindowRecord, TransitSummary};
 
 /// Buckets when thinning a long history (two points each).
 const BUCKETS: usize = 1500;
@@ -991,9 +991,9 @@ pub fn write_transit_plots(
             series: series.clone(),
         };
         let stem = directory.join(format!("history_{}", file_name(name)));
-        match (output.quantity == "acceleration" && sample_rate > 0.0)
-            .then(|| running_level_chart(name, &output.quantity, times, &series[0].y, sample_rate))
-            .flatten()
+        let levels = output.level_window.filter(|_| output.quantity == "acceleration" && sample_rate > 0.0);
+        match levels
+            .and_then(|window| running_level_chart(name, &output.quantity, times, &series[0].y, &window, sample_rate))
         {
             Some(levels) => written.extend(write_stacked_line_charts(&[chart, levels], &stem, formats)?),
             None => written.extend(write_line_chart(&chart, &stem, formats)?),
@@ -1098,22 +1098,31 @@ const LEVEL_PLOT_RANGE_DB: f64 = 40.0;
 
 /// The running vibration level of an acceleration history (m/s², at `sample_rate` Hz) against
 /// `times` (s), as a level meter reads it, unweighted, in dB re 1e-5 m/s²: the exponentially
-/// averaged level (τ = 0.63 s, JIS C 1510) and the 1 s linear running RMS (ISO 2631-1's MTVV),
-/// each with its largest value dashed (the summary's `vl_max_db` and the MTVV as a level, the
-/// same functions over the same whole record), down to [`LEVEL_PLOT_RANGE_DB`] below it. None
-/// when the levels cannot be computed (a record shorter than a sample).
+/// averaged level and the linear running RMS of the MTVV, with the time constant and
+/// integration time of the summary's `window`, each with its largest value over that window
+/// dashed (the summary's `vl_max_db` and the MTVV as a level: the same functions over the same
+/// samples), drawn down to [`LEVEL_PLOT_RANGE_DB`] below it. None when the levels cannot be
+/// computed (a record shorter than a sample, a window outside the record).
 fn running_level_chart(
     name: &str,
     quantity: &str,
     times: &[f64],
     acceleration: &[f64],
+    window: &LevelWindowRecord,
     sample_rate: f64,
 ) -> Option<LineChart> {
-    let exponential = running_rms(acceleration, sample_rate, JAPANESE_METER_TIME_CONSTANT_S).ok()?;
-    let linear = running_linear_rms(acceleration, sample_rate, ISO_2631_MTVV_INTEGRATION_S).ok()?;
+    let (tau, integration) = (window.time_constant_s, window.integration_s);
+    let exponential = running_rms(acceleration, sample_rate, tau).ok()?;
+    let linear = running_linear_rms(acceleration, sample_rate, integration).ok()?;
+    // The window's samples: its ends are sample times (`LevelWindow::resolve`).
+    let first = (window.from_s * sample_rate).round() as usize;
+    let last = ((window.to_s * sample_rate).round() as usize).min(acceleration.len().checked_sub(1)?);
+    if first > last {
+        return None;
+    }
     let level = |rms: &[f64], label: String, what: &str| {
         let mut y: Vec<f64> = rms.iter().map(|a| vibration_level_db(*a)).collect();
-        let largest = y.iter().copied().filter(|v| v.is_finite()).fold(f64::NEG_INFINITY, f64::max);
+        let largest = y[first..=last].iter().copied().filter(|v| v.is_finite()).fold(f64::NEG_INFINITY, f64::max);
         // The rise from silence (a zero RMS has no level) is left out below LEVEL_PLOT_RANGE_DB
         // under the largest, as a meter's display range would.
         for value in &mut y {
@@ -1131,17 +1140,31 @@ fn running_level_chart(
             band: None,
         }
     };
-    let tau = JAPANESE_METER_TIME_CONSTANT_S;
-    let integration = ISO_2631_MTVV_INTEGRATION_S;
+    let whole = first == 0 && last + 1 == acceleration.len();
+    let over = if whole {
+        String::new()
+    } else {
+        format!(", largest over {} to {} s", tick(window.from_s), tick(window.to_s))
+    };
+    let standard =
+        |value: f64, default: f64, name: &str| if value == default { format!(" ({name})") } else { String::new() };
     Some(LineChart {
-        title: format!("{}: running vibration level (unweighted)", output_words(name, quantity)),
+        title: format!("{}: running vibration level (unweighted{over})", output_words(name, quantity)),
         x_label: "time (s)".into(),
         y_label: format!("running level ({LEVEL_UNIT})"),
         x_logarithmic: false,
         y_logarithmic: false,
         series: vec![
-            level(&exponential, format!("exponential, τ = {tau} s (JIS C 1510)"), "largest VL"),
-            level(&linear, format!("linear, {integration} s (ISO 2631-1)"), "MTVV"),
+            level(
+                &exponential,
+                format!("exponential, τ = {tau} s{}", standard(tau, JAPANESE_METER_TIME_CONSTANT_S, "JIS C 1510")),
+                "largest VL",
+            ),
+            level(
+                &linear,
+                format!("linear, {integration} s{}", standard(integration, ISO_2631_MTVV_INTEGRATION_S, "ISO 2631-1")),
+                "MTVV",
+            ),
         ],
     })
 }

@@ -102,6 +102,17 @@ fn an_acceleration_history_has_its_running_level_below_it() {
     let mtvv_db = hashi_engine::core::signal::vibration_level_db(mtvv);
     assert!(has(&format!("MTVV {mtvv_db:.1} dB")), "{mtvv_db} not in {texts:?}");
     assert!(has("running level (dB re 10⁻⁵ m/s²)"), "{texts:?}");
+    // With `[levels]` another time constant and a window: the plot follows the summary (the
+    // drawn maxima are the window's, as `vl_max_db` and the MTVV are), not the defaults.
+    let windowed = format!("{scenario}\n[levels]\nwindow = {{ from_s = 0.6, to_s = 1.4 }}\ntime_constant_s = 0.125\n");
+    let (texts, summary) = history_texts_and_summary(&windowed, "plot-levels-window", "sprung");
+    let output = &summary.outputs["sprung"];
+    let (vl_max, mtvv) = (output.vl_max_db.expect("vl_max_db"), output.mtvv_m_per_s2.expect("MTVV"));
+    let has = |wanted: &str| texts.iter().any(|t| t.contains(wanted));
+    assert!(has("exponential, τ = 0.125 s") && !has("JIS C 1510") && has("largest over 0.6 to 1.3"), "{texts:?}");
+    assert!(has(&format!("largest VL {vl_max:.1} dB")), "{vl_max} not in {texts:?}");
+    let mtvv_db = hashi_engine::core::signal::vibration_level_db(mtvv);
+    assert!(has(&format!("MTVV {mtvv_db:.1} dB")), "{mtvv_db} not in {texts:?}");
     let displacement = history_texts(SCENARIO, "plot-levels-displacement", "sprung");
     assert!(displacement.iter().all(|t| !t.contains("running")), "{displacement:?}");
 }
