@@ -1197,19 +1197,16 @@ pub fn run_transit_recorded(
                     integration_s: scenario.levels.integration_s,
                     window: level_window,
                 };
-                let window = options.window.resolve(dynamic.len(), sample_rate);
-                let record = match window {
-                    Ok(window) => &dynamic[window.first..=window.last],
-                    Err(_) => &dynamic[..],
-                };
-                let levels = window.map_err(|error| error.to_string()).and_then(|_| {
-                    let spectrum = periodogram(record, sample_rate).map_err(|error| error.to_string())?;
-                    let bands = third_octave_levels(record, sample_rate, &ThirdOctaveOptions::default())
-                        .map_err(|error| error.to_string())?;
-                    Ok((spectrum, bands))
-                });
+                let levels =
+                    options.window.resolve(dynamic.len(), sample_rate).map_err(|e| e.to_string()).and_then(|window| {
+                        let record = &dynamic[window.first..=window.last];
+                        let spectrum = periodogram(record, sample_rate).map_err(|e| e.to_string())?;
+                        let bands = third_octave_levels(record, sample_rate, &ThirdOctaveOptions::default())
+                            .map_err(|e| e.to_string())?;
+                        Ok((record, spectrum, bands))
+                    });
                 match levels {
-                    Ok((spectrum, bands)) => {
+                    Ok((record, spectrum, bands)) => {
                         let band_levels: Vec<f64> = bands.iter().filter(|b| b.rms > 0.0).map(|b| b.level_db).collect();
                         let rms = root_mean_square(record);
                         summary.rms = Some(rms);
