@@ -2,16 +2,45 @@
 //! line of a transit output along each tyre track of the scenario's vehicles (a unit downward
 //! force moved along the bridge), from the static solutions the DIF uses. Writes
 //! `DIR/influence_NAME.csv` and `DIR/influence_NAME.png`/`.svg`.
+//!
+//! With `--code hl93|lm1|jshb` (repeatable): the code live loads placed on the output's
+//! influence surface over the carriageway for the worst effect (the scenario's
+//! `[design_loads]`), the design static effect (maximum and minimum, with and without the
+//! code's dynamic allowance) and the governing placement, printed and written to
+//! `DIR/design_loads_NAME.json` and `DIR/influence_surface_NAME.csv`; `--json` then prints the
+//! JSON report. With `--transit` the scenario's transit runs too, and its dynamic extremes and
+//! DIF stand beside the design effects and the codes' allowances.
 
 use std::path::PathBuf;
 
 use anyhow::{Context, Result};
-use hashi_engine::influence::influence_lines;
+use hashi_engine::influence::{DesignCodeChoice, design_loads, influence_lines};
 use hashi_engine::input::scenario::load_scenario;
-use hashi_engine::transit_run::prepare_bridge_observed;
+use hashi_engine::transit_run::{Recording, RunError, prepare_bridge_observed, run_transit_recorded};
+use hashi_output::design_loads::{design_loads_json, write_influence};
 use hashi_output::output_folder::FolderLock;
-use hashi_output::plots::{LineChart, PlotFormat, Series, write_line_chart};
-use hashi_output::writers::write_atomically;
+use hashi_output::terminal::influence_text;
+
+/// A code live-load model.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+enum CodeArgument {
+    /// AASHTO LRFD HL-93: design truck (rear gap 4.3-9.0 m) or tandem plus lane load, IM 33 %.
+    Hl93,
+    /// EN 1991-2 Load Model 1: tandems and UDL per notional lane, α factors.
+    Lm1,
+    /// JSHB L loading (B live load unless `[design_loads] jshb.live_load = "A"`), i = 20/(50+L).
+    Jshb,
+}
+
+impl From<CodeArgument> for DesignCodeChoice {
+    fn from(code: CodeArgument) -> DesignCodeChoice {
+        match code {
+            CodeArgument::Hl93 => DesignCodeChoice::Hl93,
+            CodeArgument::Lm1 => DesignCodeChoice::Lm1,
+            CodeArgument::Jshb => DesignCodeChoice::Jshb,
+        }
+    }
+}
 
 /// Arguments of `hashi influence`.
 #[derive(clap::Args, Debug)]
@@ -28,9 +57,17 @@ pub struct InfluenceArguments {
     /// Output folder (default: out/<scenario name>-influence).
     #[arg(long)]
     out: Option<PathBuf>,
-    /// Print the lines as JSON on standard output.
+    /// Print the lines as JSON on standard output (with --code: the design-loads report).
     #[arg(long)]
     json: bool,
+    /// Place a code's live loads on the output's influence surface for the worst effect
+    /// (repeat for several codes; lanes and factors from the scenario's [design_loads]).
+    #[arg(long = "code", value_enum)]
+    codes: Vec<CodeArgument>,
+    /// With --code: run the scenario's transit too and set its dynamic extremes beside the
+    /// design effects.
+    #[arg(long, requires = "codes")]
+    transit: bool,
 }
 
 /// Runs `hashi influence`.
@@ -43,40 +80,40 @@ pub fn run(arguments: &InfluenceArguments) -> Result<()> {
     let bridge = bridge?;
     let lines =
         influence_lines(&bridge, &scenario, &arguments.output, arguments.spacing).with_context(|| file.clone())?;
+    let transit = if arguments.transit {
+        let outcome = match run_transit_recorded(&bridge, &scenario, Recording::Outputs, &mut bars) {
+            Ok(outcome) => outcome,
+            Err(RunError::Input(error)) => return Err(error.into()),
+            Err(error) => return Err(anyhow::Error::new(error).context(file.clone())),
+        };
+        bars.finish();
+        outcome.summary.outputs.get(&arguments.output).cloned()
+    } else {
+        None
+    };
+    let design = if arguments.codes.is_empty() {
+        None
+    } else {
+        let codes: Vec<DesignCodeChoice> = arguments.codes.iter().map(|code| (*code).into()).collect();
+        Some(
+            design_loads(&bridge, &scenario, &arguments.output, arguments.spacing, &codes, transit.as_ref())
+                .with_context(|| file.clone())?,
+        )
+    };
     let stem = arguments.scenario.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "run".into());
     let directory = arguments.out.clone().unwrap_or_else(|| PathBuf::from("out").join(format!("{stem}-influence")));
     let _lock = FolderLock::acquire(&directory)?;
-    let name = format!("influence_{}", lines.output);
-    let csv = directory.join(format!("{name}.csv"));
-    write_atomically(&csv, &hashi_output::tables::influence_csv(&lines)?)?;
-    let chart = LineChart {
-        title: format!("Influence line of {} ({})", lines.output, lines.quantity),
-        x_label: "position of the unit load along the bridge, x (m)".into(),
-        y_label: format!("{} per unit downward load ({})", lines.quantity, lines.unit),
-        x_logarithmic: false,
-        y_logarithmic: false,
-        series: lines
-            .tracks
-            .iter()
-            .map(|track| Series {
-                label: format!("{} track, y = {} m", track.vehicle, track.y_m),
-                x: lines.x_m.clone(),
-                y: track.values.clone(),
-                reference: None,
-                band: None,
-            })
-            .collect(),
-    };
-    let plots = write_line_chart(&chart, &directory.join(&name), &[PlotFormat::Png, PlotFormat::Svg])?;
-    if arguments.json {
-        println!("{}", serde_json::to_string_pretty(&lines)?);
-    } else {
-        for track in &lines.tracks {
-            let (low, high) =
-                track.values.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(*v), h.max(*v)));
-            println!("{} track y = {} m: from {low:.4e} to {high:.4e} {}", track.vehicle, track.y_m, lines.unit);
+    let written = write_influence(&directory, &lines, design.as_ref())?;
+    match (&design, arguments.json) {
+        (Some(outcome), true) => println!("{}", design_loads_json(&outcome.report)?),
+        (None, true) => println!("{}", serde_json::to_string_pretty(&lines)?),
+        (design, false) => {
+            print!("{}", influence_text(&lines, design.as_ref().map(|outcome| &outcome.report)));
+            println!("wrote {} and {} plot files", written.csv.display(), written.plots.len());
+            for path in written.design {
+                println!("wrote {}", path.display());
+            }
         }
-        println!("wrote {} and {} plot files", csv.display(), plots.len());
     }
     Ok(())
 }

@@ -18,7 +18,7 @@ mod table;
 mod vehicle;
 
 use clap::{Parser, Subcommand};
-use hashi_engine::threads::{capped_threads, memory_capped_threads};
+use hashi_engine::threads::machine_threads;
 
 /// Hashi: three-dimensional vehicle-bridge interaction.
 #[derive(Parser, Debug)]
@@ -56,26 +56,17 @@ enum Command {
     Vehicle(vehicle::VehicleArguments),
 }
 
-/// [`capped_threads`] for this machine (`std::thread::available_parallelism`), printing the
-/// notice on stderr.
+/// The worker threads for `--threads requested` ([`machine_threads`], one job at a time),
+/// printing the notices on stderr.
 pub(crate) fn worker_threads(requested: usize) -> usize {
-    let cores = std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get);
-    let (threads, notice) = capped_threads(requested, cores);
-    if let Some(notice) = notice {
-        eprintln!("{notice}");
-    }
-    threads
+    worker_threads_for(requested, None)
 }
 
-/// [`worker_threads`] lowered further by [`memory_capped_threads`] for jobs of `per_job` bytes
-/// (`None`: not estimated), printing the notices on stderr.
+/// [`machine_threads`] for jobs of `per_job` bytes (`None`: not estimated), printing the
+/// notices on stderr.
 pub(crate) fn worker_threads_for(requested: usize, per_job: Option<f64>) -> usize {
-    let threads = worker_threads(requested);
-    let Some(per_job) = per_job else { return threads };
-    let cores = std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get);
-    let (threads, notice) =
-        memory_capped_threads(threads, cores, per_job, hashi_engine::input::limits::available_memory_bytes());
-    if let Some(notice) = notice {
+    let (threads, notices) = machine_threads(requested, per_job);
+    for notice in notices {
         eprintln!("{notice}");
     }
     threads
@@ -101,6 +92,21 @@ fn end_quietly_on_a_closed_pipe() {
     }));
 }
 
+/// The error and its causes joined by ": ", each cause once: a message that already holds its
+/// cause's text (`cannot write FILE: {source}`, the form of the library's errors) does not
+/// repeat it, as `{error:#}` would.
+fn causes_once(error: &anyhow::Error) -> String {
+    let mut text = String::new();
+    for cause in error.chain().map(ToString::to_string) {
+        if text.is_empty() {
+            text = cause;
+        } else if !text.contains(&cause) {
+            text = format!("{text}: {cause}");
+        }
+    }
+    text
+}
+
 fn main() -> std::process::ExitCode {
     end_quietly_on_a_closed_pipe();
     let arguments = Arguments::parse();
@@ -121,7 +127,7 @@ fn main() -> std::process::ExitCode {
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(error) => {
-            eprintln!("error: {error:#}");
+            eprintln!("error: {}", causes_once(&error));
             std::process::ExitCode::FAILURE
         }
     }

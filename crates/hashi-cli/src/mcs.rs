@@ -1,25 +1,18 @@
 //! `hashi mcs STUDY [--out DIR] [--threads N] [--resume | --overwrite] [--shard i/N] [--json]` and
-//! `hashi mcs merge DIR... --out DIR [--json]`: Monte Carlo studies.
-//!
-//! The output folder holds `samples.csv` (one row per job, appended in job order as the jobs
-//! finish), `shard.json` (which study and which slice of its jobs the rows are) and, for a
-//! whole study, `summary.json` and the tables `convergence.csv` (running mean and standard
-//! deviation after every sample) and `probability_papers.csv` (the points on the normal,
-//! lognormal and extreme type I papers with the fitted lines), all computed from `samples.csv`
-//! and written atomically (see `hashi_engine::study::Study::tables`). `--resume` checks the rows
-//! already there against the study (header, sample, variant and the inputs drawn; the result
-//! columns of the first, last and one other kept row by running them again), drops a torn
-//! last line and runs the remaining jobs. `merge` checks that the shards are of one study,
-//! complete and cover every job once (and runs three of the study's rows again), and writes
-//! the rows of one run.
+//! `hashi mcs merge DIR... --out DIR [--json]`: Monte Carlo studies. The folder (`samples.csv`
+//! in job order, `shard.json`, `summary.json`, the tables, `inputs/`, `plots/`) and the checks
+//! that make resume and merge safe are `hashi_output::study_run`'s and `study_folder`'s.
 
 use std::path::{Path, PathBuf};
 
 use anyhow::{Result, bail};
 use hashi_engine::core::montecarlo::Shard;
 use hashi_engine::study::{Study, TABLE_FILES, load_study};
+use hashi_output::output_folder::default_folder;
 use hashi_output::study_folder::write_study_results;
 use hashi_output::study_run::{Existing, StudyFolder, merge_shards, write_merged};
+
+use crate::progress::with_bars;
 
 /// Arguments of `hashi mcs`.
 #[derive(clap::Args, Debug)]
@@ -95,16 +88,7 @@ fn write_summary(study: &Study, directory: &Path, text: &str, json_output: bool,
     if json_output {
         println!("{rendered}");
     } else {
-        println!("{}", if summary.title.is_empty() { summary.study.clone() } else { summary.title.clone() });
-        for variant in &summary.variants {
-            println!("variant `{}`: {} samples", variant.name, variant.samples);
-            for (name, output) in &variant.outputs {
-                println!(
-                    "  {name}: {} mean {:?}, std {:?}",
-                    output.metric, output.statistics.mean, output.statistics.std
-                );
-            }
-        }
+        print!("{}", hashi_output::terminal::study_lines(&summary));
         println!("wrote {}/samples.csv, summary.json, {}", directory.display(), TABLE_FILES.join(", "));
     }
     Ok(())
@@ -117,28 +101,21 @@ fn run_study(arguments: &StudyArguments) -> Result<()> {
         Some(text) => Shard::parse(text)?,
         None => Shard::WHOLE,
     };
-    let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "study".into());
-    let directory = arguments.out.clone().unwrap_or_else(|| {
-        let name =
-            if shard == Shard::WHOLE { stem } else { format!("{stem}-shard-{}-of-{}", shard.index, shard.count) };
-        PathBuf::from("out").join(name)
-    });
+    let suffix =
+        if shard == Shard::WHOLE { String::new() } else { format!("-shard-{}-of-{}", shard.index, shard.count) };
+    let directory = arguments.out.clone().unwrap_or_else(|| default_folder(path, "study", &suffix));
     let existing = match (arguments.resume, arguments.overwrite) {
         (true, _) => Existing::Resume,
         (false, true) => Existing::Overwrite,
         (false, false) => Existing::Refuse,
     };
-    let mut bars = crate::progress::Bars::new();
     // Locked until the study has written everything (rows, summary, plots).
-    let folder = StudyFolder::claim(&directory, &study, shard, existing, &mut bars);
-    bars.finish();
-    let mut folder = folder?;
+    let mut folder = with_bars(|bars| StudyFolder::claim(&directory, &study, shard, existing, bars))?;
     if folder.dropped_bytes > 0 {
         eprintln!("note: dropped a torn last line of {} ({} bytes)", folder.samples.display(), folder.dropped_bytes);
     }
-    let ran = folder.run_remaining(&study, |per_job| crate::worker_threads_for(arguments.threads, per_job), &mut bars);
-    bars.finish();
-    ran?;
+    let threads = |per_job| crate::worker_threads_for(arguments.threads, per_job);
+    with_bars(|bars| folder.run_remaining(&study, threads, bars))?;
     if shard == Shard::WHOLE {
         write_summary(&study, &directory, &folder.rows()?, arguments.json, arguments.no_plots)?;
     } else if arguments.json {
@@ -157,10 +134,7 @@ fn run_study(arguments: &StudyArguments) -> Result<()> {
 }
 
 fn merge(arguments: &MergeArguments) -> Result<()> {
-    let mut bars = crate::progress::Bars::new();
-    let merged = merge_shards(&arguments.shards, &mut bars);
-    bars.finish();
-    let merged = merged?;
+    let merged = with_bars(|bars| merge_shards(&arguments.shards, bars))?;
     let _lock = write_merged(&arguments.out, &arguments.shards, &merged)?;
     write_summary(&merged.study, &arguments.out, &merged.rows, arguments.json, arguments.no_plots)
 }

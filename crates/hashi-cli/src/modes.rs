@@ -7,8 +7,9 @@ use anyhow::{Context, Result, bail};
 use hashi_engine::core::eigen::{EigenMethod, ModeSelection};
 use hashi_engine::input::model_file::load_model_file;
 use hashi_engine::modes::{MasterDofs, ModesRequest, assemble_model, solve_modes};
-use hashi_output::output_folder::{ClaimedFolders, MODES_OWNED};
-use hashi_output::writers::write_system_matrices;
+use hashi_output::modes_folder::ModesFolders;
+
+use crate::progress::with_bars;
 
 /// `--method`: the eigen-solver.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -111,89 +112,29 @@ pub fn run(arguments: &ModesArguments) -> Result<()> {
     let method = arguments.method.map_or(model.method, EigenMethod::from);
     let file = arguments.file.display();
     let system = assemble_model(&model).with_context(|| file.to_string())?;
-    // Each output folder locked and cleared of an earlier `hashi modes`' files when first written.
-    let mut folders = ClaimedFolders::new(MODES_OWNED);
+    let mut folders = ModesFolders::new();
     if let Some(directory) = &arguments.export_matrices {
-        folders.claim(directory)?;
-        write_system_matrices(directory, &system, &model.title)?;
+        folders.write_matrices(directory, &system, &model.title)?;
     }
     let threads = match crate::worker_threads(arguments.threads) {
         0 => None,
         threads => Some(threads),
     };
     let request = ModesRequest { selection, method, threads, reduce: arguments.reduce.map(MasterDofs::from) };
-    let mut bars = crate::progress::Bars::new();
-    let result = solve_modes(&model, &system, &request, &mut bars).with_context(|| file.to_string());
-    bars.finish();
-    let result = result?;
-    let solution = &result.solution;
-    let frequencies = solution.frequencies_hz();
+    let result = with_bars(|bars| solve_modes(&model, &system, &request, bars)).with_context(|| file.to_string())?;
     if let Some(directory) = &arguments.vtk {
-        folders.claim(directory)?;
-        let written = hashi_output::vtk::write_modes(
-            directory,
-            &model.bridge,
-            &model.title,
-            &system.dofs,
-            solution.shapes.as_ref(),
-            &frequencies,
-        )?;
+        let written = folders.write_vtk(directory, &model, &system, &result)?;
         eprintln!("wrote {} mode shapes: {}", written.grids.len(), written.collection.display());
     }
-    let labels = &result.labels;
     if let Some(directory) = &arguments.plots {
-        folders.claim(directory)?;
-        let written = hashi_output::plots::write_mode_shape_plots(
-            &model.bridge,
-            &system.dofs,
-            solution.shapes.as_ref(),
-            &frequencies,
-            labels,
-            arguments.plot_count,
-            directory,
-            &[hashi_output::plots::PlotFormat::Png, hashi_output::plots::PlotFormat::Svg],
-        )?;
+        let written = folders.write_plots(directory, &model, &system, &result, arguments.plot_count)?;
         eprintln!("wrote {} mode shape plots into {}", written.len() / 2, directory.display());
     }
     let summary = result.summary(&model.title, system.dofs.equation_count());
     if arguments.json {
         println!("{}", serde_json::to_string_pretty(&summary)?);
-        return Ok(());
+    } else {
+        print!("{}", hashi_output::terminal::modes_table(&summary, &arguments.file.display().to_string()));
     }
-    let (method_name, damping, report) = (summary.method, &summary.damping_ratios, &solution.report);
-    println!("{}", if model.title.is_empty() { arguments.file.display().to_string() } else { model.title.clone() });
-    println!("{} equations, {} modes ({method_name})", system.dofs.equation_count(), solution.count());
-    if let Some(reduction) = &summary.guyan_reduction {
-        println!(
-            "Guyan-reduced onto {} master equations ({}); frequencies are upper bounds",
-            reduction.master_equations, reduction.masters
-        );
-    }
-    println!();
-    match damping {
-        Some(_) => println!("{:>5}  {:>12}  {:>9}  motion", "mode", "frequency Hz", "damping"),
-        None => println!("{:>5}  {:>12}  motion", "mode", "frequency Hz"),
-    }
-    for mode in 0..solution.count() {
-        match damping {
-            Some(ratios) => println!(
-                "{:>5}  {:>12.4}  {:>8.3}%  {}",
-                mode + 1,
-                frequencies[mode],
-                100.0 * ratios[mode],
-                labels[mode]
-            ),
-            None => println!("{:>5}  {:>12.4}  {}", mode + 1, frequencies[mode], labels[mode]),
-        }
-    }
-    println!();
-    println!("largest relative residual |K phi - lambda M phi| / |K phi|: {:.2e}", report.max_relative_residual);
-    println!("largest M-orthonormality error: {:.2e}", report.max_orthonormality_error);
-    println!(
-        "Sylvester check: {} eigenvalues below {:.4} Hz, {} computed",
-        report.sturm.count_below,
-        report.sturm.shift.max(0.0).sqrt() / (2.0 * std::f64::consts::PI),
-        report.sturm.computed_below
-    );
     Ok(())
 }

@@ -30,6 +30,14 @@ impl Default for Bars {
     }
 }
 
+/// Runs `work` with [`Bars`] drawing its progress, and removes the bar when it returns.
+pub fn with_bars<T>(work: impl FnOnce(&mut Bars) -> T) -> T {
+    let mut bars = Bars::new();
+    let result = work(&mut bars);
+    bars.finish();
+    result
+}
+
 fn hidden() -> indicatif::ProgressBar {
     let bar = indicatif::ProgressBar::new(0);
     bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());

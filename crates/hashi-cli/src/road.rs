@@ -103,17 +103,7 @@ pub fn run(arguments: &RoadArguments) -> Result<()> {
 fn generate(arguments: &GenerateArguments) -> Result<()> {
     let spectrum = match (arguments.class, &arguments.power_law) {
         (Some(class), None) => ProfileSpectrum::Iso(class.into()),
-        (None, Some(text)) => {
-            let values: Vec<f64> = text
-                .split(',')
-                .map(|v| v.trim().parse::<f64>())
-                .collect::<Result<_, _>>()
-                .with_context(|| format!("--power-law {text}: expected three numbers alpha,beta,n"))?;
-            let [alpha_cm2_per_cycle_per_m, beta_cycles_per_m, exponent] = values[..] else {
-                bail!("--power-law {text}: expected three numbers alpha,beta,n");
-            };
-            ProfileSpectrum::PowerLaw { alpha_cm2_per_cycle_per_m, beta_cycles_per_m, exponent }
-        }
+        (None, Some(text)) => ProfileSpectrum::parse_power_law(text).with_context(|| format!("--power-law {text}"))?,
         _ => bail!("give --class or --power-law"),
     };
     let request = GenerateRequest {
@@ -139,20 +129,6 @@ fn analyse(arguments: &AnalyseArguments) -> Result<()> {
         println!("{}", serde_json::to_string_pretty(&analysis)?);
         return Ok(());
     }
-    println!("{}: {} samples at {} m", analysis.file, analysis.samples, analysis.spacing_m);
-    let rows: Vec<Vec<String>> = analysis
-        .tracks
-        .iter()
-        .map(|track| {
-            vec![
-                track.name.clone(),
-                track.iso_class.clone(),
-                format!("{:.3e}", track.gd_n0_m3),
-                format!("{:.3}", track.rms_m * 1e3),
-                format!("{:.3}", track.iri_m_per_km),
-            ]
-        })
-        .collect();
-    println!("{}", crate::table::aligned(&["track", "class", "Gd(n0) m^3", "RMS mm", "IRI m/km"], &rows));
+    print!("{}", hashi_output::terminal::road_table(&analysis));
     Ok(())
 }

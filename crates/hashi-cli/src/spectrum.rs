@@ -6,6 +6,7 @@ use anyhow::{Context, Result, anyhow};
 use hashi_engine::core::signal::FrequencyWeighting;
 use hashi_engine::input::history_csv::load_time_histories;
 use hashi_engine::spectra::analyse_signal;
+use hashi_output::terminal::spectrum_table;
 
 /// Arguments of `hashi spectrum`.
 #[derive(clap::Args, Debug)]
@@ -32,14 +33,19 @@ pub enum WeightingArgument {
     Wk,
     /// ISO 2631-1 Wd (horizontal whole-body vibration).
     Wd,
+    /// The JIS C 1510 vibration level meter's vertical characteristic (fitted to the standard's
+    /// octave reference responses).
+    #[value(name = "jis_vertical")]
+    JisVertical,
 }
 
-impl WeightingArgument {
-    fn name(self) -> &'static str {
-        match self {
-            WeightingArgument::None => "none",
-            WeightingArgument::Wk => "wk",
-            WeightingArgument::Wd => "wd",
+impl From<WeightingArgument> for FrequencyWeighting {
+    fn from(weighting: WeightingArgument) -> Self {
+        match weighting {
+            WeightingArgument::None => FrequencyWeighting::None,
+            WeightingArgument::Wk => FrequencyWeighting::Wk,
+            WeightingArgument::Wd => FrequencyWeighting::Wd,
+            WeightingArgument::JisVertical => FrequencyWeighting::JisVertical,
         }
     }
 }
@@ -51,42 +57,14 @@ pub fn run(arguments: &SpectrumArguments) -> Result<()> {
     let signal = histories.column(&arguments.column).ok_or_else(|| {
         anyhow!("{file}: no column `{}`; the columns are: {}", arguments.column, histories.names.join(", "))
     })?;
-    let weighting = match arguments.weighting {
-        WeightingArgument::Wk => FrequencyWeighting::Wk,
-        WeightingArgument::Wd => FrequencyWeighting::Wd,
-        WeightingArgument::None => FrequencyWeighting::None,
-    };
     let fs = histories.sample_rate_hz;
-    let analysed =
-        analyse_signal(signal, fs, weighting).with_context(|| format!("{file}: column `{}`", arguments.column))?;
-    let (spectrum, dominant, rms, overall, bands) =
-        (&analysed.spectrum, analysed.dominant_frequency_hz, analysed.rms, analysed.oal_db, &analysed.bands);
+    let analysed = analyse_signal(signal, fs, arguments.weighting.into())
+        .with_context(|| format!("{file}: column `{}`", arguments.column))?;
+    let report = analysed.report(&arguments.column, fs, signal.len());
     if arguments.json {
-        let report = analysed.report(&arguments.column, fs, signal.len(), arguments.weighting.name());
         println!("{}", serde_json::to_string_pretty(&report)?);
-        return Ok(());
-    }
-    println!(
-        "{file}: column `{}`, {} samples at {fs:.3} Hz, weighting {}",
-        arguments.column,
-        signal.len(),
-        arguments.weighting.name()
-    );
-    match dominant {
-        Some(frequency) => {
-            println!("dominant frequency: {frequency:.4} Hz (resolution {:.4} Hz)", spectrum.resolution_hz)
-        }
-        None => println!("dominant frequency: none"),
-    }
-    println!("RMS (mean removed): {rms:.6e}; VL = {:.2} dB re 1e-5; OAL (1-100 Hz) = {overall:.2} dB", analysed.vl_db);
-    println!();
-    println!("{:>10}  {:>10}", "centre Hz", "VAL dB");
-    for band in bands {
-        if band.rms > 0.0 {
-            println!("{:>10.3}  {:>10.2}", band.centre_hz, band.level_db);
-        } else {
-            println!("{:>10.3}  {:>10}", band.centre_hz, "-");
-        }
+    } else {
+        print!("{}", spectrum_table(&file.to_string(), &report, analysed.spectrum.resolution_hz));
     }
     Ok(())
 }

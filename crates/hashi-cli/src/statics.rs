@@ -1,8 +1,9 @@
-//! `hashi static FILE [--json] [--out DIR]`: linear statics of a model or scenario file's
+//! `hashi static FILE [--json] [--out DIR] [--vtk DIR]`: linear statics of a model or scenario file's
 //! `[[load_cases]]` and `[[combinations]]` (self-weight, shell pressure, beam line loads, nodal
 //! loads, settlements). Prints the named points' displacements and the reaction sums; with
 //! `--out`, writes `DIR/results.json` (every result, with `schema_version` and `units`),
-//! `DIR/points.csv` and `DIR/reactions.csv`.
+//! `DIR/points.csv` and `DIR/reactions.csv`; with `--vtk`, the displaced shape of every case and
+//! combination for ParaView (`DIR/static.pvd`, one `.vtu` each).
 
 use std::path::PathBuf;
 
@@ -22,26 +23,36 @@ pub struct StaticArguments {
     /// Output folder for results.json, points.csv and reactions.csv.
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Folder for the displaced shapes in ParaView format (static.pvd, NAME.vtu per case and
+    /// combination, groups.json).
+    #[arg(long)]
+    vtk: Option<PathBuf>,
 }
 
 /// Runs `hashi static`.
 pub fn run(arguments: &StaticArguments) -> Result<()> {
     // An input error names its file, line and field already; a failed analysis gets the file.
-    let results = match run_static_file(&arguments.file) {
-        Ok(results) => results,
+    let run = match run_static_file(&arguments.file) {
+        Ok(run) => run,
         Err(StaticFileError::Input(error)) => return Err(error.into()),
         Err(StaticFileError::Static(error)) => {
             return Err(anyhow::Error::from(error).context(arguments.file.display().to_string()));
         }
     };
+    let results = &run.results;
+    if let Some(directory) = &arguments.vtk {
+        let _lock = FolderLock::acquire(directory)?;
+        let written = hashi_output::vtk::write_static(directory, &run.bridge, results)?;
+        eprintln!("wrote {} displaced shapes: {}", written.grids.len(), written.collection.display());
+    }
     if let Some(directory) = &arguments.out {
         let _lock = FolderLock::acquire(directory)?;
-        write_atomically(&directory.join("results.json"), serde_json::to_string_pretty(&results)?.as_bytes())?;
-        write_atomically(&directory.join("points.csv"), &hashi_output::tables::static_points_csv(&results)?)?;
-        write_atomically(&directory.join("reactions.csv"), &hashi_output::tables::static_reactions_csv(&results)?)?;
+        write_atomically(&directory.join("results.json"), serde_json::to_string_pretty(results)?.as_bytes())?;
+        write_atomically(&directory.join("points.csv"), &hashi_output::tables::static_points_csv(results)?)?;
+        write_atomically(&directory.join("reactions.csv"), &hashi_output::tables::static_reactions_csv(results)?)?;
     }
     if arguments.json {
-        println!("{}", serde_json::to_string_pretty(&results)?);
+        println!("{}", serde_json::to_string_pretty(results)?);
         return Ok(());
     }
     println!("{} ({} equations)", results.title, results.equations);

@@ -526,3 +526,53 @@ fn merge_refuses_a_shard_whose_result_was_edited() {
     std::fs::write(&csv, &rows).unwrap();
     run_ok(&["mcs", "merge", text(&parts[0]), text(&parts[1]), "--out", text(&merged)]);
 }
+
+/// Goal: a variable and a variant whose names hold a comma and quotes (allowed: every table of
+/// a study is written and read through the `csv` crate) are quoted in samples.csv and in the
+/// result tables, and read back whole: by the summary, by the plots, and by a resume, which
+/// recognises the kept rows as this study's (a comma split would see too many fields and
+/// refuse them) and, after a cut with a torn last line, gives the bytes of one run.
+#[test]
+fn quoted_names_round_trip_through_samples_csv_and_resume() {
+    let directory = study_folder("quoted-names", 3);
+    let named = study_text(3)
+        .replace("name = \"offset_m\"", "name = \"offset, \\\"lateral\\\" (m)\"")
+        .replace("name = \"40 kmh smooth\"", "name = \"40 km/h, \\\"smooth\\\"\"");
+    let study = directory.join("study.toml");
+    std::fs::write(&study, &named).unwrap();
+    let whole = directory.join("whole");
+    run_ok(&["mcs", text(&study), "--out", text(&whole)]);
+    let samples = read(&whole.join("samples.csv"));
+    let lines: Vec<&str> = samples.lines().collect();
+    assert!(
+        lines[0].starts_with("sample,variant,speed_kmh,\"offset, \"\"lateral\"\" (m)\",weight_factor,"),
+        "{}",
+        lines[0]
+    );
+    assert!(lines[2].starts_with("0,\"40 km/h, \"\"smooth\"\"\",40,"), "{}", lines[2]);
+    assert_eq!(lines.len(), 1 + 2 * 3);
+    let convergence = read(&whole.join("convergence.csv"));
+    assert!(convergence.contains("\n\"40 km/h, \"\"smooth\"\"\",midspan,impact_factor,3,"), "{convergence}");
+    assert!(read(&whole.join("probability_papers.csv")).contains("\n\"40 km/h, \"\"smooth\"\"\",midspan,normal,1,"));
+    let summary: serde_json::Value = serde_json::from_str(&read(&whole.join("summary.json"))).unwrap();
+    assert_eq!(summary["variants"][1]["name"], "40 km/h, \"smooth\"");
+    assert_eq!(summary["variants"][1]["samples"], 3);
+    assert_eq!(summary["variants"][1]["outputs"]["midspan"]["statistics"]["count"], 3);
+    let plots: Vec<String> = std::fs::read_dir(whole.join("plots"))
+        .unwrap()
+        .map(|entry| entry.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(plots.iter().any(|name| name.starts_with("histogram_midspan_40_km")), "{plots:?}");
+
+    // The folder cut after three rows, with a torn fourth, and resumed.
+    let out = directory.join("out");
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::copy(whole.join("shard.json"), out.join("shard.json")).unwrap();
+    let cut = format!("{}\n{}", lines[..4].join("\n"), &lines[4][..10]);
+    std::fs::write(out.join("samples.csv"), cut).unwrap();
+    run_ok(&["mcs", text(&study), "--out", text(&out), "--resume"]);
+    assert_eq!(read(&out.join("samples.csv")), samples, "the resumed study differs from one run");
+    for name in TABLES.iter().chain(&["summary.json"]) {
+        assert_eq!(read(&out.join(name)), read(&whole.join(name)), "resumed {name}");
+    }
+}

@@ -1,5 +1,5 @@
 //! `hashi static` end to end: the Scordelis-Lo example, a continuous beam's TOML load cases
-//! (line load, settlement, combination) against closed forms, the files of `--out`, and bad
+//! (line load, settlement, combination) against closed forms, the files of `--out` and `--vtk`, and bad
 //! input refused with a located error.
 #![allow(clippy::unwrap_used)]
 
@@ -101,10 +101,17 @@ factors = {{ settle = 1.0, traffic = 1.5 }}
     println!("span1-mid under the settlement: {} m (force method {exact} m)", point(0));
     assert!((point(0) - exact).abs() < 1e-8 * 0.01);
     assert!((point(2) - (point(0) + 1.5 * point(1))).abs() < 1e-12);
-    let plain = hashi(&["static", file.to_str().unwrap()]);
-    assert!(plain.status.success());
+    let vtk = directory.join("vtk");
+    let plain = hashi(&["static", file.to_str().unwrap(), "--vtk", vtk.to_str().unwrap()]);
+    assert!(plain.status.success(), "{}", String::from_utf8_lossy(&plain.stderr));
     let table = String::from_utf8_lossy(&plain.stdout);
     assert!(table.contains("span1-mid") && table.contains("combination"), "{table}");
+    // `--vtk`: one displaced shape per case and combination (their content: hashi-output's vtk.rs).
+    let collection = std::fs::read_to_string(vtk.join("static.pvd")).unwrap();
+    for name in ["settle", "traffic", "both"] {
+        assert!(collection.contains(&format!("file=\"{name}.vtu\"")), "{collection}");
+        assert!(vtk.join(format!("{name}.vtu")).is_file());
+    }
     std::fs::remove_dir_all(directory).unwrap();
 }
 

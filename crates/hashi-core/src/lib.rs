@@ -18,6 +18,8 @@
 //! - [`signal`]: spectra, Welch PSD, 1/3-octave bands, ISO 2631 weighting, vibration levels.
 //! - [`road`]: road-surface roughness, bumps, profiles and IRI.
 //! - [`vehicle`]: linear multibody vehicles, presets, vehicles on a rigid road.
+//! - [`live_loads`]: code live-load models (HL-93, LM1, JSHB L loading) placed on influence lines
+//!   and surfaces for the worst effect.
 //! - [`analytical`]: closed-form reference problems shared by tests, examples and users.
 
 pub mod analytical;
@@ -26,6 +28,7 @@ pub mod eigen;
 pub mod fem;
 pub mod interaction;
 pub mod linalg;
+pub mod live_loads;
 pub mod metrics;
 pub mod modal;
 pub mod montecarlo;

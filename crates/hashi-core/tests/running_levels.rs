@@ -269,8 +269,8 @@ fn measured_gain(filter: &WeightingFilter, frequency_hz: f64, sample_rate_hz: f6
 }
 
 /// ISO 2631-1:1997 Annex A (the H(p) of `signal::weighting`), realised by the bilinear
-/// transform with per-section pre-warping (`signal::filter`). Goal: the time-domain Wk and Wd
-/// filters' steady-state gains on sines equal (a) their own digital response |H(e^{jωΔt})|
+/// transform with per-section pre-warping (`signal::filter`). Goal: the time-domain Wk, Wd and
+/// JIS vertical filters' steady-state gains on sines equal (a) their own digital response |H(e^{jωΔt})|
 /// from the coefficients, and (b) the analogue |H(j2πf)| (`FrequencyWeighting::gain`) up to
 /// the bilinear warping. Parameters: unit sines at 0.5, 1, 2, 4, 8, 16, 31.5 and 80 Hz,
 /// fs = 1000 Hz (the engine's default 1 ms step).
@@ -284,7 +284,7 @@ fn measured_gain(filter: &WeightingFilter, frequency_hz: f64, sample_rate_hz: f6
 #[test]
 fn iso_2631_1_annex_a_time_domain_filters_match_the_analytic_gain() {
     let fs = 1000.0;
-    for weighting in [FrequencyWeighting::Wk, FrequencyWeighting::Wd] {
+    for weighting in [FrequencyWeighting::Wk, FrequencyWeighting::Wd, FrequencyWeighting::JisVertical] {
         let filter = WeightingFilter::new(weighting, fs).unwrap();
         for frequency in [0.5, 1.0, 2.0, 4.0, 8.0, 16.0, 31.5, 80.0] {
             let measured = measured_gain(&filter, frequency, fs);
@@ -332,6 +332,60 @@ fn iso_2631_1_table_3_factors_from_the_time_domain_filters() {
             );
         }
     }
+}
+
+/// JIS C 1510:1995, vertical characteristic: reference responses at the octave centres
+/// (`tests/data/jis-c-1510-vertical-octaves.json`, whole dB; its `source` says where they come
+/// from), against Hashi's fitted realisation ([`FrequencyWeighting::JisVertical`]).
+///
+/// ```text
+///   dB   0 |          ______
+///          |      _.-'      '-._          -3 dB/octave below 4 Hz, flat 4-8 Hz,
+///      -10 |  _.-'              '-._      -6 dB/octave above 8 Hz (the 1976 broken line),
+///          |-'                      '-._  smoothed since 1995
+///      -20 +---+-----+-----+-----+-----+--
+///          1   4     8    16    31.5  63  Hz
+/// ```
+///
+/// Goal: the weighting a JIS level uses meets the standard's values (a calibration: the filter's
+/// parameters were fitted to these seven values, so this checks that the shipped parameters are
+/// the fitted ones and that the causal filter realises them), and it has no ripple between the
+/// table points (the broken-line asymptotes at every nominal 1/3-octave centre, 1-80 Hz).
+/// Parameters: unit sines at each octave centre, fs = 4000 Hz (warping below 0.03 %).
+/// Tolerances: 0.5 dB at the table points (the table is rounded to whole dB; the fit's largest
+/// departure is 0.27 dB at 31.5 Hz); 1.05 dB from the asymptotes (the table itself is 1 dB off
+/// them at the 8 Hz corner; 80 Hz is 0.94 dB low through the 100 Hz band limit).
+#[test]
+fn jis_c_1510_vertical_characteristic_meets_the_octave_reference_responses() {
+    let fs = 4000.0;
+    let table: serde_json::Value = serde_json::from_str(include_str!("data/jis-c-1510-vertical-octaves.json")).unwrap();
+    let weighting = FrequencyWeighting::JisVertical;
+    let filter = WeightingFilter::new(weighting, fs).unwrap();
+    let frequencies = table["frequency_hz"].as_array().unwrap();
+    for (frequency, value) in frequencies.iter().zip(table["vertical_db"].as_array().unwrap()) {
+        let (frequency, tabulated) = (frequency.as_f64().unwrap(), value.as_f64().unwrap());
+        let analogue = 20.0 * weighting.gain(frequency).log10();
+        let measured = 20.0 * measured_gain(&filter, frequency, fs).log10();
+        eprintln!("{frequency:>5} Hz: table {tabulated:+.0} dB, analogue {analogue:+.3} dB, filter {measured:+.3} dB");
+        assert!((analogue - tabulated).abs() <= 0.5, "{frequency} Hz: {analogue:.3} dB vs {tabulated} dB");
+        assert!((measured - tabulated).abs() <= 0.5, "{frequency} Hz: filter {measured:.3} dB vs {tabulated} dB");
+    }
+    for band in 0..=19 {
+        let frequency = 10f64.powf(f64::from(band) / 10.0);
+        let asymptote = if frequency < 4.0 {
+            10.0 * (frequency / 4.0).log10()
+        } else if frequency <= 8.0 {
+            0.0
+        } else {
+            20.0 * (8.0 / frequency).log10()
+        };
+        let analogue = 20.0 * weighting.gain(frequency).log10();
+        assert!(
+            (analogue - asymptote).abs() <= 1.05,
+            "{frequency:.2} Hz: {analogue:.3} dB vs asymptote {asymptote:.3} dB"
+        );
+    }
+    assert_eq!(FrequencyWeighting::from_name("jis_vertical"), Some(weighting));
 }
 
 /// Level windows (the engine will map `vehicle_on_bridge` to from/to times). Goal: every bad

@@ -19,6 +19,7 @@
 //! positive (N); the DLC is the RMS of P − W over the static load W; the dominant frequency is
 //! the largest peak of the periodogram of P − W (DC excluded).
 
+use std::collections::BTreeMap;
 use std::path::Path;
 
 use hashi_core::metrics::dynamic_load_coefficient;
@@ -164,13 +165,44 @@ pub struct RideRun {
     pub wheels: Vec<RideWheel>,
 }
 
+/// The version of the layout of a ride's `summary.json` (raised when a field changes meaning
+/// or shape).
+pub const RIDE_SCHEMA_VERSION: u32 = 1;
+
+/// The unit of each figure of a [`RideRun`] and [`RideWheel`], by field name.
+pub const RIDE_UNITS: [(&str, &str); 8] = [
+    ("speed_kmh", "km/h"),
+    ("duration_s", "s"),
+    ("static_load_n", "N"),
+    ("max_load_n", "N"),
+    ("min_load_n", "N"),
+    ("dlc", "-"),
+    ("dominant_frequency_hz", "Hz"),
+    ("lift_off_samples", "-"),
+];
+
+/// The columns of a ride's histories files (`histories_I_SPEEDkmh.csv`) with their units:
+/// `time_s` (s), `x_m` (m, the vehicle's reference point along the road), then each tyre's load
+/// (N, compression positive) under the tyre's name with spaces and commas made `_`.
+pub fn history_columns(vehicle: &AssembledVehicle) -> Vec<(String, &'static str)> {
+    let mut columns = vec![("time_s".to_string(), "s"), ("x_m".to_string(), "m")];
+    columns.extend(vehicle.tyres.iter().map(|tyre| (tyre.name.replace([' ', ','], "_"), "N")));
+    columns
+}
+
 /// The summary of a ride (`summary.json`).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct RideSummary {
+    /// [`RIDE_SCHEMA_VERSION`].
+    pub schema_version: u32,
     /// Title.
     pub title: String,
     /// Hashi's version.
     pub version: String,
+    /// The unit of each figure of a run and wheel ([`RIDE_UNITS`]).
+    pub units: BTreeMap<&'static str, &'static str>,
+    /// The unit of each column of the histories files ([`history_columns`]).
+    pub history_units: BTreeMap<String, &'static str>,
     /// Per speed.
     pub runs: Vec<RideRun>,
 }
@@ -219,7 +251,14 @@ pub fn run_ride(ride: &Ride) -> Result<(RideSummary, Vec<RideRunOutcome>), Input
         runs.push(RideRun { speed_kmh: speed * 3.6, duration_s: steps as f64 * ride.time_step, wheels });
         outcomes.push(RideRunOutcome { speed_kmh: speed * 3.6, response });
     }
-    let summary = RideSummary { title: ride.title.clone(), version: env!("CARGO_PKG_VERSION").into(), runs };
+    let summary = RideSummary {
+        schema_version: RIDE_SCHEMA_VERSION,
+        title: ride.title.clone(),
+        version: env!("CARGO_PKG_VERSION").into(),
+        units: RIDE_UNITS.into_iter().collect(),
+        history_units: history_columns(&ride.vehicle).into_iter().collect(),
+        runs,
+    };
     Ok((summary, outcomes))
 }
 

@@ -39,6 +39,34 @@ pub enum ProfileSpectrum {
     },
 }
 
+/// Why a text is not a power law `alpha,beta,n` ([`ProfileSpectrum::parse_power_law`]).
+#[derive(Debug, thiserror::Error)]
+pub enum PowerLawTextError {
+    /// Not three comma-separated fields.
+    #[error("expected three numbers alpha,beta,n")]
+    Count,
+    /// A field is not a number.
+    #[error("expected three numbers alpha,beta,n")]
+    Number(#[source] std::num::ParseFloatError),
+}
+
+impl ProfileSpectrum {
+    /// The source's power law from the text `alpha,beta,n` (α in cm²/(cycle/m), β in
+    /// cycles/m, n; spaces around a number are allowed), as `hashi road generate --power-law`
+    /// takes it. The values are checked when the spectrum is made ([`generate`]).
+    pub fn parse_power_law(text: &str) -> Result<ProfileSpectrum, PowerLawTextError> {
+        let values: Vec<f64> = text
+            .split(',')
+            .map(|v| v.trim().parse::<f64>())
+            .collect::<Result<_, _>>()
+            .map_err(PowerLawTextError::Number)?;
+        let [alpha_cm2_per_cycle_per_m, beta_cycles_per_m, exponent] = values[..] else {
+            return Err(PowerLawTextError::Count);
+        };
+        Ok(ProfileSpectrum::PowerLaw { alpha_cm2_per_cycle_per_m, beta_cycles_per_m, exponent })
+    }
+}
+
 /// What `hashi road generate` draws.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GenerateRequest {
@@ -205,4 +233,23 @@ pub fn analyse_file(path: &Path, spacing_m: f64, unit: ElevationUnit) -> Result<
         spacing_m: analysis.spacing_m,
         tracks: analysis.tracks,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{PowerLawTextError, ProfileSpectrum};
+
+    /// Three numbers, with spaces around them or not, are α, β and n in that order; two
+    /// numbers, four, or a word are refused.
+    #[test]
+    fn a_power_law_is_three_comma_separated_numbers() {
+        let expected =
+            ProfileSpectrum::PowerLaw { alpha_cm2_per_cycle_per_m: 0.001, beta_cycles_per_m: 0.05, exponent: 2.0 };
+        assert_eq!(ProfileSpectrum::parse_power_law("0.001,0.05,2").ok(), Some(expected));
+        assert_eq!(ProfileSpectrum::parse_power_law(" 0.001, 0.05 ,2 ").ok(), Some(expected));
+        assert!(matches!(ProfileSpectrum::parse_power_law("0.001,0.05"), Err(PowerLawTextError::Count)));
+        assert!(matches!(ProfileSpectrum::parse_power_law("1,2,3,4"), Err(PowerLawTextError::Count)));
+        assert!(matches!(ProfileSpectrum::parse_power_law("a,0.05,2"), Err(PowerLawTextError::Number(_))));
+        assert!(matches!(ProfileSpectrum::parse_power_law(""), Err(PowerLawTextError::Number(_))));
+    }
 }

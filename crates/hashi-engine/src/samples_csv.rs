@@ -1,10 +1,10 @@
-//! The row codec of a study's `samples.csv`, through the `csv` crate: a record is written with
-//! LF line ends and a field quoted only where it must be (a comma, a quote or a line break), so
-//! the names a study allows (no commas, quotes or line breaks) and the numbers are written as
+//! The row codec of a study's `samples.csv` and result tables, through the `csv` crate: a record
+//! is written with LF line ends and a field quoted only where it must be (a comma or a quote in
+//! a variant's or variable's name), so identifier-like names and the numbers are written as
 //! they are; fields are read back by the same crate (a quoted field is unquoted).
 //!
-//! A record is one line: no field of `samples.csv` holds a line break (study names cannot, and
-//! numbers do not), which is what lets a resume find a torn last line by its missing line break.
+//! A record is one line: no field holds a line break (study names cannot, and numbers do not),
+//! which is what lets a resume find a torn last line by its missing line break.
 
 /// One record with its line break.
 pub(crate) fn record<T: AsRef<str>>(fields: &[T]) -> String {

@@ -37,6 +37,8 @@ pub struct SignalSpectrum {
     pub bands: Vec<hashi_core::signal::BandLevel>,
     /// The overall level of the non-empty bands (dB re 1e-5 m/s²).
     pub oal_db: f64,
+    /// The frequency weighting of `rms`, `vl_db`, the bands and `oal_db`.
+    pub weighting: hashi_core::signal::FrequencyWeighting,
 }
 
 /// The spectrum, weighted RMS, VL, 1/3-octave levels and OAL of `signal` sampled at
@@ -64,6 +66,7 @@ pub fn analyse_signal(
         oal_db: overall_level_db(&audible),
         bands,
         spectrum,
+        weighting,
     })
 }
 
@@ -103,9 +106,8 @@ pub struct BandReport {
 }
 
 impl SignalSpectrum {
-    /// The report of this analysis of `column` (`samples` values at `sample_rate_hz`, Hz) with
-    /// the weighting named `weighting`.
-    pub fn report(&self, column: &str, sample_rate_hz: f64, samples: usize, weighting: &'static str) -> SpectrumReport {
+    /// The report of this analysis of `column` (`samples` values at `sample_rate_hz`, Hz).
+    pub fn report(&self, column: &str, sample_rate_hz: f64, samples: usize) -> SpectrumReport {
         SpectrumReport {
             column: column.to_string(),
             dominant_frequency_hz: self.dominant_frequency_hz,
@@ -123,7 +125,7 @@ impl SignalSpectrum {
                 })
                 .collect(),
             vl_db: self.vl_db,
-            weighting,
+            weighting: self.weighting.name(),
         }
     }
 }

@@ -169,6 +169,10 @@ pub struct CaseResult {
     pub shell_resultants: Vec<ShellResult>,
     /// Relative residual of the solve (cases; for combinations the largest of their cases').
     pub relative_residual: f64,
+    /// Every node's (ux, uy, uz, rx, ry, rz) (m, rad; global axes), for the VTK writer; not in
+    /// `results.json` (the named points are).
+    #[serde(skip)]
+    pub nodal_displacements: Vec<[f64; 6]>,
 }
 
 /// The results of a static analysis.
@@ -350,6 +354,7 @@ pub fn solve_statics(model: &Model, title: &str, request: &StaticRequest) -> Res
             beam_forces,
             shell_resultants,
             relative_residual: solution.relative_residual,
+            nodal_displacements: u.clone(),
         });
     }
     for combination in &request.combinations {
@@ -407,6 +412,7 @@ fn combine(cases: &[CaseResult], combination: &NamedCombination, request: &Stati
             })
             .collect(),
         relative_residual: 0.0,
+        nodal_displacements: vec![[0.0; 6]; cases[0].nodal_displacements.len()],
     };
     fn add<const N: usize>(target: &mut [f64; N], source: &[f64; N], factor: f64) {
         for (t, s) in target.iter_mut().zip(source) {
@@ -437,13 +443,25 @@ fn combine(cases: &[CaseResult], combination: &NamedCombination, request: &Stati
             }
         }
         out.relative_residual = out.relative_residual.max(case.relative_residual);
+        for (target, source) in out.nodal_displacements.iter_mut().zip(&case.nodal_displacements) {
+            add(target, source, factor);
+        }
     }
     out
 }
 
+/// A solved static file: its bridge (for the VTK writer) and the results.
+#[derive(Clone, Debug)]
+pub struct StaticRun {
+    /// The bridge the file describes.
+    pub bridge: hashi_input::model_file::GeneratedBridge,
+    /// The results of its cases and combinations.
+    pub results: StaticResults,
+}
+
 /// Reads a model or scenario file with `[[load_cases]]` and solves it (beam forces and shell
 /// resultants included).
-pub fn run_static_file(path: &std::path::Path) -> Result<StaticResults, StaticFileError> {
+pub fn run_static_file(path: &std::path::Path) -> Result<StaticRun, StaticFileError> {
     let input = hashi_input::static_loads::load_static_file(path)?;
     let request = StaticRequest {
         cases: input.cases.into_iter().map(|(name, case)| NamedLoadCase { name, case }).collect(),
@@ -456,7 +474,8 @@ pub fn run_static_file(path: &std::path::Path) -> Result<StaticResults, StaticFi
         beam_forces: true,
         shell_resultants: true,
     };
-    Ok(solve_statics(input.bridge.model(), &input.title, &request)?)
+    let results = solve_statics(input.bridge.model(), &input.title, &request)?;
+    Ok(StaticRun { bridge: input.bridge, results })
 }
 
 /// A static file that could not be read or solved.

@@ -742,9 +742,15 @@ fn positive_support(distribution: &Distribution) -> bool {
     }
 }
 
+/// Refuses an empty name and a name with a line break: a row of `samples.csv` is one line (a
+/// resume finds a torn last row by its missing line break). Commas and quotes are allowed:
+/// every table of a study is written and read by the `csv` crate, which quotes such a field.
 fn plain_name(context: &Context<'_>, field: &str, name: &str) -> Result<(), InputError> {
-    if name.is_empty() || name.contains([',', '"', '\n', '\r']) {
-        Err(context.error(field, format!("`{name}`: a name must be non-empty, without commas, quotes or line breaks")))
+    if name.is_empty() || name.contains(['\n', '\r']) {
+        Err(context.error(
+            field,
+            format!("`{name}`: a name must be non-empty and on one line (a row of samples.csv is one line)"),
+        ))
     } else {
         Ok(())
     }
@@ -1911,6 +1917,13 @@ fn fit_summary(name: &str, values: &[f64], assessment: &Assessment) -> FitSummar
     }
 }
 
+/// The header and the rows of a `samples.csv` text (or of a study's result table), each split
+/// into its fields by the `csv` crate (one record a line; a quoted field unquoted).
+pub fn table_fields(text: &str) -> (Vec<String>, Vec<Vec<String>>) {
+    let Rows { header, rows } = Rows::new(text);
+    (header, rows)
+}
+
 /// The rows of a `samples.csv` text, split into fields by the `csv` crate (one record a line).
 struct Rows {
     header: Vec<String>,
@@ -1961,13 +1974,74 @@ fn fit_named(name: &str, values: &[f64]) -> Result<hashi_core::stats::Fit, Stats
 /// The fitted distributions, in the order of `summary.json` and `probability_papers.csv`.
 const FITS: [&str; 3] = ["normal", "lognormal", "extreme_type_i"];
 
-/// The result tables of a study (see [`Study::tables`]): CSV texts with their header lines.
+/// The result tables of a study (see [`Study::tables`]): the rows as data (what the plots
+/// draw) and as the CSV texts of `convergence.csv` and `probability_papers.csv` (header line
+/// included, written by the `csv` crate).
 #[derive(Clone, Debug, PartialEq)]
 pub struct StudyTables {
     /// `convergence.csv`.
     pub convergence: String,
     /// `probability_papers.csv`.
     pub probability_papers: String,
+    /// Per variant and assessed output, its metric's values in sample order (dimensionless).
+    pub series: Vec<MetricSeries>,
+    /// The rows of `convergence.csv`.
+    pub convergence_rows: Vec<ConvergenceRow>,
+    /// The rows of `probability_papers.csv`.
+    pub paper_rows: Vec<PaperRow>,
+}
+
+/// The assessed metric of one output in one variant, in sample order (samples without a
+/// value left out).
+#[derive(Clone, Debug, PartialEq)]
+pub struct MetricSeries {
+    /// The variant.
+    pub variant: String,
+    /// The assessed output.
+    pub output: String,
+    /// The metric's values (dimensionless: DIF − 1 or the impact factor).
+    pub values: Vec<f64>,
+}
+
+/// One row of `convergence.csv`: the running statistics of a metric after `count` samples.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ConvergenceRow {
+    /// The variant.
+    pub variant: String,
+    /// The assessed output.
+    pub output: String,
+    /// The samples counted so far.
+    pub count: usize,
+    /// Their mean (dimensionless).
+    pub mean: Option<f64>,
+    /// Their standard deviation (divisor n − 1; none for one sample).
+    pub std: Option<f64>,
+}
+
+/// One row of `probability_papers.csv`: a sample on a probability paper with the fitted and
+/// least-squares lines at its reduced variate (see [`Study::tables`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PaperRow {
+    /// The variant.
+    pub variant: String,
+    /// The assessed output.
+    pub output: String,
+    /// `normal`, `lognormal` or `extreme_type_i`.
+    pub paper: &'static str,
+    /// Rank i (1-based) in increasing order.
+    pub rank: usize,
+    /// The value x₍ᵢ₎.
+    pub value: f64,
+    /// Its abscissa on the paper (x, or ln x on lognormal paper).
+    pub abscissa: f64,
+    /// pᵢ = i/(n + 1).
+    pub plotting_position: f64,
+    /// sᵢ.
+    pub reduced_variate: f64,
+    /// The fitted distribution's abscissa at sᵢ.
+    pub fit_abscissa: f64,
+    /// The least-squares line's abscissa at sᵢ.
+    pub regression_abscissa: f64,
 }
 
 /// The file names of the result tables, as referenced from `summary.json`.
@@ -2008,12 +2082,8 @@ impl Study {
     /// (`histogram_edges`, `histogram_counts` per output).
     pub fn tables(&self, text: &str) -> Result<StudyTables, StudyError> {
         let table = Rows::new(text);
-        let number = |value: Option<f64>| value.map(|v| format!("{v}")).unwrap_or_default();
-        let mut convergence = String::from("variant,output,metric,count,mean,std\n");
-        let mut papers = String::from(
-            "variant,output,paper,rank,value,abscissa,plotting_position,reduced_variate,fit_abscissa,regression_abscissa\n",
-        );
         let metric = self.assessment.metric.name();
+        let (mut series, mut convergence_rows, mut paper_rows) = (Vec::new(), Vec::new(), Vec::new());
         for variant in &self.variants {
             let mine = table.of_variant(&variant.name);
             for output in &self.assessment.outputs {
@@ -2021,13 +2091,13 @@ impl Study {
                 let mut running = hashi_core::stats::RunningStatistics::new();
                 for (index, value) in values.iter().enumerate() {
                     running.push(*value);
-                    convergence.push_str(&format!(
-                        "{},{output},{metric},{},{},{}\n",
-                        variant.name,
-                        index + 1,
-                        number(running.mean()),
-                        number(running.std())
-                    ));
+                    convergence_rows.push(ConvergenceRow {
+                        variant: variant.name.clone(),
+                        output: output.clone(),
+                        count: index + 1,
+                        mean: running.mean(),
+                        std: running.std(),
+                    });
                 }
                 for (name, paper) in FITS.iter().zip([
                     ProbabilityPaper::Normal,
@@ -2047,23 +2117,57 @@ impl Study {
                         }
                         _ => continue,
                     };
-                    for (rank, point) in plot.points.iter().enumerate() {
-                        papers.push_str(&format!(
-                            "{},{output},{name},{},{},{},{},{},{},{}\n",
-                            variant.name,
-                            rank + 1,
-                            point.value,
-                            point.abscissa,
-                            point.plotting_position,
-                            point.reduced_variate,
-                            line.at(point.reduced_variate),
-                            plot.line.at(point.reduced_variate),
-                        ));
-                    }
+                    paper_rows.extend(plot.points.iter().enumerate().map(|(rank, point)| PaperRow {
+                        variant: variant.name.clone(),
+                        output: output.clone(),
+                        paper: name,
+                        rank: rank + 1,
+                        value: point.value,
+                        abscissa: point.abscissa,
+                        plotting_position: point.plotting_position,
+                        reduced_variate: point.reduced_variate,
+                        fit_abscissa: line.at(point.reduced_variate),
+                        regression_abscissa: plot.line.at(point.reduced_variate),
+                    }));
                 }
+                series.push(MetricSeries { variant: variant.name.clone(), output: output.clone(), values });
             }
         }
-        Ok(StudyTables { convergence, probability_papers: papers })
+        let number = |value: Option<f64>| value.map(|v| format!("{v}")).unwrap_or_default();
+        let mut convergence = samples_csv::record(&["variant", "output", "metric", "count", "mean", "std"]);
+        for row in &convergence_rows {
+            let (count, mean, std) = (row.count.to_string(), number(row.mean), number(row.std));
+            let fields = [row.variant.as_str(), row.output.as_str(), metric, &count, &mean, &std];
+            convergence.push_str(&samples_csv::record(&fields));
+        }
+        let mut probability_papers = samples_csv::record(&[
+            "variant",
+            "output",
+            "paper",
+            "rank",
+            "value",
+            "abscissa",
+            "plotting_position",
+            "reduced_variate",
+            "fit_abscissa",
+            "regression_abscissa",
+        ]);
+        for row in &paper_rows {
+            let mut fields = vec![row.variant.clone(), row.output.clone(), row.paper.to_string(), row.rank.to_string()];
+            fields.extend(
+                [
+                    row.value,
+                    row.abscissa,
+                    row.plotting_position,
+                    row.reduced_variate,
+                    row.fit_abscissa,
+                    row.regression_abscissa,
+                ]
+                .map(|value| format!("{value}")),
+            );
+            probability_papers.push_str(&samples_csv::record(&fields));
+        }
+        Ok(StudyTables { convergence, probability_papers, series, convergence_rows, paper_rows })
     }
 
     /// `summary.json` of the rows of a `samples.csv` text (header included), per variant and

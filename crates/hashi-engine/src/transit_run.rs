@@ -27,7 +27,7 @@ use serde::Serialize;
 use crate::warning::Warning;
 use hashi_input::error::InputError;
 use hashi_input::model_file::GeneratedBridge;
-use hashi_input::scenario::{LevelWindowSetting, Quantity, ReactionAt, Scenario};
+use hashi_input::scenario::{LevelWindowSetting, Quantity, ReactionAt, Scenario, VehicleModel};
 
 use crate::progress::{self, Observer, Phase, Silent};
 
@@ -841,6 +841,11 @@ pub struct TransitSummary {
     /// The SI unit of each output's values (extremes, RMS; DIF and impact factor are
     /// dimensionless, levels in dB re 1e-5 m/s²), by output name.
     pub units: BTreeMap<String, &'static str>,
+    /// The SI unit of each column of `histories.csv` (and of each `histories/NAME.npy`), by
+    /// column: `time_s` in s, an output and its counterparts (`NAME_static`, ...) in the
+    /// output's unit, tyre loads in N, vehicle DOFs in m or rad and their accelerations in m/s²
+    /// or rad/s².
+    pub history_units: BTreeMap<String, &'static str>,
     /// Per output.
     pub outputs: BTreeMap<String, OutputSummary>,
     /// Per tyre.
@@ -1114,9 +1119,14 @@ pub fn run_transit_recorded(
 
     let level_window = level_window(&scenario.levels.window, &traffic, deck.extent_x());
     let mut columns: Vec<(String, Vec<f64>)> = Vec::new();
+    // The unit of each column, filled up to `columns.len()` with the unit of the output whose
+    // columns (its own and its counterparts') were pushed last.
+    let (mut column_units, mut unit): (Vec<&'static str>, &'static str) = (Vec::new(), "-");
     let mut outputs = BTreeMap::new();
     let m = bridge.modes.count();
     for ((output, probe), recorded) in scenario.outputs.iter().zip(&probes).zip(recorded) {
+        column_units.resize(columns.len(), unit);
+        unit = hashi_input::scenario::quantity_unit(output.quantity.name());
         let (node_terms, dynamic) = match (probe, recorded) {
             (Probe::InternalForce(force, sign), Recorded::Force { dynamic, .. }) => {
                 let sign = *sign;
@@ -1238,7 +1248,7 @@ pub fn run_transit_recorded(
                     match running_levels(&dynamic, sample_rate, &weighted) {
                         Ok(levels) => {
                             summary.weighted_levels.insert(
-                                hashi_input::scenario::weighting_name(*weighting),
+                                weighting.name(),
                                 WeightedLevelsRecord {
                                     rms_m_per_s2: levels.rms,
                                     vl_db: levels.vl_db,
@@ -1249,7 +1259,7 @@ pub fn run_transit_recorded(
                         }
                         Err(error) => warnings.push(Warning::NoRunningLevels {
                             output: output.name.clone(),
-                            reason: format!("{} weighting: {error}", hashi_input::scenario::weighting_name(*weighting)),
+                            reason: format!("{} weighting: {error}", weighting.name()),
                         }),
                     }
                 }
@@ -1275,6 +1285,7 @@ pub fn run_transit_recorded(
             passes: hashi_core::interaction::MAX_CONTACT_PASSES,
         });
     }
+    column_units.resize(columns.len(), unit);
     let mut wheels = Vec::new();
     for (index, (vehicle, traveller)) in scenario.vehicles.iter().zip(&traffic).enumerate() {
         let tyres = traveller.vehicle.tyres.len();
@@ -1306,6 +1317,7 @@ pub fn run_transit_recorded(
                 affected_by_tension: tension,
             });
             columns.push((format!("{prefix}_tyre{tyre_index}_load_n"), loads));
+            column_units.push("N");
         }
         let dofs = traveller.vehicle.dof_count();
         for (dof, name) in vehicle.model.dof_names().iter().enumerate() {
@@ -1313,8 +1325,19 @@ pub fn run_transit_recorded(
             let pick = |values: &[f64]| values.iter().skip(dof).step_by(dofs).copied().collect::<Vec<f64>>();
             columns.push((format!("{prefix}_{dof_name}"), pick(&result.vehicle_displacements[index])));
             columns.push((format!("{prefix}_{dof_name}_acceleration"), pick(&result.vehicle_accelerations[index])));
+            // A sprung mass's one DOF is its bounce; a multibody vehicle's DOFs say their motion.
+            let translation = match &vehicle.model {
+                VehicleModel::Multibody { assembled, .. } => {
+                    assembled.dofs.get(dof).is_none_or(|dof| dof.motion == hashi_core::vehicle::Motion::Bounce)
+                }
+                VehicleModel::MovingForce(_) | VehicleModel::SprungMass { .. } => true,
+            };
+            column_units.extend(if translation { ["m", "m/s²"] } else { ["rad", "rad/s²"] });
         }
     }
+    let history_units = std::iter::once(("time_s".to_string(), "s"))
+        .chain(columns.iter().map(|(name, _)| name.clone()).zip(column_units))
+        .collect();
     let units = outputs
         .iter()
         .map(|(name, output)| (name.clone(), hashi_input::scenario::quantity_unit(&output.quantity)))
@@ -1342,6 +1365,7 @@ pub fn run_transit_recorded(
         },
         max_iterations_per_step: result.max_iterations,
         units,
+        history_units,
         outputs,
         wheels,
         settings: SettingsRecord::new(bridge, scenario, time_step),

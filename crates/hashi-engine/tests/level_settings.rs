@@ -114,13 +114,13 @@ fn the_vehicle_on_bridge_window_follows_the_vehicle() {
     assert!(whole.summary.outputs["mid"].rms.unwrap() < output.rms.unwrap());
 }
 
-/// An interval, other meter constants and the Wk and Wd weightings: each figure is the core
+/// An interval, other meter constants and the Wk, Wd and JIS vertical weightings: each figure is the core
 /// meter's on the run's history with the same options.
 #[test]
 fn an_interval_other_constants_and_weightings() {
     let outcome =
         run("[levels]\nwindow = { from_s = 0.6, to_s = 1.4 }\ntime_constant_s = 0.125\nintegration_s = 0.5\n\
-         weightings = [\"wk\", \"wd\"]\n");
+         weightings = [\"wk\", \"wd\", \"jis_vertical\"]\n");
     let output = &outcome.summary.outputs["mid"];
     let history = acceleration(&outcome);
     let window = output.level_window.unwrap();
@@ -134,7 +134,11 @@ fn an_interval_other_constants_and_weightings() {
     let unweighted = running_levels(history, 1000.0, &options(FrequencyWeighting::None)).unwrap();
     assert_eq!(output.vl_max_db, Some(unweighted.vl_max_db));
     assert_eq!(output.rms, Some(unweighted.rms));
-    for (name, weighting) in [("wk", FrequencyWeighting::Wk), ("wd", FrequencyWeighting::Wd)] {
+    for (name, weighting) in [
+        ("wk", FrequencyWeighting::Wk),
+        ("wd", FrequencyWeighting::Wd),
+        ("jis_vertical", FrequencyWeighting::JisVertical),
+    ] {
         let meter = running_levels(history, 1000.0, &options(weighting)).unwrap();
         let record = output.weighted_levels[name];
         assert_eq!(
@@ -159,5 +163,6 @@ fn bad_levels_are_refused_naming_the_field() {
     assert!(refused("time_constant_s = 0.0").contains("levels.time_constant_s"));
     assert!(refused("weightings = [\"wx\"]").contains("levels.weightings[0]"));
     assert!(refused("weightings = [\"wk\", \"wk\"]").contains("given twice"));
+    assert!(refused("weightings = [\"none\"]").contains("levels.weightings[0]"));
     assert!(refused("windows = \"whole\"").contains("windows"));
 }

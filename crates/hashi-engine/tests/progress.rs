@@ -130,3 +130,41 @@ fn modes_report_progress_reduce_and_cancel() {
     let cancelled = solve_modes(&model, &system, &request, &mut |_: Progress| Control::Cancel);
     assert!(matches!(cancelled, Err(ModesError::Cancelled)));
 }
+
+/// Goal: a comparison reports each finished case (`Phase::Cases`, done 1, 2, 3 of 3, after the
+/// preparation of its one bridge), and an observer that cancels at the first case ends the
+/// run with `ComparisonRunError::Cancelled`.
+#[test]
+fn a_comparison_reports_its_cases_and_can_be_cancelled() {
+    use hashi_engine::compare::{ComparisonRunError, parse_comparison};
+    let scenario = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/teaching-sprung-mass-beam.toml");
+    let text = format!(
+        "scenario = \"{}\"\ncolumns = [\"midspan.dif\"]\n\n[[axes]]\nname = \"speed\"\ntarget = \"vehicles[0].speed_kmh\"\nvalues = [36, 54, 72]\n",
+        scenario.display()
+    );
+    let comparison = parse_comparison(Path::new("comparison.toml"), &text).expect("comparison");
+    let no_folder = |_: usize, _: &hashi_engine::compare::Case, _: &hashi_engine::transit_run::RunOutcome| Ok(());
+    let mut reports: Vec<Progress> = Vec::new();
+    let finished = comparison
+        .run_cases::<RunError>(
+            &|_| 1,
+            &mut |progress: Progress| {
+                reports.push(progress);
+                Control::Continue
+            },
+            &no_folder,
+        )
+        .expect("cases");
+    assert_eq!(finished.len(), 3);
+    let cases: Vec<(u64, Option<u64>)> =
+        reports.iter().filter(|p| p.phase == Phase::Cases).map(|p| (p.done, p.total)).collect();
+    assert_eq!(cases, [(1, Some(3)), (2, Some(3)), (3, Some(3))]);
+    let first_case = reports.iter().position(|p| p.phase == Phase::Cases).unwrap();
+    assert!(reports[..first_case].iter().any(|p| p.phase == Phase::Assembly), "{reports:?}");
+    let cancelled = comparison.run_cases::<RunError>(
+        &|_| 1,
+        &mut |progress: Progress| if progress.phase == Phase::Cases { Control::Cancel } else { Control::Continue },
+        &no_folder,
+    );
+    assert!(matches!(cancelled, Err(ComparisonRunError::Cancelled)));
+}

@@ -3,6 +3,7 @@
 //! `hashi-core` types, with errors that name the file, line, column and field
 //! ([`InputError`]). Nothing here computes a response; the engine (`hashi-engine`) does.
 
+pub mod design_loads;
 pub mod error;
 pub mod girder_input;
 pub mod gmsh;

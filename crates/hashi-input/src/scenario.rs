@@ -50,7 +50,7 @@
 //! window = "whole"                  # (default) or "vehicle_on_bridge", or { from_s = 2.0, to_s = 5.0 }
 //! time_constant_s = 0.63            # exponential running level vl_max_db (JIS C 1510)
 //! integration_s = 1.0               # linear running RMS of the MTVV (ISO 2631-1)
-//! weightings = ["wk"]               # weighted levels beside the unweighted ones: "wk", "wd"
+//! weightings = ["wk"]               # weighted levels beside the unweighted ones: "wk", "wd", "jis_vertical"
 //!
 //! [[outputs]]
 //! name = "midspan"
@@ -129,6 +129,8 @@ pub struct ScenarioFile {
     /// Factored combinations of the load cases (`hashi static`).
     #[serde(default)]
     pub combinations: Vec<crate::static_loads::CombinationInput>,
+    /// How code live loads are placed (`hashi influence --code`, see [`crate::design_loads`]).
+    pub design_loads: Option<crate::design_loads::DesignLoadsInput>,
 }
 
 /// `[levels]` as written: the window and meter settings of the acceleration outputs' levels.
@@ -141,7 +143,7 @@ pub struct LevelsInput {
     pub time_constant_s: Option<f64>,
     /// Integration time of the MTVV's linear running RMS (s, default 1).
     pub integration_s: Option<f64>,
-    /// Frequency-weighted levels to add beside the unweighted ones: `"wk"`, `"wd"`.
+    /// Frequency-weighted levels to add beside the unweighted ones: `"wk"`, `"wd"`, `"jis_vertical"`.
     #[serde(default)]
     pub weightings: Vec<String>,
 }
@@ -210,15 +212,6 @@ impl Default for LevelSettings {
     }
 }
 
-/// The name of a frequency weighting in `[levels] weightings` and in `summary.json`.
-pub fn weighting_name(weighting: hashi_core::signal::FrequencyWeighting) -> &'static str {
-    match weighting {
-        hashi_core::signal::FrequencyWeighting::None => "none",
-        hashi_core::signal::FrequencyWeighting::Wk => "wk",
-        hashi_core::signal::FrequencyWeighting::Wd => "wd",
-    }
-}
-
 /// Validates `[levels]`; errors name the field.
 fn validate_levels(context: &Context, input: &LevelsInput) -> Result<LevelSettings, InputError> {
     let window = match &input.window {
@@ -253,13 +246,14 @@ fn validate_levels(context: &Context, input: &LevelsInput) -> Result<LevelSettin
         settings.integration_s = integration;
     }
     for (index, name) in input.weightings.iter().enumerate() {
-        let weighting = match name.as_str() {
-            "wk" => hashi_core::signal::FrequencyWeighting::Wk,
-            "wd" => hashi_core::signal::FrequencyWeighting::Wd,
-            other => {
+        let weighting = match hashi_core::signal::FrequencyWeighting::from_name(name) {
+            Some(weighting) if weighting != hashi_core::signal::FrequencyWeighting::None => weighting,
+            _ => {
                 return Err(context.error(
                     &format!("levels.weightings[{index}]"),
-                    format!("`{other}`: use \"wk\" (ISO 2631-1, vertical) or \"wd\" (horizontal)"),
+                    format!(
+                        "`{name}`: use \"wk\" (ISO 2631-1, vertical), \"wd\" (horizontal) or \"jis_vertical\" (JIS C 1510 vertical characteristic)"
+                    ),
                 ));
             }
         };
@@ -890,6 +884,8 @@ pub struct Scenario {
     pub shortest_bump: Option<f64>,
     /// Which settings were omitted and take their default (echoed in `summary.json`).
     pub defaulted: DefaultedSettings,
+    /// `[design_loads]`, validated (defaults when absent).
+    pub design_loads: crate::design_loads::DesignLoads,
 }
 
 /// The settings a scenario omitted, so that their defaults apply (every default is written in
@@ -1660,6 +1656,7 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
         });
     }
     check_history_columns(&context, &outputs, &vehicles)?;
+    let design_loads = crate::design_loads::validate_design_loads(&context, file.design_loads.as_ref(), &bridge)?;
     Ok(Scenario {
         path: path.to_path_buf(),
         title: file.title,
@@ -1688,6 +1685,7 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
             approach: approach_defaulted,
             run_out: run_out_defaulted,
         },
+        design_loads,
     })
 }
 

@@ -19,6 +19,14 @@ use fs4::FileExt;
 /// The name of the lock file inside a locked output folder.
 pub const LOCK_FILE: &str = ".hashi.lock";
 
+/// The default output folder of a command run on the file `input`: `out/<its file stem>`
+/// (`out/<fallback>` for a path without one), with `suffix` appended to the name
+/// (`-shard-1-of-4` for a shard of a study, else empty); relative to the working directory.
+pub fn default_folder(input: &Path, fallback: &str, suffix: &str) -> PathBuf {
+    let stem = input.file_stem().map_or_else(|| fallback.into(), |stem| stem.to_string_lossy().into_owned());
+    PathBuf::from("out").join(format!("{stem}{suffix}"))
+}
+
 /// An output folder that could not be locked.
 #[derive(Debug, thiserror::Error)]
 pub enum LockError {
@@ -226,6 +234,14 @@ mod tests {
         let folder = std::env::temp_dir().join(format!("hashi-output-folder-{name}-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&folder);
         folder
+    }
+
+    /// The folder is named after the input's file stem, in `out/`, with the suffix.
+    #[test]
+    fn the_default_folder_is_out_and_the_file_stem() {
+        assert_eq!(default_folder(Path::new("examples/a.b.toml"), "run", ""), PathBuf::from("out/a.b"));
+        assert_eq!(default_folder(Path::new("s.toml"), "study", "-shard-2-of-3"), PathBuf::from("out/s-shard-2-of-3"));
+        assert_eq!(default_folder(Path::new(".."), "ride", ""), PathBuf::from("out/ride"));
     }
 
     #[test]

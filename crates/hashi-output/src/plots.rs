@@ -858,11 +858,10 @@ fn write_figure(figure: &Figure, stem: &Path, formats: &[PlotFormat]) -> Result<
 }
 
 /// Encodes an RGB buffer as PNG (through the `image` crate plotters' bitmap encoder uses).
-fn encode_png(rgb: &[u8], size: (u32, u32)) -> Result<Vec<u8>, String> {
+fn encode_png(rgb: &[u8], size: (u32, u32)) -> Result<Vec<u8>, image::ImageError> {
     let mut bytes = Vec::new();
     let encoder = image::codecs::png::PngEncoder::new(&mut bytes);
-    image::ImageEncoder::write_image(encoder, rgb, size.0, size.1, image::ColorType::Rgb8)
-        .map_err(|e| e.to_string())?;
+    image::ImageEncoder::write_image(encoder, rgb, size.0, size.1, image::ColorType::Rgb8)?;
     Ok(bytes)
 }
 
@@ -1169,11 +1168,6 @@ fn running_level_chart(
     })
 }
 
-/// The name of an output's column in `samples.csv` (as `hashi mcs` writes it).
-fn sample_column(output: &str, what: &str) -> String {
-    format!("{output}_{what}").replace([',', '"', '\n', '\r', ' '], "_")
-}
-
 /// The non-exceedance probabilities written as secondary ticks on probability papers.
 const PAPER_PROBABILITIES: [f64; 13] = [0.001, 0.01, 0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 0.8, 0.9, 0.95, 0.99, 0.999];
 
@@ -1262,42 +1256,17 @@ fn write_paper(chart: &PaperChart, stem: &Path, formats: &[PlotFormat]) -> Resul
     write_figure(&Figure::Paper(chart), stem, formats)
 }
 
-/// The lines of a result table (see [`Study::tables`](hashi_engine::study::Study::tables)) of one
-/// variant and output, split after the `variant,output,` prefix (names may hold commas).
-fn table_rows<'a>(text: &'a str, variant: &str, output: &str, fields: usize) -> Vec<Vec<&'a str>> {
-    let prefix = format!("{variant},{output},");
-    text.lines()
-        .skip(1)
-        .filter_map(|line| line.strip_prefix(prefix.as_str()))
-        .map(|rest| rest.split(',').collect::<Vec<&str>>())
-        .filter(|row| row.len() == fields)
-        .collect()
-}
-
-/// A number of a result table; an empty field (a value that does not exist) is `None`.
-fn table_number(field: &str, path: &Path) -> Result<Option<f64>, PlotError> {
-    if field.is_empty() {
-        return Ok(None);
-    }
-    field
-        .parse::<f64>()
-        .map(Some)
-        .map_err(|_| PlotError::Data { path: path.to_path_buf(), message: format!("`{field}` is not a number") })
-}
-
-/// The plots of a Monte Carlo study, written into `directory`: per assessed output and variant
-/// the histogram of the metric (from the `samples.csv` text, header included) and its
-/// probability papers `probability_paper_<output>_<variant>_<paper>` (paper `normal`,
-/// `lognormal`, `extreme_type_i`: the ordered sample, the fitted distribution of `summary.json`
-/// and the least-squares line, from `tables.probability_papers`); per output the running mean
-/// and standard deviation of every variant against the sample count (`convergence_<output>`,
-/// from `tables.convergence`). Each histogram shows the `codes`' values (impact factors, the
-/// increment the metric is: DIF − 1 or the impact factor) as labelled vertical lines. `tables` are [`Study::tables`](hashi_engine::study::Study::tables) of
-/// the same samples; `path` names `samples.csv` in errors (the tables are named after it).
+/// The plots of a Monte Carlo study, written into `directory`, from its tables as data
+/// ([`Study::tables`](hashi_engine::study::Study::tables)): per assessed output and variant the
+/// histogram of the metric (`tables.series`) and its probability papers
+/// `probability_paper_<output>_<variant>_<paper>` (paper `normal`, `lognormal`,
+/// `extreme_type_i`: the ordered sample, the fitted distribution of `summary.json` and the
+/// least-squares line, from `tables.paper_rows`); per output the running mean and standard
+/// deviation of every variant against the sample count (`convergence_<output>`, from
+/// `tables.convergence_rows`). Each histogram shows the `codes`' values (impact factors, the
+/// increment the metric is: DIF − 1 or the impact factor) as labelled vertical lines.
 pub fn write_study_plots(
-    samples_csv: &str,
     tables: &StudyTables,
-    path: &Path,
     outputs: &[String],
     metric: Metric,
     codes: &[CodeValue],
@@ -1306,40 +1275,21 @@ pub fn write_study_plots(
     formats: &[PlotFormat],
 ) -> Result<Vec<PathBuf>, PlotError> {
     std::fs::create_dir_all(directory).map_err(|source| PlotError::Write { path: directory.to_path_buf(), source })?;
-    let mut lines = samples_csv.lines();
-    let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
-    let rows: Vec<Vec<&str>> = lines.filter(|l| !l.is_empty()).map(|l| l.split(',').collect()).collect();
-    let (what, shift, metric_words) = match metric {
-        Metric::ImpactFactor => ("impact_factor", 0.0, "impact factor Y_dyn/Y_st − 1 (–)"),
-        Metric::DifIncrement => ("dif", -1.0, "DIF − 1 (–)"),
+    let metric_words = match metric {
+        Metric::ImpactFactor => "impact factor Y_dyn/Y_st − 1 (–)",
+        Metric::DifIncrement => "DIF − 1 (–)",
     };
-    let convergence_path = path.with_file_name("convergence.csv");
-    let papers_path = path.with_file_name("probability_papers.csv");
     let mut written = Vec::new();
     for output in outputs {
         let axis = format!("{}: {metric_words}", words(output));
         let axis = axis.as_str();
-        let column_name = sample_column(output, what);
-        let Some(column) = header.iter().position(|h| *h == column_name) else {
-            return Err(PlotError::Data { path: path.to_path_buf(), message: format!("no column `{column_name}`") });
-        };
         let mut running = Vec::new();
         for variant in variants {
-            let mut values = Vec::new();
-            for (index, row) in rows.iter().filter(|r| r.get(1) == Some(&variant.as_str())).enumerate() {
-                match row.get(column) {
-                    Some(field) if !field.is_empty() => values.push(
-                        field.parse::<f64>().map_err(|_| PlotError::Data {
-                            path: path.to_path_buf(),
-                            message: format!(
-                                "row {} of variant `{variant}`: `{field}` in `{column_name}` is not a number",
-                                index + 1
-                            ),
-                        })? + shift,
-                    ),
-                    _ => {}
-                }
-            }
+            let values = tables
+                .series
+                .iter()
+                .find(|series| series.output == *output && series.variant == *variant)
+                .map_or(&[][..], |series| series.values.as_slice());
             if values.is_empty() {
                 continue;
             }
@@ -1349,7 +1299,7 @@ pub fn write_study_plots(
             let width = if high > low { (high - low) / bins as f64 } else { 1e-3 * low.abs().max(1e-9) };
             let edges: Vec<f64> = (0..=bins).map(|k| low + k as f64 * width).collect();
             let mut counts = vec![0usize; bins];
-            for value in &values {
+            for value in values {
                 let bin = (((value - low) / width).floor() as usize).min(bins - 1);
                 counts[bin] += 1;
             }
@@ -1357,7 +1307,7 @@ pub fn write_study_plots(
             let chart = Histogram {
                 title: format!("{output}, variant {variant}: {} samples", values.len()),
                 x_label: axis.into(),
-                fit: normal_density(&values, width, (low, low + bins as f64 * width)),
+                fit: normal_density(values, width, (low, low + bins as f64 * width)),
                 edges,
                 counts,
                 code_values: codes
@@ -1369,13 +1319,12 @@ pub fn write_study_plots(
                     .collect(),
             };
             written.extend(write_histogram(&chart, &stem, formats)?);
-            written.extend(write_study_papers(tables, &papers_path, output, variant, axis, directory, formats)?);
+            written.extend(write_study_papers(tables, output, variant, axis, directory, formats)?);
             // Running statistics: count, mean, std after every sample.
             let (mut mean, mut deviation, mut errors) = (Vec::new(), Vec::new(), Vec::new());
-            for row in table_rows(&tables.convergence, variant, output, 4) {
-                let Some(count) = table_number(row[1], &convergence_path)? else { continue };
-                let std = table_number(row[3], &convergence_path)?;
-                if let Some(value) = table_number(row[2], &convergence_path)? {
+            for row in tables.convergence_rows.iter().filter(|row| row.output == *output && row.variant == *variant) {
+                let (count, std) = (row.count as f64, row.std);
+                if let Some(value) = row.mean {
                     mean.push((count, value));
                     // The standard error of the mean after `count` samples: s/√n.
                     errors.push(std.map_or(f64::NAN, |s| 2.0 * s / count.max(1.0).sqrt()));
@@ -1449,42 +1398,33 @@ fn tick_3(value: f64) -> String {
     format!("{value:.decimals$}").replace('-', "\u{2212}")
 }
 
-/// The probability papers of one output and variant from `probability_papers.csv` (`path` in
-/// errors); a paper without rows (the samples cannot go on it) is not drawn.
+/// The probability papers of one output and variant from the rows of `probability_papers.csv`;
+/// a paper without rows (the samples cannot go on it) is not drawn.
 fn write_study_papers(
     tables: &StudyTables,
-    path: &Path,
     output: &str,
     variant: &str,
     axis: &str,
     directory: &Path,
     formats: &[PlotFormat],
 ) -> Result<Vec<PathBuf>, PlotError> {
-    let rows = table_rows(&tables.probability_papers, variant, output, 8);
+    let rows: Vec<_> = tables.paper_rows.iter().filter(|row| row.output == output && row.variant == variant).collect();
     let mut written = Vec::new();
     for (name, paper) in [
         ("normal", ProbabilityPaper::Normal),
         ("lognormal", ProbabilityPaper::Lognormal),
         ("extreme_type_i", ProbabilityPaper::ExtremeTypeI),
     ] {
-        // Fields after the prefix: paper, rank, value, abscissa, plotting_position,
-        // reduced_variate, fit_abscissa, regression_abscissa.
         let mut points = Vec::new();
         let mut fitted = Vec::new();
         let mut regression = Vec::new();
         // On lognormal paper the abscissa is ln x; the horizontal axis is x on a log scale.
         let value_of = |abscissa: f64| if paper == ProbabilityPaper::Lognormal { abscissa.exp() } else { abscissa };
-        for row in rows.iter().filter(|row| row[0] == name) {
-            let (Some(value), Some(reduced)) = (table_number(row[2], path)?, table_number(row[5], path)?) else {
-                continue;
-            };
+        for row in rows.iter().filter(|row| row.paper == name) {
+            let (value, reduced) = (row.value, row.reduced_variate);
             points.push((value, reduced));
-            if let Some(fit) = table_number(row[6], path)? {
-                fitted.push((value_of(fit), reduced));
-            }
-            if let Some(line) = table_number(row[7], path)? {
-                regression.push((value_of(line), reduced));
-            }
+            fitted.push((value_of(row.fit_abscissa), reduced));
+            regression.push((value_of(row.regression_abscissa), reduced));
         }
         if points.is_empty() {
             continue;

@@ -8,8 +8,10 @@ use std::path::{Path, PathBuf};
 use crate::output_folder::{ClearError, clear_owned};
 use crate::plots::{PlotError, PlotFormat, write_transit_plots};
 use crate::report::{ReportError, copy_inputs};
+use crate::vtk::{TransitVtkOptions, VtkError, WrittenTransit, write_transit};
 use crate::writers::write_atomically;
-use hashi_engine::transit_run::RunOutcome;
+use hashi_engine::input::scenario::Scenario;
+use hashi_engine::transit_run::{PreparedBridge, RunOutcome};
 
 /// A run folder that could not be written.
 #[derive(Debug, thiserror::Error)]
@@ -34,6 +36,14 @@ pub enum FolderError {
     /// What an earlier run left could not be removed.
     #[error(transparent)]
     Clear(#[from] ClearError),
+    /// The ParaView animation could not be written.
+    #[error("{}: {error}", scenario.display())]
+    Vtk {
+        /// The scenario file.
+        scenario: PathBuf,
+        /// The cause.
+        error: VtkError,
+    },
 }
 
 /// The files and folders a run folder's writers own (`hashi run` and a `hashi compare` case):
@@ -42,7 +52,7 @@ pub enum FolderError {
 pub const RUN_FOLDER_OWNED: [&str; 8] =
     ["histories.csv", "histories", "summary.json", "inputs", "plots", "paraview", "report.html", "manifest.json"];
 
-/// What [`write_run_folder`] wrote.
+/// What [`write_run_folder`] (or [`write_run_files`]) wrote.
 #[derive(Clone, Debug, Default)]
 pub struct WrittenRun {
     /// `summary.json` as written (pretty JSON).
@@ -51,6 +61,8 @@ pub struct WrittenRun {
     pub plots: Vec<PathBuf>,
     /// Every file written (listed in `manifest.json`).
     pub files: Vec<PathBuf>,
+    /// The ParaView animation ([`write_run_files`] with `vtk`).
+    pub animation: Option<WrittenTransit>,
 }
 
 /// Removes what an earlier run left in `directory` ([`RUN_FOLDER_OWNED`]; other files are
@@ -93,7 +105,63 @@ pub fn write_run_folder(
     files.extend(plots.iter().cloned());
     write_run_manifest(directory, &outcome.summary, &files)
         .map_err(|source| FolderError::Write { path: directory.join(crate::manifest::MANIFEST), source })?;
-    Ok(WrittenRun { summary_json, plots, files })
+    Ok(WrittenRun { summary_json, plots, files, animation: None })
+}
+
+/// What `hashi run` writes besides `histories.csv`, `summary.json` and `inputs/`
+/// ([`write_run_files`]).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RunFiles {
+    /// The transit's plots and the lowest `mode_plots` modes as 3-D views (`plots/`).
+    pub plots: bool,
+    /// How many modes `plots` draws (`plots/mode_01.png`, ...).
+    pub mode_plots: usize,
+    /// The histories as NPY arrays too: `histories/time_s.npy` and one `NAME.npy` per column.
+    pub npy: bool,
+    /// The deformed bridge and the vehicles over time for ParaView, into this folder
+    /// (`transit.pvd`; listed in the manifest when it is inside the run folder).
+    pub vtk: Option<(PathBuf, TransitVtkOptions)>,
+}
+
+/// Writes the whole folder of `hashi run`: the run folder of `outcome` ([`write_run_folder`]
+/// with `inputs`), then what `files` asks for (mode plots of `bridge`, NPY histories, the
+/// ParaView animation of `scenario`), and `manifest.json` listing all of it. The recording of
+/// `outcome` must be `Recording::Everything` for the animation. The caller holds the folder's
+/// lock.
+pub fn write_run_files(
+    directory: &Path,
+    scenario: &Scenario,
+    bridge: &PreparedBridge,
+    outcome: &RunOutcome,
+    inputs: &[&Path],
+    files: &RunFiles,
+) -> Result<WrittenRun, FolderError> {
+    let written = write_run_folder(directory, outcome, inputs, files.plots)?;
+    let (summary_json, mut plots, mut listed) = (written.summary_json, written.plots, written.files);
+    if files.plots {
+        let modes = write_run_mode_plots(directory, &scenario.bridge, bridge, files.mode_plots)?;
+        listed.extend(modes.iter().cloned());
+        plots.extend(modes);
+    }
+    if files.npy {
+        let folder = directory.join("histories");
+        let npy = crate::tables::write_histories_npy(&folder, outcome)
+            .map_err(|source| FolderError::Write { path: folder, source })?;
+        listed.extend(npy);
+    }
+    let animation = match &files.vtk {
+        Some((folder, options)) => Some(
+            write_transit(folder, scenario, bridge, outcome, options)
+                .map_err(|error| FolderError::Vtk { scenario: scenario.path.clone(), error })?,
+        ),
+        None => None,
+    };
+    // A ParaView collection inside the run folder is the run's; a folder elsewhere is not listed.
+    listed
+        .extend(animation.iter().map(|written| written.collection.clone()).filter(|path| path.starts_with(directory)));
+    write_run_manifest(directory, &outcome.summary, &listed)
+        .map_err(|source| FolderError::Write { path: directory.join(crate::manifest::MANIFEST), source })?;
+    Ok(WrittenRun { summary_json, plots, files: listed, animation })
 }
 
 /// Writes `directory/manifest.json` of a run listing `files` (what the run wrote), each output

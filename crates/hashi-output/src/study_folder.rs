@@ -104,9 +104,7 @@ pub fn write_study_results(
     if plots {
         let variants: Vec<String> = study.variants.iter().map(|variant| variant.name.clone()).collect();
         files.extend(write_study_plots(
-            samples_text,
             &tables,
-            &directory.join("samples.csv"),
             &study.assessment.outputs,
             study.assessment.metric,
             &study.assessment.codes,

@@ -7,7 +7,8 @@
 //!   ([`crate::study_folder::shard_record`]), else the error names what changed;
 //! - the rows kept must be this study's jobs in order (`Study::check_rows`), a torn last line
 //!   is dropped, CRLF and trailing blank lines are rewritten as LF;
-//! - a few kept rows are run again and must be byte-identical (`Study::recompute_rows`).
+//! - a few kept rows are run again and must be byte-identical (`Study::recompute_rows`);
+//! - merged shards must be of one study and one split, each complete, covering every job once.
 
 use std::io::Write;
 use std::ops::Range;

@@ -46,8 +46,8 @@ pub fn histories_csv(outcome: &RunOutcome) -> std::io::Result<Vec<u8>> {
 /// one column per tyre (N, compression positive), numbers in Rust's shortest exact form.
 pub fn ride_histories_csv(outcome: &RideRunOutcome, vehicle: &AssembledVehicle) -> std::io::Result<Vec<u8>> {
     let mut csv = writer();
-    let names = vehicle.tyres.iter().map(|tyre| tyre.name.replace([' ', ','], "_"));
-    csv.write_record(["time_s".to_string(), "x_m".to_string()].into_iter().chain(names)).map_err(io)?;
+    let header = hashi_engine::ride::history_columns(vehicle).into_iter().map(|(name, _)| name);
+    csv.write_record(header).map_err(io)?;
     let response = &outcome.response;
     for (sample, time) in response.time_s.iter().enumerate() {
         let loads = response.wheel_loads_n.iter().map(|loads| loads[sample].to_string());
@@ -104,6 +104,22 @@ pub fn influence_csv(lines: &hashi_engine::influence::InfluenceLines) -> std::io
     csv.write_record(std::iter::once("x_m").chain(lines.tracks.iter().map(|track| track.name.as_str()))).map_err(io)?;
     for (index, x) in lines.x_m.iter().enumerate() {
         let values = lines.tracks.iter().map(|track| format!("{:.9e}", track.values[index]));
+        csv.write_record(std::iter::once(format!("{x:.6}")).chain(values)).map_err(io)?;
+    }
+    finish(csv)
+}
+
+/// An influence surface over the carriageway: `x_m` (m), then one column per row of the
+/// surface, `y_Y` with Y its y (m, 3 decimals), the output's unit per N (10 significant digits).
+pub fn influence_surface_csv(surface: &hashi_engine::core::live_loads::InfluenceSurface) -> std::io::Result<Vec<u8>> {
+    let mut csv = writer();
+    let header = surface.stations_y().iter().map(|y| format!("y_{y:.3}"));
+    csv.write_record(std::iter::once("x_m".to_string()).chain(header)).map_err(io)?;
+    let Some(first) = surface.rows().first() else {
+        return finish(csv);
+    };
+    for (index, x) in first.stations().iter().enumerate() {
+        let values = surface.rows().iter().map(|row| format!("{:.9e}", row.values()[index]));
         csv.write_record(std::iter::once(format!("{x:.6}")).chain(values)).map_err(io)?;
     }
     finish(csv)

@@ -65,13 +65,13 @@ pub enum VtkError {
         /// vtkio's message.
         message: String,
     },
-    /// The frame options are invalid.
-    #[error("{path}: {message}")]
+    /// The frame options are invalid, or the transit has no frames to give.
+    #[error("{path}: {error}")]
     Options {
         /// The collection that was to be written.
         path: PathBuf,
         /// What is wrong.
-        message: String,
+        error: FrameError,
     },
     /// The transit's results do not match the bridge or the scenario.
     #[error("{path}: {message}")]
@@ -92,6 +92,16 @@ pub enum VtkError {
         frequencies: usize,
         /// Equations of the DOF map.
         equations: usize,
+    },
+    /// A static result's nodal displacements do not match the model.
+    #[error("static result `{result}`: {given} nodal displacements for a model of {nodes} nodes")]
+    NodeCount {
+        /// The case or combination.
+        result: String,
+        /// Displacements given.
+        given: usize,
+        /// Nodes of the model.
+        nodes: usize,
     },
 }
 
@@ -187,11 +197,17 @@ fn point_motion(mesh: &VtkMesh, dofs: &DofMap, values: &dyn Fn(usize) -> f64) ->
     let value = |node: usize, dof: Dof| -> f64 {
         dofs.expansion(hashi_engine::core::fem::NodeId(node), dof).iter().map(|(eq, c)| c * values(*eq)).sum()
     };
+    point_motion_of_nodes(mesh, &|node| Dof::ALL.map(|dof| value(node, dof)))
+}
+
+/// The points' translations (node translation plus rotation × offset) and rotations from every
+/// node's (ux, uy, uz, rx, ry, rz).
+fn point_motion_of_nodes(mesh: &VtkMesh, nodal: &dyn Fn(usize) -> [f64; 6]) -> (Vec<f64>, Vec<f64>) {
     let mut translations = Vec::with_capacity(3 * mesh.points.len());
     let mut rotations = Vec::with_capacity(3 * mesh.points.len());
     for (node, offset) in &mesh.point_nodes {
-        let u = [value(*node, Dof::TranslationX), value(*node, Dof::TranslationY), value(*node, Dof::TranslationZ)];
-        let t = [value(*node, Dof::RotationX), value(*node, Dof::RotationY), value(*node, Dof::RotationZ)];
+        let d = nodal(*node);
+        let (u, t) = ([d[0], d[1], d[2]], [d[3], d[4], d[5]]);
         // u + θ × offset.
         let r = offset;
         translations.extend_from_slice(&[
@@ -271,6 +287,46 @@ fn escape(text: &str) -> String {
     text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;").replace("--", "- -")
 }
 
+/// Writes the ParaView collection `DIR/NAME` (`file`: (NAME, what its time steps are)) of the
+/// data sets in `entries`, and the legend `DIR/groups.json`: the cell groups, `point_data` and
+/// the listed data sets (`list`: (key, records)). Returns both paths.
+fn write_collection(
+    directory: &Path,
+    mesh: &VtkMesh,
+    title: &str,
+    file: (&str, &str),
+    entries: &str,
+    point_data: serde_json::Value,
+    list: (&str, Vec<serde_json::Value>),
+) -> Result<(PathBuf, PathBuf), VtkError> {
+    let legend_text: Vec<String> =
+        mesh.group_names.iter().enumerate().map(|(id, name)| format!("{id} = {}", escape(name))).collect();
+    let collection_text = format!(
+        "<?xml version=\"1.0\"?>\n<!-- Hashi {}: {}; {}; cell data `group`: {} -->\n\
+         <VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n  <Collection>\n{entries}  </Collection>\n</VTKFile>\n",
+        env!("CARGO_PKG_VERSION"),
+        escape(title),
+        file.1,
+        legend_text.join(", ")
+    );
+    let collection = directory.join(file.0);
+    write_atomically(&collection, collection_text.as_bytes())
+        .map_err(|source| VtkError::Io { path: collection.clone(), source })?;
+    let legend = directory.join("groups.json");
+    let groups: Vec<serde_json::Value> =
+        mesh.group_names.iter().enumerate().map(|(id, name)| serde_json::json!({ "id": id, "name": name })).collect();
+    let mut legend_json = serde_json::json!({
+        "title": title,
+        "cell_data": "group",
+        "groups": groups,
+        "point_data": point_data,
+    });
+    legend_json[list.0] = serde_json::Value::Array(list.1);
+    let legend_bytes = serde_json::to_vec_pretty(&legend_json).unwrap_or_default();
+    write_atomically(&legend, &legend_bytes).map_err(|source| VtkError::Io { path: legend.clone(), source })?;
+    Ok((collection, legend))
+}
+
 /// The files written by [`write_modes`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct WrittenModes {
@@ -320,32 +376,81 @@ pub fn write_modes(
         modes_json.push(serde_json::json!({ "mode": mode + 1, "frequency_hz": frequency, "file": name }));
         grids.push(path);
     }
-    let legend_text: Vec<String> =
-        mesh.group_names.iter().enumerate().map(|(id, name)| format!("{id} = {}", escape(name))).collect();
-    let collection_text = format!(
-        "<?xml version=\"1.0\"?>\n<!-- Hashi {}: {}; mode shapes, timestep = mode number; cell data `group`: {} -->\n\
-         <VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n  <Collection>\n{entries}  </Collection>\n</VTKFile>\n",
-        env!("CARGO_PKG_VERSION"),
-        escape(title),
-        legend_text.join(", ")
-    );
-    let collection = directory.join("modes.pvd");
-    write_atomically(&collection, collection_text.as_bytes())
-        .map_err(|source| VtkError::Io { path: collection.clone(), source })?;
-    let legend = directory.join("groups.json");
-    let groups: Vec<serde_json::Value> =
-        mesh.group_names.iter().enumerate().map(|(id, name)| serde_json::json!({ "id": id, "name": name })).collect();
-    let legend_json = serde_json::json!({
-        "title": title,
-        "cell_data": "group",
-        "groups": groups,
-        "point_data": { "displacement": "translations (m per unit modal coordinate, mass-normalised)",
-                        "rotation": "rotations (rad per unit modal coordinate)" },
-        "modes": modes_json,
+    let point_data = serde_json::json!({
+        "displacement": "translations (m per unit modal coordinate, mass-normalised)",
+        "rotation": "rotations (rad per unit modal coordinate)",
     });
-    let legend_bytes = serde_json::to_vec_pretty(&legend_json).unwrap_or_default();
-    write_atomically(&legend, &legend_bytes).map_err(|source| VtkError::Io { path: legend.clone(), source })?;
+    let (collection, legend) = write_collection(
+        directory,
+        &mesh,
+        title,
+        ("modes.pvd", "mode shapes, timestep = mode number"),
+        &entries,
+        point_data,
+        ("modes", modes_json),
+    )?;
     Ok(WrittenModes { collection, grids, legend })
+}
+
+/// The files written by [`write_static`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct WrittenStatic {
+    /// The collection (`DIR/static.pvd`).
+    pub collection: PathBuf,
+    /// One `.vtu` per load case and combination.
+    pub grids: Vec<PathBuf>,
+    /// The group legend (`DIR/groups.json`).
+    pub legend: PathBuf,
+}
+
+/// Writes the displaced shapes of a static analysis's cases and combinations (`results`, on
+/// `bridge`) into `directory` (created if needed): `NAME.vtu` per result, with the point data
+/// `displacement` (m) and `rotation` (rad), global axes, z up; `static.pvd` (timestep = the
+/// result's index, in the order of `results.json`) and `groups.json`.
+pub fn write_static(
+    directory: &Path,
+    bridge: &GeneratedBridge,
+    results: &hashi_engine::statics::StaticResults,
+) -> Result<WrittenStatic, VtkError> {
+    let nodes = bridge.model().node_count();
+    if let Some(result) = results.results.iter().find(|result| result.nodal_displacements.len() != nodes) {
+        return Err(VtkError::NodeCount {
+            result: result.name.clone(),
+            given: result.nodal_displacements.len(),
+            nodes,
+        });
+    }
+    std::fs::create_dir_all(directory).map_err(|source| VtkError::Io { path: directory.to_path_buf(), source })?;
+    let mesh = vtk_mesh(bridge);
+    let mut grids = Vec::with_capacity(results.results.len());
+    let mut entries = String::new();
+    let mut listed = Vec::new();
+    for (index, result) in results.results.iter().enumerate() {
+        let name = format!("{}.vtu", result.name);
+        let path = directory.join(&name);
+        let (translations, rotations) = point_motion_of_nodes(&mesh, &|node| result.nodal_displacements[node]);
+        let label = format!("{} {}", result.kind, result.name);
+        write_grid(&path, mode_grid(&mesh, translations, rotations, &label))?;
+        entries.push_str(&format!(
+            "    <DataSet timestep=\"{index}\" group=\"\" part=\"0\" file=\"{}\" name=\"{}\"/>\n",
+            escape(&name),
+            escape(&label)
+        ));
+        listed.push(serde_json::json!({ "timestep": index, "name": result.name, "kind": result.kind, "file": name }));
+        grids.push(path);
+    }
+    let point_data =
+        serde_json::json!({ "displacement": "translations (m, global axes, z up)", "rotation": "rotations (rad)" });
+    let (collection, legend) = write_collection(
+        directory,
+        &mesh,
+        &results.title,
+        ("static.pvd", "static displacements, timestep = result index"),
+        &entries,
+        point_data,
+        ("results", listed),
+    )?;
+    Ok(WrittenStatic { collection, grids, legend })
 }
 
 /// What [`write_transit`] writes: the frame rate and frame count limits.
@@ -364,27 +469,44 @@ impl Default for TransitVtkOptions {
     }
 }
 
+/// Why no frames can be chosen ([`frame_steps`]).
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum FrameError {
+    /// The frame rate is not finite and positive.
+    #[error("the frame rate must be finite and positive, not {0}")]
+    Rate(f64),
+    /// The largest number of frames is 0.
+    #[error("the number of frames must be at least 1")]
+    NoFrames,
+    /// The transit recorded no time.
+    #[error("the transit recorded no time")]
+    NoTime,
+    /// The recorded times do not increase (their mean step, s).
+    #[error("the recorded times do not increase (mean step {0} s)")]
+    NotIncreasing(f64),
+}
+
 /// The recorded steps written as frames: steps 0, k, 2k, … of `times` (s, uniform steps), with
 /// k the smallest stride for which the frame rate 1/(k Δt) is at most
 /// `options.frames_per_second` and the number of frames at most `options.max_frames`.
-pub fn frame_steps(times: &[f64], options: &TransitVtkOptions) -> Result<Vec<usize>, String> {
+pub fn frame_steps(times: &[f64], options: &TransitVtkOptions) -> Result<Vec<usize>, FrameError> {
     let fps = options.frames_per_second;
     if !(fps.is_finite() && fps > 0.0) {
-        return Err(format!("the frame rate must be finite and positive, not {fps}"));
+        return Err(FrameError::Rate(fps));
     }
     if options.max_frames == 0 {
-        return Err("the number of frames must be at least 1".into());
+        return Err(FrameError::NoFrames);
     }
     let count = times.len();
     if count == 0 {
-        return Err("the transit recorded no time".into());
+        return Err(FrameError::NoTime);
     }
     if count == 1 {
         return Ok(vec![0]);
     }
     let step = (times[count - 1] - times[0]) / (count - 1) as f64;
     if !(step.is_finite() && step > 0.0) {
-        return Err(format!("the recorded times do not increase (mean step {step} s)"));
+        return Err(FrameError::NotIncreasing(step));
     }
     // k Δt ≥ 1/fps, allowing for the round-off of Δt itself.
     let by_rate = (1.0 / (fps * step) * (1.0 - 1e-12)).ceil().clamp(1.0, count as f64) as usize;
@@ -531,8 +653,8 @@ pub fn write_transit(
             )));
         }
     }
-    let steps = frame_steps(&result.times, options)
-        .map_err(|message| VtkError::Options { path: collection.clone(), message })?;
+    let steps =
+        frame_steps(&result.times, options).map_err(|error| VtkError::Options { path: collection.clone(), error })?;
     std::fs::create_dir_all(directory).map_err(|source| VtkError::Io { path: directory.to_path_buf(), source })?;
 
     let mesh = vtk_mesh(&scenario.bridge);

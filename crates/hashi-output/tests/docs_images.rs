@@ -119,9 +119,7 @@ metric = "impact_factor"
     let variants: Vec<String> = study.variants.iter().map(|v| v.name.clone()).collect();
     let plots = work.join("study");
     write_study_plots(
-        &samples,
         &tables,
-        &work.join("samples.csv"),
         &study.assessment.outputs,
         study.assessment.metric,
         &study.assessment.codes,

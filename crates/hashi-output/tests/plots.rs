@@ -226,9 +226,7 @@ fn study_plots_have_probability_papers_and_running_statistics() {
     let variants: Vec<String> = study.variants.iter().map(|v| v.name.clone()).collect();
     let plots = directory.join("plots");
     let written = write_study_plots(
-        &text,
         &tables,
-        &directory.join("samples.csv"),
         &study.assessment.outputs,
         study.assessment.metric,
         &study.assessment.codes,

@@ -153,3 +153,53 @@ kind = "pin"
     assert_eq!(vtk_mesh(&model.bridge).group_names, vec!["plate".to_string()]);
     check_round_trip(&model, "mesh");
 }
+
+/// `hashi static --vtk`: the displaced shapes of the shipped Scordelis-Lo example (two load
+/// cases and a combination) read back with vtkio. Goal: every result's `.vtu` carries exactly
+/// the solved nodal displacements and rotations (so the named point's deflection in ParaView is
+/// the one in results.json), and the collection lists every result in order.
+/// Tolerance: exact (binary f64 round trip; the roof has no rigid offsets, so the points are
+/// the nodes).
+#[test]
+fn static_displacements_round_trip_through_vtkio() {
+    let run = hashi_engine::statics::run_static_file(&root().join("examples/scordelis-lo-roof-static.toml"))
+        .expect("the example solves");
+    let directory = output_directory("static");
+    let written = hashi_output::vtk::write_static(&directory, &run.bridge, &run.results).expect("written");
+    assert_eq!(written.grids.len(), run.results.results.len());
+    let collection = std::fs::read_to_string(&written.collection).expect("pvd");
+    for (index, (result, path)) in run.results.results.iter().zip(&written.grids).enumerate() {
+        assert!(
+            collection.contains(&format!("timestep=\"{index}\" group=\"\" part=\"0\" file=\"{}.vtu\"", result.name))
+        );
+        let vtk = Vtk::import(path).unwrap_or_else(|error| panic!("{}: {error}", path.display()));
+        let DataSet::UnstructuredGrid { pieces, .. } = vtk.data else { panic!("not an unstructured grid") };
+        let Piece::Inline(piece) = &pieces[0] else { panic!("not inline") };
+        let array = |name: &str| {
+            piece
+                .data
+                .point
+                .iter()
+                .find_map(|a| match a {
+                    Attribute::DataArray(array) if array.name == name => Some(f64s(&array.data)),
+                    _ => None,
+                })
+                .unwrap_or_else(|| panic!("no {name}"))
+        };
+        let (displacement, rotation) = (array("displacement"), array("rotation"));
+        assert_eq!(displacement.len(), 3 * result.nodal_displacements.len());
+        for (node, d) in result.nodal_displacements.iter().enumerate() {
+            assert_eq!(displacement[3 * node..3 * node + 3], d[..3], "{}: node {node}", result.name);
+            assert_eq!(rotation[3 * node..3 * node + 3], d[3..], "{}: node {node}", result.name);
+        }
+        for point in &result.points {
+            assert_eq!(displacement[3 * point.node..3 * point.node + 3], point.displacement_m[..]);
+        }
+    }
+    // Results that do not match the bridge are refused, not written with zeros.
+    let mut short = run.results.clone();
+    short.results[0].nodal_displacements.pop();
+    let Err(refused) = hashi_output::vtk::write_static(&directory, &run.bridge, &short) else { panic!("accepted") };
+    assert!(refused.to_string().contains("nodal displacements for a model of"), "{refused}");
+    let _ = std::fs::remove_dir_all(&directory);
+}

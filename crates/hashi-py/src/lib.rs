@@ -742,19 +742,17 @@ impl PySpectrum {
 /// The periodogram, RMS, vibration level VL and 1/3-octave band levels (1-100 Hz) with their
 /// overall level OAL of `signal` (a 1-D sequence of floats; an acceleration in m/s² for the
 /// levels to be dB re 1e-5 m/s²) sampled every `dt` seconds, optionally weighted (`none`, `wk`:
-/// ISO 2631-1 vertical, `wd`: horizontal). The same numbers as `hashi spectrum`.
+/// ISO 2631-1 vertical, `wd`: horizontal, `jis_vertical`: JIS C 1510 vertical characteristic).
+/// The same numbers as `hashi spectrum`.
 #[pyfunction]
 #[pyo3(signature = (signal, dt, weighting = "none"))]
 fn spectrum(py: Python<'_>, signal: Vec<f64>, dt: f64, weighting: &str) -> PyResult<PySpectrum> {
     if !(dt.is_finite() && dt > 0.0) {
         return Err(PyValueError::new_err("dt must be a positive time step in s"));
     }
-    let kind = match weighting {
-        "none" => FrequencyWeighting::None,
-        "wk" => FrequencyWeighting::Wk,
-        "wd" => FrequencyWeighting::Wd,
-        other => return Err(PyValueError::new_err(format!("weighting `{other}`: expected `none`, `wk` or `wd`"))),
-    };
+    let kind = FrequencyWeighting::from_name(weighting).ok_or_else(|| {
+        PyValueError::new_err(format!("weighting `{weighting}`: expected `none`, `wk`, `wd` or `jis_vertical`"))
+    })?;
     let fs = 1.0 / dt;
     let analysed = py.detach(|| analyse_signal(&signal, fs, kind)).map_err(|e| SolverError::new_err(e.to_string()))?;
     let (spectrum, bands) = (analysed.spectrum, analysed.bands);
@@ -1255,9 +1253,10 @@ impl PyStudyResult {
     /// impact factors dimensionless, extremes in m, DLC dimensionless.
     #[getter]
     fn samples<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let mut lines = self.text.lines();
-        let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
-        let rows: Vec<Vec<&str>> = lines.map(|line| line.split(',').collect()).collect();
+        // Split by the `csv` crate: a variant's name may hold a comma or a quote (quoted).
+        let (header_fields, row_fields) = hashi_engine::study::table_fields(&self.text);
+        let header: Vec<&str> = header_fields.iter().map(String::as_str).collect();
+        let rows: Vec<Vec<&str>> = row_fields.iter().map(|row| row.iter().map(String::as_str).collect()).collect();
         let seeds: Vec<&str> = self
             .study
             .variables

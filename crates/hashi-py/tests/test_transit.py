@@ -160,6 +160,19 @@ def test_spectrum_equals_the_cli(cli_run, result, hashi_bin):
         hashi.spectrum([0.0, 1.0], dt, weighting="xx")
 
 
+def test_jis_vertical_weighting_attenuates_a_63_hz_sine_by_the_standards_18_db():
+    # JIS C 1510 vertical characteristic: -18 dB at 63 Hz (whole dB; see
+    # crates/hashi-core/tests/data/jis-c-1510-vertical-octaves.json for the source). A 10 s sine
+    # of whole periods at 1 kHz puts all its power in one bin, so the weighted level is the
+    # unweighted one plus the weighting's gain there, within the table's rounding (0.5 dB).
+    dt = 1e-3
+    t = np.arange(10000) * dt
+    signal = 0.1 * np.sin(2 * np.pi * 63.0 * t)
+    plain = hashi.spectrum(signal, dt)
+    weighted = hashi.spectrum(signal, dt, weighting="jis_vertical")
+    assert weighted.vl_db - plain.vl_db == pytest.approx(-18.0, abs=0.5)
+
+
 def test_input_error_has_its_location(tmp_path, hashi_bin):
     bad = tmp_path / "bad.toml"
     bad.write_text("title = 'x'\n[bridge]\nbogus = 1\n")

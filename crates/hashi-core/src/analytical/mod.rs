@@ -4,6 +4,7 @@
 
 pub mod influence;
 pub mod levels;
+pub mod live_loads;
 pub mod statics;
 
 use std::f64::consts::PI;

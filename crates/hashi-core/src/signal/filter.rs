@@ -1,4 +1,5 @@
-//! Time-domain realisation of the ISO 2631-1 frequency weightings, for running levels.
+//! Time-domain realisation of the frequency weightings (ISO 2631-1 Wk, Wd; JIS C 1510 vertical),
+//! for running levels.
 //!
 //! Each factor of H(p) in [`super::weighting`] (band-limiting high pass, band-limiting low
 //! pass, acceleration-velocity transition, upward step) becomes one biquad by the bilinear
@@ -24,7 +25,7 @@ use std::f64::consts::{PI, SQRT_2};
 
 use realfft::num_complex::Complex;
 
-use super::weighting::FrequencyWeighting;
+use super::weighting::{FrequencyWeighting, WeightingParameters};
 use super::{SignalError, check_signal};
 
 /// One second-order section y = (b0 + b1 z⁻¹ + b2 z⁻²)/(1 + a1 z⁻¹ + a2 z⁻²) x, run in the
@@ -65,20 +66,15 @@ pub struct WeightingFilter {
 }
 
 impl WeightingFilter {
-    /// The filter of `weighting` at `sample_rate_hz` (Hz). Wk and Wd need fs > 200 Hz: their
-    /// band-limiting low pass (f2 = 100 Hz) must lie below the Nyquist frequency.
+    /// The filter of `weighting` at `sample_rate_hz` (Hz). Every weighting but none needs
+    /// fs > 200 Hz: its band-limiting low pass (f2 = 100 Hz) must lie below the Nyquist frequency.
     pub fn new(weighting: FrequencyWeighting, sample_rate_hz: f64) -> Result<WeightingFilter, SignalError> {
-        let (f3, f4, q4, step) = match weighting {
-            FrequencyWeighting::None => {
-                if !(sample_rate_hz.is_finite() && sample_rate_hz > 0.0) {
-                    return Err(SignalError::InvalidParameter { name: "sample_rate_hz", value: sample_rate_hz });
-                }
-                return Ok(WeightingFilter { weighting, sample_rate_hz, sections: Vec::new() });
+        let Some(WeightingParameters { f1, f2, f3, f4, q4, step }) = weighting.parameters() else {
+            if !(sample_rate_hz.is_finite() && sample_rate_hz > 0.0) {
+                return Err(SignalError::InvalidParameter { name: "sample_rate_hz", value: sample_rate_hz });
             }
-            FrequencyWeighting::Wk => (12.5, 12.5, 0.63, Some((2.37, 0.91, 3.35, 0.91))),
-            FrequencyWeighting::Wd => (2.0, 2.0, 0.63, None),
+            return Ok(WeightingFilter { weighting, sample_rate_hz, sections: Vec::new() });
         };
-        let (f1, f2) = (0.4, 100.0);
         if !(sample_rate_hz.is_finite() && sample_rate_hz > 2.0 * f2) {
             return Err(SignalError::InvalidParameter { name: "sample_rate_hz", value: sample_rate_hz });
         }

@@ -8,13 +8,10 @@
 //! no switch-on transient of the 0.4 Hz high pass), then the RMS is taken over the window's
 //! samples and the maxima over the window's instants.
 //!
-//! Weightings: those of [`FrequencyWeighting`] (none, ISO 2631-1 Wk and Wd). The vertical
-//! characteristic of JIS C 1510:1995 itself is not provided: its reference response is a table
-//! (付表1) of the standard that we could not consult. Secondary sources give the broken-line
-//! asymptotes of the original 1976 definition (0 dB over 4–8 Hz, −3 dB/octave below 4 Hz,
-//! −6 dB/octave above 8 Hz) and state that the 1995 revision adopted the smooth ISO 8041 values;
-//! that is close to, but not the same curve as, Wk, so Wk is not a substitute for a JIS reading
-//! without that caveat.
+//! Weightings: those of [`FrequencyWeighting`] (none, ISO 2631-1 Wk and Wd, and the JIS C 1510
+//! vertical characteristic as fitted to the standard's octave reference responses: see
+//! [`FrequencyWeighting::JisVertical`] for what that fit is and is not). A JIS vibration level
+//! (振動レベル) is the exponential level of this module with τ = 0.63 s and that weighting.
 
 use super::filter::weight_signal;
 use super::levels::vibration_level_db;

@@ -189,10 +189,10 @@ class Spectrum:
     band_rms: npt.NDArray[np.float64]
     band_levels_db: npt.NDArray[np.float64]
     """Band levels (dB re 1e-5; NaN for an empty band)."""
-    weighting: Literal["none", "wk", "wd"]
+    weighting: Literal["none", "wk", "wd", "jis_vertical"]
 
 def spectrum(
-    signal: Union[Sequence[float], npt.NDArray[np.float64]], dt: float, weighting: Literal["none", "wk", "wd"] = "none"
+    signal: Union[Sequence[float], npt.NDArray[np.float64]], dt: float, weighting: Literal["none", "wk", "wd", "jis_vertical"] = "none"
 ) -> Spectrum:
     """PSD, RMS, VL, 1/3-octave levels and OAL of `signal` sampled every `dt` s (as `hashi spectrum`)."""
 
