@@ -12,9 +12,8 @@ use hashi_core::fem::{
     restraint_row,
 };
 use hashi_core::interaction::{
-    BeamDeck, ContactModel, Deck, GridDeck, InfluenceField, MeshDeck, ModalProperties, ReactionOutput, RecordedStep,
-    Recorder, Scheme, StepSolver, TransitError, TransitOptions, TransitResult, Traveller, simulate_recorded,
-    stiffness_factor, superpose_step,
+    ContactModel, Deck, InfluenceField, ModalProperties, ReactionOutput, RecordedStep, Recorder, Scheme, StepSolver,
+    TransitError, TransitOptions, TransitResult, Traveller, simulate_recorded, stiffness_factor, superpose_step,
 };
 use hashi_core::linalg::{LinalgError, SparseFactor};
 use hashi_core::metrics::{MajorPeriod, dynamic_load_coefficient, impact};
@@ -196,7 +195,6 @@ fn analyse_modes(
     observer: &mut dyn Observer,
 ) -> Result<ModalAnalysis, RunError> {
     let cancelled = |phase| RunError::Cancelled { phase };
-    let model = scenario.bridge.model();
     let options = EigenOptions { selection, method: scenario.method, ..Default::default() };
     let modes = solve_eigen_observed(system.stiffness.as_ref(), system.mass.as_ref(), &options, &mut |eigen| {
         match progress::report(observer, Phase::EigenAnalysis, eigen.converged as u64, Some(eigen.wanted as u64)) {
@@ -220,40 +218,13 @@ fn analyse_modes(
         field: Some("damping".into()),
         message: error.to_string(),
     })?;
-    let deck: Box<dyn Deck> = match &scenario.bridge {
-        GeneratedBridge::Beam(beam) => {
-            let positions: Vec<f64> = beam.axis_nodes.iter().map(|n| model.position(*n)[0]).collect();
-            Box::new(BeamDeck::new(&beam.axis_nodes, &positions, &system.dofs, modes.shapes.as_ref()))
-        }
-        GeneratedBridge::Girder(girder) => Box::new(
-            GridDeck::new(
-                &girder.x_stations,
-                &girder.y_stations,
-                &girder.deck_nodes,
-                &system.dofs,
-                modes.shapes.as_ref(),
-            )
-            .with_carriageway(girder.carriageway[0], girder.carriageway[1]),
-        ),
-        GeneratedBridge::Mesh(mesh) => {
-            let mesh_error = |message: String| InputError {
-                file: scenario.path.clone(),
-                line: None,
-                column: None,
-                field: Some("bridge.mesh.deck_group".into()),
-                message,
-            };
-            if mesh.deck_shells.is_empty() {
-                return Err(mesh_error("a transit needs `deck_group`: the shells tyres run on".into()).into());
-            }
-            let deck = MeshDeck::new(model, &mesh.deck_shells, &system.dofs, modes.shapes.as_ref())
-                .map_err(|error| mesh_error(error.to_string()))?;
-            match mesh.carriageway {
-                Some([lower, upper]) => Box::new(deck.with_carriageway(lower, upper)),
-                None => Box::new(deck),
-            }
-        }
-    };
+    let deck = scenario.bridge.deck(&system.dofs, modes.shapes.as_ref()).map_err(|error| InputError {
+        file: scenario.path.clone(),
+        line: None,
+        column: None,
+        field: Some("bridge.mesh.deck_group".into()),
+        message: error.to_string(),
+    })?;
     let periods: Vec<f64> = omega.iter().map(|w| 2.0 * std::f64::consts::PI / w).collect();
     let highest_hz = omega.iter().copied().fold(0.0, f64::max) / (2.0 * std::f64::consts::PI);
     Ok(ModalAnalysis {

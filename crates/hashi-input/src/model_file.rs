@@ -35,7 +35,8 @@ use std::path::Path;
 
 use hashi_core::bridges::{BeamBridge, BeamSupport, ContinuousBeam, GirderBridgeModel};
 use hashi_core::eigen::{EigenMethod, ModeSelection};
-use hashi_core::fem::{BeamSection, MassKind, Model, NodeId};
+use hashi_core::fem::{BeamSection, DofMap, MassKind, Model, NodeId};
+use hashi_core::interaction::{BeamDeck, Deck, GridDeck, MeshDeck, MeshDeckError};
 use hashi_core::modal::ModalDamping;
 use serde::Deserialize;
 
@@ -310,6 +311,34 @@ impl GeneratedBridge {
         }
     }
 
+    /// The deck tyres run on, seen through `shapes` (mass-normalised mode shapes, equations ×
+    /// modes, in the numbering of `dofs`); a matrix with no columns gives a deck for its
+    /// distribution and nodal weights alone (static loads). A girder bridge's deck is limited to
+    /// its carriageway, a mesh's to its `carriageway` if it has one.
+    pub fn deck(&self, dofs: &DofMap, shapes: faer::MatRef<'_, f64>) -> Result<Box<dyn Deck>, DeckError> {
+        let model = self.model();
+        Ok(match self {
+            GeneratedBridge::Beam(beam) => {
+                let positions: Vec<f64> = beam.axis_nodes.iter().map(|n| model.position(*n)[0]).collect();
+                Box::new(BeamDeck::new(&beam.axis_nodes, &positions, dofs, shapes))
+            }
+            GeneratedBridge::Girder(girder) => Box::new(
+                GridDeck::new(&girder.x_stations, &girder.y_stations, &girder.deck_nodes, dofs, shapes)
+                    .with_carriageway(girder.carriageway[0], girder.carriageway[1]),
+            ),
+            GeneratedBridge::Mesh(mesh) => {
+                if mesh.deck_shells.is_empty() {
+                    return Err(DeckError::NoDeckGroup);
+                }
+                let deck = MeshDeck::new(model, &mesh.deck_shells, dofs, shapes)?;
+                match mesh.carriageway {
+                    Some([lower, upper]) => Box::new(deck.with_carriageway(lower, upper)),
+                    None => Box::new(deck),
+                }
+            }
+        })
+    }
+
     /// Number of bearings on each bearing line (1 for a beam and for a mesh's support group, one
     /// per girder otherwise).
     pub fn bearings_per_line(&self) -> usize {
@@ -318,6 +347,17 @@ impl GeneratedBridge {
             GeneratedBridge::Girder(bridge) => bridge.girder_positions.len(),
         }
     }
+}
+
+/// Why a bridge has no deck for tyres (field `bridge.mesh.deck_group`).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum DeckError {
+    /// A mesh bridge without `deck_group`.
+    #[error("a transit needs `deck_group`: the shells tyres run on")]
+    NoDeckGroup,
+    /// The deck group's shells do not make a deck.
+    #[error(transparent)]
+    Mesh(#[from] MeshDeckError),
 }
 
 /// A validated model file.

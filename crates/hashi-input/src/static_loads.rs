@@ -21,6 +21,11 @@
 //! nodal_loads = [{ point = "centre", force_n = [0.0, 0.0, -1.0e5], moment_nm = [0.0, 0.0, 0.0] }]
 //! # every node of bearing line / support group `support` (0-based) whose `dof` a support fixes:
 //! settlements = [{ support = 1, dof = "uz", displacement_m = -0.01 }]  # or rotation_rad
+//! # vehicles standing on the deck: static wheel loads at the tyres, spread as in transits;
+//! # model as in [[vehicles]], position_m = x of the reference point, direction "increasing"
+//! # (front towards +x, default) or "decreasing":
+//! vehicles = [{ model = { kind = "preset", name = "kim2003-three-axle" }, position_m = 12.0,
+//!               lateral_offset_m = 1.8 }]
 //!
 //! [[combinations]]
 //! name = "ULS"
@@ -40,6 +45,9 @@ use hashi_core::fem::{
     STANDARD_GRAVITY, Settlement,
 };
 use serde::Deserialize;
+
+use hashi_core::fem::DofMap;
+use hashi_core::interaction::{Deck, Direction, SpeedProfile, Traveller};
 
 use crate::error::InputError;
 use crate::model_file::{Context, GeneratedBridge};
@@ -64,6 +72,30 @@ pub struct LoadCaseInput {
     /// Support settlements.
     #[serde(default)]
     pub settlements: Vec<SettlementInput>,
+    /// Vehicles standing on the deck.
+    #[serde(default)]
+    pub vehicles: Vec<StandingVehicleInput>,
+}
+
+/// A vehicle standing on the deck as written: its static wheel loads W_j (N, downward) at its
+/// tyres' contact points, each spread to the deck's nodes by the deck's own interpolation (the
+/// distribution ψ a transit uses: Hermite on a beam axis with the eccentricity as a twisting
+/// moment, bilinear on a girder bridge's deck grid, the shells' shape functions on a mesh
+/// deck), as consistent nodal loads −W_j ψ.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StandingVehicleInput {
+    /// The model, as in a scenario's `[[vehicles]]` (`moving_force`, `sprung_mass`, `preset`,
+    /// `file`).
+    pub model: crate::scenario::VehicleModelInput,
+    /// x (m) of the vehicle's reference point (as a transit's `start_m` at t = 0).
+    pub position_m: f64,
+    /// y (m, left of +x positive) of its centre line.
+    #[serde(default)]
+    pub lateral_offset_m: f64,
+    /// Which way it faces (default `increasing`: its front towards +x).
+    #[serde(default)]
+    pub direction: crate::scenario::DirectionInput,
 }
 
 /// `self_weight = true` or `{ gravity_m_per_s2 = [gx, gy, gz] }`.
@@ -233,6 +265,8 @@ pub fn parse_static_file(path: &Path, source: &str) -> Result<StaticInput, Input
         return Err(context.error("load_cases", "no `[[load_cases]]`: give at least one load case"));
     }
     let points = named_points(&bridge);
+    // Built on the first standing vehicle (without modes: for its nodal weights alone).
+    let mut deck: Option<Box<dyn Deck>> = None;
     let mut cases = Vec::with_capacity(keys.load_cases.len());
     for (index, input) in keys.load_cases.iter().enumerate() {
         let base = format!("load_cases[{index}]");
@@ -243,7 +277,15 @@ pub fn parse_static_file(path: &Path, source: &str) -> Result<StaticInput, Input
                 format!("load case names must be unique and non-empty: `{}`", input.name),
             ));
         }
-        let case = validate_case(&context, &base, input, &bridge, &points)?;
+        let mut case = validate_case(&context, &base, input, &bridge, &points)?;
+        for (vehicle_index, vehicle) in input.vehicles.iter().enumerate() {
+            let field = format!("{base}.vehicles[{vehicle_index}]");
+            let deck = match &deck {
+                Some(deck) => deck,
+                None => deck.insert(static_deck(&context, &bridge)?),
+            };
+            case.nodal_loads.extend(standing_vehicle_loads(&context, &field, vehicle, deck.as_ref())?);
+        }
         cases.push((input.name.clone(), case));
     }
     let mut combinations = Vec::with_capacity(keys.combinations.len());
@@ -296,6 +338,59 @@ pub fn named_points(bridge: &GeneratedBridge) -> Vec<(String, NodeId)> {
             .map(|(span, ends)| (format!("span{}-mid", span + 1), nearest_axis_node(beam, 0.5 * (ends[0] + ends[1]))))
             .collect(),
     }
+}
+
+/// The bridge's deck for static wheel loads (no modes).
+fn static_deck(context: &Context<'_>, bridge: &GeneratedBridge) -> Result<Box<dyn Deck>, InputError> {
+    let model = bridge.model();
+    let dofs = DofMap::new(model).map_err(|error| context.error("bridge", error.to_string()))?;
+    let no_modes = faer::Mat::<f64>::zeros(dofs.equation_count(), 0);
+    bridge.deck(&dofs, no_modes.as_ref()).map_err(|error| context.error("bridge.mesh.deck_group", error.to_string()))
+}
+
+/// The consistent nodal loads of a standing vehicle's static wheel loads (see
+/// [`StandingVehicleInput`]); a tyre off the deck or outside its carriageway is an error
+/// naming the tyre and where it is.
+fn standing_vehicle_loads(
+    context: &Context<'_>,
+    field: &str,
+    input: &StandingVehicleInput,
+    deck: &dyn Deck,
+) -> Result<Vec<NodalLoad>, InputError> {
+    check_finite(context, &format!("{field}.position_m"), &[input.position_m])?;
+    check_finite(context, &format!("{field}.lateral_offset_m"), &[input.lateral_offset_m])?;
+    let model = crate::scenario::vehicle_model(context, &input.model, &|key| format!("{field}.{key}"))?;
+    let direction = match input.direction {
+        crate::scenario::DirectionInput::Increasing => Direction::Increasing,
+        crate::scenario::DirectionInput::Decreasing => Direction::Decreasing,
+    };
+    let traveller = Traveller {
+        vehicle: model.transit_vehicle(),
+        start_position: input.position_m,
+        speed: SpeedProfile::Constant(0.0),
+        direction,
+        lateral_offset: input.lateral_offset_m,
+    };
+    let names = model.tyre_names();
+    let mut loads: BTreeMap<usize, [f64; 6]> = BTreeMap::new();
+    for (index, tyre) in traveller.vehicle.tyres.iter().enumerate() {
+        let (x, y) = traveller.tyre_position(tyre, 0.0);
+        let name = names.get(index).map_or_else(|| format!("{index}"), |name| name.clone());
+        let off = |why: String| {
+            context.error(&format!("{field}.position_m"), format!("tyre `{name}` at x = {x} m, y = {y} m is {why}"))
+        };
+        if let Some((lower, upper)) = deck.extent_y()
+            && !(y >= lower && y <= upper)
+        {
+            return Err(off(format!("outside the carriageway y = {lower}..{upper} m")));
+        }
+        let (first, last) = deck.extent_x();
+        let weights = deck.nodal_weights(x, y).ok_or_else(|| off(format!("off the deck (x = {first}..{last} m)")))?;
+        for (node, dof, weight) in weights {
+            loads.entry(node.0).or_default()[dof.index()] -= tyre.static_load * weight;
+        }
+    }
+    Ok(loads.into_iter().map(|(node, components)| NodalLoad { node: NodeId(node), components }).collect())
 }
 
 fn nearest_axis_node(beam: &hashi_core::bridges::BeamBridge, x: f64) -> NodeId {

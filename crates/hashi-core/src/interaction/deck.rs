@@ -38,6 +38,13 @@ pub trait Deck: Send + Sync {
         let _ = (x, y);
         None
     }
+    /// The deck's vertical displacement at (x, y) (m) as weights on model nodes' DOFs, before
+    /// constraints: w(x, y) = Σ weight × u[node][dof] (dimensionless for translations, m for
+    /// rotations). By virtual work a vertical force P (N, up positive) at (x, y) is the
+    /// consistent nodal load P × weight on each (node, dof), so a static wheel load W (N,
+    /// downward) is −W × weight. `None` off the deck. These weights, expanded through the DOF
+    /// map, are [`Deck::distribution`].
+    fn nodal_weights(&self, x: f64, y: f64) -> Option<Vec<(NodeId, Dof, f64)>>;
 }
 
 /// A beam bridge along global x: the deck is the beam axis with a rigid cross-section, so a
@@ -56,6 +63,8 @@ pub struct BeamDeck {
     carriageway: Option<(f64, f64)>,
     /// Per axis node: the expansions of uz, θy and θx into equations.
     expansions: Vec<[Vec<(usize, f64)>; 3]>,
+    /// The axis nodes, ordered by x.
+    axis_nodes: Vec<NodeId>,
 }
 
 impl BeamDeck {
@@ -85,7 +94,16 @@ impl BeamDeck {
                 [Dof::TranslationZ, Dof::RotationY, Dof::RotationX].map(|dof| dofs.expansion(*node, dof).to_vec())
             })
             .collect();
-        BeamDeck { positions: positions.to_vec(), vertical, slope, twist, modes, carriageway: None, expansions }
+        BeamDeck {
+            positions: positions.to_vec(),
+            vertical,
+            slope,
+            twist,
+            modes,
+            carriageway: None,
+            expansions,
+            axis_nodes: axis_nodes.to_vec(),
+        }
     }
 
     /// Limits the y range (m, global) tyres may use to [lower, upper]: a tyre path outside it
@@ -194,6 +212,18 @@ impl Deck for BeamDeck {
         Some((element, weights))
     }
 
+    fn nodal_weights(&self, x: f64, y: f64) -> Option<Vec<(NodeId, Dof, f64)>> {
+        let (element, weights) = self.element_weights(x, y)?;
+        let (a, b) = (self.axis_nodes[element], self.axis_nodes[element + 1]);
+        Some(
+            [(a, 2, Dof::TranslationZ), (a, 3, Dof::RotationX), (a, 4, Dof::RotationY)]
+                .into_iter()
+                .chain([(b, 8, Dof::TranslationZ), (b, 9, Dof::RotationX), (b, 10, Dof::RotationY)])
+                .map(|(node, component, dof)| (node, dof, weights[component]))
+                .collect(),
+        )
+    }
+
     fn modal_vectors(&self, x: f64, y: f64, phi: &mut [f64], slope: &mut [f64]) -> bool {
         let Some((element, xi, h)) = self.locate(x) else {
             return false;
@@ -225,6 +255,8 @@ pub struct GridDeck {
     vertical: Vec<f64>,
     /// Per grid node: the expansion of uz into equations.
     expansions: Vec<Vec<(usize, f64)>>,
+    /// Per grid node (i × ny + j): the model node.
+    node_ids: Vec<NodeId>,
     carriageway: Option<(f64, f64)>,
 }
 
@@ -256,6 +288,7 @@ impl GridDeck {
             modes,
             vertical,
             expansions,
+            node_ids: nodes.iter().flatten().copied().collect(),
             carriageway: None,
         }
     }
@@ -319,6 +352,13 @@ impl Deck for GridDeck {
             slope[mode] = derivative;
         }
         true
+    }
+
+    fn nodal_weights(&self, x: f64, y: f64) -> Option<Vec<(NodeId, Dof, f64)>> {
+        let (nodes, weights, _) = self.locate(x, y)?;
+        Some(
+            nodes.iter().zip(weights).map(|(node, weight)| (self.node_ids[*node], Dof::TranslationZ, weight)).collect(),
+        )
     }
 
     fn distribution(&self, x: f64, y: f64) -> Option<Vec<(usize, f64)>> {

@@ -349,6 +349,15 @@ impl Deck for MeshDeck {
         true
     }
 
+    fn nodal_weights(&self, x: f64, y: f64) -> Option<Vec<(crate::fem::NodeId, crate::fem::Dof, f64)>> {
+        Some(
+            self.shape_weights(x, y)?
+                .into_iter()
+                .map(|(node, weight)| (crate::fem::NodeId(node), crate::fem::Dof::TranslationZ, weight))
+                .collect(),
+        )
+    }
+
     fn distribution(&self, x: f64, y: f64) -> Option<Vec<(usize, f64)>> {
         let location = self.locate(x, y)?;
         let mut terms = Vec::new();

@@ -1,0 +1,177 @@
+//! A vehicle standing on the deck as a static load case (`[[load_cases]] vehicles`, issue 20):
+//! its static wheel loads spread to the deck's nodes as consistent nodal loads, checked against
+//! closed forms on a beam and against the reciprocal (Maxwell-Betti) influence surface on a
+//! girder bridge's shell deck.
+#![allow(clippy::unwrap_used)]
+
+use std::path::{Path, PathBuf};
+
+use hashi_core::analytical::influence::simply_supported_deflection;
+use hashi_core::fem::{Dof, assemble};
+use hashi_core::interaction::{InfluenceField, stiffness_factor};
+use hashi_core::vehicle::{assemble as assemble_vehicle, preset};
+use hashi_engine::statics::{NamedLoadCase, StaticRequest, solve_statics};
+use hashi_input::static_loads::parse_static_file;
+
+fn relative(value: f64, reference: f64) -> f64 {
+    ((value - reference) / reference).abs()
+}
+
+/// The three-axle truck's static wheel loads (N) and tyre (x ahead of the reference point, y
+/// left of the centre line) in the vehicle frame, from its own assembly.
+fn truck_tyres() -> Vec<(f64, f64, f64)> {
+    let assembled = assemble_vehicle(&preset("kim2003-three-axle").unwrap()).unwrap();
+    let transit = hashi_core::interaction::TransitVehicle::from_assembled(&assembled);
+    transit.tyres.iter().map(|t| (t.static_load, t.longitudinal_position, t.lateral_position)).collect()
+}
+
+const BEAM: &str = r#"
+[bridge.continuous_beam]
+spans_m = [30.0]
+elements_per_span = 30
+mass = "consistent"
+supports = [{ kind = "pin" }, { kind = "roller" }]
+
+[bridge.continuous_beam.section]
+youngs_modulus_pa = 2.0e11
+shear_modulus_pa = 8.0e10
+area_m2 = 0.1
+second_moment_vertical_m4 = 0.05
+second_moment_lateral_m4 = 1.0
+torsion_constant_m4 = 0.02
+mass_per_length_kg_per_m = 5000.0
+rotary_inertia_kg_m2_per_m = 20000.0
+"#;
+
+/// Source: Timoshenko & Young, *Theory of Structures*, 2nd ed. (1965), § 2.5 (deflection of a
+/// simply supported beam under a point load) and the uniform shaft under a point torque, by
+/// superposition over the truck's tyres (Maxwell-Betti).
+///
+/// ```text
+///            W1   W2 W3        (three-axle truck, reference point at x = 11.3 m,
+///            |    |  |          centre line 1.2 m left of the axis)
+///   =====================================  EI = 2e11 x 0.05 N m², GJ = 8e10 x 0.02 N m²
+///   ^                                   o  L = 30 m, 30 Euler-Bernoulli elements
+///   x = 0          x = 15 (output)      x = 30
+/// ```
+///
+/// Goal: the mid-span deflection equals Σ W_j δ(a_j, L/2) and the mid-span twist equals the
+/// shaft's Σ T_j θ(a_j, L/2) with T_j = −W_j e (the eccentric wheel load's torque about +x);
+/// the applied force sum is −Σ W_j and the vertical reactions carry Σ W_j. The tyres fall
+/// inside elements (not on nodes): Hermite elements under their consistent loads give exact
+/// nodal deflections, linear twist elements exact nodal twists, so the tolerance is round-off
+/// (1e-9 relative).
+#[test]
+fn timoshenko_young_standing_three_axle_truck_on_a_simply_supported_beam() {
+    let (position, offset) = (11.3, 1.2);
+    let text = format!(
+        "{BEAM}\n[[load_cases]]\nname = \"truck\"\nvehicles = [{{ model = {{ kind = \"preset\", name = \
+         \"kim2003-three-axle\" }}, position_m = {position}, lateral_offset_m = {offset} }}]\n"
+    );
+    let input = parse_static_file(Path::new("standing.toml"), &text).unwrap();
+    let run = solve_statics(
+        input.bridge.model(),
+        "truck",
+        &StaticRequest {
+            cases: input.cases.into_iter().map(|(name, case)| NamedLoadCase { name, case }).collect(),
+            points: input.points,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let case = &run.results[0];
+    let midspan = case.points.iter().find(|p| p.name == "span1-mid").unwrap();
+    let (length, ei, gj) = (30.0, 2.0e11 * 0.05, 8.0e10 * 0.02);
+    let tyres = truck_tyres();
+    let total: f64 = tyres.iter().map(|t| t.0).sum();
+    let deflection: f64 =
+        tyres.iter().map(|(w, x, _)| w * simply_supported_deflection(length, ei, position + x, 15.0)).sum();
+    let twist_at =
+        |a: f64, x: f64| if x <= a { (length - a) * x / (length * gj) } else { a * (length - x) / (length * gj) };
+    let twist: f64 = tyres.iter().map(|(w, x, y)| -w * (offset + y) * twist_at(position + x, 15.0)).sum();
+    assert!(
+        relative(-midspan.displacement_m[2], deflection) < 1e-9,
+        "{:?} against {deflection}",
+        midspan.displacement_m
+    );
+    assert!(relative(midspan.rotation_rad[0], twist) < 1e-9, "{:?} against {twist}", midspan.rotation_rad);
+    assert!(relative(-case.applied_sum_n[2], total) < 1e-12, "{:?} against {total}", case.applied_sum_n);
+    assert!(relative(case.reaction_sum_n[2], total) < 1e-9, "{:?} against {total}", case.reaction_sum_n);
+}
+
+fn example(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples").join(name)
+}
+
+/// Invariant (Maxwell-Betti reciprocity): on the chapter-4 three-girder bridge's shell deck
+/// (examples/kim2003-ch4-three-girder.toml), the deflection of the middle girder's mid-span
+/// deck node under the truck standing 1.0 m left of the axis, facing −x, equals Σ W_j η(x_j,
+/// y_j), with η the influence surface of that deflection from one reciprocal solve K u = ψ_out
+/// read at each tyre (the path `hashi influence` and every DIF use). The two paths share only
+/// the stiffness and the deck's bilinear interpolation; tolerance round-off (1e-9 relative).
+#[test]
+fn maxwell_betti_standing_truck_on_a_girder_deck_equals_its_influence_surface_sum() {
+    let path = example("kim2003-ch4-three-girder.toml");
+    let source = std::fs::read_to_string(&path).unwrap();
+    let (position, offset) = (21.0, 1.0);
+    let text = format!(
+        "{source}\n[[load_cases]]\nname = \"truck\"\nvehicles = [{{ model = {{ kind = \"preset\", name = \
+         \"kim2003-three-axle\" }}, position_m = {position}, lateral_offset_m = {offset}, direction = \
+         \"decreasing\" }}]\n"
+    );
+    let input = parse_static_file(&path, &text).unwrap();
+    let hashi_input::model_file::GeneratedBridge::Girder(girder) = &input.bridge else { panic!("a girder bridge") };
+    let model = input.bridge.model();
+    // The deck grid node nearest (20.2, 0).
+    let node = *girder
+        .deck_nodes
+        .iter()
+        .flatten()
+        .min_by(|a, b| {
+            let d = |n: &hashi_core::fem::NodeId| {
+                let p = model.position(*n);
+                (p[0] - 20.2).hypot(p[1])
+            };
+            d(a).total_cmp(&d(b))
+        })
+        .unwrap();
+    let run = solve_statics(
+        model,
+        "truck",
+        &StaticRequest {
+            cases: input.cases.into_iter().map(|(name, case)| NamedLoadCase { name, case }).collect(),
+            points: vec![("deck".to_string(), node)],
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let direct = run.results[0].points[0].displacement_m[2];
+
+    let system = assemble(model).unwrap();
+    let factor = stiffness_factor(&system).unwrap();
+    let field = InfluenceField::new(&factor, system.dofs.expansion(node, Dof::TranslationZ));
+    let no_modes = faer::Mat::<f64>::zeros(system.dofs.equation_count(), 0);
+    let deck = input.bridge.deck(&system.dofs, no_modes.as_ref()).unwrap();
+    // Facing −x: a tyre x ahead of the reference point is at position − x, y left of the
+    // centre line at offset − y. η is the deflection under a unit downward force (negative).
+    let reciprocal: f64 = truck_tyres()
+        .iter()
+        .map(|(w, x, y)| w * field.unit_load_response(deck.as_ref(), position - x, offset - y))
+        .sum();
+    assert!(direct < 0.0, "the deck moves down under the truck: {direct}");
+    assert!(relative(direct, reciprocal) < 1e-9, "direct {direct} against reciprocal {reciprocal}");
+}
+
+/// A tyre off the deck (the truck's rear beyond x = 0) is refused, naming the field, the tyre
+/// and where it is.
+#[test]
+fn a_standing_vehicle_off_the_deck_is_a_located_error() {
+    let text = format!(
+        "{BEAM}\n[[load_cases]]\nname = \"truck\"\nvehicles = [{{ model = {{ kind = \"preset\", name = \
+         \"kim2003-three-axle\" }}, position_m = 0.5 }}]\n"
+    );
+    let error = parse_static_file(Path::new("standing.toml"), &text).unwrap_err().to_string();
+    assert!(error.contains("standing.toml"), "{error}");
+    assert!(error.contains("load_cases[0].vehicles[0].position_m"), "{error}");
+    assert!(error.contains("off the deck"), "{error}");
+}
