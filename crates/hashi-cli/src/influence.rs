@@ -1,20 +1,22 @@
 //! `hashi influence SCENARIO --output NAME [--spacing M] [--out DIR] [--json]`: the influence
 //! line of a transit output along each tyre track of the scenario's vehicles (a unit downward
-//! force moved along the bridge), from the static solutions the DIF uses. Writes
-//! `DIR/influence_NAME.csv` and `DIR/influence_NAME.png`/`.svg`.
+//! force moved along the bridge), and its influence surface over the carriageway (a unit force
+//! at every (x, y) of a grid), from the static solutions the DIF uses. Writes
+//! `DIR/influence_NAME.csv`/`.npy`/`.png`/`.svg` and `DIR/influence_surface_NAME.csv`/`.npy`,
+//! `influence_surface_NAME_y_m.npy`, `.png`/`.svg` (`hashi_output::design_loads`).
 //!
 //! With `--code hl93|lm1|jshb` (repeatable): the code live loads placed on the output's
 //! influence surface over the carriageway for the worst effect (the scenario's
 //! `[design_loads]`), the design static effect (maximum and minimum, with and without the
 //! code's dynamic allowance) and the governing placement, printed and written to
-//! `DIR/design_loads_NAME.json` and `DIR/influence_surface_NAME.csv`; `--json` then prints the
+//! `DIR/design_loads_NAME.json`; `--json` then prints the
 //! JSON report. With `--transit` the scenario's transit runs too, and its dynamic extremes and
 //! DIF stand beside the design effects and the codes' allowances.
 
 use std::path::PathBuf;
 
 use anyhow::{Context, Result};
-use hashi_engine::influence::{DesignCodeChoice, design_loads, influence_lines};
+use hashi_engine::influence::{DesignCodeChoice, design_loads, influence_lines, influence_surface};
 use hashi_engine::input::scenario::load_scenario;
 use hashi_engine::transit_run::{Recording, RunError, prepare_bridge_observed, run_transit_recorded};
 use hashi_output::design_loads::{design_loads_json, write_influence};
@@ -103,14 +105,25 @@ pub fn run(arguments: &InfluenceArguments) -> Result<()> {
     let stem = arguments.scenario.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "run".into());
     let directory = arguments.out.clone().unwrap_or_else(|| PathBuf::from("out").join(format!("{stem}-influence")));
     let _lock = FolderLock::acquire(&directory)?;
-    let written = write_influence(&directory, &lines, design.as_ref())?;
+    let surface = match &design {
+        Some(outcome) => outcome.surface.clone(),
+        None => {
+            influence_surface(&bridge, &scenario, &arguments.output, arguments.spacing).with_context(|| file.clone())?
+        }
+    };
+    let written = write_influence(&directory, &lines, &surface, design.as_ref().map(|outcome| &outcome.report))?;
     match (&design, arguments.json) {
         (Some(outcome), true) => println!("{}", design_loads_json(&outcome.report)?),
         (None, true) => println!("{}", serde_json::to_string_pretty(&lines)?),
         (design, false) => {
             print!("{}", influence_text(&lines, design.as_ref().map(|outcome| &outcome.report)));
-            println!("wrote {} and {} plot files", written.csv.display(), written.plots.len());
-            for path in written.design {
+            println!(
+                "wrote {}, {} and {} plot files",
+                written.csv.display(),
+                written.npy.display(),
+                written.plots.len()
+            );
+            for path in written.surface.iter().chain(&written.design) {
                 println!("wrote {}", path.display());
             }
         }

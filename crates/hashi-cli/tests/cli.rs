@@ -326,9 +326,24 @@ spacing_m = 0.01
     std::fs::remove_dir_all(out).unwrap();
 }
 
+/// A float64 NPY file's shape and values (C order), read by hand from the format's header.
+fn read_npy(path: &std::path::Path) -> (Vec<usize>, Vec<f64>) {
+    let bytes = std::fs::read(path).unwrap();
+    assert_eq!(&bytes[..6], b"\x93NUMPY");
+    let length = u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
+    let header = std::str::from_utf8(&bytes[10..10 + length]).unwrap();
+    assert!(header.contains("'descr': '<f8'") && header.contains("'fortran_order': False"), "{header}");
+    let shape = header.split("'shape': (").nth(1).unwrap().split(')').next().unwrap();
+    let shape: Vec<usize> =
+        shape.split(',').filter(|s| !s.trim().is_empty()).map(|s| s.trim().parse().unwrap()).collect();
+    let values = bytes[10 + length..].chunks_exact(8).map(|c| f64::from_le_bytes(c.try_into().unwrap())).collect();
+    (shape, values)
+}
+
 /// `hashi influence`: the influence line of the teaching example's mid-span deflection along its
-/// vehicle's track, as CSV (x_m, one column per track) and a plot; it is zero over the
-/// bearings, negative (downward) between them and largest at mid-span (a simple span).
+/// vehicle's track, as CSV (x_m, one column per track), NPY and a plot; it is zero over the
+/// bearings, negative (downward) between them and largest at mid-span (a simple span). Its
+/// influence surface as CSV, NPY and a heat map.
 #[test]
 fn influence_writes_the_line_of_an_output_along_the_track() {
     let out = std::env::temp_dir().join(format!("hashi-cli-influence-{}", std::process::id()));
@@ -350,6 +365,35 @@ fn influence_writes_the_line_of_an_output_along_the_track() {
     let lowest = rows.iter().cloned().fold((0.0, 0.0), |low, row| if row.1 < low.1 { row } else { low });
     assert!((lowest.0 - 15.0).abs() < 1e-9 && lowest.1 < 0.0, "{lowest:?}");
     assert!(out.join("influence_midspan.png").exists() && out.join("influence_midspan.svg").exists());
+    // The line as an array: the CSV's table (10 significant digits there).
+    let (shape, values) = read_npy(&out.join("influence_midspan.npy"));
+    assert_eq!(shape, vec![rows.len(), 2]);
+    for (row, (x, v)) in rows.iter().enumerate() {
+        assert!((values[2 * row] - x).abs() <= 1e-6 && (values[2 * row + 1] - v).abs() <= 1e-9 * lowest.1.abs());
+    }
+
+    // The surface over the carriageway (a beam deck: |y| <= 10 m): linear in y through the
+    // twist, so its row at y = 0 is the line of the track at y = 0, station for station.
+    let surface = std::fs::read_to_string(out.join("influence_surface_midspan.csv")).unwrap();
+    let mut surface_lines = surface.lines();
+    let header: Vec<&str> = surface_lines.next().unwrap().split(',').collect();
+    let centre = header.iter().position(|name| *name == "y_0.000" || *name == "y_-0.000").unwrap();
+    let table: Vec<Vec<f64>> =
+        surface_lines.map(|line| line.split(',').map(|v| v.parse().unwrap()).collect()).collect();
+    assert_eq!(table.len(), rows.len());
+    for (row, (x, v)) in table.iter().zip(&rows) {
+        assert!((row[0] - x).abs() <= 1e-6, "{} against {x}", row[0]);
+        assert!((row[centre] - v).abs() <= 1e-9 * lowest.1.abs(), "{} against {v} at x = {x}", row[centre]);
+    }
+    let (shape, values) = read_npy(&out.join("influence_surface_midspan.npy"));
+    assert_eq!(shape, vec![table.len(), header.len()]);
+    for (index, value) in table.iter().flatten().enumerate() {
+        assert!((values[index] - value).abs() <= 1e-9 * value.abs().max(1e-12), "{} against {value}", values[index]);
+    }
+    let (shape, stations) = read_npy(&out.join("influence_surface_midspan_y_m.npy"));
+    assert_eq!(shape, vec![header.len() - 1]);
+    assert!((stations[centre - 1]).abs() < 1e-9, "{stations:?}");
+    assert!(out.join("influence_surface_midspan.png").exists() && out.join("influence_surface_midspan.svg").exists());
     let refused = hashi(&["influence", scenario.to_str().unwrap(), "--output", "midspan_acceleration"]);
     assert!(!refused.status.success());
     assert!(String::from_utf8_lossy(&refused.stderr).contains("no static response"));

@@ -494,6 +494,37 @@ fn code_record(choice: DesignCodeChoice, design: &CodeDesign, transit: Option<&T
     }
 }
 
+/// The influence surface of output `output` of `scenario` on its prepared `bridge`: the output
+/// (its unit per N) under a unit downward force at (x, y), with x every `spacing_m` at most
+/// along the deck and y across the carriageway of `[design_loads]` (by default the bridge's) every
+/// lateral step at most, each read from the one reciprocal solve the DIF uses, through the deck's
+/// own interpolation (the surface over a shell deck's grid; on a beam deck it is linear in y,
+/// the eccentricity acting through the twist).
+pub fn influence_surface(
+    bridge: &PreparedBridge,
+    scenario: &Scenario,
+    output: &str,
+    spacing_m: f64,
+) -> Result<InfluenceSurface, InfluenceError> {
+    sampled_surface(bridge, scenario, output, spacing_m).map(|(_, surface)| surface)
+}
+
+fn sampled_surface<'s>(
+    bridge: &PreparedBridge,
+    scenario: &'s Scenario,
+    output: &str,
+    spacing_m: f64,
+) -> Result<(&'s ScenarioOutput, InfluenceSurface), InfluenceError> {
+    let (definition, response, x_m) = output_response(bridge, scenario, output, spacing_m)?;
+    let loads = &scenario.design_loads;
+    let deck = bridge.deck.as_ref();
+    let surface = InfluenceSurface::sample(&x_m, loads.carriageway, loads.lateral_step_m, |x, y| {
+        response.unit_load_response(deck, x, y)
+    })
+    .map_err(|error| InfluenceError::LiveLoad { code: "influence surface", error })?;
+    Ok((definition, surface))
+}
+
 /// The design static effects of the code models `codes` on the influence surface of output
 /// `output` over the carriageway of `scenario`'s `[design_loads]` (lines every `spacing_m` at
 /// most along the bridge and every lateral step across), with the governing placements; beside
@@ -507,13 +538,8 @@ pub fn design_loads(
     codes: &[DesignCodeChoice],
     transit: Option<&OutputSummary>,
 ) -> Result<DesignLoadsOutcome, InfluenceError> {
-    let (definition, response, x_m) = output_response(bridge, scenario, output, spacing_m)?;
+    let (definition, surface) = sampled_surface(bridge, scenario, output, spacing_m)?;
     let loads = &scenario.design_loads;
-    let deck = bridge.deck.as_ref();
-    let surface = InfluenceSurface::sample(&x_m, loads.carriageway, loads.lateral_step_m, |x, y| {
-        response.unit_load_response(deck, x, y)
-    })
-    .map_err(|error| InfluenceError::LiveLoad { code: "influence surface", error })?;
     let transit = transit.map(TransitFigures::from);
     let mut records = Vec::with_capacity(codes.len());
     for choice in codes {

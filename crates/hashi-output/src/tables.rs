@@ -158,6 +158,26 @@ pub fn npy_bytes(values: &[f64]) -> std::io::Result<Vec<u8>> {
     Ok(bytes)
 }
 
+/// A 2-D float64 array (rows of `columns` values, C order) in NPY format; every row must have
+/// `columns` values.
+pub fn npy_matrix_bytes(rows: &[Vec<f64>], columns: usize) -> std::io::Result<Vec<u8>> {
+    if let Some(row) = rows.iter().position(|row| row.len() != columns) {
+        return Err(std::io::Error::other(format!("row {row} of an NPY table does not have {columns} values")));
+    }
+    let mut bytes = Vec::new();
+    {
+        use npyz::WriterBuilder;
+        let mut writer = npyz::WriteOptions::<f64>::new()
+            .default_dtype()
+            .shape(&[rows.len() as u64, columns as u64])
+            .writer(&mut bytes)
+            .begin_nd()?;
+        writer.extend(rows.iter().flatten().copied())?;
+        writer.finish()?;
+    }
+    Ok(bytes)
+}
+
 /// `hashi static`'s points table: one row per load case or combination and named point:
 /// `result, kind, point, node, ux_m, uy_m, uz_m, rx_rad, ry_rad, rz_rad` (10 significant digits).
 pub fn static_points_csv(results: &hashi_engine::statics::StaticResults) -> std::io::Result<Vec<u8>> {
