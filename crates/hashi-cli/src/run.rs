@@ -1,4 +1,4 @@
-//! `hashi run SCENARIO [--out DIR] [--json] [--no-plots] [--npy] [--vtk [DIR]]`: a coupled
+//! `hashi run SCENARIO [--out DIR] [--json] [--no-plots] [--npy] [--vtk [DIR]] [--threads N]`: a coupled
 //! vehicle-bridge transit; `--vtk` adds the animated deformed bridge with the vehicles as
 //! markers for ParaView (`DIR/transit.pvd`, default DIR = the output folder's `paraview/`).
 
@@ -44,6 +44,10 @@ pub struct RunArguments {
     /// With --vtk: at most this many frames.
     #[arg(long, value_name = "N", default_value_t = 500)]
     vtk_max_frames: usize,
+    /// Worker threads of the eigen-analysis (default 0: one per core, at most the core count).
+    /// The results do not depend on it, bit for bit.
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
 }
 
 /// Runs `hashi run`.
@@ -51,7 +55,10 @@ pub fn run(arguments: &RunArguments) -> Result<()> {
     let scenario = load_scenario(&arguments.scenario)?;
     let file = arguments.scenario.display().to_string();
     let started = std::time::Instant::now();
-    let bridge = with_bars(|bars| prepare_bridge_observed(&scenario, bars)).with_context(|| file.clone())?;
+    let threads = crate::worker_threads(arguments.threads);
+    let bridge =
+        hashi_engine::threads::on_threads(threads, || with_bars(|bars| prepare_bridge_observed(&scenario, bars)))?
+            .with_context(|| file.clone())?;
     let prepare_seconds = started.elapsed().as_secs_f64();
     let started = std::time::Instant::now();
     // The VTK animation reads every modal history; the folder's files only the outputs'.

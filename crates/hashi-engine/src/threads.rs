@@ -120,3 +120,25 @@ mod tests {
         assert_eq!(memory_capped_threads(4, 4, 3.0e12, None), (4, None));
     }
 }
+
+/// Why a pool of worker threads could not be started.
+#[derive(Debug, thiserror::Error)]
+#[error("the {threads} worker threads could not be started: {message}")]
+pub struct ThreadPoolError {
+    /// Threads asked for.
+    pub threads: usize,
+    /// The system's reason.
+    pub message: String,
+}
+
+/// Runs `work` with `threads` worker threads for every parallel kernel it reaches (the
+/// eigen-analysis's operator pieces and row chunks, parallel transits): a rayon pool of that
+/// size, installed for the call. The eigen-analysis's results do not depend on the count, bit
+/// for bit (`hashi_core::eigen`), so neither does anything computed from them.
+pub fn on_threads<T: Send>(threads: usize, work: impl FnOnce() -> T + Send) -> Result<T, ThreadPoolError> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.max(1))
+        .build()
+        .map_err(|error| ThreadPoolError { threads, message: error.to_string() })?;
+    Ok(pool.install(work))
+}
