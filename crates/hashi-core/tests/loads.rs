@@ -6,9 +6,9 @@
 mod common;
 
 use hashi_core::fem::{
-    AssembledLoads, Dof, DofSet, LineLoad, LineLoadAxes, LoadCase, LoadError, MassKind, Model, NodalLoad, NodeId,
-    PointMass, PressureDirection, PressureLoad, PressureValue, RigidLink, Settlement, ShellMaterial, ShellNodes,
-    ShellSection, Tie, assemble, assemble_loads, solve_load_cases,
+    AssembledLoads, BeamPointLoad, Dof, DofSet, LineLoad, LineLoadAxes, LoadCase, LoadError, MassKind, Model,
+    NodalLoad, NodeId, PointMass, PressureDirection, PressureLoad, PressureValue, RigidLink, Settlement, ShellMaterial,
+    ShellNodes, ShellSection, Tie, assemble, assemble_loads, solve_load_cases,
 };
 
 fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
@@ -83,6 +83,11 @@ fn everything(model: &Model) -> LoadCase {
             LineLoad { beam: 1, force_per_length: [0.0, 1.0e3, -3.0e3], axes: LineLoadAxes::Local },
         ],
         nodal_loads: vec![NodalLoad { node: NodeId(5), components: [1e3, 2e3, -4e3, 5e2, -3e2, 1e2] }],
+        // A point load inside beam 1 (offset ends), as its consistent nodal load.
+        beam_point_loads: vec![BeamPointLoad {
+            beam: 1,
+            nodal: [0.0, 0.0, -2.0e3, 1.0e2, 3.0e2, 0.0, 0.0, 0.0, -1.0e3, 5.0e1, -2.0e2, 0.0],
+        }],
         settlements: Vec::new(),
     }
 }

@@ -6,7 +6,7 @@
 
 use std::path::{Path, PathBuf};
 
-use hashi_core::analytical::influence::simply_supported_deflection;
+use hashi_core::analytical::influence::{simply_supported_deflection, simply_supported_moment};
 use hashi_core::fem::{Dof, assemble};
 use hashi_core::interaction::{InfluenceField, stiffness_factor};
 use hashi_core::vehicle::{assemble as assemble_vehicle, preset};
@@ -48,22 +48,24 @@ rotary_inertia_kg_m2_per_m = 20000.0
 /// superposition over the truck's tyres (Maxwell-Betti).
 ///
 /// ```text
-///            W1   W2 W3        (three-axle truck, reference point at x = 11.3 m,
-///            |    |  |          centre line 1.2 m left of the axis)
+///          W3 W2    W1         (three-axle truck, reference point at x = 14.6 m,
+///          |  |     |           centre line 1.2 m left of the axis)
 ///   =====================================  EI = 2e11 x 0.05 N m², GJ = 8e10 x 0.02 N m²
 ///   ^                                   o  L = 30 m, 30 Euler-Bernoulli elements
 ///   x = 0          x = 15 (output)      x = 30
 /// ```
 ///
-/// Goal: the mid-span deflection equals Σ W_j δ(a_j, L/2) and the mid-span twist equals the
-/// shaft's Σ T_j θ(a_j, L/2) with T_j = −W_j e (the eccentric wheel load's torque about +x);
-/// the applied force sum is −Σ W_j and the vertical reactions carry Σ W_j. The tyres fall
-/// inside elements (not on nodes): Hermite elements under their consistent loads give exact
-/// nodal deflections, linear twist elements exact nodal twists, so the tolerance is round-off
-/// (1e-9 relative).
+/// Goal: the mid-span deflection equals Σ W_j δ(a_j, L/2), the mid-span twist the shaft's
+/// Σ T_j θ(a_j, L/2) with T_j = −W_j e (the eccentric wheel load's torque about +x), and the
+/// mid-span bending moment Σ W_j M(a_j, L/2), read as the end moment of the element [14, 15] m,
+/// which holds the front tyre (so its fixed-end share counts), equal and opposite to that of
+/// [15, 16] m; the applied force sum is −Σ W_j and the vertical reactions carry Σ W_j. The tyres
+/// fall inside elements (not on nodes): Hermite elements under their consistent loads give
+/// exact nodal deflections and end forces, linear twist elements exact nodal twists, so the
+/// tolerance is round-off (1e-9 relative).
 #[test]
 fn timoshenko_young_standing_three_axle_truck_on_a_simply_supported_beam() {
-    let (position, offset) = (11.3, 1.2);
+    let (position, offset) = (14.6, 1.2);
     let text = format!(
         "{BEAM}\n[[load_cases]]\nname = \"truck\"\nvehicles = [{{ model = {{ kind = \"preset\", name = \
          \"kim2003-three-axle\" }}, position_m = {position}, lateral_offset_m = {offset} }}]\n"
@@ -75,10 +77,12 @@ fn timoshenko_young_standing_three_axle_truck_on_a_simply_supported_beam() {
         &StaticRequest {
             cases: input.cases.into_iter().map(|(name, case)| NamedLoadCase { name, case }).collect(),
             points: input.points,
+            beam_forces: true,
             ..Default::default()
         },
     )
     .unwrap();
+    let model = input.bridge.model();
     let case = &run.results[0];
     let midspan = case.points.iter().find(|p| p.name == "span1-mid").unwrap();
     let (length, ei, gj) = (30.0, 2.0e11 * 0.05, 8.0e10 * 0.02);
@@ -95,6 +99,22 @@ fn timoshenko_young_standing_three_axle_truck_on_a_simply_supported_beam() {
         midspan.displacement_m
     );
     assert!(relative(midspan.rotation_rad[0], twist) < 1e-9, "{:?} against {twist}", midspan.rotation_rad);
+    let moment: f64 = tyres.iter().map(|(w, x, _)| w * simply_supported_moment(length, position + x, 15.0)).sum();
+    let element = |a: f64, b: f64| {
+        let index = model
+            .beams
+            .iter()
+            .position(|beam| {
+                let (pa, pb) = (model.position(beam.nodes[0])[0], model.position(beam.nodes[1])[0]);
+                (pa - a).abs() < 1e-9 && (pb - b).abs() < 1e-9
+            })
+            .unwrap();
+        &case.beam_forces[index]
+    };
+    let (left, right) = (element(14.0, 15.0).end_b[4], element(15.0, 16.0).end_a[4]);
+    assert!(position + tyres[0].1 > 14.0 && position + tyres[0].1 < 15.0, "the front tyre is in [14, 15] m");
+    assert!(relative(left.abs(), moment) < 1e-9, "{left} against {moment}");
+    assert!((left + right).abs() < 1e-9 * moment, "{left} and {right}");
     assert!(relative(-case.applied_sum_n[2], total) < 1e-12, "{:?} against {total}", case.applied_sum_n);
     assert!(relative(case.reaction_sum_n[2], total) < 1e-9, "{:?} against {total}", case.reaction_sum_n);
 }

@@ -46,7 +46,7 @@ use hashi_core::fem::{
 };
 use serde::Deserialize;
 
-use hashi_core::fem::DofMap;
+use hashi_core::fem::{BeamPointLoad, DofMap};
 use hashi_core::interaction::{Deck, Direction, SpeedProfile, Traveller};
 
 use crate::error::InputError;
@@ -284,7 +284,7 @@ pub fn parse_static_file(path: &Path, source: &str) -> Result<StaticInput, Input
                 Some(deck) => deck,
                 None => deck.insert(static_deck(&context, &bridge)?),
             };
-            case.nodal_loads.extend(standing_vehicle_loads(&context, &field, vehicle, deck.as_ref())?);
+            standing_vehicle_loads(&context, &field, vehicle, &bridge, deck.as_ref(), &mut case)?;
         }
         cases.push((input.name.clone(), case));
     }
@@ -348,15 +348,19 @@ fn static_deck(context: &Context<'_>, bridge: &GeneratedBridge) -> Result<Box<dy
     bridge.deck(&dofs, no_modes.as_ref()).map_err(|error| context.error("bridge.mesh.deck_group", error.to_string()))
 }
 
-/// The consistent nodal loads of a standing vehicle's static wheel loads (see
-/// [`StandingVehicleInput`]); a tyre off the deck or outside its carriageway is an error
-/// naming the tyre and where it is.
+/// Adds to `case` the consistent nodal loads of a standing vehicle's static wheel loads (see
+/// [`StandingVehicleInput`]): on a beam bridge as a point load inside the axis element holding
+/// the tyre (so that element's end forces include its fixed-end share), on shell decks as
+/// nodal loads. A tyre off the deck or outside its carriageway is an error naming the tyre and
+/// where it is.
 fn standing_vehicle_loads(
     context: &Context<'_>,
     field: &str,
     input: &StandingVehicleInput,
+    bridge: &GeneratedBridge,
     deck: &dyn Deck,
-) -> Result<Vec<NodalLoad>, InputError> {
+    case: &mut LoadCase,
+) -> Result<(), InputError> {
     check_finite(context, &format!("{field}.position_m"), &[input.position_m])?;
     check_finite(context, &format!("{field}.lateral_offset_m"), &[input.lateral_offset_m])?;
     let model = crate::scenario::vehicle_model(context, &input.model, &|key| format!("{field}.{key}"))?;
@@ -385,12 +389,20 @@ fn standing_vehicle_loads(
             return Err(off(format!("outside the carriageway y = {lower}..{upper} m")));
         }
         let (first, last) = deck.extent_x();
-        let weights = deck.nodal_weights(x, y).ok_or_else(|| off(format!("off the deck (x = {first}..{last} m)")))?;
-        for (node, dof, weight) in weights {
+        let off_deck = || off(format!("off the deck (x = {first}..{last} m)"));
+        if let GeneratedBridge::Beam(beam) = bridge {
+            let (segment, weights) = deck.element_weights(x, y).ok_or_else(off_deck)?;
+            let ends = [beam.axis_nodes[segment], beam.axis_nodes[segment + 1]];
+            let index = beam.model.beams.iter().position(|b| b.nodes == ends).ok_or_else(off_deck)?;
+            case.beam_point_loads.push(BeamPointLoad { beam: index, nodal: weights.map(|w| -tyre.static_load * w) });
+            continue;
+        }
+        for (node, dof, weight) in deck.nodal_weights(x, y).ok_or_else(off_deck)? {
             loads.entry(node.0).or_default()[dof.index()] -= tyre.static_load * weight;
         }
     }
-    Ok(loads.into_iter().map(|(node, components)| NodalLoad { node: NodeId(node), components }).collect())
+    case.nodal_loads.extend(loads.into_iter().map(|(node, components)| NodalLoad { node: NodeId(node), components }));
+    Ok(())
 }
 
 fn nearest_axis_node(beam: &hashi_core::bridges::BeamBridge, x: f64) -> NodeId {

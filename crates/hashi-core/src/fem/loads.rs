@@ -126,8 +126,25 @@ pub struct LoadCase {
     pub line_loads: Vec<LineLoad>,
     /// Nodal forces (N) and moments (N m).
     pub nodal_loads: Vec<NodalLoad>,
+    /// Loads acting inside beam elements, as their consistent nodal loads.
+    pub beam_point_loads: Vec<BeamPointLoad>,
     /// Prescribed support displacements.
     pub settlements: Vec<Settlement>,
+}
+
+/// A load acting inside a beam element, given by its consistent nodal load: N and N m in
+/// global axes at the element's two nodes (ux, uy, uz, θx, θy, θz at A, then at B), e.g. a
+/// wheel load spread by the element's own shape functions. It adds to the nodal forces, and its
+/// local fixed-end share f_l (the solution of tᵀ f_l = nodal, t the element's rotation and
+/// offset transformation, as for line loads) to the beam's fixed-end forces, so that the
+/// beam's end forces K_l t u − f_l are those of the load where it acts (exact for the
+/// Euler-Bernoulli element, whose Hermite functions are its fixed-end shapes).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BeamPointLoad {
+    /// The beam (index into the model's beams).
+    pub beam: usize,
+    /// The consistent nodal load (N, N m, global axes).
+    pub nodal: [f64; 12],
 }
 
 /// What is wrong with a load case; each variant names the element, node or load at fault.
@@ -147,6 +164,16 @@ pub enum LoadError {
     #[error("line load {load}: beam {beam} does not exist (the model has {count} beams)")]
     NoSuchBeam {
         /// The line load (0-based in the case).
+        load: usize,
+        /// The beam.
+        beam: usize,
+        /// Number of beams.
+        count: usize,
+    },
+    /// A beam point load refers to a beam that does not exist.
+    #[error("beam point load {load}: beam {beam} does not exist (the model has {count} beams)")]
+    NoSuchLoadedBeam {
+        /// The point load (0-based in the case).
         load: usize,
         /// The beam.
         beam: usize,
@@ -414,6 +441,28 @@ pub fn assemble_loads(model: &Model, case: &LoadCase) -> Result<AssembledLoads, 
         for component in 0..12 {
             forces[beam.nodes[component / 6].0][component % 6] += nodal[component];
             beam_fixed_end[line.beam][component] += local[component];
+        }
+    }
+
+    for (load, point) in case.beam_point_loads.iter().enumerate() {
+        if !finite(&point.nodal) {
+            return Err(LoadError::NonFinite { what: "beam point load", load });
+        }
+        let beam = model.beams.get(point.beam).ok_or(LoadError::NoSuchLoadedBeam {
+            load,
+            beam: point.beam,
+            count: model.beams.len(),
+        })?;
+        let ends = model.end_positions(beam);
+        let singular =
+            || LoadError::Model(ModelError::OrientationParallelToAxis { entity: super::Entity::Beam(point.beam) });
+        let rotation: Matrix3<f64> = beam_rotation(&ends, beam.orientation).ok_or_else(singular)?;
+        let t = expand_rotation(&rotation) * offset_transform(&beam.offsets);
+        let nodal = SVector::<f64, 12>::from_column_slice(&point.nodal);
+        let local = t.transpose().lu().solve(&nodal).ok_or_else(singular)?;
+        for component in 0..12 {
+            forces[beam.nodes[component / 6].0][component % 6] += nodal[component];
+            beam_fixed_end[point.beam][component] += local[component];
         }
     }
 

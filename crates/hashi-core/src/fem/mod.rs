@@ -31,8 +31,9 @@ pub use dofmap::DofMap;
 pub use error::{Entity, ModelError};
 pub use guyan::{GuyanReduction, guyan_reduce};
 pub use loads::{
-    AssembledLoads, CaseSolution, LineLoad, LineLoadAxes, LoadCase, LoadError, PressureDirection, PressureLoad,
-    PressureValue, Reaction, STANDARD_GRAVITY, Settlement, assemble_loads, beam_uniform_load_local, solve_load_cases,
+    AssembledLoads, BeamPointLoad, CaseSolution, LineLoad, LineLoadAxes, LoadCase, LoadError, PressureDirection,
+    PressureLoad, PressureValue, Reaction, STANDARD_GRAVITY, Settlement, assemble_loads, beam_uniform_load_local,
+    solve_load_cases,
 };
 pub use model::{
     Beam, Dof, DofSet, GroundSpring, MassKind, Model, NodeId, PointMass, RigidLink, SpringAxes, SpringLink, Support,
