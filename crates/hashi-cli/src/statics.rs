@@ -2,7 +2,8 @@
 //! `[[load_cases]]` and `[[combinations]]` (self-weight, shell pressure, beam line loads, nodal
 //! loads, settlements). Prints the named points' displacements and the reaction sums; with
 //! `--out`, writes `DIR/results.json` (every result, with `schema_version` and `units`),
-//! `DIR/points.csv` and `DIR/reactions.csv`; with `--vtk`, the displaced shape of every case and
+//! `DIR/points.csv`, `DIR/reactions.csv` and, for a scenario, `DIR/outputs.csv` (its
+//! `[[outputs]]` under every case, as the transit defines them); with `--vtk`, the displaced shape of every case and
 //! combination for ParaView (`DIR/static.pvd`, one `.vtu` each).
 
 use std::path::PathBuf;
@@ -50,6 +51,9 @@ pub fn run(arguments: &StaticArguments) -> Result<()> {
         write_atomically(&directory.join("results.json"), serde_json::to_string_pretty(results)?.as_bytes())?;
         write_atomically(&directory.join("points.csv"), &hashi_output::tables::static_points_csv(results)?)?;
         write_atomically(&directory.join("reactions.csv"), &hashi_output::tables::static_reactions_csv(results)?)?;
+        if results.results.iter().any(|result| !result.outputs.is_empty()) {
+            write_atomically(&directory.join("outputs.csv"), &hashi_output::tables::static_outputs_csv(results)?)?;
+        }
     }
     if arguments.json {
         println!("{}", serde_json::to_string_pretty(results)?);
@@ -83,6 +87,23 @@ pub fn run(arguments: &StaticArguments) -> Result<()> {
         })
         .collect();
     println!("\n{}", crate::table::aligned(&header, &rows));
+    let header = ["result", "output", "quantity", "value", "unit"];
+    let rows: Vec<Vec<String>> = results
+        .results
+        .iter()
+        .flat_map(|result| {
+            result.outputs.iter().map(move |output| {
+                let (value, quantity) = (format!("{:.4e}", output.value), output.quantity.to_string());
+                vec![result.name.clone(), output.name.clone(), quantity, value, output.unit.to_string()]
+            })
+        })
+        .collect();
+    if !rows.is_empty() {
+        println!("\nthe scenario's outputs, as the transit defines them:\n{}", crate::table::aligned(&header, &rows));
+    }
+    if !results.outputs_without_static_value.is_empty() {
+        println!("no static value: {}", results.outputs_without_static_value.join(", "));
+    }
     if let Some(directory) = &arguments.out {
         println!("\nwrote {}", directory.join("results.json").display());
     }

@@ -21,6 +21,8 @@ use hashi_core::fem::{
     Dof, LoadCase, LoadError, Model, ModelError, NodeId, assemble, assemble_loads, beam_end_force_matrices,
     shell_resultant_operator, solve_load_cases,
 };
+use hashi_input::model_file::GeneratedBridge;
+use hashi_input::scenario::{Quantity, Scenario, quantity_unit};
 use serde::Serialize;
 
 /// The layout version of `results.json`.
@@ -57,6 +59,66 @@ pub struct StaticRequest {
     pub beam_forces: bool,
     /// Report every shell's stress resultants.
     pub shell_resultants: bool,
+    /// Transit outputs to evaluate under every case and combination.
+    pub outputs: Vec<StaticOutput>,
+}
+
+/// A transit output (`[[outputs]]` of a scenario) as a static case reads it, in the
+/// transit's own definition and sign convention.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StaticOutput {
+    /// Its name.
+    pub name: String,
+    /// Its quantity's scenario name (`displacement`, `reaction`, `bending_moment`, ...).
+    pub quantity: &'static str,
+    /// Its unit.
+    pub unit: &'static str,
+    /// How it is read from a solution.
+    pub probe: OutputProbe,
+}
+
+/// How a [`StaticOutput`] is read from a static solution.
+#[derive(Clone, Debug, PartialEq)]
+pub enum OutputProbe {
+    /// Σ weight × u[node][dof] (m): a deck point through the deck's interpolation, or a node.
+    Displacement(Vec<(NodeId, Dof, f64)>),
+    /// Σ of the reactions (N) at these restrained (node, DOF) of a support line.
+    Reaction(Vec<(NodeId, Dof)>),
+    /// `sign` × local end-force component `component` of beam `beam` at end `end` (0 = A, 1 =
+    /// B) (N or N m).
+    BeamEnd {
+        /// The beam.
+        beam: usize,
+        /// 0 = A, 1 = B.
+        end: usize,
+        /// 0..6: N, V_y, V_z, T, M_y, M_z.
+        component: usize,
+        /// The transit's sign convention (sagging moment, V = R_A − loads to the left, tension).
+        sign: f64,
+    },
+    /// `sign` × resultant `index` (in [`hashi_core::fem::ShellResultant::ALL`]'s order) of shell
+    /// `shell` at its centre (N/m, N m/m).
+    Shell {
+        /// The shell.
+        shell: usize,
+        /// The resultant's index.
+        index: usize,
+        /// The deck's sign convention (sagging-positive plate moments, upward shear).
+        sign: f64,
+    },
+}
+
+/// A transit output's value under a case or combination.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct OutputResult {
+    /// The output's name.
+    pub name: String,
+    /// Its quantity.
+    pub quantity: &'static str,
+    /// Its unit.
+    pub unit: &'static str,
+    /// The value (SI, the transit's sign convention).
+    pub value: f64,
 }
 
 /// Why a static analysis failed.
@@ -167,6 +229,9 @@ pub struct CaseResult {
     /// Shell resultants (when asked).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub shell_resultants: Vec<ShellResult>,
+    /// The transit outputs of a scenario file, as the transit defines them.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub outputs: Vec<OutputResult>,
     /// Relative residual of the solve (cases; for combinations the largest of their cases').
     pub relative_residual: f64,
     /// Every node's (ux, uy, uz, rx, ry, rz) (m, rad; global axes), for the VTK writer; not in
@@ -188,6 +253,9 @@ pub struct StaticResults {
     pub equations: usize,
     /// The load cases, then the combinations.
     pub results: Vec<CaseResult>,
+    /// The scenario's outputs that have no static value (velocities and accelerations).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub outputs_without_static_value: Vec<String>,
 }
 
 impl StaticResults {
@@ -254,7 +322,9 @@ pub fn solve_statics(model: &Model, title: &str, request: &StaticRequest) -> Res
     })?;
 
     // Element operators once.
-    let beam_matrices = if request.beam_forces {
+    let needs_beams = request.outputs.iter().any(|o| matches!(o.probe, OutputProbe::BeamEnd { .. }));
+    let needs_shells = request.outputs.iter().any(|o| matches!(o.probe, OutputProbe::Shell { .. }));
+    let beam_matrices = if request.beam_forces || needs_beams {
         model
             .beams
             .iter()
@@ -268,7 +338,7 @@ pub fn solve_statics(model: &Model, title: &str, request: &StaticRequest) -> Res
     } else {
         Vec::new()
     };
-    let shell_operators = if request.shell_resultants {
+    let shell_operators = if request.shell_resultants || needs_shells {
         model
             .shells
             .iter()
@@ -314,7 +384,7 @@ pub fn solve_statics(model: &Model, title: &str, request: &StaticRequest) -> Res
                 applied_sum_n[axis] += f[axis];
             }
         }
-        let beam_forces = beam_matrices
+        let beam_forces: Vec<BeamForces> = beam_matrices
             .iter()
             .enumerate()
             .map(|(index, k)| {
@@ -329,7 +399,7 @@ pub fn solve_statics(model: &Model, title: &str, request: &StaticRequest) -> Res
                 }
             })
             .collect();
-        let shell_resultants = shell_operators
+        let shell_resultants: Vec<ShellResult> = shell_operators
             .iter()
             .enumerate()
             .map(|(index, operator)| {
@@ -343,6 +413,20 @@ pub fn solve_statics(model: &Model, title: &str, request: &StaticRequest) -> Res
                 }
             })
             .collect();
+        let outputs = request
+            .outputs
+            .iter()
+            .map(|output| OutputResult {
+                name: output.name.clone(),
+                quantity: output.quantity,
+                unit: output.unit,
+                value: probe_value(&output.probe, u, &reactions, &beam_forces, &shell_resultants),
+            })
+            .collect();
+        let (beam_forces, shell_resultants) = (
+            if request.beam_forces { beam_forces } else { Vec::new() },
+            if request.shell_resultants { shell_resultants } else { Vec::new() },
+        );
         results.push(CaseResult {
             name: named.name.clone(),
             kind: "case",
@@ -353,6 +437,7 @@ pub fn solve_statics(model: &Model, title: &str, request: &StaticRequest) -> Res
             applied_sum_n,
             beam_forces,
             shell_resultants,
+            outputs,
             relative_residual: solution.relative_residual,
             nodal_displacements: u.clone(),
         });
@@ -366,7 +451,44 @@ pub fn solve_statics(model: &Model, title: &str, request: &StaticRequest) -> Res
         units: units(),
         equations: system.dofs.equation_count(),
         results,
+        outputs_without_static_value: Vec::new(),
     })
+}
+
+/// The value of `probe` from a case's displacements, reactions and element results.
+fn probe_value(
+    probe: &OutputProbe,
+    u: &[[f64; 6]],
+    reactions: &[ReactionResult],
+    beams: &[BeamForces],
+    shells: &[ShellResult],
+) -> f64 {
+    match probe {
+        OutputProbe::Displacement(weights) => weights.iter().map(|(node, dof, w)| w * u[node.0][dof.index()]).sum(),
+        OutputProbe::Reaction(dofs) => reactions
+            .iter()
+            .filter(|r| dofs.iter().any(|(node, dof)| r.node == node.0 && r.dof == dof.short_name()))
+            .map(|r| r.value)
+            .sum(),
+        OutputProbe::BeamEnd { beam, end, component, sign } => {
+            let forces = &beams[*beam];
+            sign * if *end == 0 { forces.end_a[*component] } else { forces.end_b[*component] }
+        }
+        OutputProbe::Shell { shell, index, sign } => {
+            let r = &shells[*shell];
+            let all = [
+                r.membrane_forces[0],
+                r.membrane_forces[1],
+                r.membrane_forces[2],
+                r.bending_moments[0],
+                r.bending_moments[1],
+                r.bending_moments[2],
+                r.transverse_shear.map_or(f64::NAN, |q| q[0]),
+                r.transverse_shear.map_or(f64::NAN, |q| q[1]),
+            ];
+            sign * all[*index]
+        }
+    }
 }
 
 fn reaction_sum(reactions: &[ReactionResult]) -> [f64; 3] {
@@ -411,6 +533,7 @@ fn combine(cases: &[CaseResult], combination: &NamedCombination, request: &Stati
                 ..s.clone()
             })
             .collect(),
+        outputs: cases[0].outputs.iter().map(|o| OutputResult { value: 0.0, ..o.clone() }).collect(),
         relative_residual: 0.0,
         nodal_displacements: vec![[0.0; 6]; cases[0].nodal_displacements.len()],
     };
@@ -442,6 +565,9 @@ fn combine(cases: &[CaseResult], combination: &NamedCombination, request: &Stati
                 add(t, s, factor);
             }
         }
+        for (target, source) in out.outputs.iter_mut().zip(&case.outputs) {
+            target.value += factor * source.value;
+        }
         out.relative_residual = out.relative_residual.max(case.relative_residual);
         for (target, source) in out.nodal_displacements.iter_mut().zip(&case.nodal_displacements) {
             add(target, source, factor);
@@ -463,6 +589,11 @@ pub struct StaticRun {
 /// resultants included).
 pub fn run_static_file(path: &std::path::Path) -> Result<StaticRun, StaticFileError> {
     let input = hashi_input::static_loads::load_static_file(path)?;
+    let (outputs, outputs_without_static_value) = if input.scenario {
+        static_outputs(&hashi_input::scenario::load_scenario(path)?)?
+    } else {
+        (Vec::new(), Vec::new())
+    };
     let request = StaticRequest {
         cases: input.cases.into_iter().map(|(name, case)| NamedLoadCase { name, case }).collect(),
         combinations: input
@@ -473,9 +604,59 @@ pub fn run_static_file(path: &std::path::Path) -> Result<StaticRun, StaticFileEr
         points: input.points,
         beam_forces: true,
         shell_resultants: true,
+        outputs,
     };
-    let results = solve_statics(input.bridge.model(), &input.title, &request)?;
+    let mut results = solve_statics(input.bridge.model(), &input.title, &request)?;
+    results.outputs_without_static_value = outputs_without_static_value;
     Ok(StaticRun { bridge: input.bridge, results })
+}
+
+/// The scenario's `[[outputs]]` as static probes, in the transit's definitions (see
+/// `transit_run::static_response`), and the names of those without a static value
+/// (velocities and accelerations).
+pub fn static_outputs(scenario: &Scenario) -> Result<(Vec<StaticOutput>, Vec<String>), StaticError> {
+    let model = scenario.bridge.model();
+    let deck = scenario.bridge.deck_without_modes().ok();
+    let mut outputs = Vec::new();
+    let mut without = Vec::new();
+    for output in &scenario.outputs {
+        let quantity = output.quantity.name();
+        let probe = match (output.quantity, &scenario.bridge) {
+            (Quantity::Velocity | Quantity::Acceleration, _) => None,
+            (_, bridge) if output.support.is_some() => output.support.map(|at| {
+                let (_, restrained) = crate::transit_run::restrained_supports(bridge, at);
+                OutputProbe::Reaction(restrained.into_iter().map(|(_, node)| (node, at.dof)).collect())
+            }),
+            (Quantity::Displacement, _) => match output.node {
+                Some((node, dof)) => Some(OutputProbe::Displacement(vec![(node, dof, 1.0)])),
+                None => {
+                    deck.as_ref().and_then(|deck| deck.nodal_weights(output.x, output.y)).map(OutputProbe::Displacement)
+                }
+            },
+            (Quantity::DeckResultant(resultant), _) => output.shell.map(|shell| OutputProbe::Shell {
+                shell,
+                index: resultant.index(),
+                sign: crate::transit_run::deck_resultant_sign(model, shell, resultant),
+            }),
+            (quantity, GeneratedBridge::Beam(beam)) => output.section.and_then(|(segment, end)| {
+                let (component, sign) = crate::transit_run::section_component(quantity, end);
+                let ends = [beam.axis_nodes[segment], beam.axis_nodes[segment + 1]];
+                let index = model.beams.iter().position(|b| b.nodes == ends)?;
+                Some(OutputProbe::BeamEnd { beam: index, end, component, sign })
+            }),
+            (quantity, _) => output.member.map(|(beam, end)| {
+                let (component, sign) = crate::transit_run::section_component(quantity, end);
+                OutputProbe::BeamEnd { beam, end, component, sign }
+            }),
+        };
+        match probe {
+            Some(probe) => {
+                outputs.push(StaticOutput { name: output.name.clone(), quantity, unit: quantity_unit(quantity), probe })
+            }
+            None => without.push(output.name.clone()),
+        }
+    }
+    Ok((outputs, without))
 }
 
 /// A static file that could not be read or solved.

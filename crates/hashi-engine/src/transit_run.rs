@@ -1738,54 +1738,25 @@ fn internal_force_output(
 /// group): the restrained DOFs' rows, exact static part by reciprocity.
 fn reaction_force(bridge: &PreparedBridge, scenario: &Scenario, at: ReactionAt) -> Result<ReactionOutput, RunError> {
     let model = scenario.bridge.model();
-    let (support, dof) = (at.line, at.dof);
-    let (nodes, axis_nodes): (Vec<NodeId>, &[NodeId]) = match &scenario.bridge {
-        GeneratedBridge::Beam(beam) => (vec![beam.support_nodes[support]], &beam.axis_nodes),
-        GeneratedBridge::Girder(girder) => (vec![girder.bearing_nodes[support][at.girder]], &[]),
-        // A node in several support groups reports its reaction in the first of them only, so
-        // that the groups' reactions add up to the total.
-        GeneratedBridge::Mesh(mesh) => (
-            mesh.support_nodes[support]
-                .iter()
-                .filter(|node| !mesh.support_nodes[..support].iter().any(|earlier| earlier.contains(node)))
-                .copied()
-                .collect(),
-            &[],
-        ),
-    };
-    // The restrained DOFs: each node's own fixed DOF, or the ground node of a spring bearing;
-    // a mesh support group sums its nodes.
+    let dof = at.dof;
+    let (nodes, restrained) = restrained_supports(&scenario.bridge, at);
     let mut row = hashi_core::fem::RestraintRow::default();
     let mut direct = Vec::new();
-    for node in &nodes {
-        let fixed_here = model.supports.iter().any(|s| s.node == *node && s.fixed.contains(dof));
-        let restrained = if fixed_here {
+    for (node, restrained) in &restrained {
+        // A support under a deck node takes its share of a load there directly.
+        if node == restrained && dof == Dof::TranslationZ {
             match &scenario.bridge {
-                GeneratedBridge::Beam(_) => {
-                    if let Some(index) = axis_nodes.iter().position(|n| n == node)
-                        && dof == Dof::TranslationZ
-                    {
+                GeneratedBridge::Beam(beam) => {
+                    if let Some(index) = beam.axis_nodes.iter().position(|n| n == node) {
                         direct.push((index, 0));
                     }
                 }
                 // The mesh deck numbers its nodes as the model does.
-                GeneratedBridge::Mesh(_) if dof == Dof::TranslationZ => direct.push((node.0, 0)),
-                _ => {}
+                GeneratedBridge::Mesh(_) => direct.push((node.0, 0)),
+                GeneratedBridge::Girder(_) => {}
             }
-            Some(*node)
-        } else {
-            model
-                .springs
-                .iter()
-                .filter_map(|spring| match spring.nodes {
-                    [a, b] if b == *node => Some(a),
-                    [a, b] if a == *node => Some(b),
-                    _ => None,
-                })
-                .find(|candidate| model.supports.iter().any(|s| s.node == *candidate && s.fixed.contains(dof)))
-        };
-        let Some(restrained) = restrained else { continue };
-        let part = restraint_row(model, &bridge.system.dofs, restrained, dof)?;
+        }
+        let part = restraint_row(model, &bridge.system.dofs, *restrained, dof)?;
         row.stiffness.extend(part.stiffness);
         row.mass.extend(part.mass);
     }
@@ -1794,6 +1765,45 @@ fn reaction_force(bridge: &PreparedBridge, scenario: &Scenario, at: ReactionAt) 
         return Err(ModelError::NotRestrained { node, dof }.into());
     }
     Ok(ReactionOutput::new(&row, &bridge.factor, bridge.modes.shapes.as_ref(), None).with_direct_supports(direct))
+}
+
+/// The nodes of support line `at` (a beam's support, a girder's bearing, a mesh support group)
+/// and, for each whose DOF `at.dof` is restrained, the node that carries the reaction: itself
+/// when a support fixes it there, else the ground node of its spring bearing. A mesh node in
+/// several support groups counts in the first of them only, so that the groups' reactions add
+/// up to the total.
+pub(crate) fn restrained_supports(bridge: &GeneratedBridge, at: ReactionAt) -> (Vec<NodeId>, Vec<(NodeId, NodeId)>) {
+    let model = bridge.model();
+    let (support, dof) = (at.line, at.dof);
+    let nodes: Vec<NodeId> = match bridge {
+        GeneratedBridge::Beam(beam) => vec![beam.support_nodes[support]],
+        GeneratedBridge::Girder(girder) => vec![girder.bearing_nodes[support][at.girder]],
+        GeneratedBridge::Mesh(mesh) => mesh.support_nodes[support]
+            .iter()
+            .filter(|node| !mesh.support_nodes[..support].iter().any(|earlier| earlier.contains(node)))
+            .copied()
+            .collect(),
+    };
+    let fixed = |node: NodeId| model.supports.iter().any(|s| s.node == node && s.fixed.contains(dof));
+    let restrained = nodes
+        .iter()
+        .filter_map(|node| {
+            if fixed(*node) {
+                return Some((*node, *node));
+            }
+            model
+                .springs
+                .iter()
+                .filter_map(|spring| match spring.nodes {
+                    [a, b] if b == *node => Some(a),
+                    [a, b] if a == *node => Some(b),
+                    _ => None,
+                })
+                .find(|candidate| fixed(*candidate))
+                .map(|ground| (*node, ground))
+        })
+        .collect();
+    (nodes, restrained)
 }
 
 /// An output's exact static response to a load on the deck: the solution of K u = ψ the static
@@ -1863,7 +1873,7 @@ fn reaction_output(
 /// The sign that turns a shell resultant (moments ∫σ z dz and shear along the facet's normal n)
 /// into the deck convention of [`Quantity::DeckResultant`]: sagging-positive plate moments and
 /// upward transverse shear, whichever way the deck shell's normal points.
-fn deck_resultant_sign(model: &hashi_core::fem::Model, shell: usize, resultant: ShellResultant) -> f64 {
+pub(crate) fn deck_resultant_sign(model: &hashi_core::fem::Model, shell: usize, resultant: ShellResultant) -> f64 {
     let normal_up =
         hashi_core::fem::shell::shell_frame(&hashi_core::fem::shell::shell_positions(model, &model.shells[shell]))
             .map_or(true, |frame| frame.rotation[(2, 2)] >= 0.0);
@@ -1878,7 +1888,7 @@ fn deck_resultant_sign(model: &hashi_core::fem::Model, shell: usize, resultant: 
 /// The local end-force component (0 = axial, 2 = vertical shear, 4 = vertical moment) of a
 /// section force and the sign that turns the end force on the element into the section-force
 /// convention of [`Quantity`]: sagging moment, V = R_A − loads to the left, tension positive.
-fn section_component(quantity: Quantity, end: usize) -> (usize, f64) {
+pub(crate) fn section_component(quantity: Quantity, end: usize) -> (usize, f64) {
     let at_end_b = end == 1;
     match quantity {
         Quantity::AxialForce => (0, if at_end_b { 1.0 } else { -1.0 }),

@@ -195,3 +195,46 @@ fn a_standing_vehicle_off_the_deck_is_a_located_error() {
     assert!(error.contains("load_cases[0].vehicles[0].position_m"), "{error}");
     assert!(error.contains("off the deck"), "{error}");
 }
+
+/// Source: Timoshenko & Young (1965), § 2.5, as above, read through a scenario's own
+/// `[[outputs]]` (issue 20: static results at the output definitions transits use).
+///
+/// Goal: `run_static_file` on a scenario reports each output under the standing truck in the
+/// transit's definition and sign convention: the mid-span displacement (up positive: −Σ W_j δ),
+/// the reaction of the first support (upward on the bridge positive: Σ W_j (L − a_j)/L) and the
+/// sagging mid-span moment (Σ W_j M(a_j, L/2)), with the front tyre inside the element left of
+/// mid-span; a combination scales them; an acceleration output is listed as having no static
+/// value. Tolerance: round-off (1e-9 relative), as above.
+#[test]
+fn timoshenko_young_a_scenarios_outputs_under_a_standing_truck() {
+    let position = 14.6;
+    let text = format!(
+        "{BEAM}\n[[vehicles]]\nname = \"f\"\nspeed_kmh = 36.0\nmodel = {{ kind = \"moving_force\", load_n = 1.0 }}\n\n\
+         [[outputs]]\nname = \"deflection\"\nx_m = 15.0\n\n[[outputs]]\nname = \"left_reaction\"\n\
+         quantity = \"reaction\"\nsupport = 0\n\n[[outputs]]\nname = \"moment\"\nx_m = 15.0\n\
+         quantity = \"bending_moment\"\n\n[[outputs]]\nname = \"shaking\"\nx_m = 15.0\nquantity = \"acceleration\"\n\n\
+         [[load_cases]]\nname = \"truck\"\nvehicles = [{{ model = {{ kind = \"preset\", name = \"kim2003-three-axle\" }}, \
+         position_m = {position} }}]\n\n[[combinations]]\nname = \"factored\"\nfactors = {{ truck = 1.5 }}\n"
+    );
+    let folder = std::env::temp_dir().join(format!("hashi-static-outputs-{}", std::process::id()));
+    std::fs::create_dir_all(&folder).unwrap();
+    let path = folder.join("scenario.toml");
+    std::fs::write(&path, text).unwrap();
+    let run = hashi_engine::statics::run_static_file(&path).unwrap();
+    std::fs::remove_dir_all(&folder).unwrap();
+    let (length, ei) = (30.0, 2.0e11 * 0.05);
+    let tyres = truck_tyres();
+    let deflection: f64 =
+        tyres.iter().map(|(w, x, _)| w * simply_supported_deflection(length, ei, position + x, 15.0)).sum();
+    let reaction: f64 = tyres.iter().map(|(w, x, _)| w * (length - position - x) / length).sum();
+    let moment: f64 = tyres.iter().map(|(w, x, _)| w * simply_supported_moment(length, position + x, 15.0)).sum();
+    for (result, factor) in [("truck", 1.0), ("factored", 1.5)] {
+        let outputs = &run.results.get(result).unwrap().outputs;
+        let value = |name: &str| outputs.iter().find(|o| o.name == name).unwrap().value;
+        assert!(relative(value("deflection"), -factor * deflection) < 1e-9, "{result}: {}", value("deflection"));
+        assert!(relative(value("left_reaction"), factor * reaction) < 1e-9, "{result}: {}", value("left_reaction"));
+        assert!(relative(value("moment"), factor * moment) < 1e-9, "{result}: {} against {moment}", value("moment"));
+        assert!(outputs.iter().all(|o| o.name != "shaking"));
+    }
+    assert_eq!(run.results.outputs_without_static_value, vec!["shaking".to_string()]);
+}

@@ -516,6 +516,7 @@ fn two_span_beam_with_a_settled_middle_support_matches_the_force_method() {
         points,
         beam_forces: true,
         shell_resultants: false,
+        outputs: Vec::new(),
     };
     let results = solve_statics(&model, "two-span", &request).unwrap();
     let closed = TwoSpanSettlement { span, flexural_rigidity: ei, settlement: delta };

@@ -339,6 +339,14 @@ impl GeneratedBridge {
         })
     }
 
+    /// The deck for static loads and probes: [`GeneratedBridge::deck`] without modes (its
+    /// distribution and nodal weights alone), on the model's own DOF map.
+    pub fn deck_without_modes(&self) -> Result<Box<dyn Deck>, DeckError> {
+        let dofs = DofMap::new(self.model())?;
+        let no_modes = faer::Mat::<f64>::zeros(dofs.equation_count(), 0);
+        self.deck(&dofs, no_modes.as_ref())
+    }
+
     /// Number of bearings on each bearing line (1 for a beam and for a mesh's support group, one
     /// per girder otherwise).
     pub fn bearings_per_line(&self) -> usize {
@@ -358,6 +366,9 @@ pub enum DeckError {
     /// The deck group's shells do not make a deck.
     #[error(transparent)]
     Mesh(#[from] MeshDeckError),
+    /// The model has no valid DOF map.
+    #[error(transparent)]
+    Model(#[from] hashi_core::fem::ModelError),
 }
 
 /// A validated model file.

@@ -46,7 +46,7 @@ use hashi_core::fem::{
 };
 use serde::Deserialize;
 
-use hashi_core::fem::{BeamPointLoad, DofMap};
+use hashi_core::fem::BeamPointLoad;
 use hashi_core::interaction::{Deck, Direction, SpeedProfile, Traveller};
 
 use crate::error::InputError;
@@ -229,6 +229,9 @@ pub struct StaticInput {
     pub combinations: Vec<(String, Vec<(usize, f64)>)>,
     /// Named output points.
     pub points: Vec<(String, NodeId)>,
+    /// Whether the file is a scenario (it has `[[vehicles]]`), whose `[[outputs]]` a static
+    /// analysis reports too.
+    pub scenario: bool,
 }
 
 /// The top-level keys a static file may have besides a model file's or a scenario's.
@@ -320,7 +323,8 @@ pub fn parse_static_file(path: &Path, source: &str) -> Result<StaticInput, Input
         }
         combinations.push((input.name.clone(), factors));
     }
-    Ok(StaticInput { title: keys.title, bridge, cases, combinations, points })
+    let scenario = document.contains_key("vehicles");
+    Ok(StaticInput { title: keys.title, bridge, cases, combinations, points, scenario })
 }
 
 /// The bridge's named points: mesh points, girder output points, or the mid-span axis nodes of
@@ -342,10 +346,10 @@ pub fn named_points(bridge: &GeneratedBridge) -> Vec<(String, NodeId)> {
 
 /// The bridge's deck for static wheel loads (no modes).
 fn static_deck(context: &Context<'_>, bridge: &GeneratedBridge) -> Result<Box<dyn Deck>, InputError> {
-    let model = bridge.model();
-    let dofs = DofMap::new(model).map_err(|error| context.error("bridge", error.to_string()))?;
-    let no_modes = faer::Mat::<f64>::zeros(dofs.equation_count(), 0);
-    bridge.deck(&dofs, no_modes.as_ref()).map_err(|error| context.error("bridge.mesh.deck_group", error.to_string()))
+    bridge.deck_without_modes().map_err(|error| match error {
+        crate::model_file::DeckError::Model(error) => context.error("bridge", error.to_string()),
+        error => context.error("bridge.mesh.deck_group", error.to_string()),
+    })
 }
 
 /// Adds to `case` the consistent nodal loads of a standing vehicle's static wheel loads (see

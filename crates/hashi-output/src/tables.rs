@@ -195,6 +195,27 @@ pub fn static_points_csv(results: &hashi_engine::statics::StaticResults) -> std:
     finish(csv)
 }
 
+/// `hashi static`'s table of a scenario's outputs: one row per load case or combination and
+/// output: `result, kind, output, quantity, unit, value` (SI, the transit's sign convention).
+pub fn static_outputs_csv(results: &hashi_engine::statics::StaticResults) -> std::io::Result<Vec<u8>> {
+    let mut csv = writer();
+    csv.write_record(["result", "kind", "output", "quantity", "unit", "value"]).map_err(io)?;
+    for result in &results.results {
+        for output in &result.outputs {
+            csv.write_record([
+                result.name.as_str(),
+                result.kind,
+                output.name.as_str(),
+                output.quantity,
+                output.unit,
+                &format!("{:.9e}", output.value),
+            ])
+            .map_err(io)?;
+        }
+    }
+    finish(csv)
+}
+
 /// `hashi static`'s reactions table: one row per load case or combination and fixed DOF:
 /// `result, kind, node, dof, value` (N or N m, on the structure, global axes).
 pub fn static_reactions_csv(results: &hashi_engine::statics::StaticResults) -> std::io::Result<Vec<u8>> {
