@@ -1634,16 +1634,8 @@ fn check_finite_outcome(
     Ok(())
 }
 
-/// The fewest time steps per period of the highest retained mode, and per bump passage, below
-/// which a run is refused: fewer than 2 per period put the mode above the Nyquist frequency of
-/// the histories, and a bump crossed in fewer than 4 steps is not a pulse any more but a few
-/// samples of it (the results would be meaningless, not merely inaccurate).
-pub const MIN_STEPS_PER_PERIOD: f64 = 2.0;
-/// See [`MIN_STEPS_PER_PERIOD`].
-pub const MIN_STEPS_PER_BUMP: f64 = 4.0;
-/// Fewer time steps than this per period of the highest mode, or per bump passage, give a
-/// warning (the response is resolved, but inaccurately); the automatic step gives 20 and 10.
-pub const ADVISED_STEPS: f64 = 10.0;
+/// The time-step thresholds of a run (defined with the scenario, which the ride file shares).
+pub use hashi_input::scenario::{ADVISED_STEPS, MIN_STEPS_PER_BUMP, MIN_STEPS_PER_PERIOD};
 
 /// The highest speed (m/s) of a profile over [0, end] (s): at the ends and at the table's rows
 /// (a constant acceleration is monotonic, a table linear between rows).

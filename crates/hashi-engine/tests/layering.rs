@@ -7,6 +7,8 @@
 //!   image), so a Python wheel built on it stays lean (what `cargo tree -p hashi-engine -e
 //!   normal` shows; here the closure is taken over `Cargo.lock`, which can only list more);
 //! - the command-line program depends on no numerics crate;
+//! - the engine parses no file format: no TOML parser among its dependencies, no TOML read in
+//!   its source (every format is hashi-input's);
 //! - no function of the workspace returns `Result<_, String>` (errors are typed).
 
 use std::collections::{BTreeMap, BTreeSet};
@@ -141,4 +143,48 @@ fn no_function_of_the_workspace_returns_a_string_as_its_error() {
         }
     }
     assert!(found.is_empty(), "typed errors, not strings:\n{}", found.join("\n"));
+}
+
+/// The text of every `.rs` file under `crates/<name>/src`, with its path.
+fn sources(name: &str) -> Vec<(PathBuf, String)> {
+    let mut files = Vec::new();
+    rust_files(&workspace().join("crates").join(name).join("src"), &mut files);
+    files.into_iter().map(|file| (file.clone(), read(&file))).collect()
+}
+
+/// The lines of `sources` (outside `//` comments) that read TOML text: `toml::from_str`, the
+/// `toml::de` deserialiser, a `DeTable`, or hashi-input's `parse_toml`.
+fn toml_reads(sources: &[(PathBuf, String)]) -> Vec<String> {
+    let reads = ["toml::from_str", "toml::from_slice", "toml::de", "DeTable", "parse_toml"];
+    let mut found = Vec::new();
+    for (file, text) in sources {
+        for (number, line) in text.lines().enumerate() {
+            let code = line.split("//").next().unwrap_or("");
+            if reads.iter().any(|read| code.contains(read)) {
+                found.push(format!("{}:{}: {}", file.display(), number + 1, line.trim()));
+            }
+        }
+    }
+    found
+}
+
+/// Every file format is parsed in hashi-input (issue 14): the engine has no TOML parser among
+/// its normal dependencies and its source reads no TOML text; the study, comparison and ride
+/// files are read by `hashi_input::{study_file, comparison_file, ride_file}`. The same scan over
+/// hashi-input finds its readers, so the scan is not blind.
+#[test]
+fn the_engine_parses_no_file_format() {
+    assert!(!normal_dependencies("hashi-engine").contains("toml"), "hashi-engine depends on toml");
+    let engine = sources("hashi-engine");
+    assert!(engine.len() > 10, "the engine's sources were found ({} files)", engine.len());
+    let found = toml_reads(&engine);
+    assert!(found.is_empty(), "hashi-engine reads TOML itself:\n{}", found.join("\n"));
+    let input = toml_reads(&sources("hashi-input"));
+    for module in ["study_file.rs", "comparison_file.rs", "ride_file.rs", "scenario.rs", "error.rs"] {
+        assert!(
+            input.iter().any(|line| line.contains(&format!("src/{module}:"))),
+            "the scan should find hashi-input's TOML reading in {module}:\n{}",
+            input.join("\n")
+        );
+    }
 }

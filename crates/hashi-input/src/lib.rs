@@ -3,6 +3,7 @@
 //! `hashi-core` types, with errors that name the file, line, column and field
 //! ([`InputError`]). Nothing here computes a response; the engine (`hashi-engine`) does.
 
+pub mod comparison_file;
 pub mod design_loads;
 pub mod error;
 pub mod girder_input;
@@ -11,8 +12,10 @@ pub mod history_csv;
 pub mod limits;
 pub mod locate;
 pub mod model_file;
+pub mod ride_file;
 pub mod scenario;
 pub mod static_loads;
+pub mod study_file;
 pub mod toml_path;
 pub mod vehicle_file;
 

@@ -908,6 +908,17 @@ pub struct DefaultedSettings {
 /// at a spacing at or above its length it vanishes from the sampled profile).
 pub const MIN_SAMPLES_PER_BUMP: f64 = 10.0;
 
+/// The fewest time steps per period of the highest retained mode, and per bump passage, below
+/// which a run is refused: fewer than 2 per period put the mode above the Nyquist frequency of
+/// the histories, and a bump crossed in fewer than 4 steps is not a pulse any more but a few
+/// samples of it (the results would be meaningless, not merely inaccurate).
+pub const MIN_STEPS_PER_PERIOD: f64 = 2.0;
+/// See [`MIN_STEPS_PER_PERIOD`].
+pub const MIN_STEPS_PER_BUMP: f64 = 4.0;
+/// Fewer time steps than this per period of the highest mode, or per bump passage, give a
+/// warning (the response is resolved, but inaccurately); the automatic step gives 20 and 10.
+pub const ADVISED_STEPS: f64 = 10.0;
+
 /// Validates a `[road]` table into a [`RoadSpec`] and the shortest bump length (m, for the
 /// automatic time step); errors name the field.
 pub fn validate_road(context: &Context<'_>, road: &RoadInput) -> Result<(RoadSpec, Option<f64>), InputError> {

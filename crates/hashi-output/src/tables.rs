@@ -7,7 +7,7 @@
 
 use std::path::Path;
 
-use hashi_engine::compare::Comparison;
+use hashi_engine::compare::{ColumnValue, Comparison};
 use hashi_engine::core::road::Profile;
 use hashi_engine::core::vehicle::AssembledVehicle;
 use hashi_engine::ride::RideRunOutcome;
