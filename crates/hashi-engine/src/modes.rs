@@ -3,6 +3,7 @@
 //! and damping ratios. Progress goes to an [`Observer`]; writing matrices, VTK files and plots
 //! is the caller's (`hashi-output`).
 
+use std::collections::BTreeMap;
 use std::ops::ControlFlow;
 
 use hashi_core::eigen::{EigenError, EigenMethod, EigenOptions, EigenSolution, ModeSelection, solve_eigen_observed};
@@ -78,10 +79,28 @@ pub struct ModesResult {
     pub reduction: Option<Reduction>,
 }
 
+/// The version of the layout of `hashi modes --json`'s object (raised when a field changes
+/// meaning or shape).
+pub const MODES_SCHEMA_VERSION: u32 = 1;
+
+/// The unit of each figure of a [`ModesSummary`] (and its [`SturmRecord`]), by field name;
+/// counts (`equations`, `count`, `eigenvalues_below_shift`, ...) are numbers of things.
+pub const MODES_UNITS: [(&str, &str); 5] = [
+    ("frequencies_hz", "Hz"),
+    ("max_relative_residual", "-"),
+    ("max_orthonormality_error", "-"),
+    ("shift_rad2_per_s2", "rad²/s²"),
+    ("damping_ratios", "-"),
+];
+
 /// The modes of a model as `hashi modes --json` prints them. Frequencies in Hz, shifts in
-/// rad²/s², residuals relative (|K φ − λ M φ| / |K φ|).
+/// rad²/s², residuals relative (|K φ − λ M φ| / |K φ|), damping ratios dimensionless.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ModesSummary {
+    /// The layout version of this object ([`MODES_SCHEMA_VERSION`]).
+    pub schema_version: u32,
+    /// The unit of each figure, by field name ([`MODES_UNITS`]).
+    pub units: BTreeMap<&'static str, &'static str>,
     /// The model's title.
     pub title: String,
     /// Equations of the full model.
@@ -133,6 +152,8 @@ impl ModesResult {
     pub fn summary(&self, title: &str, equations: usize) -> ModesSummary {
         let report = &self.solution.report;
         ModesSummary {
+            schema_version: MODES_SCHEMA_VERSION,
+            units: MODES_UNITS.into_iter().collect(),
             title: title.to_string(),
             equations,
             count: self.solution.count(),
