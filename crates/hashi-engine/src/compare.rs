@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 
 use hashi_core::metrics::correlation_coefficient;
 use hashi_core::signal::vibration_reduction_level_db;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::progress::{Control, Observer, Phase, Progress, Silent};
 use crate::transit_run::{
@@ -167,7 +167,7 @@ pub fn parse_comparison(path: &Path, source: &str) -> Result<Comparison, InputEr
 }
 
 /// The least-squares line and Pearson's r of one group.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct GroupCorrelation {
     /// The group's level labels joined by `, ` (`all` without grouping).
     pub label: String,
@@ -186,7 +186,7 @@ pub struct GroupCorrelation {
 }
 
 /// A correlation's result.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CorrelationResult {
     /// Name.
     pub name: String,
@@ -201,7 +201,7 @@ pub struct CorrelationResult {
 }
 
 /// One row of a reduction: a case with the countermeasure and its reference case.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ReductionRow {
     /// The case.
     pub case: String,
@@ -212,7 +212,7 @@ pub struct ReductionRow {
 }
 
 /// A reduction's result.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ReductionResult {
     /// The axis.
     pub axis: String,
@@ -227,7 +227,7 @@ pub struct ReductionResult {
 }
 
 /// One case in `summary.json`.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CaseSummary {
     /// Name.
     pub name: String,
@@ -247,7 +247,7 @@ pub struct CaseSummary {
 }
 
 /// `summary.json` of a comparison.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ComparisonSummary {
     /// The layout version of a comparison's `summary.json` ([`COMPARISON_SCHEMA_VERSION`]).
     pub schema_version: u32,

@@ -28,7 +28,7 @@ use hashi_core::stats::{
     derived_seed, draw_variables, fit_extreme_type_i, fit_lognormal, fit_normal, goodness_of_fit, histogram,
     probability_paper,
 };
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::progress::{Control, Observer, Phase, Progress};
 use crate::samples_csv;
@@ -683,7 +683,7 @@ fn apply(scenario: &mut Scenario, target: Target, value: InputValue) -> Result<b
 // The summary.
 
 /// Count, mean, standard deviation (n − 1), smallest and largest of a set of values.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct BasicStatistics {
     /// Values.
     pub count: usize,
@@ -712,7 +712,7 @@ fn basic(values: &[f64]) -> BasicStatistics {
 }
 
 /// A target index and how β compares with it.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TargetSummary {
     /// Where it comes from.
     pub source: String,
@@ -729,7 +729,7 @@ pub struct TargetSummary {
 }
 
 /// Exceedance of one code value under one fitted distribution.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CodeAssessmentSummary {
     /// The code.
     pub code: String,
@@ -737,7 +737,8 @@ pub struct CodeAssessmentSummary {
     pub code_value: f64,
     /// P(metric > code value) per passage (eqs. 4.3-4.5).
     pub exceedance_probability: f64,
-    /// β = −Φ⁻¹(P); `null` in JSON when P = 0 (β = +∞) or 1.
+    /// β = −Φ⁻¹(P); `null` in JSON when P = 0 (β = +∞) or 1 (read back as NaN).
+    #[serde(deserialize_with = "number_or_null")]
     pub reliability_index: f64,
     /// N × P, if traffic was given (per day).
     pub expected_exceedances_per_day: Option<f64>,
@@ -746,7 +747,7 @@ pub struct CodeAssessmentSummary {
 }
 
 /// A fitted distribution, its goodness of fit and the code exceedances under it.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FitSummary {
     /// `normal`, `lognormal` or `extreme_type_i`.
     pub distribution: String,
@@ -767,7 +768,7 @@ pub struct FitSummary {
 }
 
 /// The statistics of one output in one variant.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct OutputStatistics {
     /// The assessed metric (`impact_factor` or `dif_increment`).
     pub metric: String,
@@ -788,7 +789,7 @@ pub struct OutputStatistics {
 }
 
 /// One variant's results.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct VariantSummary {
     /// Name.
     pub name: String,
@@ -803,7 +804,7 @@ pub struct VariantSummary {
 }
 
 /// A code value as reported.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CodeValueSummary {
     /// Code.
     pub code: String,
@@ -812,7 +813,7 @@ pub struct CodeValueSummary {
 }
 
 /// `summary.json`.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct StudySummary {
     /// The layout version of the study's `summary.json` ([`STUDY_SCHEMA_VERSION`]).
     pub schema_version: u32,
@@ -839,9 +840,15 @@ pub struct StudySummary {
     pub tables: Vec<String>,
     /// The unit of every statistic's quantity: the assessed metric and the DLC (`-`), and
     /// each drawn input by its name (`..._kmh`: km/h, `..._m`: m, factors and seeds: `-`).
-    pub units: BTreeMap<String, &'static str>,
+    pub units: BTreeMap<String, String>,
     /// Per variant, in the study's order.
     pub variants: Vec<VariantSummary>,
+}
+
+/// A number that serde_json wrote as `null` (it writes every non-finite float so), read back
+/// as NaN.
+fn number_or_null<'de, D: serde::Deserializer<'de>>(deserializer: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(deserializer)?.unwrap_or(f64::NAN))
 }
 
 /// Why the rows of a study's shards cannot be merged.
@@ -1283,11 +1290,11 @@ impl Study {
             variants.push(VariantSummary { name: variant.name.clone(), samples: mine.len(), inputs, outputs, wheels });
         }
         let mut units = BTreeMap::new();
-        units.insert(self.assessment.metric.name().to_string(), "-");
-        units.insert("dlc".to_string(), "-");
+        units.insert(self.assessment.metric.name().to_string(), "-".to_string());
+        units.insert("dlc".to_string(), "-".to_string());
         for variant in &variants {
             for name in variant.inputs.keys() {
-                units.insert(name.clone(), input_unit(name));
+                units.insert(name.clone(), input_unit(name).to_string());
             }
         }
         Ok(StudySummary {

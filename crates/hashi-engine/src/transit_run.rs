@@ -22,7 +22,7 @@ use hashi_core::signal::{
     FrequencyWeighting, LevelOptions, LevelWindow, ThirdOctaveOptions, dominant_frequency_hz, overall_level_db,
     periodogram, root_mean_square, running_levels, third_octave_levels, vibration_level_db,
 };
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::warning::Warning;
 use hashi_input::error::InputError;
@@ -340,10 +340,10 @@ fn vehicle_frequencies_hz(vehicle: &hashi_core::interaction::TransitVehicle) -> 
 }
 
 /// The retained modes and how they were chosen, as `summary.json` echoes them.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ModesRecord {
     /// `count` or `up_to_hz`.
-    pub selection: &'static str,
+    pub selection: String,
     /// The lowest this many modes (`selection = "count"`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub count: Option<usize>,
@@ -364,7 +364,7 @@ impl ModesRecord {
             ModeSelection::Lowest(count) => ("count", Some(count), None),
             ModeSelection::UpToFrequency(hz) => ("up_to_hz", None, Some(hz)),
         };
-        ModesRecord { selection: name, count, up_to_hz, default: false, reason: None }
+        ModesRecord { selection: name.into(), count, up_to_hz, default: false, reason: None }
     }
 }
 
@@ -476,7 +476,7 @@ fn failing_outputs(
 }
 
 /// Summary of one deck output.
-#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct OutputSummary {
     /// `displacement`, `velocity` or `acceleration`.
     pub quantity: String,
@@ -535,8 +535,8 @@ pub struct OutputSummary {
     pub level_window: Option<LevelWindowRecord>,
     /// Frequency-weighted levels asked for by `[levels] weightings`, by weighting (`wk`: ISO
     /// 2631-1 Wk, vertical; `wd`: Wd, horizontal), over `level_window`; absent when none.
-    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
-    pub weighted_levels: BTreeMap<&'static str, WeightedLevelsRecord>,
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub weighted_levels: BTreeMap<String, WeightedLevelsRecord>,
     /// The output's static response from the retained modes over its exact static solution,
     /// both under the static wheel loads at the time of the exact static extreme
     /// ([`modal_static_ratio`]); 1 when the modes miss nothing, warned
@@ -584,7 +584,7 @@ impl OutputSummary {
 }
 
 /// Summary of one tyre.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct WheelSummary {
     /// Vehicle name.
     pub vehicle: String,
@@ -613,7 +613,7 @@ pub struct WheelSummary {
 }
 
 /// An output's frequency-weighted levels over its `level_window`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct WeightedLevelsRecord {
     /// RMS of the weighted acceleration (m/s²).
     pub rms_m_per_s2: f64,
@@ -627,7 +627,7 @@ pub struct WeightedLevelsRecord {
 
 /// The window (s, from the start of the record) and meter settings of an output's running
 /// levels.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct LevelWindowRecord {
     /// Start (s).
     pub from_s: f64,
@@ -640,10 +640,10 @@ pub struct LevelWindowRecord {
 }
 
 /// The tyre-road contact of a run as data in `summary.json`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct ContactRecord {
     /// `linear` (the source's model) or `unilateral`.
-    pub model: &'static str,
+    pub model: String,
     /// Some tyre went into tension (linear contact): every output and tyre figure is marked
     /// `affected_by_tension`.
     pub tension: bool,
@@ -658,7 +658,7 @@ pub const SUMMARY_SCHEMA_VERSION: u32 = 1;
 
 /// The time-integration scheme as data in `summary.json`, e.g.
 /// `{"kind": "newmark", "beta": 0.25, "gamma": 0.5}`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum SchemeRecord {
     /// Newmark's β and γ.
@@ -691,7 +691,7 @@ impl From<Scheme> for SchemeRecord {
 }
 
 /// The step solver as data in `summary.json`, e.g. `{"kind": "woodbury"}`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum SolverRecord {
     /// Woodbury identity on the rank-r tyre update.
@@ -720,7 +720,7 @@ impl From<StepSolver> for SolverRecord {
 }
 
 /// A setting's value as used and whether it is the default (the scenario omitted it).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SettingRecord {
     /// The value used.
     pub value: f64,
@@ -729,10 +729,10 @@ pub struct SettingRecord {
 }
 
 /// The modal damping as used.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DampingRecord {
     /// `uniform`, `rayleigh` or `per_mode`.
-    pub kind: &'static str,
+    pub kind: String,
     /// The ratios given (uniform: one; Rayleigh: those of its two modes; per mode: one a mode).
     pub ratios: Vec<f64>,
     /// Rayleigh: the two reference modes (1-based).
@@ -745,7 +745,7 @@ pub struct DampingRecord {
 }
 
 /// The time step as used.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TimeStepRecord {
     /// The step (s).
     pub value: f64,
@@ -755,7 +755,7 @@ pub struct TimeStepRecord {
 }
 
 /// Every setting that has a default, with the value used (`summary.json`'s `settings`).
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SettingsRecord {
     /// The retained modes and how they were chosen.
     pub modes: ModesRecord,
@@ -795,7 +795,7 @@ impl SettingsRecord {
         SettingsRecord {
             modes: bridge.modes_used.clone(),
             damping: DampingRecord {
-                kind,
+                kind: kind.into(),
                 ratios,
                 modes,
                 mode_ratios: bridge.modal.damping_ratios.clone(),
@@ -810,7 +810,7 @@ impl SettingsRecord {
 }
 
 /// The summary of a transit (`summary.json`).
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TransitSummary {
     /// The layout version of this file ([`SUMMARY_SCHEMA_VERSION`]).
     pub schema_version: u32,
@@ -840,12 +840,12 @@ pub struct TransitSummary {
     pub max_iterations_per_step: usize,
     /// The SI unit of each output's values (extremes, RMS; DIF and impact factor are
     /// dimensionless, levels in dB re 1e-5 m/s²), by output name.
-    pub units: BTreeMap<String, &'static str>,
+    pub units: BTreeMap<String, String>,
     /// The SI unit of each column of `histories.csv` (and of each `histories/NAME.npy`), by
     /// column: `time_s` in s, an output and its counterparts (`NAME_static`, ...) in the
     /// output's unit, tyre loads in N, vehicle DOFs in m or rad and their accelerations in m/s²
     /// or rad/s².
-    pub history_units: BTreeMap<String, &'static str>,
+    pub history_units: BTreeMap<String, String>,
     /// Per output.
     pub outputs: BTreeMap<String, OutputSummary>,
     /// Per tyre.
@@ -1248,7 +1248,7 @@ pub fn run_transit_recorded(
                     match running_levels(&dynamic, sample_rate, &weighted) {
                         Ok(levels) => {
                             summary.weighted_levels.insert(
-                                weighting.name(),
+                                weighting.name().to_string(),
                                 WeightedLevelsRecord {
                                     rms_m_per_s2: levels.rms,
                                     vl_db: levels.vl_db,
@@ -1337,10 +1337,11 @@ pub fn run_transit_recorded(
     }
     let history_units = std::iter::once(("time_s".to_string(), "s"))
         .chain(columns.iter().map(|(name, _)| name.clone()).zip(column_units))
+        .map(|(name, unit)| (name, unit.to_string()))
         .collect();
     let units = outputs
         .iter()
-        .map(|(name, output)| (name.clone(), hashi_input::scenario::quantity_unit(&output.quantity)))
+        .map(|(name, output)| (name.clone(), hashi_input::scenario::quantity_unit(&output.quantity).to_string()))
         .collect();
     let summary = TransitSummary {
         schema_version: SUMMARY_SCHEMA_VERSION,
@@ -1358,7 +1359,8 @@ pub fn run_transit_recorded(
             model: match scenario.tyre_contact {
                 ContactModel::Linear => "linear",
                 ContactModel::Unilateral => "unilateral",
-            },
+            }
+            .into(),
             tension,
             flight: result.has_flight(),
             unsettled_steps: result.unsettled_contact_steps,

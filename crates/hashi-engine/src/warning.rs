@@ -4,10 +4,10 @@
 //! `summary.json` stores both: `{"kind": "coarse_step_for_mode", ...the fields..., "message":
 //! "..."}`.
 
-use serde::{Serialize, Serializer};
+use serde::{Deserialize, Serialize, Serializer};
 
 /// A warning of a transit run. Times in s, frequencies in Hz, lengths in m, speeds in km/h.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum Warning {
     /// An output got no DIF or impact factor (e.g. its static extreme is zero).

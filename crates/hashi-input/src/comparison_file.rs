@@ -260,7 +260,7 @@ impl Column {
 }
 
 /// One axis, validated.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Axis {
     /// Name.
     pub name: String,

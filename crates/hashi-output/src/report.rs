@@ -1,16 +1,25 @@
-//! `report.html` of a run folder (`hashi run`) or a study folder (`hashi mcs`): one
-//! self-contained page (inline CSS, PNG plots embedded as base64 data URIs, SVG-only plots
-//! inlined) with the summary tables, the plots, the input files used, the Hashi version and the
-//! seed. It reads only the folder (`summary.json`, `plots/`, `inputs/`), so it can be written
-//! again at any time and the page can be moved or opened offline.
+//! `report.html` of a run folder (`hashi run`), a study folder (`hashi mcs`) or a comparison
+//! folder (`hashi compare`): one self-contained page (inline CSS, PNG plots embedded as base64
+//! data URIs, SVG-only plots inlined) with the summary tables, the plots, the input files used,
+//! the Hashi version and the seed. It reads only the folder (`summary.json`, `plots/`,
+//! `inputs/`), so it can be written again at any time and the page can be moved or opened
+//! offline.
 //!
-//! Every number in a table cell carries the exact value of `summary.json` in its `data-value`
-//! attribute; the text shows four significant digits.
+//! `summary.json` is deserialised into the engine's typed summary
+//! ([`TransitSummary`], [`StudySummary`] or [`ComparisonSummary`]; which one by its keys), so a
+//! damaged or hand-edited field is an error naming the file, the line and column serde_json
+//! stopped at, and the path of the field there ([`ReportError::Field`]); a summary of another
+//! layout version is refused the same way. Every number in a table cell carries the exact
+//! value of `summary.json` in its `data-value` attribute (written back by serde_json, which
+//! reads and writes floats exactly); the text shows four significant digits.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use base64::Engine as _;
+use hashi_engine::compare::{COMPARISON_SCHEMA_VERSION, ComparisonSummary};
+use hashi_engine::study::{BasicStatistics, STUDY_SCHEMA_VERSION, StudySummary};
+use hashi_engine::transit_run::{OutputSummary, SUMMARY_SCHEMA_VERSION, TransitSummary};
 use serde_json::Value;
 
 use crate::manifest::{MANIFEST, Manifest, ManifestEntry, Section};
@@ -43,16 +52,20 @@ pub enum ReportError {
         /// The file.
         path: PathBuf,
     },
-    /// A field of `summary.json` does not have the shape a summary has (a hand-edited or
-    /// damaged file).
-    #[error("{path}: field `{field}`: {message}")]
+    /// A field of `summary.json` is not what the summary's type has there (a hand-edited or
+    /// damaged file), or the file is of another layout version.
+    #[error("{}: field `{field}`: {message}", located(path, *line, *column))]
     Field {
         /// The file.
         path: PathBuf,
-        /// The field, as a path (`outputs.midspan`, `wheels[0]`).
+        /// 1-based line where the reader stopped, when known.
+        line: Option<usize>,
+        /// 1-based column there, when known.
+        column: Option<usize>,
+        /// The field, as a path (`outputs.midspan`, `wheels[0].dlc`; empty for the whole file).
         field: String,
-        /// What is wrong.
-        message: &'static str,
+        /// What is wrong (serde's message: the type expected, the field missing, ...).
+        message: String,
     },
     /// `report.html` could not be written.
     #[error("cannot write {path}: {message}")]
@@ -64,43 +77,119 @@ pub enum ReportError {
     },
 }
 
-/// The containers the sections read: maps and lists of objects where a summary has them.
-/// Scalars of the wrong type are drawn as "-" by [`cell`]; a container of the wrong kind is an
-/// error naming the field.
-fn check_shape(summary: &Value) -> Result<(), (String, &'static str)> {
-    fn objects_in_map(value: Option<&Value>, field: &str) -> Result<(), (String, &'static str)> {
-        let Some(value) = value else { return Ok(()) };
-        let map = value.as_object().ok_or_else(|| (field.to_string(), "expected an object of named entries"))?;
-        for (name, entry) in map {
-            if !entry.is_object() {
-                return Err((format!("{field}.{name}"), "expected an object"));
+/// `FILE`, `FILE:LINE` or `FILE:LINE:COLUMN`.
+fn located(path: &Path, line: Option<usize>, column: Option<usize>) -> String {
+    match (line, column) {
+        (Some(line), Some(column)) => format!("{}:{line}:{column}", path.display()),
+        (Some(line), None) => format!("{}:{line}", path.display()),
+        _ => path.display().to_string(),
+    }
+}
+
+/// The dotted path (`outputs.midspan`, `wheels[0].dlc`) of the JSON value that `text` is
+/// inside of at byte `offset`: the keys and array indices of the containers open there.
+/// A syntax error's path is where the text broke, which may be a little past the fault.
+fn json_path_at(text: &str, offset: usize) -> String {
+    enum Frame {
+        /// An object: the key of the value being read, and whether a key comes next.
+        Object { key: Option<String>, expect_key: bool },
+        /// An array: the index of the element being read.
+        Array { index: usize },
+    }
+    let bytes = text.as_bytes();
+    let end = offset.min(bytes.len());
+    let mut frames: Vec<Frame> = Vec::new();
+    let mut at = 0;
+    while at < end {
+        match bytes[at] {
+            b'"' => {
+                let start = at;
+                at += 1;
+                while at < bytes.len() && bytes[at] != b'"' {
+                    at += if bytes[at] == b'\\' { 2 } else { 1 };
+                }
+                if let Some(Frame::Object { key, expect_key }) = frames.last_mut()
+                    && *expect_key
+                {
+                    let raw = text.get(start..(at + 1).min(text.len())).unwrap_or("");
+                    *key = Some(serde_json::from_str::<String>(raw).unwrap_or_else(|_| raw.trim_matches('"').into()));
+                    *expect_key = false;
+                }
+            }
+            b'{' => frames.push(Frame::Object { key: None, expect_key: true }),
+            b'[' => frames.push(Frame::Array { index: 0 }),
+            b'}' | b']' => {
+                frames.pop();
+            }
+            b',' => match frames.last_mut() {
+                Some(Frame::Object { expect_key, .. }) => *expect_key = true,
+                Some(Frame::Array { index }) => *index += 1,
+                None => {}
+            },
+            _ => {}
+        }
+        at += 1;
+    }
+    let mut path = String::new();
+    for frame in &frames {
+        match frame {
+            Frame::Object { key: Some(key), .. } => {
+                if !path.is_empty() {
+                    path.push('.');
+                }
+                path.push_str(key);
+            }
+            Frame::Object { key: None, .. } => {}
+            Frame::Array { index } => {
+                let _ = write!(path, "[{index}]");
             }
         }
-        Ok(())
     }
-    fn objects_in_list<'a>(value: Option<&'a Value>, field: &str) -> Result<Vec<&'a Value>, (String, &'static str)> {
-        let Some(value) = value else { return Ok(Vec::new()) };
-        let list = value.as_array().ok_or_else(|| (field.to_string(), "expected a list"))?;
-        for (index, entry) in list.iter().enumerate() {
-            if !entry.is_object() {
-                return Err((format!("{field}[{index}]"), "expected an object"));
-            }
+    path
+}
+
+/// The byte offset of serde_json's (1-based line, column) in `text`: the column counts the
+/// bytes of the line before the position.
+fn offset_of(text: &str, line: usize, column: usize) -> usize {
+    let start =
+        if line <= 1 { 0 } else { text.match_indices('\n').nth(line - 2).map_or(text.len(), |(index, _)| index + 1) };
+    (start + column).min(text.len())
+}
+
+/// Deserialises `text` (the contents of `path`) into the summary type `T`; a failure names the
+/// file, line, column and field path ([`ReportError::Field`]).
+fn typed<T: serde::de::DeserializeOwned>(path: &Path, text: &str) -> Result<T, ReportError> {
+    serde_json::from_str(text).map_err(|error| {
+        let (line, column) = (error.line(), error.column());
+        let full = error.to_string();
+        let message = full.strip_suffix(&format!(" at line {line} column {column}")).unwrap_or(&full).to_string();
+        // serde_json stops just after the value at fault (an object missing a field: after its
+        // closing brace), so the path there is that value's.
+        let field = if line == 0 { String::new() } else { json_path_at(text, offset_of(text, line, column)) };
+        ReportError::Field {
+            path: path.to_path_buf(),
+            line: (line > 0).then_some(line),
+            column: (line > 0).then_some(column),
+            field,
+            message,
         }
-        Ok(list.iter().collect())
+    })
+}
+
+/// Refuses a summary of another layout version than this Hashi writes.
+fn check_version(path: &Path, found: u32, expected: u32) -> Result<(), ReportError> {
+    if found == expected {
+        return Ok(());
     }
-    if !summary.is_object() {
-        return Err((String::new(), "expected an object"));
-    }
-    objects_in_map(summary.get("outputs"), "outputs")?;
-    objects_in_list(summary.get("wheels"), "wheels")?;
-    objects_in_list(summary.get("cases"), "cases")?;
-    objects_in_list(summary.get("correlations"), "correlations")?;
-    objects_in_list(summary.get("reductions"), "reductions")?;
-    objects_in_list(summary.get("code_values"), "code_values")?;
-    for (index, variant) in objects_in_list(summary.get("variants"), "variants")?.into_iter().enumerate() {
-        objects_in_map(variant.get("outputs"), &format!("variants[{index}].outputs"))?;
-    }
-    Ok(())
+    Err(ReportError::Field {
+        path: path.to_path_buf(),
+        line: None,
+        column: None,
+        field: "schema_version".into(),
+        message: format!(
+            "layout version {found}; this Hashi reads version {expected} (write the folder again with this Hashi)"
+        ),
+    })
 }
 
 /// Escapes text for HTML.
@@ -132,7 +221,8 @@ pub fn short_number(value: f64) -> String {
     format!("{value:.decimals$}")
 }
 
-/// A table cell of a JSON value: numbers with `data-value`, absent values as a dash.
+/// A table cell of a JSON value: numbers with `data-value`, absent values as a dash; an enum as
+/// data (`{"kind": "newmark", "beta": 0.25, "gamma": 0.5}`) in words.
 fn cell(value: Option<&Value>) -> String {
     match value {
         Some(Value::Number(number)) => match number.as_f64() {
@@ -143,9 +233,8 @@ fn cell(value: Option<&Value>) -> String {
         },
         Some(Value::String(text)) => format!("<td>{}</td>", escape(text)),
         Some(Value::Bool(flag)) => format!("<td>{flag}</td>"),
-        Some(Value::Null) | None => "<td class=\"absent\">–</td>".into(),
+        Some(Value::Null) | None => ABSENT.into(),
         Some(Value::Object(map)) if map.get("kind").and_then(Value::as_str).is_some() => {
-            // An enum as data (`{"kind": "newmark", "beta": 0.25, "gamma": 0.5}`).
             let kind = map.get("kind").and_then(Value::as_str).unwrap_or_default().replace('_', " ");
             let parameters: Vec<String> = map
                 .iter()
@@ -157,6 +246,38 @@ fn cell(value: Option<&Value>) -> String {
         }
         Some(other) => format!("<td>{}</td>", escape(&other.to_string())),
     }
+}
+
+/// The cell of a value absent from the summary (or `null` in it).
+const ABSENT: &str = "<td class=\"absent\">–</td>";
+
+/// A number's cell: four significant digits, and in `data-value` the number as serde_json
+/// writes it (the text of `summary.json`); a non-finite number (`null` in the file) is absent.
+fn number(value: f64) -> String {
+    match serde_json::Number::from_f64(value) {
+        Some(exact) => format!("<td class=\"number\" data-value=\"{exact}\">{}</td>", short_number(value)),
+        None => ABSENT.into(),
+    }
+}
+
+/// [`number`] of a value that may be absent.
+fn maybe(value: Option<f64>) -> String {
+    value.map_or_else(|| ABSENT.into(), number)
+}
+
+/// A count's cell (an integer).
+fn count(value: impl std::fmt::Display) -> String {
+    format!("<td class=\"number\" data-value=\"{value}\">{value}</td>")
+}
+
+/// A text cell.
+fn text(value: &str) -> String {
+    format!("<td>{}</td>", escape(value))
+}
+
+/// The cell of a record the summary stores as tagged data (the scheme, the solver), in words.
+fn record<T: serde::Serialize>(value: &T) -> String {
+    cell(serde_json::to_value(value).ok().as_ref())
 }
 
 /// A table with a header row; `rows` are (row name, cells).
@@ -173,13 +294,10 @@ fn table(id: &str, header: &[&str], rows: &[(String, Vec<String>)]) -> String {
     html
 }
 
-/// A two-column table of (field, value) pairs.
-fn facts(id: &str, summary: &Value, fields: &[(&str, &str)]) -> String {
-    let rows: Vec<(String, Vec<String>)> = fields
-        .iter()
-        .filter(|(key, _)| summary.get(*key).is_some())
-        .map(|(key, label)| (label.to_string(), vec![cell(summary.get(*key))]))
-        .collect();
+/// A two-column table of (label, cell) pairs.
+fn facts(id: &str, rows: Vec<(&str, String)>) -> String {
+    let rows: Vec<(String, Vec<String>)> =
+        rows.into_iter().map(|(label, cell)| (label.to_string(), vec![cell])).collect();
     table(id, &["", "value"], &rows)
 }
 
@@ -226,72 +344,74 @@ fn files(directory: &Path, extensions: &[&str]) -> Result<Vec<PathBuf>, ReportEr
     Ok(found)
 }
 
-fn run_sections(summary: &Value, html: &mut String) {
+/// How a column of the outputs' table reads an output (`None`: the summary has no such figure
+/// for it, so the file has no such key).
+type OutputColumn = (&'static str, fn(&OutputSummary) -> Option<String>);
+
+fn run_sections(summary: &TransitSummary, html: &mut String) {
     html.push_str("<h2 id=\"what-was-run\">What was run</h2>\n");
     html.push_str(&facts(
         "run",
-        summary,
-        &[
-            ("scenario", "scenario file"),
-            ("modes", "modes retained"),
-            ("highest_mode_hz", "highest retained frequency (Hz)"),
-            ("time_step_s", "time step (s)"),
-            ("steps", "steps"),
-            ("duration_s", "duration (s)"),
-            ("scheme", "time integration"),
-            ("solver", "step solver"),
-            ("max_iterations_per_step", "most iterations in a step"),
+        vec![
+            ("scenario file", text(&summary.scenario)),
+            ("modes retained", count(summary.modes)),
+            ("highest retained frequency (Hz)", number(summary.highest_mode_hz)),
+            ("time step (s)", number(summary.time_step_s)),
+            ("steps", count(summary.steps)),
+            ("duration (s)", number(summary.duration_s)),
+            ("time integration", record(&summary.scheme)),
+            ("step solver", record(&summary.solver)),
+            ("most iterations in a step", count(summary.max_iterations_per_step)),
         ],
     ));
-    let columns: [(&str, &str); 15] = [
-        ("quantity", "quantity"),
-        ("x_m", "x (m)"),
-        ("y_m", "y (m)"),
-        ("max_dynamic", "max dynamic"),
-        ("min_dynamic", "min dynamic"),
-        ("static_extreme", "static extreme"),
-        ("dynamic_extreme", "dynamic extreme"),
-        ("dif", "DIF"),
-        ("impact_factor", "impact factor"),
-        ("rms", "RMS"),
-        ("vl_db", "VL (dB)"),
-        ("oal_db", "OAL (dB)"),
-        ("dominant_frequency_hz", "dominant frequency (Hz)"),
-        ("inertia_rms", "inertia RMS (N)"),
-        ("inertia_max_abs", "inertia max |.| (N)"),
+    let columns: [OutputColumn; 15] = [
+        ("quantity", |o| Some(text(&o.quantity))),
+        ("x (m)", |o| Some(number(o.x_m))),
+        ("y (m)", |o| Some(number(o.y_m))),
+        ("max dynamic", |o| Some(number(o.max_dynamic))),
+        ("min dynamic", |o| Some(number(o.min_dynamic))),
+        ("static extreme", |o| o.static_extreme.map(number)),
+        ("dynamic extreme", |o| o.dynamic_extreme.map(number)),
+        ("DIF", |o| o.dif.map(number)),
+        ("impact factor", |o| o.impact_factor.map(number)),
+        ("RMS", |o| o.rms.map(number)),
+        ("VL (dB)", |o| o.vl_db.map(number)),
+        ("OAL (dB)", |o| o.oal_db.map(number)),
+        ("dominant frequency (Hz)", |o| o.dominant_frequency_hz.map(number)),
+        ("inertia RMS (N)", |o| o.inertia_rms.map(number)),
+        ("inertia max |.| (N)", |o| o.inertia_max_abs.map(number)),
     ];
-    let empty = serde_json::Map::new();
-    let outputs = summary.get("outputs").and_then(Value::as_object).unwrap_or(&empty);
     // Leave out columns no output has.
-    let used: Vec<&(&str, &str)> =
-        columns.iter().filter(|(key, _)| outputs.values().any(|o| o.get(*key).is_some())).collect();
-    let rows: Vec<(String, Vec<String>)> = outputs
+    let used: Vec<&OutputColumn> =
+        columns.iter().filter(|(_, read)| summary.outputs.values().any(|o| read(o).is_some())).collect();
+    let rows: Vec<(String, Vec<String>)> = summary
+        .outputs
         .iter()
         .map(|(name, output)| {
-            let mut cells: Vec<String> = used.iter().map(|(key, _)| cell(output.get(*key))).collect();
-            let unit = output.get("quantity").and_then(Value::as_str).map(crate::plots::quantity_unit).unwrap_or("-");
-            cells.insert(cells.len().min(1), format!("<td>{}</td>", escape(unit)));
+            let mut cells: Vec<String> =
+                used.iter().map(|(_, read)| read(output).unwrap_or_else(|| ABSENT.into())).collect();
+            let unit = crate::plots::quantity_unit(&output.quantity);
+            cells.insert(cells.len().min(1), text(unit));
             (name.clone(), cells)
         })
         .collect();
     let mut header: Vec<&str> = vec!["output"];
-    header.extend(used.iter().map(|(_, label)| *label));
+    header.extend(used.iter().map(|(label, _)| *label));
     header.insert(header.len().min(2), "unit");
     html.push_str("<h2>Outputs</h2>\n<p>Extremes in the output's unit (up positive); DIF = 1 + ΔY/|Y_st|; impact factor = Y_dyn/Y_st − 1; VL and OAL in dB re 10<sup>−5</sup> m/s².</p>\n");
     html.push_str(&table("outputs", &header, &rows));
-    let wheels = summary.get("wheels").and_then(Value::as_array).cloned().unwrap_or_default();
-    let rows: Vec<(String, Vec<String>)> = wheels
+    let rows: Vec<(String, Vec<String>)> = summary
+        .wheels
         .iter()
         .map(|wheel| {
-            let name = format!(
-                "{} / {}",
-                wheel.get("vehicle").and_then(Value::as_str).unwrap_or(""),
-                wheel.get("tyre_name").and_then(Value::as_str).unwrap_or("")
-            );
-            let cells = ["static_load_n", "max_load_n", "min_load_n", "dlc", "lift_off_steps"]
-                .iter()
-                .map(|key| cell(wheel.get(*key)))
-                .collect();
+            let name = format!("{} / {}", wheel.vehicle, wheel.tyre_name);
+            let cells = vec![
+                number(wheel.static_load_n),
+                number(wheel.max_load_n),
+                number(wheel.min_load_n),
+                maybe(wheel.dlc),
+                count(wheel.lift_off_steps),
+            ];
             (name, cells)
         })
         .collect();
@@ -304,143 +424,106 @@ fn run_sections(summary: &Value, html: &mut String) {
 }
 
 /// The sections of a comparison (`hashi compare`): the cases' table, correlations, reductions.
-fn comparison_sections(summary: &Value, html: &mut String) {
+fn comparison_sections(summary: &ComparisonSummary, html: &mut String) {
     html.push_str("<h2>Comparison</h2>\n");
     html.push_str(&facts(
         "comparison",
-        summary,
-        &[
-            ("comparison", "comparison file"),
-            ("scenario", "base scenario"),
-            ("bridges", "eigen-analyses (distinct bridges)"),
+        vec![
+            ("comparison file", text(&summary.comparison)),
+            ("base scenario", text(&summary.scenario)),
+            ("eigen-analyses (distinct bridges)", count(summary.bridges)),
         ],
     ));
-    let strings = |value: Option<&Value>| -> Vec<String> {
-        value.and_then(Value::as_array).into_iter().flatten().filter_map(|v| v.as_str().map(String::from)).collect()
-    };
-    let columns = strings(summary.get("columns"));
     let mut header = vec!["case"];
-    header.extend(columns.iter().map(String::as_str));
+    header.extend(summary.columns.iter().map(String::as_str));
     let rows: Vec<(String, Vec<String>)> = summary
-        .get("cases")
-        .and_then(Value::as_array)
-        .into_iter()
-        .flatten()
+        .cases
+        .iter()
         .map(|case| {
-            let name = case.get("name").and_then(Value::as_str).unwrap_or("").to_string();
-            let values = case.get("values");
-            (name, columns.iter().map(|c| cell(values.and_then(|v| v.get(c)).filter(|v| !v.is_null()))).collect())
+            let cells = summary.columns.iter().map(|c| maybe(case.values.get(c).copied().flatten())).collect();
+            (case.name.clone(), cells)
         })
         .collect();
     html.push_str("<h3>Cases</h3>\n");
     html.push_str(&table("summary-table", &header, &rows));
-    for (index, correlation) in summary.get("correlations").and_then(Value::as_array).into_iter().flatten().enumerate()
-    {
-        let text = |key: &str| correlation.get(key).and_then(Value::as_str).unwrap_or("");
+    for (index, correlation) in summary.correlations.iter().enumerate() {
         let _ = writeln!(
             html,
             "<h3>{}</h3>\n<p>Pearson r of {} (y) with {} (x) and the least-squares line y = a + b x.</p>",
-            escape(text("name")),
-            escape(text("y")),
-            escape(text("x"))
+            escape(&correlation.name),
+            escape(&correlation.y),
+            escape(&correlation.x)
         );
-        let groups = correlation.get("groups").and_then(Value::as_array).cloned().unwrap_or_default();
-        let rows: Vec<(String, Vec<String>)> = groups
+        let rows: Vec<(String, Vec<String>)> = correlation
+            .groups
             .iter()
-            .chain(correlation.get("all"))
+            .chain(std::iter::once(&correlation.all))
             .map(|group| {
-                let label = group.get("label").and_then(Value::as_str).unwrap_or("").to_string();
-                let cells = ["cases", "correlation", "intercept", "slope"]
-                    .iter()
-                    .map(|key| cell(group.get(*key).filter(|v| !v.is_null())))
-                    .collect();
-                (label, cells)
+                let cells =
+                    vec![count(group.cases), maybe(group.correlation), maybe(group.intercept), maybe(group.slope)];
+                (group.label.clone(), cells)
             })
             .collect();
         html.push_str(&table(&format!("correlation-{index}"), &["group", "cases", "r", "a", "b"], &rows));
     }
-    for (index, reduction) in summary.get("reductions").and_then(Value::as_array).into_iter().flatten().enumerate() {
-        let text = |key: &str| reduction.get(key).and_then(Value::as_str).unwrap_or("");
+    for (index, reduction) in summary.reductions.iter().enumerate() {
         let _ = writeln!(
             html,
             "<h3>Vibration reduction level against {} ({})</h3>\n<p>VRL = −20 log10 of the {} with over without the change, dB; positive: the response is lower.</p>",
-            escape(text("reference")),
-            escape(text("axis")),
-            escape(text("metric"))
+            escape(&reduction.reference),
+            escape(&reduction.axis),
+            escape(&reduction.metric)
         );
-        let outputs = strings(reduction.get("outputs"));
         let mut header = vec!["case", "against"];
-        header.extend(outputs.iter().map(String::as_str));
+        header.extend(reduction.outputs.iter().map(String::as_str));
         let rows: Vec<(String, Vec<String>)> = reduction
-            .get("rows")
-            .and_then(Value::as_array)
-            .into_iter()
-            .flatten()
+            .rows
+            .iter()
             .map(|row| {
-                let name = row.get("case").and_then(Value::as_str).unwrap_or("").to_string();
-                let against = row.get("reference_case").and_then(Value::as_str).unwrap_or("");
-                let mut cells = vec![format!("<td>{}</td>", escape(against))];
-                cells.extend(
-                    outputs.iter().map(|o| cell(row.get("vrl_db").and_then(|v| v.get(o)).filter(|v| !v.is_null()))),
-                );
-                (name, cells)
+                let mut cells = vec![text(&row.reference_case)];
+                cells.extend(reduction.outputs.iter().map(|o| maybe(row.vrl_db.get(o).copied().flatten())));
+                (row.case.clone(), cells)
             })
             .collect();
         html.push_str(&table(&format!("reduction-{index}"), &header, &rows));
     }
 }
 
-/// A warning's sentence: its `message` as `summary.json` stores warnings, or the string itself
-/// (folders written before warnings were typed).
-fn warning_text(warning: &Value) -> String {
-    match warning {
-        Value::String(text) => text.clone(),
-        other => other.get("message").and_then(Value::as_str).map_or_else(|| other.to_string(), str::to_string),
-    }
+fn statistics_cells(statistics: &BasicStatistics) -> Vec<String> {
+    vec![
+        count(statistics.count),
+        maybe(statistics.mean),
+        maybe(statistics.std),
+        maybe(statistics.min),
+        maybe(statistics.max),
+    ]
 }
 
-fn statistics_cells(statistics: Option<&Value>) -> Vec<String> {
-    ["count", "mean", "std", "min", "max"].iter().map(|key| cell(statistics.and_then(|s| s.get(*key)))).collect()
-}
-
-fn study_sections(summary: &Value, html: &mut String) {
+fn study_sections(summary: &StudySummary, html: &mut String) {
     html.push_str("<h2>Study</h2>\n");
     html.push_str(&facts(
         "study",
-        summary,
-        &[
-            ("study", "study file"),
-            ("samples", "samples per variant"),
-            ("rows", "rows read"),
-            ("span_m", "loaded length for the codes (m)"),
-            ("vehicles_per_day", "passages per day"),
+        vec![
+            ("study file", text(&summary.study)),
+            ("samples per variant", count(summary.samples)),
+            ("rows read", count(summary.rows)),
+            ("loaded length for the codes (m)", number(summary.span_m)),
+            ("passages per day", maybe(summary.vehicles_per_day)),
         ],
     ));
-    let codes = summary.get("code_values").and_then(Value::as_array).cloned().unwrap_or_default();
-    if !codes.is_empty() {
-        let rows: Vec<(String, Vec<String>)> = codes
-            .iter()
-            .map(|c| (c.get("code").and_then(Value::as_str).unwrap_or("").to_string(), vec![cell(c.get("value"))]))
-            .collect();
+    if !summary.code_values.is_empty() {
+        let rows: Vec<(String, Vec<String>)> =
+            summary.code_values.iter().map(|c| (c.code.clone(), vec![number(c.value)])).collect();
         html.push_str(&table("codes", &["code", "code impact factor"], &rows));
     }
-    for (index, variant) in
-        summary.get("variants").and_then(Value::as_array).cloned().unwrap_or_default().iter().enumerate()
-    {
-        let name = variant.get("name").and_then(Value::as_str).unwrap_or("");
-        let _ = writeln!(
-            html,
-            "<h2>Variant {}: {} samples</h2>",
-            escape(name),
-            variant.get("samples").map(Value::to_string).unwrap_or_default()
-        );
-        let empty = serde_json::Map::new();
-        let outputs = variant.get("outputs").and_then(Value::as_object).unwrap_or(&empty);
-        let rows: Vec<(String, Vec<String>)> = outputs
+    for (index, variant) in summary.variants.iter().enumerate() {
+        let _ = writeln!(html, "<h2>Variant {}: {} samples</h2>", escape(&variant.name), variant.samples);
+        let rows: Vec<(String, Vec<String>)> = variant
+            .outputs
             .iter()
             .map(|(output, statistics)| {
-                let mut cells = vec![cell(statistics.get("metric"))];
-                cells.extend(statistics_cells(statistics.get("statistics")));
+                let mut cells = vec![text(&statistics.metric)];
+                cells.extend(statistics_cells(&statistics.statistics));
                 (output.clone(), cells)
             })
             .collect();
@@ -450,20 +533,16 @@ fn study_sections(summary: &Value, html: &mut String) {
             &rows,
         ));
         let mut fit_rows = Vec::new();
-        for (output, statistics) in outputs {
-            for fit in statistics.get("fits").and_then(Value::as_array).cloned().unwrap_or_default() {
-                let distribution = fit.get("distribution").and_then(Value::as_str).unwrap_or("");
-                for code in fit.get("codes").and_then(Value::as_array).cloned().unwrap_or_default() {
-                    let label = format!(
-                        "{output} / {distribution} / {}",
-                        code.get("code").and_then(Value::as_str).unwrap_or("")
-                    );
+        for (output, statistics) in &variant.outputs {
+            for fit in &statistics.fits {
+                for code in &fit.codes {
+                    let label = format!("{output} / {} / {}", fit.distribution, code.code);
                     let cells = vec![
-                        cell(fit.get("ks_p_value")),
-                        cell(code.get("code_value")),
-                        cell(code.get("exceedance_probability")),
-                        cell(code.get("reliability_index")),
-                        cell(code.get("expected_exceedances_per_day")),
+                        maybe(fit.ks_p_value),
+                        number(code.code_value),
+                        number(code.exceedance_probability),
+                        number(code.reliability_index),
+                        maybe(code.expected_exceedances_per_day),
                     ];
                     fit_rows.push((label, cells));
                 }
@@ -483,10 +562,12 @@ fn study_sections(summary: &Value, html: &mut String) {
                 &fit_rows,
             ));
         }
-        let wheels = variant.get("wheels").and_then(Value::as_object).unwrap_or(&empty);
-        if !wheels.is_empty() {
-            let rows: Vec<(String, Vec<String>)> =
-                wheels.iter().map(|(wheel, statistics)| (wheel.clone(), statistics_cells(Some(statistics)))).collect();
+        if !variant.wheels.is_empty() {
+            let rows: Vec<(String, Vec<String>)> = variant
+                .wheels
+                .iter()
+                .map(|(wheel, statistics)| (wheel.clone(), statistics_cells(statistics)))
+                .collect();
             html.push_str(&table(
                 &format!("variant-{index}-wheels"),
                 &["wheel DLC", "count", "mean", "std", "min", "max"],
@@ -496,40 +577,58 @@ fn study_sections(summary: &Value, html: &mut String) {
     }
 }
 
+/// A summary of one of the three kinds, typed.
+enum Summary {
+    /// A transit's (`hashi run`, a comparison's case).
+    Run(Box<TransitSummary>),
+    /// A study's (`hashi mcs`).
+    Study(Box<StudySummary>),
+    /// A comparison's (`hashi compare`).
+    Comparison(Box<ComparisonSummary>),
+}
+
+/// `summary.json` read and deserialised into its typed summary: a run has `outputs` and
+/// `wheels`, a study `variants`, a comparison `kind = "comparison"`.
+fn read_summary(path: &Path) -> Result<Summary, ReportError> {
+    let source = read(path)?;
+    let value: Value = serde_json::from_str(&source)
+        .map_err(|error| ReportError::Json { path: path.to_path_buf(), message: error.to_string() })?;
+    if value.get("outputs").is_some() && value.get("wheels").is_some() {
+        let summary: TransitSummary = typed(path, &source)?;
+        check_version(path, summary.schema_version, SUMMARY_SCHEMA_VERSION)?;
+        Ok(Summary::Run(Box::new(summary)))
+    } else if value.get("kind").and_then(Value::as_str) == Some("comparison") {
+        let summary: ComparisonSummary = typed(path, &source)?;
+        check_version(path, summary.schema_version, COMPARISON_SCHEMA_VERSION)?;
+        Ok(Summary::Comparison(Box::new(summary)))
+    } else if value.get("variants").is_some() {
+        let summary: StudySummary = typed(path, &source)?;
+        check_version(path, summary.schema_version, STUDY_SCHEMA_VERSION)?;
+        Ok(Summary::Study(Box::new(summary)))
+    } else {
+        Err(ReportError::UnknownSummary { path: path.to_path_buf() })
+    }
+}
+
 /// The HTML text of the report of `directory`.
 pub fn render_report(directory: &Path) -> Result<String, ReportError> {
-    let summary_path = directory.join("summary.json");
-    let summary: Value = serde_json::from_str(&read(&summary_path)?)
-        .map_err(|error| ReportError::Json { path: summary_path.clone(), message: error.to_string() })?;
-    let is_run = summary.get("outputs").is_some() && summary.get("wheels").is_some();
-    let is_study = summary.get("variants").is_some();
-    let is_comparison = summary.get("kind").and_then(Value::as_str) == Some("comparison");
-    if !is_run && !is_study && !is_comparison {
-        return Err(ReportError::UnknownSummary { path: summary_path });
-    }
-    check_shape(&summary).map_err(|(field, message)| ReportError::Field {
-        path: summary_path.clone(),
-        field,
-        message,
-    })?;
+    let summary = read_summary(&directory.join("summary.json"))?;
     let mut inputs = Vec::new();
     for path in files(&directory.join("inputs"), &[])? {
         let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
         inputs.push((name, read(&path)?));
     }
-    let title = summary.get("title").and_then(Value::as_str).filter(|t| !t.is_empty()).unwrap_or(if is_run {
-        "Hashi run"
-    } else if is_comparison {
-        "Hashi comparison"
-    } else {
-        "Hashi study"
-    });
-    let seed = if is_run || is_comparison {
-        scenario_seed(&inputs).unwrap_or_else(|| "none (no random road in the scenario)".into())
-    } else {
-        summary.get("seed").map(Value::to_string).unwrap_or_else(|| "unknown".into())
+    let scenario_seed = || scenario_seed(&inputs).unwrap_or_else(|| "none (no random road in the scenario)".into());
+    let (title, default_title, kind, seed, version) = match &summary {
+        Summary::Run(run) => (&run.title, "Hashi run", "Transit", scenario_seed(), &run.hashi_version),
+        Summary::Comparison(comparison) => {
+            (&comparison.title, "Hashi comparison", "Comparison", scenario_seed(), &comparison.hashi_version)
+        }
+        Summary::Study(study) => {
+            (&study.title, "Hashi study", "Monte Carlo study", study.seed.to_string(), &study.hashi_version)
+        }
     };
-    let version = summary.get("hashi_version").and_then(Value::as_str).unwrap_or("unknown");
+    let title = if title.is_empty() { default_title } else { title.as_str() };
     let mut html = String::new();
     let _ = write!(
         html,
@@ -539,31 +638,24 @@ pub fn render_report(directory: &Path) -> Result<String, ReportError> {
     );
     let _ = writeln!(
         html,
-        "<p id=\"provenance\">{} computed by Hashi <span id=\"hashi-version\">{}</span>; seed <span id=\"seed\">{}</span>; report written by Hashi {}.</p>",
-        if is_run {
-            "Transit"
-        } else if is_comparison {
-            "Comparison"
-        } else {
-            "Monte Carlo study"
-        },
+        "<p id=\"provenance\">{kind} computed by Hashi <span id=\"hashi-version\">{}</span>; seed <span id=\"seed\">{}</span>; report written by Hashi {}.</p>",
         escape(version),
         escape(&seed),
         env!("CARGO_PKG_VERSION")
     );
-    let mut warnings = summary.get("warnings").and_then(Value::as_array).cloned().unwrap_or_default();
-    if is_run {
-        run_sections(&summary, &mut html);
-    } else if is_comparison {
-        comparison_sections(&summary, &mut html);
-        for case in summary.get("cases").and_then(Value::as_array).into_iter().flatten() {
-            let name = case.get("name").and_then(Value::as_str).unwrap_or("");
-            for warning in case.get("warnings").and_then(Value::as_array).into_iter().flatten() {
-                warnings.push(Value::String(format!("{name}: {}", warning_text(warning))));
+    let mut warnings: Vec<String> = Vec::new();
+    match &summary {
+        Summary::Run(run) => {
+            run_sections(run, &mut html);
+            warnings.extend(run.warnings.iter().map(ToString::to_string));
+        }
+        Summary::Comparison(comparison) => {
+            comparison_sections(comparison, &mut html);
+            for case in &comparison.cases {
+                warnings.extend(case.warnings.iter().map(|warning| format!("{}: {warning}", case.name)));
             }
         }
-    } else {
-        study_sections(&summary, &mut html);
+        Summary::Study(study) => study_sections(study, &mut html),
     }
     html.push_str("<h2>Warnings</h2>\n");
     if warnings.is_empty() {
@@ -571,7 +663,7 @@ pub fn render_report(directory: &Path) -> Result<String, ReportError> {
     } else {
         html.push_str("<ul id=\"warnings\">\n");
         for warning in &warnings {
-            let _ = writeln!(html, "<li class=\"warning\">{}</li>", escape(&warning_text(warning)));
+            let _ = writeln!(html, "<li class=\"warning\">{}</li>", escape(warning));
         }
         html.push_str("</ul>\n");
     }
@@ -779,5 +871,22 @@ mod tests {
         assert_eq!(cell(None), "<td class=\"absent\">–</td>");
         assert_eq!(short_number(-2.5e-7), "-2.500e-7");
         assert_eq!(escape("<a & \"b\">"), "&lt;a &amp; &quot;b&quot;&gt;");
+        assert_eq!(number(0.0012345678), cell(value.get("a")));
+        assert_eq!(number(f64::NAN), cell(None));
+        assert_eq!(count(3), cell(value.get("c")));
+    }
+
+    #[test]
+    fn the_path_of_the_value_at_an_offset_names_its_keys_and_indices() {
+        let text = "{\"a\": {\"b\": [1, {\"c\": 2}], \"d\\\"e\": 3}, \"f\": 4}";
+        let at = |needle: &str| text.find(needle).unwrap_or(0) + needle.len();
+        assert_eq!(json_path_at(text, at("[1")), "a.b[0]");
+        assert_eq!(json_path_at(text, at("\"c\": 2")), "a.b[1].c");
+        assert_eq!(json_path_at(text, at("2}]")), "a.b");
+        assert_eq!(json_path_at(text, at("e\": 3")), "a.d\"e");
+        assert_eq!(json_path_at(text, at("\"f\": 4")), "f");
+        assert_eq!(json_path_at(text, text.len()), "");
+        assert_eq!(offset_of("ab\ncd\nef", 3, 1), 7);
+        assert_eq!(offset_of("ab", 1, 9), 2);
     }
 }

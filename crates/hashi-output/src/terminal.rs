@@ -77,7 +77,7 @@ pub fn run_tables(summary: &TransitSummary, fallback: &str) -> String {
         .outputs
         .iter()
         .map(|(name, output)| {
-            let unit = summary.units.get(name).copied().unwrap_or("-").to_string();
+            let unit = summary.units.get(name).cloned().unwrap_or_else(|| "-".to_string());
             let mut row = vec![name.clone(), output.quantity.clone(), unit];
             row.extend([Some(output.max_dynamic), Some(output.min_dynamic), output.static_extreme].map(number));
             row.extend(
