@@ -410,7 +410,8 @@ impl Comparison {
         self.spectrum_charts
             .iter()
             .map(|chart| {
-                let Some((_, values)) = outcome.columns.iter().find(|(name, _)| *name == chart.output) else {
+                let Some(values) = outcome.output_history(&chart.output, crate::transit_run::OutputPart::Dynamic)
+                else {
                     return CaseSpectrum::default();
                 };
                 match chart.kind {

@@ -863,8 +863,10 @@ pub struct RunOutcome {
     pub summary: TransitSummary,
     /// Times (s).
     pub times: Vec<f64>,
-    /// Named histories, one value per time.
+    /// Named histories, one value per time (the columns of `histories.csv`).
     pub columns: Vec<(String, Vec<f64>)>,
+    /// What each of [`RunOutcome::columns`] holds, in the same order.
+    pub kinds: Vec<HistoryKind>,
     /// The raw transit result.
     pub result: TransitResult,
     /// The vehicles as placed for this transit (positions over time by
@@ -872,6 +874,139 @@ pub struct RunOutcome {
     pub traffic: Vec<hashi_core::interaction::Traveller>,
     /// The road surface the tyres ran on (elevations in m).
     pub road: hashi_core::road::Surface,
+}
+
+/// The part of an output's response a history holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OutputPart {
+    /// The dynamic response (the output's unit, up positive).
+    Dynamic,
+    /// Its static counterpart under the static wheel loads at each time.
+    Static,
+    /// A reaction's or internal force's quasi-static part (its static solution under the
+    /// step's wheel loads, the mode-acceleration method's first term).
+    QuasiStatic,
+    /// A reaction's part due to the bridge's inertia (dynamic − quasi-static).
+    Inertia,
+}
+
+impl OutputPart {
+    /// The suffix of its column after the output's name (`""`, `_static`, `_quasi_static`,
+    /// `_inertia`).
+    pub fn suffix(self) -> &'static str {
+        match self {
+            OutputPart::Dynamic => "",
+            OutputPart::Static => "_static",
+            OutputPart::QuasiStatic => "_quasi_static",
+            OutputPart::Inertia => "_inertia",
+        }
+    }
+}
+
+/// What a history column holds.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum HistoryKind {
+    /// A part of an output's response (the output's unit).
+    Output {
+        /// The output's name.
+        output: String,
+        /// Which part.
+        part: OutputPart,
+    },
+    /// A tyre's load (N, compression positive).
+    TyreLoad {
+        /// The vehicle's name.
+        vehicle: String,
+        /// The tyre's index in the vehicle.
+        tyre: usize,
+    },
+    /// A vehicle DOF's displacement (m or rad) or, with `acceleration`, its acceleration
+    /// (m/s² or rad/s²).
+    VehicleDof {
+        /// The vehicle's name.
+        vehicle: String,
+        /// The DOF's index in the vehicle.
+        dof: usize,
+        /// The acceleration rather than the displacement.
+        acceleration: bool,
+    },
+}
+
+/// An output's histories, typed: each part with its values (one per time).
+#[derive(Clone, Debug, PartialEq)]
+pub struct OutputHistories<'a> {
+    /// The output's name.
+    pub output: &'a str,
+    /// Its parts in column order (the dynamic response first).
+    pub parts: Vec<(OutputPart, &'a [f64])>,
+}
+
+/// A tyre's load history (N, compression positive, one value per time).
+#[derive(Clone, Debug, PartialEq)]
+pub struct TyreHistory<'a> {
+    /// The vehicle's name.
+    pub vehicle: &'a str,
+    /// The tyre's index in the vehicle ([`WheelSummary::tyre`]).
+    pub tyre: usize,
+    /// The loads (N).
+    pub loads_n: &'a [f64],
+}
+
+/// The histories of a transit as typed series ([`RunOutcome::histories`]): what the plots
+/// draw, with no column name to match.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TransitHistories<'a> {
+    /// The times (s).
+    pub times: &'a [f64],
+    /// Per output, in the scenario's order.
+    pub outputs: Vec<OutputHistories<'a>>,
+    /// Per tyre of every vehicle, in order.
+    pub tyres: Vec<TyreHistory<'a>>,
+}
+
+impl TransitHistories<'_> {
+    /// The histories of output `name`, if it has any.
+    pub fn output(&self, name: &str) -> Option<&OutputHistories<'_>> {
+        self.outputs.iter().find(|histories| histories.output == name)
+    }
+
+    /// The load history of tyre `tyre` of vehicle `vehicle`.
+    pub fn tyre(&self, vehicle: &str, tyre: usize) -> Option<&[f64]> {
+        self.tyres.iter().find(|history| history.vehicle == vehicle && history.tyre == tyre).map(|h| h.loads_n)
+    }
+}
+
+impl RunOutcome {
+    /// The histories as typed series, from [`RunOutcome::columns`] and [`RunOutcome::kinds`].
+    pub fn histories(&self) -> TransitHistories<'_> {
+        let mut outputs: Vec<OutputHistories<'_>> = Vec::new();
+        let mut tyres = Vec::new();
+        for ((_, values), kind) in self.columns.iter().zip(&self.kinds) {
+            match kind {
+                HistoryKind::Output { output, part } => {
+                    match outputs.iter_mut().find(|histories| histories.output == output) {
+                        Some(histories) => histories.parts.push((*part, values)),
+                        None => outputs.push(OutputHistories { output, parts: vec![(*part, values)] }),
+                    }
+                }
+                HistoryKind::TyreLoad { vehicle, tyre } => {
+                    tyres.push(TyreHistory { vehicle, tyre: *tyre, loads_n: values })
+                }
+                HistoryKind::VehicleDof { .. } => {}
+            }
+        }
+        TransitHistories { times: &self.times, outputs, tyres }
+    }
+
+    /// The `part` history of output `output` (its unit, one value per time), if recorded.
+    pub fn output_history(&self, output: &str, part: OutputPart) -> Option<&[f64]> {
+        self.columns.iter().zip(&self.kinds).find_map(|((_, values), kind)| match kind {
+            HistoryKind::Output { output: name, part: found } if name == output && *found == part => {
+                Some(values.as_slice())
+            }
+            _ => None,
+        })
+    }
 }
 
 /// What a transit keeps of the bridge's modal response ([`run_transit_recorded`]). Every
@@ -1119,6 +1254,8 @@ pub fn run_transit_recorded(
 
     let level_window = level_window(&scenario.levels.window, &traffic, deck.extent_x());
     let mut columns: Vec<(String, Vec<f64>)> = Vec::new();
+    let mut kinds: Vec<HistoryKind> = Vec::new();
+    let part = |output: &str, part: OutputPart| HistoryKind::Output { output: output.to_string(), part };
     // The unit of each column, filled up to `columns.len()` with the unit of the output whose
     // columns (its own and its counterparts') were pushed last.
     let (mut column_units, mut unit): (Vec<&'static str>, &'static str) = (Vec::new(), "-");
@@ -1138,7 +1275,8 @@ pub fn run_transit_recorded(
                     warnings.push(Warning::NoImpactMetrics { output: output.name.clone(), reason: error.to_string() });
                 }
                 columns.push((output.name.clone(), dynamic));
-                columns.push((format!("{}_static", output.name), static_history));
+                columns.push((format!("{}{}", output.name, OutputPart::Static.suffix()), static_history));
+                kinds.extend([part(&output.name, OutputPart::Dynamic), part(&output.name, OutputPart::Static)]);
                 outputs.insert(output.name.clone(), summary);
                 continue;
             }
@@ -1152,8 +1290,10 @@ pub fn run_transit_recorded(
                     (quasi_static, dynamic),
                     sample_rate,
                 );
-                columns
-                    .extend(histories.into_iter().map(|(suffix, values)| (format!("{}{suffix}", output.name), values)));
+                for (which, values) in histories {
+                    columns.push((format!("{}{}", output.name, which.suffix()), values));
+                    kinds.push(part(&output.name, which));
+                }
                 outputs.insert(output.name.clone(), summary);
                 continue;
             }
@@ -1161,6 +1301,7 @@ pub fn run_transit_recorded(
             _ => unreachable!("the histories are made from the probes"),
         };
         columns.push((output.name.clone(), dynamic.clone()));
+        kinds.push(part(&output.name, OutputPart::Dynamic));
         let mut summary = OutputSummary::new(output.quantity.name(), output.x, output.y, &dynamic);
         // The exact static history of the point's displacement, and the modal check against it.
         let exact_static = shape_terms(output, &bridge.system, deck, &bridge.modes).map(|(terms, shape)| {
@@ -1195,7 +1336,8 @@ pub fn run_transit_recorded(
                 if let Err(error) = summary.add_impact(&dynamic, &static_history, sample_rate) {
                     warnings.push(Warning::NoImpactMetrics { output: output.name.clone(), reason: error.to_string() });
                 }
-                columns.push((format!("{}_static", output.name), static_history));
+                columns.push((format!("{}{}", output.name, OutputPart::Static.suffix()), static_history));
+                kinds.push(part(&output.name, OutputPart::Static));
             }
             Quantity::Acceleration => {
                 // Every level over the window `[levels]` names (default the whole record, the
@@ -1317,6 +1459,7 @@ pub fn run_transit_recorded(
                 affected_by_tension: tension,
             });
             columns.push((format!("{prefix}_tyre{tyre_index}_load_n"), loads));
+            kinds.push(HistoryKind::TyreLoad { vehicle: vehicle.name.clone(), tyre: tyre_index });
             column_units.push("N");
         }
         let dofs = traveller.vehicle.dof_count();
@@ -1325,6 +1468,11 @@ pub fn run_transit_recorded(
             let pick = |values: &[f64]| values.iter().skip(dof).step_by(dofs).copied().collect::<Vec<f64>>();
             columns.push((format!("{prefix}_{dof_name}"), pick(&result.vehicle_displacements[index])));
             columns.push((format!("{prefix}_{dof_name}_acceleration"), pick(&result.vehicle_accelerations[index])));
+            kinds.extend([false, true].map(|acceleration| HistoryKind::VehicleDof {
+                vehicle: vehicle.name.clone(),
+                dof,
+                acceleration,
+            }));
             // A sprung mass's one DOF is its bounce; a multibody vehicle's DOFs say their motion.
             let translation = match &vehicle.model {
                 VehicleModel::Multibody { assembled, .. } => {
@@ -1375,7 +1523,7 @@ pub fn run_transit_recorded(
     };
     check_distinct_columns(scenario, &columns)?;
     check_finite_outcome(&summary, &result.times, &columns)?;
-    Ok(RunOutcome { summary, times: result.times.clone(), columns, result, traffic, road })
+    Ok(RunOutcome { summary, times: result.times.clone(), columns, kinds, result, traffic, road })
 }
 
 /// The traffic, time step (s), steps and duration (s) of a transit, with the warnings of the
@@ -1708,8 +1856,8 @@ fn check_time_step(
     Ok(())
 }
 
-/// Histories named by a column suffix.
-type NamedHistories = Vec<(&'static str, Vec<f64>)>;
+/// An output's histories by their part.
+type PartHistories = Vec<(OutputPart, Vec<f64>)>;
 
 /// The row of an internal-force output (a beam's or girder's section force, a deck shell's
 /// resultant) read by the reaction machinery, and the sign that turns it into the output's
@@ -1872,7 +2020,7 @@ fn reaction_output(
     (reaction, support): (&ReactionOutput, usize),
     (quasi_static, dynamic): (Vec<f64>, Vec<f64>),
     sample_rate: f64,
-) -> (NamedHistories, OutputSummary) {
+) -> (PartHistories, OutputSummary) {
     let static_history = reaction.static_history(&*bridge.deck, traffic, times);
     let inertia: Vec<f64> = dynamic.iter().zip(&quasi_static).map(|(d, q)| d - q).collect();
     let mut summary = OutputSummary::new("reaction", scenario.bridge.support_positions()[support], 0.0, &dynamic);
@@ -1880,7 +2028,13 @@ fn reaction_output(
     summary.inertia_max_abs = Some(inertia.iter().map(|v| v.abs()).fold(0.0, f64::max));
     // A reaction that never departs from zero has no impact metrics; the summary then omits them.
     let _ = summary.add_impact(&dynamic, &static_history, sample_rate);
-    (vec![("", dynamic), ("_static", static_history), ("_quasi_static", quasi_static), ("_inertia", inertia)], summary)
+    let histories = vec![
+        (OutputPart::Dynamic, dynamic),
+        (OutputPart::Static, static_history),
+        (OutputPart::QuasiStatic, quasi_static),
+        (OutputPart::Inertia, inertia),
+    ];
+    (histories, summary)
 }
 
 /// The sign that turns a shell resultant (moments ∫σ z dz and shear along the facet's normal n)

@@ -75,3 +75,50 @@ fn recording_only_the_outputs_keeps_no_modal_history_and_gives_the_same_bits() {
     let kinds: Vec<&str> = scenario.outputs.iter().map(|output| output.quantity.name()).collect();
     assert!(kinds.contains(&"reaction") && kinds.contains(&"bending_moment"), "{kinds:?}");
 }
+
+/// Goal: the typed histories of a run (`RunOutcome::histories`, what the plots draw) are the
+/// named columns of `histories.csv`, each under the name the column has (`NAME`, `NAME_static`,
+/// a reaction's `NAME_quasi_static` and `NAME_inertia`, `VEHICLE_tyreI_load_n`): every output
+/// has its dynamic part first, displacements and section forces their static counterpart, a
+/// reaction all four parts, and every tyre of the summary its loads. The three-axle example
+/// has a displacement, an acceleration, a reaction and a bending moment. Exact: the series are
+/// the columns' own values.
+#[test]
+fn the_typed_histories_are_the_named_columns() {
+    use hashi_engine::transit_run::{HistoryKind, OutputPart};
+    let scenario = load_scenario(&example("kim2003-ch4-three-axle-transit.toml")).unwrap();
+    let bridge = prepare_bridge(&scenario).unwrap();
+    let outcome = run_transit_recorded(&bridge, &scenario, Recording::Outputs, &mut Silent).unwrap();
+    assert_eq!(outcome.kinds.len(), outcome.columns.len());
+    let histories = outcome.histories();
+    assert_eq!(histories.times, outcome.times.as_slice());
+    let column = |name: &str| outcome.columns.iter().find(|(n, _)| n == name).map(|(_, values)| values.as_slice());
+    assert_eq!(histories.outputs.len(), scenario.outputs.len());
+    for output in &scenario.outputs {
+        let own = histories.output(&output.name).unwrap();
+        let parts: Vec<OutputPart> = own.parts.iter().map(|(part, _)| *part).collect();
+        let expected: &[OutputPart] = match output.quantity.name() {
+            "reaction" => &[OutputPart::Dynamic, OutputPart::Static, OutputPart::QuasiStatic, OutputPart::Inertia],
+            "velocity" | "acceleration" => &[OutputPart::Dynamic],
+            _ => &[OutputPart::Dynamic, OutputPart::Static],
+        };
+        assert_eq!(parts, expected, "{}", output.name);
+        for (part, values) in &own.parts {
+            let name = format!("{}{}", output.name, part.suffix());
+            assert_eq!(Some(*values), column(&name), "{name}");
+            assert_eq!(outcome.output_history(&output.name, *part), Some(*values), "{name}");
+        }
+    }
+    assert_eq!(histories.tyres.len(), outcome.summary.wheels.len());
+    for wheel in &outcome.summary.wheels {
+        let name = format!("{}_tyre{}_load_n", wheel.vehicle.replace([' ', ','], "_"), wheel.tyre);
+        assert_eq!(histories.tyre(&wheel.vehicle, wheel.tyre), column(&name), "{name}");
+    }
+    // The vehicle DOF columns are typed too (and are not an output's or a tyre's).
+    let dofs = outcome.kinds.iter().filter(|kind| matches!(kind, HistoryKind::VehicleDof { .. })).count();
+    assert_eq!(
+        dofs + histories.tyres.len() + histories.outputs.iter().map(|o| o.parts.len()).sum::<usize>(),
+        outcome.columns.len()
+    );
+    assert!(dofs > 0);
+}

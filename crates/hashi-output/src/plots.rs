@@ -33,7 +33,7 @@ use crate::labels::{BAND_AXIS, LEVEL_UNIT, code_words, output_words, quantity_la
 use crate::writers::write_atomically;
 use hashi_engine::input::model_file::GeneratedBridge;
 use hashi_engine::study::{CodeValue, Metric, StudyTables};
-use hashi_engine::transit_run::{LevelWindowRecord, TransitSummary};
+use hashi_engine::transit_run::{LevelWindowRecord, OutputPart, TransitHistories, TransitSummary};
 
 /// Buckets when thinning a long history (two points each).
 const BUCKETS: usize = 1500;
@@ -938,47 +938,36 @@ pub(crate) fn file_name(name: &str) -> String {
 /// The plots of a transit, written into `directory` (usually `RUN/plots/`): per output its
 /// history (dynamic with `_static` and the other parts of a reaction), per vehicle the tyre
 /// loads, per acceleration output the PSD (log-log), the Fourier amplitude spectrum
-/// (|X_k| 2/N in m/s², whole record) and the 1/3-octave levels. `columns` are
-/// the named histories of `histories.csv`, one value per time in `times` (s).
+/// (|X_k| 2/N in m/s², whole record) and the 1/3-octave levels. `histories` are the run's
+/// typed series ([`RunOutcome::histories`](hashi_engine::transit_run::RunOutcome::histories)):
+/// each output's parts and each tyre's loads, one value per time (s).
 pub fn write_transit_plots(
     summary: &TransitSummary,
-    times: &[f64],
-    columns: &[(String, Vec<f64>)],
+    histories: &TransitHistories<'_>,
     directory: &Path,
     formats: &[PlotFormat],
 ) -> Result<Vec<PathBuf>, PlotError> {
     std::fs::create_dir_all(directory).map_err(|source| PlotError::Write { path: directory.to_path_buf(), source })?;
     let mut written = Vec::new();
     let sample_rate = if summary.time_step_s > 0.0 { 1.0 / summary.time_step_s } else { 0.0 };
-    // An output's columns are exactly its own name and its counterparts (`NAME_static`, and
-    // for reactions `NAME_quasi_static` and `NAME_inertia`, as `run_transit` names them), never
-    // a column that merely starts with the name (a vehicle `sprung mass` beside an output
-    // `sprung`).
-    let owner = |column: &str| -> Option<&String> {
-        summary.outputs.keys().find(|name| {
-            column == name.as_str()
-                || column
-                    .strip_prefix(name.as_str())
-                    .is_some_and(|rest| matches!(rest, "_static" | "_quasi_static" | "_inertia"))
-        })
-    };
+    let times = histories.times;
     for (name, output) in &summary.outputs {
-        let series: Vec<Series> = columns
+        // The output's own series, typed by the run (never a column found by its name).
+        let Some(own) = histories.output(name) else { continue };
+        let series: Vec<Series> = own
+            .parts
             .iter()
-            .filter(|(column, _)| owner(column) == Some(name))
-            .map(|(column, values)| {
-                let part = column.strip_prefix(name.as_str()).unwrap_or("").trim_start_matches('_');
-                Series {
-                    label: if part.is_empty() { "dynamic".into() } else { part.replace('_', " ") },
-                    x: times.to_vec(),
-                    y: values.clone(),
-                    ..Series::default()
-                }
+            .map(|(part, values)| Series {
+                label: part_label(*part).into(),
+                x: times.to_vec(),
+                y: values.to_vec(),
+                ..Series::default()
             })
             .collect();
-        if series.is_empty() {
+        let Some(dynamic) = own.parts.iter().find(|(part, _)| *part == OutputPart::Dynamic).map(|(_, values)| *values)
+        else {
             continue;
-        }
+        };
         let what = quantity_words(&output.quantity);
         let at = format!("x = {} m, y = {} m", tick(output.x_m), tick(output.y_m));
         let chart = LineChart {
@@ -992,13 +981,12 @@ pub fn write_transit_plots(
         let stem = directory.join(format!("history_{}", file_name(name)));
         let levels = output.level_window.filter(|_| output.quantity == "acceleration" && sample_rate > 0.0);
         match levels
-            .and_then(|window| running_level_chart(name, &output.quantity, times, &series[0].y, &window, sample_rate))
+            .and_then(|window| running_level_chart(name, &output.quantity, times, dynamic, &window, sample_rate))
         {
             Some(levels) => written.extend(write_stacked_line_charts(&[chart, levels], &stem, formats)?),
             None => written.extend(write_line_chart(&chart, &stem, formats)?),
         }
         if output.quantity == "acceleration" && sample_rate > 0.0 {
-            let dynamic = &series[0].y;
             let nyquist = 0.5 * sample_rate;
             if let Ok(spectrum) = periodogram(dynamic, sample_rate) {
                 let (x, y) = spectrum_range(&spectrum.frequencies_hz, &spectrum.density, nyquist.min(200.0));
@@ -1057,14 +1045,12 @@ pub fn write_transit_plots(
         }
     }
     for vehicle in vehicles {
-        let prefix = vehicle.replace([' ', ','], "_");
         let series: Vec<Series> = summary
             .wheels
             .iter()
             .filter(|w| w.vehicle == vehicle)
             .filter_map(|wheel| {
-                let column = format!("{prefix}_tyre{}_load_n", wheel.tyre);
-                columns.iter().find(|(name, _)| *name == column).map(|(_, values)| Series {
+                histories.tyre(&wheel.vehicle, wheel.tyre).map(|values| Series {
                     label: words(&wheel.tyre_name),
                     x: times.to_vec(),
                     y: values.iter().map(|v| v / 1000.0).collect(),
@@ -1090,6 +1076,16 @@ pub fn write_transit_plots(
         written.extend(write_line_chart(&chart, &directory.join(format!("wheels_{}", file_name(vehicle))), formats)?);
     }
     Ok(written)
+}
+
+/// The legend label of an output's part in its history plot.
+fn part_label(part: OutputPart) -> &'static str {
+    match part {
+        OutputPart::Dynamic => "dynamic",
+        OutputPart::Static => "static",
+        OutputPart::QuasiStatic => "quasi static",
+        OutputPart::Inertia => "inertia",
+    }
 }
 
 /// The range (dB) below its largest value over which a running level is drawn.

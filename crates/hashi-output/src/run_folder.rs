@@ -92,8 +92,7 @@ pub fn write_run_folder(
     let plots = if plots {
         write_transit_plots(
             &outcome.summary,
-            &outcome.times,
-            &outcome.columns,
+            &outcome.histories(),
             &directory.join("plots"),
             &[PlotFormat::Png, PlotFormat::Svg],
         )?

@@ -52,8 +52,7 @@ fn docs_images() {
     let bridge = prepare_bridge(&scenario).expect("bridge");
     let outcome = run_transit(&bridge, &scenario, &mut hashi_engine::progress::Silent).expect("transit");
     let plots = work.join("transit");
-    write_transit_plots(&outcome.summary, &outcome.times, &outcome.columns, &plots, &[PlotFormat::Png])
-        .expect("transit plots");
+    write_transit_plots(&outcome.summary, &outcome.histories(), &plots, &[PlotFormat::Png]).expect("transit plots");
     publish(&plots, "history_midspan", "transit_history");
     publish(&plots, "history_midspan_acceleration", "acceleration_levels");
     publish(&plots, "wheels_truck", "wheel_loads");

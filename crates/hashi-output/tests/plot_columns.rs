@@ -70,8 +70,7 @@ fn history_texts_and_summary(
     let outcome = run_transit(&bridge, &scenario, &mut Silent).expect("transit");
     assert!(outcome.columns.iter().any(|(name, _)| name == "sprung_mass_tyre0_load_n"));
     let directory = Path::new(env!("CARGO_TARGET_TMPDIR")).join(folder);
-    write_transit_plots(&outcome.summary, &outcome.times, &outcome.columns, &directory, &[PlotFormat::Svg])
-        .expect("plots");
+    write_transit_plots(&outcome.summary, &outcome.histories(), &directory, &[PlotFormat::Svg]).expect("plots");
     let svg = std::fs::read_to_string(directory.join(format!("history_{name}.svg"))).expect("history plot");
     let texts = svg
         .split("<text")
