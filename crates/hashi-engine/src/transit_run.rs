@@ -21,7 +21,7 @@ use hashi_core::signal::{
     FrequencyWeighting, LevelOptions, LevelWindow, ThirdOctaveOptions, dominant_frequency_hz, overall_level_db,
     periodogram, root_mean_square, running_levels, third_octave_levels, vibration_level_db,
 };
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::warning::Warning;
 use hashi_input::error::InputError;
@@ -311,10 +311,10 @@ fn vehicle_frequencies_hz(vehicle: &hashi_core::interaction::TransitVehicle) -> 
 }
 
 /// The retained modes and how they were chosen, as `summary.json` echoes them.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ModesRecord {
     /// `count` or `up_to_hz`.
-    pub selection: &'static str,
+    pub selection: String,
     /// The lowest this many modes (`selection = "count"`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub count: Option<usize>,
@@ -335,7 +335,7 @@ impl ModesRecord {
             ModeSelection::Lowest(count) => ("count", Some(count), None),
             ModeSelection::UpToFrequency(hz) => ("up_to_hz", None, Some(hz)),
         };
-        ModesRecord { selection: name, count, up_to_hz, default: false, reason: None }
+        ModesRecord { selection: name.into(), count, up_to_hz, default: false, reason: None }
     }
 }
 
@@ -447,7 +447,7 @@ fn failing_outputs(
 }
 
 /// Summary of one deck output.
-#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct OutputSummary {
     /// `displacement`, `velocity` or `acceleration`.
     pub quantity: String,
@@ -506,8 +506,8 @@ pub struct OutputSummary {
     pub level_window: Option<LevelWindowRecord>,
     /// Frequency-weighted levels asked for by `[levels] weightings`, by weighting (`wk`: ISO
     /// 2631-1 Wk, vertical; `wd`: Wd, horizontal), over `level_window`; absent when none.
-    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
-    pub weighted_levels: BTreeMap<&'static str, WeightedLevelsRecord>,
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub weighted_levels: BTreeMap<String, WeightedLevelsRecord>,
     /// The output's static response from the retained modes over its exact static solution,
     /// both under the static wheel loads at the time of the exact static extreme
     /// ([`modal_static_ratio`]); 1 when the modes miss nothing, warned
@@ -555,7 +555,7 @@ impl OutputSummary {
 }
 
 /// Summary of one tyre.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct WheelSummary {
     /// Vehicle name.
     pub vehicle: String,
@@ -584,7 +584,7 @@ pub struct WheelSummary {
 }
 
 /// An output's frequency-weighted levels over its `level_window`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct WeightedLevelsRecord {
     /// RMS of the weighted acceleration (m/s²).
     pub rms_m_per_s2: f64,
@@ -598,7 +598,7 @@ pub struct WeightedLevelsRecord {
 
 /// The window (s, from the start of the record) and meter settings of an output's running
 /// levels.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct LevelWindowRecord {
     /// Start (s).
     pub from_s: f64,
@@ -611,10 +611,10 @@ pub struct LevelWindowRecord {
 }
 
 /// The tyre-road contact of a run as data in `summary.json`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct ContactRecord {
     /// `linear` (the source's model) or `unilateral`.
-    pub model: &'static str,
+    pub model: String,
     /// Some tyre went into tension (linear contact): every output and tyre figure is marked
     /// `affected_by_tension`.
     pub tension: bool,
@@ -629,7 +629,7 @@ pub const SUMMARY_SCHEMA_VERSION: u32 = 1;
 
 /// The time-integration scheme as data in `summary.json`, e.g.
 /// `{"kind": "newmark", "beta": 0.25, "gamma": 0.5}`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum SchemeRecord {
     /// Newmark's β and γ.
@@ -662,7 +662,7 @@ impl From<Scheme> for SchemeRecord {
 }
 
 /// The step solver as data in `summary.json`, e.g. `{"kind": "woodbury"}`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum SolverRecord {
     /// Woodbury identity on the rank-r tyre update.
@@ -691,7 +691,7 @@ impl From<StepSolver> for SolverRecord {
 }
 
 /// A setting's value as used and whether it is the default (the scenario omitted it).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SettingRecord {
     /// The value used.
     pub value: f64,
@@ -700,10 +700,10 @@ pub struct SettingRecord {
 }
 
 /// The modal damping as used.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DampingRecord {
     /// `uniform`, `rayleigh` or `per_mode`.
-    pub kind: &'static str,
+    pub kind: String,
     /// The ratios given (uniform: one; Rayleigh: those of its two modes; per mode: one a mode).
     pub ratios: Vec<f64>,
     /// Rayleigh: the two reference modes (1-based).
@@ -716,7 +716,7 @@ pub struct DampingRecord {
 }
 
 /// The time step as used.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TimeStepRecord {
     /// The step (s).
     pub value: f64,
@@ -726,7 +726,7 @@ pub struct TimeStepRecord {
 }
 
 /// Every setting that has a default, with the value used (`summary.json`'s `settings`).
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SettingsRecord {
     /// The retained modes and how they were chosen.
     pub modes: ModesRecord,
@@ -766,7 +766,7 @@ impl SettingsRecord {
         SettingsRecord {
             modes: bridge.modes_used.clone(),
             damping: DampingRecord {
-                kind,
+                kind: kind.into(),
                 ratios,
                 modes,
                 mode_ratios: bridge.modal.damping_ratios.clone(),
@@ -781,7 +781,7 @@ impl SettingsRecord {
 }
 
 /// The summary of a transit (`summary.json`).
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TransitSummary {
     /// The layout version of this file ([`SUMMARY_SCHEMA_VERSION`]).
     pub schema_version: u32,
@@ -811,12 +811,12 @@ pub struct TransitSummary {
     pub max_iterations_per_step: usize,
     /// The SI unit of each output's values (extremes, RMS; DIF and impact factor are
     /// dimensionless, levels in dB re 1e-5 m/s²), by output name.
-    pub units: BTreeMap<String, &'static str>,
+    pub units: BTreeMap<String, String>,
     /// The SI unit of each column of `histories.csv` (and of each `histories/NAME.npy`), by
     /// column: `time_s` in s, an output and its counterparts (`NAME_static`, ...) in the
     /// output's unit, tyre loads in N, vehicle DOFs in m or rad and their accelerations in m/s²
     /// or rad/s².
-    pub history_units: BTreeMap<String, &'static str>,
+    pub history_units: BTreeMap<String, String>,
     /// Per output.
     pub outputs: BTreeMap<String, OutputSummary>,
     /// Per tyre.
@@ -834,8 +834,10 @@ pub struct RunOutcome {
     pub summary: TransitSummary,
     /// Times (s).
     pub times: Vec<f64>,
-    /// Named histories, one value per time.
+    /// Named histories, one value per time (the columns of `histories.csv`).
     pub columns: Vec<(String, Vec<f64>)>,
+    /// What each of [`RunOutcome::columns`] holds, in the same order.
+    pub kinds: Vec<HistoryKind>,
     /// The raw transit result.
     pub result: TransitResult,
     /// The vehicles as placed for this transit (positions over time by
@@ -843,6 +845,139 @@ pub struct RunOutcome {
     pub traffic: Vec<hashi_core::interaction::Traveller>,
     /// The road surface the tyres ran on (elevations in m).
     pub road: hashi_core::road::Surface,
+}
+
+/// The part of an output's response a history holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OutputPart {
+    /// The dynamic response (the output's unit, up positive).
+    Dynamic,
+    /// Its static counterpart under the static wheel loads at each time.
+    Static,
+    /// A reaction's or internal force's quasi-static part (its static solution under the
+    /// step's wheel loads, the mode-acceleration method's first term).
+    QuasiStatic,
+    /// A reaction's part due to the bridge's inertia (dynamic − quasi-static).
+    Inertia,
+}
+
+impl OutputPart {
+    /// The suffix of its column after the output's name (`""`, `_static`, `_quasi_static`,
+    /// `_inertia`).
+    pub fn suffix(self) -> &'static str {
+        match self {
+            OutputPart::Dynamic => "",
+            OutputPart::Static => "_static",
+            OutputPart::QuasiStatic => "_quasi_static",
+            OutputPart::Inertia => "_inertia",
+        }
+    }
+}
+
+/// What a history column holds.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum HistoryKind {
+    /// A part of an output's response (the output's unit).
+    Output {
+        /// The output's name.
+        output: String,
+        /// Which part.
+        part: OutputPart,
+    },
+    /// A tyre's load (N, compression positive).
+    TyreLoad {
+        /// The vehicle's name.
+        vehicle: String,
+        /// The tyre's index in the vehicle.
+        tyre: usize,
+    },
+    /// A vehicle DOF's displacement (m or rad) or, with `acceleration`, its acceleration
+    /// (m/s² or rad/s²).
+    VehicleDof {
+        /// The vehicle's name.
+        vehicle: String,
+        /// The DOF's index in the vehicle.
+        dof: usize,
+        /// The acceleration rather than the displacement.
+        acceleration: bool,
+    },
+}
+
+/// An output's histories, typed: each part with its values (one per time).
+#[derive(Clone, Debug, PartialEq)]
+pub struct OutputHistories<'a> {
+    /// The output's name.
+    pub output: &'a str,
+    /// Its parts in column order (the dynamic response first).
+    pub parts: Vec<(OutputPart, &'a [f64])>,
+}
+
+/// A tyre's load history (N, compression positive, one value per time).
+#[derive(Clone, Debug, PartialEq)]
+pub struct TyreHistory<'a> {
+    /// The vehicle's name.
+    pub vehicle: &'a str,
+    /// The tyre's index in the vehicle ([`WheelSummary::tyre`]).
+    pub tyre: usize,
+    /// The loads (N).
+    pub loads_n: &'a [f64],
+}
+
+/// The histories of a transit as typed series ([`RunOutcome::histories`]): what the plots
+/// draw, with no column name to match.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TransitHistories<'a> {
+    /// The times (s).
+    pub times: &'a [f64],
+    /// Per output, in the scenario's order.
+    pub outputs: Vec<OutputHistories<'a>>,
+    /// Per tyre of every vehicle, in order.
+    pub tyres: Vec<TyreHistory<'a>>,
+}
+
+impl TransitHistories<'_> {
+    /// The histories of output `name`, if it has any.
+    pub fn output(&self, name: &str) -> Option<&OutputHistories<'_>> {
+        self.outputs.iter().find(|histories| histories.output == name)
+    }
+
+    /// The load history of tyre `tyre` of vehicle `vehicle`.
+    pub fn tyre(&self, vehicle: &str, tyre: usize) -> Option<&[f64]> {
+        self.tyres.iter().find(|history| history.vehicle == vehicle && history.tyre == tyre).map(|h| h.loads_n)
+    }
+}
+
+impl RunOutcome {
+    /// The histories as typed series, from [`RunOutcome::columns`] and [`RunOutcome::kinds`].
+    pub fn histories(&self) -> TransitHistories<'_> {
+        let mut outputs: Vec<OutputHistories<'_>> = Vec::new();
+        let mut tyres = Vec::new();
+        for ((_, values), kind) in self.columns.iter().zip(&self.kinds) {
+            match kind {
+                HistoryKind::Output { output, part } => {
+                    match outputs.iter_mut().find(|histories| histories.output == output) {
+                        Some(histories) => histories.parts.push((*part, values)),
+                        None => outputs.push(OutputHistories { output, parts: vec![(*part, values)] }),
+                    }
+                }
+                HistoryKind::TyreLoad { vehicle, tyre } => {
+                    tyres.push(TyreHistory { vehicle, tyre: *tyre, loads_n: values })
+                }
+                HistoryKind::VehicleDof { .. } => {}
+            }
+        }
+        TransitHistories { times: &self.times, outputs, tyres }
+    }
+
+    /// The `part` history of output `output` (its unit, one value per time), if recorded.
+    pub fn output_history(&self, output: &str, part: OutputPart) -> Option<&[f64]> {
+        self.columns.iter().zip(&self.kinds).find_map(|((_, values), kind)| match kind {
+            HistoryKind::Output { output: name, part: found } if name == output && *found == part => {
+                Some(values.as_slice())
+            }
+            _ => None,
+        })
+    }
 }
 
 /// What a transit keeps of the bridge's modal response ([`run_transit_recorded`]). Every
@@ -1090,6 +1225,8 @@ pub fn run_transit_recorded(
 
     let level_window = level_window(&scenario.levels.window, &traffic, deck.extent_x());
     let mut columns: Vec<(String, Vec<f64>)> = Vec::new();
+    let mut kinds: Vec<HistoryKind> = Vec::new();
+    let part = |output: &str, part: OutputPart| HistoryKind::Output { output: output.to_string(), part };
     // The unit of each column, filled up to `columns.len()` with the unit of the output whose
     // columns (its own and its counterparts') were pushed last.
     let (mut column_units, mut unit): (Vec<&'static str>, &'static str) = (Vec::new(), "-");
@@ -1109,7 +1246,8 @@ pub fn run_transit_recorded(
                     warnings.push(Warning::NoImpactMetrics { output: output.name.clone(), reason: error.to_string() });
                 }
                 columns.push((output.name.clone(), dynamic));
-                columns.push((format!("{}_static", output.name), static_history));
+                columns.push((format!("{}{}", output.name, OutputPart::Static.suffix()), static_history));
+                kinds.extend([part(&output.name, OutputPart::Dynamic), part(&output.name, OutputPart::Static)]);
                 outputs.insert(output.name.clone(), summary);
                 continue;
             }
@@ -1123,8 +1261,10 @@ pub fn run_transit_recorded(
                     (quasi_static, dynamic),
                     sample_rate,
                 );
-                columns
-                    .extend(histories.into_iter().map(|(suffix, values)| (format!("{}{suffix}", output.name), values)));
+                for (which, values) in histories {
+                    columns.push((format!("{}{}", output.name, which.suffix()), values));
+                    kinds.push(part(&output.name, which));
+                }
                 outputs.insert(output.name.clone(), summary);
                 continue;
             }
@@ -1132,6 +1272,7 @@ pub fn run_transit_recorded(
             _ => unreachable!("the histories are made from the probes"),
         };
         columns.push((output.name.clone(), dynamic.clone()));
+        kinds.push(part(&output.name, OutputPart::Dynamic));
         let mut summary = OutputSummary::new(output.quantity.name(), output.x, output.y, &dynamic);
         // The exact static history of the point's displacement, and the modal check against it.
         let exact_static = shape_terms(output, &bridge.system, deck, &bridge.modes).map(|(terms, shape)| {
@@ -1166,7 +1307,8 @@ pub fn run_transit_recorded(
                 if let Err(error) = summary.add_impact(&dynamic, &static_history, sample_rate) {
                     warnings.push(Warning::NoImpactMetrics { output: output.name.clone(), reason: error.to_string() });
                 }
-                columns.push((format!("{}_static", output.name), static_history));
+                columns.push((format!("{}{}", output.name, OutputPart::Static.suffix()), static_history));
+                kinds.push(part(&output.name, OutputPart::Static));
             }
             Quantity::Acceleration => {
                 // Every level over the window `[levels]` names (default the whole record, the
@@ -1219,7 +1361,7 @@ pub fn run_transit_recorded(
                     match running_levels(&dynamic, sample_rate, &weighted) {
                         Ok(levels) => {
                             summary.weighted_levels.insert(
-                                weighting.name(),
+                                weighting.name().to_string(),
                                 WeightedLevelsRecord {
                                     rms_m_per_s2: levels.rms,
                                     vl_db: levels.vl_db,
@@ -1288,6 +1430,7 @@ pub fn run_transit_recorded(
                 affected_by_tension: tension,
             });
             columns.push((format!("{prefix}_tyre{tyre_index}_load_n"), loads));
+            kinds.push(HistoryKind::TyreLoad { vehicle: vehicle.name.clone(), tyre: tyre_index });
             column_units.push("N");
         }
         let dofs = traveller.vehicle.dof_count();
@@ -1296,6 +1439,11 @@ pub fn run_transit_recorded(
             let pick = |values: &[f64]| values.iter().skip(dof).step_by(dofs).copied().collect::<Vec<f64>>();
             columns.push((format!("{prefix}_{dof_name}"), pick(&result.vehicle_displacements[index])));
             columns.push((format!("{prefix}_{dof_name}_acceleration"), pick(&result.vehicle_accelerations[index])));
+            kinds.extend([false, true].map(|acceleration| HistoryKind::VehicleDof {
+                vehicle: vehicle.name.clone(),
+                dof,
+                acceleration,
+            }));
             // A sprung mass's one DOF is its bounce; a multibody vehicle's DOFs say their motion.
             let translation = match &vehicle.model {
                 VehicleModel::Multibody { assembled, .. } => {
@@ -1308,10 +1456,11 @@ pub fn run_transit_recorded(
     }
     let history_units = std::iter::once(("time_s".to_string(), "s"))
         .chain(columns.iter().map(|(name, _)| name.clone()).zip(column_units))
+        .map(|(name, unit)| (name, unit.to_string()))
         .collect();
     let units = outputs
         .iter()
-        .map(|(name, output)| (name.clone(), hashi_input::scenario::quantity_unit(&output.quantity)))
+        .map(|(name, output)| (name.clone(), hashi_input::scenario::quantity_unit(&output.quantity).to_string()))
         .collect();
     let summary = TransitSummary {
         schema_version: SUMMARY_SCHEMA_VERSION,
@@ -1329,7 +1478,8 @@ pub fn run_transit_recorded(
             model: match scenario.tyre_contact {
                 ContactModel::Linear => "linear",
                 ContactModel::Unilateral => "unilateral",
-            },
+            }
+            .into(),
             tension,
             flight: result.has_flight(),
             unsettled_steps: result.unsettled_contact_steps,
@@ -1344,7 +1494,7 @@ pub fn run_transit_recorded(
     };
     check_distinct_columns(scenario, &columns)?;
     check_finite_outcome(&summary, &result.times, &columns)?;
-    Ok(RunOutcome { summary, times: result.times.clone(), columns, result, traffic, road })
+    Ok(RunOutcome { summary, times: result.times.clone(), columns, kinds, result, traffic, road })
 }
 
 /// The traffic, time step (s), steps and duration (s) of a transit, with the warnings of the
@@ -1605,16 +1755,8 @@ fn check_finite_outcome(
     Ok(())
 }
 
-/// The fewest time steps per period of the highest retained mode, and per bump passage, below
-/// which a run is refused: fewer than 2 per period put the mode above the Nyquist frequency of
-/// the histories, and a bump crossed in fewer than 4 steps is not a pulse any more but a few
-/// samples of it (the results would be meaningless, not merely inaccurate).
-pub const MIN_STEPS_PER_PERIOD: f64 = 2.0;
-/// See [`MIN_STEPS_PER_PERIOD`].
-pub const MIN_STEPS_PER_BUMP: f64 = 4.0;
-/// Fewer time steps than this per period of the highest mode, or per bump passage, give a
-/// warning (the response is resolved, but inaccurately); the automatic step gives 20 and 10.
-pub const ADVISED_STEPS: f64 = 10.0;
+/// The time-step thresholds of a run (defined with the scenario, which the ride file shares).
+pub use hashi_input::scenario::{ADVISED_STEPS, MIN_STEPS_PER_BUMP, MIN_STEPS_PER_PERIOD};
 
 /// The highest speed (m/s) of a profile over [0, end] (s): at the ends and at the table's rows
 /// (a constant acceleration is monotonic, a table linear between rows).
@@ -1685,8 +1827,8 @@ fn check_time_step(
     Ok(())
 }
 
-/// Histories named by a column suffix.
-type NamedHistories = Vec<(&'static str, Vec<f64>)>;
+/// An output's histories by their part.
+type PartHistories = Vec<(OutputPart, Vec<f64>)>;
 
 /// The row of an internal-force output (a beam's or girder's section force, a deck shell's
 /// resultant) read by the reaction machinery, and the sign that turns it into the output's
@@ -1859,7 +2001,7 @@ fn reaction_output(
     (reaction, support): (&ReactionOutput, usize),
     (quasi_static, dynamic): (Vec<f64>, Vec<f64>),
     sample_rate: f64,
-) -> (NamedHistories, OutputSummary) {
+) -> (PartHistories, OutputSummary) {
     let static_history = reaction.static_history(&*bridge.deck, traffic, times);
     let inertia: Vec<f64> = dynamic.iter().zip(&quasi_static).map(|(d, q)| d - q).collect();
     let mut summary = OutputSummary::new("reaction", scenario.bridge.support_positions()[support], 0.0, &dynamic);
@@ -1867,7 +2009,13 @@ fn reaction_output(
     summary.inertia_max_abs = Some(inertia.iter().map(|v| v.abs()).fold(0.0, f64::max));
     // A reaction that never departs from zero has no impact metrics; the summary then omits them.
     let _ = summary.add_impact(&dynamic, &static_history, sample_rate);
-    (vec![("", dynamic), ("_static", static_history), ("_quasi_static", quasi_static), ("_inertia", inertia)], summary)
+    let histories = vec![
+        (OutputPart::Dynamic, dynamic),
+        (OutputPart::Static, static_history),
+        (OutputPart::QuasiStatic, quasi_static),
+        (OutputPart::Inertia, inertia),
+    ];
+    (histories, summary)
 }
 
 /// The sign that turns a shell resultant (moments ∫σ z dz and shear along the facet's normal n)
