@@ -1898,6 +1898,19 @@ fn reaction_force(bridge: &PreparedBridge, scenario: &Scenario, at: ReactionAt) 
                 GeneratedBridge::Girder(_) => {}
             }
         }
+        // Deck nodes that follow the restrained node (rigid links or ties carrying uz, e.g. a
+        // girder bridge's deck over a bearing): a load there reaches the support without
+        // passing through the free equations.
+        if let GeneratedBridge::Girder(girder) = &scenario.bridge
+            && dof == Dof::TranslationZ
+        {
+            let followers = vertical_followers(model, *restrained);
+            for (index, deck_node) in girder.deck_nodes.iter().flatten().enumerate() {
+                if followers.contains(deck_node) {
+                    direct.push((index, 0));
+                }
+            }
+        }
         let part = restraint_row(model, &bridge.system.dofs, *restrained, dof)?;
         row.stiffness.extend(part.stiffness);
         row.mass.extend(part.mass);
@@ -1907,6 +1920,30 @@ fn reaction_force(bridge: &PreparedBridge, scenario: &Scenario, at: ReactionAt) 
         return Err(ModelError::NotRestrained { node, dof }.into());
     }
     Ok(ReactionOutput::new(&row, &bridge.factor, bridge.modes.shapes.as_ref(), None).with_direct_supports(direct))
+}
+
+/// The nodes whose uz follows `leader`'s uz one to one, through chains of rigid links and of
+/// ties that carry uz (the leader itself excluded).
+fn vertical_followers(model: &hashi_core::fem::Model, leader: NodeId) -> Vec<NodeId> {
+    let mut found = vec![leader];
+    let mut next = 0;
+    while next < found.len() {
+        let current = found[next];
+        next += 1;
+        let linked = model.rigid_links.iter().filter(|link| link.leader == current).map(|link| link.follower);
+        let tied = model
+            .ties
+            .iter()
+            .filter(|tie| tie.leader == current && tie.dofs.contains(Dof::TranslationZ))
+            .map(|tie| tie.follower);
+        for follower in linked.chain(tied).collect::<Vec<_>>() {
+            if !found.contains(&follower) {
+                found.push(follower);
+            }
+        }
+    }
+    found.remove(0);
+    found
 }
 
 /// The nodes of support line `at` (a beam's support, a girder's bearing, a mesh support group)

@@ -238,3 +238,43 @@ fn timoshenko_young_a_scenarios_outputs_under_a_standing_truck() {
     }
     assert_eq!(run.results.outputs_without_static_value, vec!["shaking".to_string()]);
 }
+
+/// Invariant (two paths to one static reaction): on the chapter-4 three-girder shell model
+/// (examples/kim2003-ch4-design-loads-girder.toml), the middle girder's bearing reaction under
+/// a 1 N force standing on the deck, from the direct solve (reactions as K u − f at the fixed
+/// DOFs, followers carried to their leaders), equals the transit's static counterpart (the
+/// reciprocal influence field plus the share of a load on deck nodes that follow the bearing
+/// through rigid links). Points: over the bearing's cell (x = 0.5 m, where a load on the deck
+/// nodes at x = 0 reaches the bearing directly, which the reciprocal field alone missed: it
+/// gave 0.504 instead of 1.009), off the girder near it, at mid-span and near the far end.
+/// Tolerance: round-off of two solves (1e-9 of the largest value, 1 N).
+#[test]
+fn a_girder_bearing_reaction_by_the_direct_solve_equals_the_transits_static_counterpart() {
+    let source = std::fs::read_to_string(example("kim2003-ch4-design-loads-girder.toml")).unwrap();
+    let points = [(0.5, 0.0), (0.3, -2.65), (0.7, 1.2), (20.2, 1.0), (40.0, 2.65)];
+    let mut text = source.replace("up_to_hz = 30.0", "count = 2");
+    let cut = text.find("[[load_cases]]").unwrap();
+    text.truncate(cut);
+    for (index, (x, y)) in points.iter().enumerate() {
+        text.push_str(&format!(
+            "[[load_cases]]\nname = \"p{index}\"\nvehicles = [{{ model = {{ kind = \"moving_force\", load_n = 1.0 }}, \
+             position_m = {x}, lateral_offset_m = {y} }}]\n\n"
+        ));
+    }
+    let folder = std::env::temp_dir().join(format!("hashi-girder-bearing-{}", std::process::id()));
+    std::fs::create_dir_all(&folder).unwrap();
+    let path = folder.join("girder.toml");
+    std::fs::write(&path, &text).unwrap();
+    let run = hashi_engine::statics::run_static_file(&path).unwrap();
+    let scenario = hashi_input::scenario::load_scenario(&path).unwrap();
+    std::fs::remove_dir_all(&folder).unwrap();
+    let bridge = hashi_engine::transit_run::prepare_bridge(&scenario).unwrap();
+    let output = scenario.outputs.iter().find(|o| o.name == "g2_bearing").unwrap();
+    let response = hashi_engine::transit_run::static_response(&bridge, &scenario, output).unwrap().unwrap();
+    for (index, (x, y)) in points.iter().enumerate() {
+        let direct = run.results.get(&format!("p{index}")).unwrap().outputs.iter().find(|o| o.name == "g2_bearing");
+        let direct = direct.unwrap().value;
+        let counterpart = response.unit_load_response(bridge.deck.as_ref(), *x, *y);
+        assert!((direct - counterpart).abs() < 1e-9, "at ({x}, {y}): direct {direct}, transit's static {counterpart}");
+    }
+}

@@ -354,6 +354,17 @@ impl Deck for GridDeck {
         true
     }
 
+    /// `node` is a grid index (i × ny + j, as the grid's `nodes[i][j]`); component 0 (its uz)
+    /// has the node's bilinear weight in the cell holding (x, y), any other component 0.
+    fn direct_weight(&self, x: f64, y: f64, node: usize, component: usize) -> f64 {
+        if component != 0 {
+            return 0.0;
+        }
+        self.locate(x, y).map_or(0.0, |(nodes, weights, _)| {
+            nodes.iter().zip(weights).filter(|(n, _)| **n == node).map(|(_, w)| w).sum()
+        })
+    }
+
     fn nodal_weights(&self, x: f64, y: f64) -> Option<Vec<(NodeId, Dof, f64)>> {
         let (nodes, weights, _) = self.locate(x, y)?;
         Some(
