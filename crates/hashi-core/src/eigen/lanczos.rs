@@ -41,12 +41,15 @@
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::reborrow::{Reborrow, ReborrowMut};
 use faer::sparse::SparseColMatRef;
-use faer::{Accum, Mat, MatMut, MatRef, Par, Spec};
+use faer::{Mat, MatMut, MatRef, Par, Spec};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::EigenError;
-use crate::linalg::{LinalgError, SparseFactor, add_product, for_column_pieces, symmetric_product, transpose_product};
+use crate::linalg::{
+    LinalgError, SparseFactor, add_product, for_column_pieces, sparse_product_into, symmetric_product,
+    transpose_product,
+};
 
 /// A column whose norm falls below this fraction of the operator's scale after
 /// orthogonalisation is taken as linearly dependent.
@@ -108,14 +111,7 @@ impl Transform<'_> {
                     }
                 }
                 let mut z = Mat::<f64>::zeros(n, x.ncols());
-                faer::sparse::linalg::matmul::sparse_dense_matmul(
-                    z.as_mut(),
-                    Accum::Replace,
-                    *mass,
-                    original.as_ref(),
-                    1.0,
-                    Par::Seq,
-                );
+                sparse_product_into(z.as_mut(), *mass, original.as_ref());
                 for (position, row) in forward.iter().enumerate() {
                     for k in 0..x.ncols() {
                         x[(position, k)] = z[(*row, k)];
@@ -125,14 +121,7 @@ impl Transform<'_> {
             }
             Transform::MassInnerProduct { factor, mass } => {
                 let mut z = Mat::<f64>::zeros(x.nrows(), x.ncols());
-                faer::sparse::linalg::matmul::sparse_dense_matmul(
-                    z.as_mut(),
-                    Accum::Replace,
-                    *mass,
-                    x.rb(),
-                    1.0,
-                    Par::Seq,
-                );
+                sparse_product_into(z.as_mut(), *mass, x.rb());
                 factor.solve_in_place_with(z.as_mut(), Par::Seq);
                 x.copy_from(&z);
             }

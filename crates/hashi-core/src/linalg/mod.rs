@@ -9,6 +9,7 @@
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::ldlt::factor::{LdltParams, LdltRegularization};
 use faer::linalg::cholesky::llt::factor::{LltParams, LltRegularization};
+use faer::reborrow::ReborrowMut;
 use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::linalg::cholesky::supernodal::{SupernodalLdltRef, SupernodalLltRef};
 use faer::sparse::linalg::cholesky::{
@@ -437,6 +438,10 @@ pub fn for_column_slices(x: MatMut<'_, f64>, kernel: impl Fn(MatMut<'_, f64>) + 
 }
 
 /// Y = A X for a symmetric A stored as a full matrix (both triangles).
+///
+/// The columns of X are split among the rayon threads and each slice is formed by
+/// [`sparse_product_into`]; every entry of Y is summed in the same order whatever the split, so
+/// the result is bitwise the same for any thread count.
 pub fn symmetric_product(matrix: SparseColMatRef<'_, usize, f64>, x: MatRef<'_, f64>) -> Mat<f64> {
     let mut y = Mat::<f64>::zeros(matrix.nrows(), x.ncols());
     let columns = x.ncols();
@@ -455,16 +460,156 @@ pub fn symmetric_product(matrix: SparseColMatRef<'_, usize, f64>, x: MatRef<'_, 
     use rayon::prelude::*;
     pieces.into_par_iter().for_each(|(start, piece)| {
         let width = piece.ncols();
-        faer::sparse::linalg::matmul::sparse_dense_matmul(
-            piece,
-            faer::Accum::Replace,
-            matrix,
-            x.subcols(start, width),
-            1.0,
-            Par::Seq,
-        );
+        sparse_product_into(piece, matrix, x.subcols(start, width));
     });
     y
+}
+
+/// Columns of X that one pass over the sparse matrix serves in [`sparse_product_into`].
+const PRODUCT_WIDTH: usize = 16;
+
+/// Y = A X for a sparse A (every stored entry is used) and a dense X, with sequential kernels.
+///
+/// Each entry is the sum, in the storage order of A (columns ascending, then the entries of
+/// each column as stored), of the products a_ik x_kj, starting from zero, without fused
+/// multiply-adds: the same operations as faer's `sparse_dense_matmul`, so the result is
+/// bitwise the same as it. Unlike that kernel, which reads A once per column of X, this one
+/// reads A once per [`PRODUCT_WIDTH`] columns (X and Y are held row by row meanwhile).
+///
+/// # Panics
+/// If the shapes do not agree (Y: rows of A × columns of X; X: columns of A rows).
+pub fn sparse_product_into(mut y: MatMut<'_, f64>, a: SparseColMatRef<'_, usize, f64>, x: MatRef<'_, f64>) {
+    assert!(y.nrows() == a.nrows() && x.nrows() == a.ncols() && y.ncols() == x.ncols(), "shapes of Y = A X");
+    let mut start = 0;
+    let mut x_rows = Vec::new();
+    let mut y_rows = Vec::new();
+    while start < x.ncols() {
+        let width = PRODUCT_WIDTH.min(x.ncols() - start);
+        match width {
+            PRODUCT_WIDTH => product_rows::<PRODUCT_WIDTH>(
+                y.rb_mut().subcols_mut(start, width),
+                a,
+                x.subcols(start, width),
+                &mut x_rows,
+                &mut y_rows,
+            ),
+            8 => product_rows::<8>(
+                y.rb_mut().subcols_mut(start, width),
+                a,
+                x.subcols(start, width),
+                &mut x_rows,
+                &mut y_rows,
+            ),
+            4 => product_rows::<4>(
+                y.rb_mut().subcols_mut(start, width),
+                a,
+                x.subcols(start, width),
+                &mut x_rows,
+                &mut y_rows,
+            ),
+            _ => {
+                for column in start..start + width {
+                    product_rows::<1>(
+                        y.rb_mut().subcols_mut(column, 1),
+                        a,
+                        x.subcols(column, 1),
+                        &mut x_rows,
+                        &mut y_rows,
+                    );
+                }
+            }
+        }
+        start += width;
+    }
+}
+
+/// Y = A X for exactly `W` columns, through row-major copies of X and Y.
+fn product_rows<const W: usize>(
+    mut y: MatMut<'_, f64>,
+    a: SparseColMatRef<'_, usize, f64>,
+    x: MatRef<'_, f64>,
+    x_rows: &mut Vec<f64>,
+    y_rows: &mut Vec<f64>,
+) {
+    let (rows, depth) = (a.nrows(), a.ncols());
+    x_rows.clear();
+    x_rows.resize(depth * W, 0.0);
+    let x_rows = x_rows.as_chunks_mut::<W>().0;
+    let columns: Vec<Option<&[f64]>> =
+        (0..W).map(|j| x.col(j).try_as_col_major().map(|column| column.as_slice())).collect();
+    if columns.iter().all(Option::is_some) {
+        let columns: Vec<&[f64]> = columns.into_iter().flatten().collect();
+        for (k, row) in x_rows.iter_mut().enumerate() {
+            for j in 0..W {
+                row[j] = columns[j][k];
+            }
+        }
+    } else {
+        for (k, row) in x_rows.iter_mut().enumerate() {
+            for j in 0..W {
+                row[j] = x[(k, j)];
+            }
+        }
+    }
+    y_rows.clear();
+    y_rows.resize(rows * W, 0.0);
+    let y_rows = y_rows.as_chunks_mut::<W>().0;
+    faer::traits::pulp::Arch::new().dispatch(RowProduct::<W> { a, x_rows, y_rows });
+    let mut columns: Vec<&mut [f64]> = y
+        .rb_mut()
+        .col_iter_mut()
+        .filter_map(|column| column.try_as_col_major_mut().map(|c| c.as_slice_mut()))
+        .collect();
+    if columns.len() == W {
+        for (i, row) in y_rows.iter().enumerate() {
+            for j in 0..W {
+                columns[j][i] = row[j];
+            }
+        }
+    } else {
+        drop(columns);
+        for (i, row) in y_rows.iter().enumerate() {
+            for j in 0..W {
+                y[(i, j)] = row[j];
+            }
+        }
+    }
+}
+
+/// The inner loop of [`product_rows`] for the machine's vector instructions (chosen at run
+/// time by pulp, through faer). Each entry is a separate multiply and add, as in scalar code,
+/// so the bits do not depend on the instructions chosen.
+struct RowProduct<'a, const W: usize> {
+    a: SparseColMatRef<'a, usize, f64>,
+    x_rows: &'a [[f64; W]],
+    y_rows: &'a mut [[f64; W]],
+}
+
+impl<const W: usize> faer::traits::pulp::WithSimd for RowProduct<'_, W> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: faer::traits::pulp::Simd>(self, simd: S) {
+        let RowProduct { a, x_rows, y_rows } = self;
+        let (col_ptr, row_idx, values, counts) = (a.col_ptr(), a.row_idx(), a.val(), a.col_nnz());
+        for (k, x_k) in x_rows.iter().enumerate() {
+            let range = match counts {
+                Some(counts) => col_ptr[k]..col_ptr[k] + counts[k],
+                None => col_ptr[k]..col_ptr[k + 1],
+            };
+            let (x_head, x_tail) = S::as_simd_f64s(x_k);
+            for (row, value) in row_idx[range.clone()].iter().zip(&values[range]) {
+                let splat = simd.splat_f64s(*value);
+                let (y_head, y_tail) = S::as_mut_simd_f64s(&mut y_rows[*row]);
+                for (y, x) in y_head.iter_mut().zip(x_head) {
+                    *y = simd.add_f64s(*y, simd.mul_f64s(splat, *x));
+                }
+                for (y, x) in y_tail.iter_mut().zip(x_tail) {
+                    *y += *value * *x;
+                }
+            }
+        }
+    }
 }
 
 /// Y = A X for a symmetric A of which only the lower triangle is read.
