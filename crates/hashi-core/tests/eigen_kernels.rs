@@ -1,10 +1,11 @@
-//! The dense-sparse kernels under the eigen-solver: the multi-column sparse product against
-//! faer's, bit for bit.
+//! The kernels under the eigen-solver's operator: the multi-column sparse product (against
+//! faer's, bit for bit) and the row-major supernodal triangular solves (against faer's, and
+//! bitwise independent of the number of columns).
 #![allow(clippy::unwrap_used)]
 
 use faer::sparse::{SparseColMat, Triplet};
-use faer::{Accum, Mat, Par};
-use hashi_core::linalg::{sparse_product_into, symmetric_product};
+use faer::{Accum, Mat, MatRef, Par};
+use hashi_core::linalg::{columns_from_rows, rows_of, sparse_product_into, symmetric_product};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -80,6 +81,90 @@ fn sparse_product_matches_faer_bit_for_bit_for_every_width() {
             for i in 0..257 {
                 assert_eq!(product[(i, j)].to_bits(), expected[(i, j)].to_bits(), "{threads} threads, ({i}, {j})");
             }
+        }
+    }
+}
+
+/// A 2-D five-point Laplacian on a `side` × `side` grid plus `shift` on the diagonal
+/// (symmetric positive definite, full storage): a factor with many supernodes of several sizes.
+fn laplacian(side: usize, shift: f64) -> SparseColMat<usize, f64> {
+    let index = |i: usize, j: usize| i * side + j;
+    let mut triplets = Vec::new();
+    for i in 0..side {
+        for j in 0..side {
+            triplets.push(Triplet::new(index(i, j), index(i, j), 4.0 + shift));
+            if i + 1 < side {
+                triplets.push(Triplet::new(index(i, j), index(i + 1, j), -1.0));
+                triplets.push(Triplet::new(index(i + 1, j), index(i, j), -1.0));
+            }
+            if j + 1 < side {
+                triplets.push(Triplet::new(index(i, j), index(i, j + 1), -1.0));
+                triplets.push(Triplet::new(index(i, j + 1), index(i, j), -1.0));
+            }
+        }
+    }
+    SparseColMat::try_new_from_triplets(side * side, side * side, &triplets).unwrap()
+}
+
+/// Goal: the row-major supernodal solves L Y = X and Lᵀ Y = X (one vector lane per right-hand
+/// side) agree with faer's supernodal solves, and every column's result is bitwise the same
+/// whatever the number of columns solved with it (what makes the eigen-solver's operator
+/// independent of how a block is cut among threads).
+/// Parameters: 2-D Laplacian on a 40 × 40 grid (1,600 equations) + 0.01 on the diagonal,
+/// AMD, supernodal Cholesky; 8 right-hand sides with entries in (−1, 1); widths 8, 3 and 1.
+/// Tolerance: 1e-12 relative to the largest entry against faer (the two sum in different
+/// orders, with and without fused multiply-adds; κ(L) ≈ 30 here); none between widths.
+#[test]
+fn row_major_triangular_solves_match_faer_and_do_not_depend_on_the_width() {
+    let matrix = laplacian(40, 0.01);
+    let factor = hashi_core::linalg::SparseFactor::cholesky(matrix.as_ref()).unwrap();
+    let n = matrix.nrows();
+    let mut random = ChaCha8Rng::seed_from_u64(3);
+    let x = Mat::<f64>::from_fn(n, 8, |_, _| random.random_range(-1.0..1.0));
+    for transpose in [false, true] {
+        let mut expected = x.clone();
+        if transpose {
+            factor.lower_transpose_solve_permuted(expected.as_mut());
+        } else {
+            factor.lower_solve_permuted(expected.as_mut());
+        }
+        let solve = |columns: MatRef<'_, f64>| -> Mat<f64> {
+            fn run<const W: usize>(
+                factor: &hashi_core::linalg::SparseFactor,
+                columns: MatRef<'_, f64>,
+                transpose: bool,
+            ) -> Mat<f64> {
+                let mut rows = rows_of::<W>(columns);
+                if transpose {
+                    factor.lower_transpose_solve_rows(&mut rows);
+                } else {
+                    factor.lower_solve_rows(&mut rows);
+                }
+                let mut result = Mat::<f64>::zeros(columns.nrows(), W);
+                columns_from_rows(&rows, result.as_mut());
+                result
+            }
+            match columns.ncols() {
+                8 => run::<8>(&factor, columns, transpose),
+                3 => run::<3>(&factor, columns, transpose),
+                _ => run::<1>(&factor, columns, transpose),
+            }
+        };
+        let all = solve(x.as_ref());
+        let scale =
+            (0..8).flat_map(|j| (0..n).map(move |i| (i, j))).fold(0.0_f64, |m, (i, j)| m.max(expected[(i, j)].abs()));
+        for j in 0..8 {
+            for i in 0..n {
+                assert!((all[(i, j)] - expected[(i, j)]).abs() <= 1e-12 * scale, "transpose {transpose}, ({i}, {j})");
+            }
+        }
+        let three = solve(x.as_ref().subcols(2, 3));
+        let one = solve(x.as_ref().subcols(7, 1));
+        for i in 0..n {
+            for k in 0..3 {
+                assert_eq!(three[(i, k)].to_bits(), all[(i, 2 + k)].to_bits(), "transpose {transpose}, width 3");
+            }
+            assert_eq!(one[(i, 0)].to_bits(), all[(i, 7)].to_bits(), "transpose {transpose}, width 1");
         }
     }
 }

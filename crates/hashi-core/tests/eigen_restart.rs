@@ -159,7 +159,8 @@ fn clustered_and_repeated_eigenvalues_come_back_with_full_multiplicity() {
 
 /// Invariant (design.md, "Randomness"; issue 16): studies split across machines agree to the
 /// last bit, so the eigen-solution must not depend on the thread count. Parameters: 30 m beam,
-/// 400 elements (4,794 equations: three row chunks, two operator pieces per block), the lowest
+/// 400 elements (4,794 equations: three row chunks; the operator's block of 8 is one piece on
+/// one thread and pieces of 3, 3 and 2 columns on three), the lowest
 /// 30 modes and all modes below 60 Hz by slices of 12, on 1 and on 3 threads.
 /// Tolerance: none; the bits are compared.
 #[test]

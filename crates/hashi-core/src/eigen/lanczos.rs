@@ -10,8 +10,11 @@
 //!   slicing): C = A⁻¹ M, self-adjoint in the M inner product (ARPACK's mode 3), vectors in the
 //!   original numbering; the wanted θ are the largest in magnitude (the λ nearest σ).
 //!
-//! Each step applies C to a block of b vectors (the triangular solves on fixed pieces of
-//! columns, in parallel), orthogonalises the result against the whole basis twice (classical
+//! Each step applies C to a block of b vectors (in parallel pieces of columns; for the
+//! Cholesky transformation M is stored once as P M Pᵀ and the vectors stay in the factor's
+//! numbering, and the triangular solves and the M product work on the piece held row by row,
+//! one vector lane per column: [`crate::linalg::SparseFactor::lower_solve_rows`]),
+//! orthogonalises the result against the whole basis twice (classical
 //! Gram-Schmidt, CGS2, in fixed row chunks) and takes the next block from a two-pass modified
 //! Gram-Schmidt QR; a column that vanishes is replaced by a random direction orthogonal to the
 //! basis. The projected matrix T = Vᵀ C V (Vᵀ M C V) of the active part of the basis is kept
@@ -29,9 +32,12 @@
 //! iteration goes on. It stops when every wanted pair has converged; there is no iteration cap
 //! that returns fewer modes: it either converges or reports a failure ([`EigenError`]).
 //!
-//! Every kernel cuts its work into pieces that do not depend on the thread count (columns in
-//! pieces of [`PIECE_COLUMNS`], rows in chunks of [`crate::linalg::ROW_CHUNK`], partial sums
-//! added in a fixed order, dense eigen-decompositions and factorisations sequential), so the
+//! Every kernel either cuts its work into pieces that do not depend on the thread count
+//! (columns of the L D Lᵀ operator in pieces of [`PIECE_COLUMNS`], rows in chunks of
+//! [`crate::linalg::ROW_CHUNK`], partial sums added in a fixed order, dense
+//! eigen-decompositions and factorisations sequential) or gives each column a result that does
+//! not depend on the other columns it is computed with (the Cholesky operator's row-major
+//! kernels, cut into one piece per thread of at most [`ROW_PIECE_COLUMNS`]), so the
 //! eigenvalues and vectors are bitwise the same on one thread and on many.
 //!
 //! References: G.H. Golub, C.F. Van Loan, *Matrix Computations*, 4th ed., §10.3.6 (block
@@ -40,15 +46,15 @@
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::reborrow::{Reborrow, ReborrowMut};
-use faer::sparse::SparseColMatRef;
+use faer::sparse::{SparseColMat, SparseColMatRef};
 use faer::{Mat, MatMut, MatRef, Par, Spec};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::EigenError;
 use crate::linalg::{
-    LinalgError, SparseFactor, add_product, for_column_pieces, sparse_product_into, symmetric_product,
-    transpose_product,
+    LinalgError, SparseFactor, add_product, columns_from_rows, for_column_pieces, rows_of, sparse_product_into,
+    sparse_product_rows, symmetric_product, transpose_product,
 };
 
 /// A column whose norm falls below this fraction of the operator's scale after
@@ -63,9 +69,16 @@ pub const MASSLESS_THETA_RATIO: f64 = 1e-12;
 /// restarts that make progress go on without limit).
 pub const STAGNATION_RESTARTS: usize = 50;
 
-/// Columns per piece of an operator application (fixed, so that results do not depend on the
-/// thread count; 4 keeps the supernodal solves BLAS-3 and gives two pieces per block of 8).
+/// Columns per piece of an operator application of the L D Lᵀ transformation (fixed, so that
+/// results do not depend on the thread count: faer's solves are not known to give a column
+/// the same bits whatever the other columns; 4 keeps the supernodal solves BLAS-3 and gives
+/// two pieces per block of 8).
 pub const PIECE_COLUMNS: usize = 4;
+
+/// Most columns per piece of the Cholesky transformation's kernels (row-major, one vector
+/// lane per column). Their results do not depend on the piece width, so a block is cut into
+/// as many pieces as there are threads, each at most this wide.
+pub const ROW_PIECE_COLUMNS: usize = 8;
 
 /// The spectral transformation of the generalized problem (see the module documentation).
 pub(crate) enum Transform<'a> {
@@ -73,8 +86,8 @@ pub(crate) enum Transform<'a> {
     Cholesky {
         /// The factor of A.
         factor: &'a SparseFactor,
-        /// M (original numbering).
-        mass: SparseColMatRef<'a, usize, f64>,
+        /// P M Pᵀ: M in the factor's (permuted) numbering ([`permuted`]).
+        permuted_mass: SparseColMatRef<'a, usize, f64>,
     },
     /// σ inside the spectrum, A = K − σ M factored L D Lᵀ.
     MassInnerProduct {
@@ -85,45 +98,120 @@ pub(crate) enum Transform<'a> {
     },
 }
 
+/// P A Pᵀ for the factor's permutation (`forward[i]` = original index of permuted row i),
+/// each column's entries sorted by row (duplicates, if A has any, are kept).
+pub(crate) fn permuted(matrix: SparseColMatRef<'_, usize, f64>, forward: &[usize]) -> SparseColMat<usize, f64> {
+    let n = forward.len();
+    let mut inverse = vec![0; n];
+    for (position, original) in forward.iter().enumerate() {
+        inverse[*original] = position;
+    }
+    let mut col_ptr = Vec::with_capacity(n + 1);
+    let mut row_idx = Vec::with_capacity(matrix.compute_nnz());
+    let mut values = Vec::with_capacity(matrix.compute_nnz());
+    let mut column_entries: Vec<(usize, f64)> = Vec::new();
+    col_ptr.push(0);
+    for original_column in forward {
+        column_entries.clear();
+        column_entries.extend(
+            matrix
+                .row_idx_of_col(*original_column)
+                .zip(matrix.val_of_col(*original_column))
+                .map(|(row, value)| (inverse[row], *value)),
+        );
+        column_entries.sort_unstable_by_key(|(row, _)| *row);
+        row_idx.extend(column_entries.iter().map(|(row, _)| *row));
+        values.extend(column_entries.iter().map(|(_, value)| *value));
+        col_ptr.push(row_idx.len());
+    }
+    let symbolic = faer::sparse::SymbolicSparseColMat::new_unsorted_checked(n, n, col_ptr, None, row_idx);
+    SparseColMat::new(symbolic, values)
+}
+
+/// The Cholesky transformation on a piece of W columns, row by row: Y = L⁻¹ (P M Pᵀ) L⁻ᵀ X.
+struct CholeskyRows<'a> {
+    factor: &'a SparseFactor,
+    permuted_mass: SparseColMatRef<'a, usize, f64>,
+}
+
+impl RowKernel for CholeskyRows<'_> {
+    fn run<const W: usize>(&self, mut rows: Vec<[f64; W]>) -> Vec<[f64; W]> {
+        self.factor.lower_transpose_solve_rows(&mut rows);
+        let mut product = vec![[0.0; W]; rows.len()];
+        sparse_product_rows(self.permuted_mass, &rows, &mut product);
+        self.factor.lower_solve_rows(&mut product);
+        product
+    }
+}
+
+/// Y = L⁻ᵀ X row by row (the back-transformation of Ritz vectors).
+pub(crate) struct TransposeSolveRows<'a>(pub &'a SparseFactor);
+
+impl RowKernel for TransposeSolveRows<'_> {
+    fn run<const W: usize>(&self, mut rows: Vec<[f64; W]>) -> Vec<[f64; W]> {
+        self.0.lower_transpose_solve_rows(&mut rows);
+        rows
+    }
+}
+
+/// A kernel on W columns held row by row whose every column's result depends on that column
+/// only (bit for bit).
+pub(crate) trait RowKernel: Sync {
+    fn run<const W: usize>(&self, rows: Vec<[f64; W]>) -> Vec<[f64; W]>;
+}
+
+/// X ← kernel(X) on pieces of at most [`ROW_PIECE_COLUMNS`] columns, as many pieces as there
+/// are threads (in parallel). The piece widths depend on the thread count, the results do not
+/// (see [`RowKernel`]).
+pub(crate) fn apply_rows<K: RowKernel>(x: MatMut<'_, f64>, kernel: &K) {
+    let threads = rayon::current_num_threads().max(1);
+    let width = x.ncols().div_ceil(threads).clamp(1, ROW_PIECE_COLUMNS);
+    for_column_pieces(x, width, |piece| run_rows(piece, kernel));
+}
+
+fn run_rows<K: RowKernel>(mut x: MatMut<'_, f64>, kernel: &K) {
+    fn run<const W: usize, K: RowKernel>(x: MatMut<'_, f64>, kernel: &K) {
+        let rows = kernel.run(rows_of::<W>(x.rb()));
+        columns_from_rows(&rows, x);
+    }
+    match x.ncols() {
+        0 => {}
+        1 => run::<1, K>(x, kernel),
+        2 => run::<2, K>(x, kernel),
+        3 => run::<3, K>(x, kernel),
+        4 => run::<4, K>(x, kernel),
+        5 => run::<5, K>(x, kernel),
+        6 => run::<6, K>(x, kernel),
+        7 => run::<7, K>(x, kernel),
+        8 => run::<8, K>(x, kernel),
+        wide => {
+            for start in (0..wide).step_by(8) {
+                run_rows(x.rb_mut().subcols_mut(start, 8.min(wide - start)), kernel);
+            }
+        }
+    }
+}
+
 impl Transform<'_> {
     fn dimension(&self) -> usize {
         match self {
-            Transform::Cholesky { mass, .. } | Transform::MassInnerProduct { mass, .. } => mass.nrows(),
+            Transform::Cholesky { permuted_mass: mass, .. } | Transform::MassInnerProduct { mass, .. } => mass.nrows(),
         }
     }
 
     /// X ← C X.
     fn apply(&self, x: MatMut<'_, f64>) {
-        for_column_pieces(x, PIECE_COLUMNS, |piece| self.apply_piece(piece));
-    }
-
-    /// X ← C X on a few columns with sequential kernels.
-    fn apply_piece(&self, mut x: MatMut<'_, f64>) {
         match self {
-            Transform::Cholesky { factor, mass } => {
-                let n = x.nrows();
-                let forward = factor.forward_permutation();
-                factor.lower_transpose_solve_permuted(x.rb_mut());
-                let mut original = Mat::<f64>::zeros(n, x.ncols());
-                for (position, row) in forward.iter().enumerate() {
-                    for k in 0..x.ncols() {
-                        original[(*row, k)] = x[(position, k)];
-                    }
-                }
-                let mut z = Mat::<f64>::zeros(n, x.ncols());
-                sparse_product_into(z.as_mut(), *mass, original.as_ref());
-                for (position, row) in forward.iter().enumerate() {
-                    for k in 0..x.ncols() {
-                        x[(position, k)] = z[(*row, k)];
-                    }
-                }
-                factor.lower_solve_permuted(x);
+            Transform::Cholesky { factor, permuted_mass } => {
+                apply_rows(x, &CholeskyRows { factor, permuted_mass: *permuted_mass });
             }
             Transform::MassInnerProduct { factor, mass } => {
-                let mut z = Mat::<f64>::zeros(x.nrows(), x.ncols());
-                sparse_product_into(z.as_mut(), *mass, x.rb());
-                factor.solve_in_place_with(z.as_mut(), Par::Seq);
-                x.copy_from(&z);
+                for_column_pieces(x, PIECE_COLUMNS, |mut piece| {
+                    let mut z = Mat::<f64>::zeros(piece.nrows(), piece.ncols());
+                    sparse_product_into(z.as_mut(), *mass, piece.rb());
+                    factor.solve_in_place_with(z.as_mut(), Par::Seq);
+                    piece.copy_from(&z);
+                });
             }
         }
     }

@@ -25,9 +25,7 @@ pub mod lanczos;
 use faer::sparse::SparseColMatRef;
 use faer::{Mat, MatRef};
 
-use crate::linalg::{
-    FactorKind, LinalgError, SparseFactor, for_column_pieces, linear_combination, symmetric_product, transpose_product,
-};
+use crate::linalg::{FactorKind, LinalgError, SparseFactor, linear_combination, symmetric_product, transpose_product};
 
 /// Which modes to compute.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -416,7 +414,9 @@ fn lowest(
     if n < wanted + 4 * options.block_size.max(1) {
         return dense::solve(shifted, mass, shift, count);
     }
-    let transform = lanczos::Transform::Cholesky { factor: &factor, mass };
+    // The operator works in the factor's numbering: y = P φ-like vectors, M stored as P M Pᵀ.
+    let permuted_mass = lanczos::permuted(mass, factor.forward_permutation());
+    let transform = lanczos::Transform::Cholesky { factor: &factor, permuted_mass: permuted_mass.as_ref() };
     let krylov = lanczos::iterate(&transform, wanted, &settings(options), observer)?;
     let theta_max = krylov.theta.iter().fold(0.0_f64, |a, b| a.max(*b));
     let finite = krylov.theta.iter().take_while(|theta| **theta > lanczos::MASSLESS_THETA_RATIO * theta_max).count();
@@ -425,12 +425,14 @@ fn lowest(
     }
     // φ = Pᵀ L⁻ᵀ y.
     let mut ritz = krylov.vectors.as_ref().subcols(0, count).to_owned();
-    for_column_pieces(ritz.as_mut(), lanczos::PIECE_COLUMNS, |piece| factor.lower_transpose_solve_permuted(piece));
+    lanczos::apply_rows(ritz.as_mut(), &lanczos::TransposeSolveRows(&factor));
     let forward = factor.forward_permutation();
     let mut shapes = Mat::<f64>::zeros(n, count);
-    for (position, row) in forward.iter().enumerate() {
-        for mode in 0..count {
-            shapes[(*row, mode)] = ritz[(position, mode)];
+    for mode in 0..count {
+        let (source, target) = (ritz.col(mode), shapes.col_mut(mode));
+        let mut target = target;
+        for (position, row) in forward.iter().enumerate() {
+            target[*row] = source[position];
         }
     }
     mass_normalise(&mut shapes, mass);

@@ -300,6 +300,45 @@ impl SparseFactor {
         }
     }
 
+    /// Solves L Y = X in place for W right-hand sides held row by row (`rows[i]` is row i of X,
+    /// permuted numbering; Cholesky only, does nothing for L D Lᵀ).
+    ///
+    /// Every operation acts on one right-hand side at a time (vector lanes, fused
+    /// multiply-adds, no sum across lanes), so each column of the result is bitwise the same
+    /// whatever W and whatever the other columns: a block can be cut into pieces of any width
+    /// without changing a bit.
+    ///
+    /// # Panics
+    /// If `rows` does not have one row per equation.
+    pub fn lower_solve_rows<const W: usize>(&self, rows: &mut [[f64; W]]) {
+        assert_eq!(rows.len(), self.dimension(), "one row per equation");
+        if let (FactorKind::Cholesky, Some(supernodal)) = (self.kind, self.supernodal()) {
+            faer::traits::pulp::Arch::new().dispatch(RowSolve {
+                supernodal,
+                values: &self.values,
+                rows,
+                transpose: false,
+            });
+        }
+    }
+
+    /// Solves Lᵀ Y = X in place for W right-hand sides held row by row (as
+    /// [`SparseFactor::lower_solve_rows`]).
+    ///
+    /// # Panics
+    /// If `rows` does not have one row per equation.
+    pub fn lower_transpose_solve_rows<const W: usize>(&self, rows: &mut [[f64; W]]) {
+        assert_eq!(rows.len(), self.dimension(), "one row per equation");
+        if let (FactorKind::Cholesky, Some(supernodal)) = (self.kind, self.supernodal()) {
+            faer::traits::pulp::Arch::new().dispatch(RowSolve {
+                supernodal,
+                values: &self.values,
+                rows,
+                transpose: true,
+            });
+        }
+    }
+
     /// The pivots D of an L D Lᵀ factorisation, in permuted order (empty for Cholesky).
     pub fn pivots(&self) -> Vec<f64> {
         let Some(supernodal) = self.supernodal() else {
@@ -337,6 +376,175 @@ impl SparseFactor {
             }
         }
         Some(inertia)
+    }
+}
+
+/// The supernodal triangular solves of [`SparseFactor::lower_solve_rows`] and
+/// [`SparseFactor::lower_transpose_solve_rows`] on rows of W lanes.
+///
+/// Supernode s holds columns `start..start + c` of L as a dense column-major block of c + p
+/// rows (the c × c lower-triangular diagonal block, then the p rows of its pattern). The
+/// forward solve divides by the diagonal and eliminates within the block, then subtracts
+/// from each pattern row the dot product of its c entries with the block's solved rows; the
+/// transposed solve runs the supernodes backwards, first subtracting the pattern rows' dot
+/// products, then the transposed diagonal block. Faer's solves (the same algorithm through
+/// its dense kernels) cost about as much per call on 4 columns as on 8: on a 36k-equation
+/// grillage with 2,300 supernodes the per-supernode dispatch dominated.
+struct RowSolve<'a, const W: usize> {
+    supernodal: &'a faer::sparse::linalg::cholesky::supernodal::SymbolicSupernodalCholesky<usize>,
+    values: &'a [f64],
+    rows: &'a mut [[f64; W]],
+    transpose: bool,
+}
+
+impl<const W: usize> faer::traits::pulp::WithSimd for RowSolve<'_, W> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: faer::traits::pulp::Simd>(self, simd: S) {
+        let RowSolve { supernodal, values, rows, transpose } = self;
+        let (begin, end) = (supernodal.supernode_begin(), supernodal.supernode_end());
+        let (value_start, pattern_start) = (supernodal.col_ptr_for_val(), supernodal.col_ptr_for_row_idx());
+        let row_idx = supernodal.row_idx();
+        let supernodes = supernodal.n_supernodes();
+        // (Plain loops and #[inline(always)] helpers only: a closure would be compiled outside
+        // the vector-instruction context and call every intrinsic out of line.)
+        for step in 0..supernodes {
+            let s = if transpose { supernodes - 1 - step } else { step };
+            let (start, end) = (begin[s], end[s]);
+            let c = end - start;
+            let block = &values[value_start[s]..value_start[s + 1]];
+            let ld = block.len() / c.max(1);
+            let pattern = &row_idx[pattern_start[s]..pattern_start[s] + (ld - c)];
+            // Pattern rows lie below the supernode's columns.
+            let (head, below) = rows.split_at_mut(end);
+            let top = &mut head[start..];
+            if transpose {
+                transpose_solve_supernode(simd, block, ld, pattern, top, below, end);
+            } else {
+                solve_supernode(simd, block, ld, pattern, top, below, end);
+            }
+        }
+    }
+}
+
+/// One supernode of the forward solve L Y = X (see [`RowSolve`]): `top` holds the rows of its
+/// c columns, `below` the rows from `offset` on (where its pattern lies).
+#[inline(always)]
+fn solve_supernode<S: faer::traits::pulp::Simd, const W: usize>(
+    simd: S,
+    block: &[f64],
+    ld: usize,
+    pattern: &[usize],
+    top: &mut [[f64; W]],
+    below: &mut [[f64; W]],
+    offset: usize,
+) {
+    let c = top.len();
+    for j in 0..c {
+        let column = &block[j * ld..(j + 1) * ld];
+        divide_lanes(simd, &mut top[j], column[j]);
+        let (solved, rest) = top.split_at_mut(j + 1);
+        let pivot = &solved[j];
+        for (row, value) in rest.iter_mut().zip(&column[j + 1..c]) {
+            subtract_product_lanes(simd, row, *value, pivot);
+        }
+    }
+    for (r, target) in pattern.iter().enumerate() {
+        let mut sum = [0.0; W];
+        for (j, solved) in top.iter().enumerate() {
+            add_product_lanes(simd, &mut sum, block[j * ld + c + r], solved);
+        }
+        subtract_lanes(simd, &mut below[*target - offset], &sum);
+    }
+}
+
+/// One supernode of the transposed solve Lᵀ Y = X (see [`solve_supernode`]).
+#[inline(always)]
+fn transpose_solve_supernode<S: faer::traits::pulp::Simd, const W: usize>(
+    simd: S,
+    block: &[f64],
+    ld: usize,
+    pattern: &[usize],
+    top: &mut [[f64; W]],
+    below: &[[f64; W]],
+    offset: usize,
+) {
+    let c = top.len();
+    for (j, row) in top.iter_mut().enumerate() {
+        let column = &block[j * ld + c..(j + 1) * ld];
+        let mut sum = [0.0; W];
+        for (value, source) in column.iter().zip(pattern) {
+            add_product_lanes(simd, &mut sum, *value, &below[*source - offset]);
+        }
+        subtract_lanes(simd, row, &sum);
+    }
+    for j in (0..c).rev() {
+        let column = &block[j * ld..j * ld + c];
+        let (row, later) = top[j..].split_first_mut().expect("j < c");
+        for (solved, value) in later.iter().zip(&column[j + 1..]) {
+            subtract_product_lanes(simd, row, *value, solved);
+        }
+        divide_lanes(simd, row, column[j]);
+    }
+}
+
+/// y ← y / d, lane by lane.
+#[inline(always)]
+fn divide_lanes<S: faer::traits::pulp::Simd, const W: usize>(simd: S, y: &mut [f64; W], d: f64) {
+    let (head, tail) = S::as_mut_simd_f64s(y);
+    let splat = simd.splat_f64s(d);
+    for y in head {
+        *y = simd.div_f64s(*y, splat);
+    }
+    for y in tail {
+        *y /= d;
+    }
+}
+
+/// y ← y − x, lane by lane.
+#[inline(always)]
+fn subtract_lanes<S: faer::traits::pulp::Simd, const W: usize>(simd: S, y: &mut [f64; W], x: &[f64; W]) {
+    let (head, tail) = S::as_mut_simd_f64s(y);
+    let (x_head, x_tail) = S::as_simd_f64s(x);
+    for (y, x) in head.iter_mut().zip(x_head) {
+        *y = simd.sub_f64s(*y, *x);
+    }
+    for (y, x) in tail.iter_mut().zip(x_tail) {
+        *y -= *x;
+    }
+}
+
+/// y ← a x + y, lane by lane, fused (one rounding, in vector lanes and scalar tail alike).
+#[inline(always)]
+fn add_product_lanes<S: faer::traits::pulp::Simd, const W: usize>(simd: S, y: &mut [f64; W], a: f64, x: &[f64; W]) {
+    let (head, tail) = S::as_mut_simd_f64s(y);
+    let (x_head, x_tail) = S::as_simd_f64s(x);
+    let splat = simd.splat_f64s(a);
+    for (y, x) in head.iter_mut().zip(x_head) {
+        *y = simd.mul_add_f64s(splat, *x, *y);
+    }
+    for (y, x) in tail.iter_mut().zip(x_tail) {
+        *y = a.mul_add(*x, *y);
+    }
+}
+
+/// y ← y − a x, lane by lane, fused.
+#[inline(always)]
+fn subtract_product_lanes<S: faer::traits::pulp::Simd, const W: usize>(
+    simd: S,
+    y: &mut [f64; W],
+    a: f64,
+    x: &[f64; W],
+) {
+    let (head, tail) = S::as_mut_simd_f64s(y);
+    let (x_head, x_tail) = S::as_simd_f64s(x);
+    let splat = simd.splat_f64s(a);
+    for (y, x) in head.iter_mut().zip(x_head) {
+        *y = simd.negate_mul_add_f64s(splat, *x, *y);
+    }
+    for (y, x) in tail.iter_mut().zip(x_tail) {
+        *y = (-a).mul_add(*x, *y);
     }
 }
 
@@ -474,48 +682,25 @@ const PRODUCT_WIDTH: usize = 16;
 /// each column as stored), of the products a_ik x_kj, starting from zero, without fused
 /// multiply-adds: the same operations as faer's `sparse_dense_matmul`, so the result is
 /// bitwise the same as it. Unlike that kernel, which reads A once per column of X, this one
-/// reads A once per [`PRODUCT_WIDTH`] columns (X and Y are held row by row meanwhile).
+/// reads A once per [`PRODUCT_WIDTH`] columns (X and Y are held row by row meanwhile, see
+/// [`sparse_product_rows`]).
 ///
 /// # Panics
 /// If the shapes do not agree (Y: rows of A × columns of X; X: columns of A rows).
 pub fn sparse_product_into(mut y: MatMut<'_, f64>, a: SparseColMatRef<'_, usize, f64>, x: MatRef<'_, f64>) {
     assert!(y.nrows() == a.nrows() && x.nrows() == a.ncols() && y.ncols() == x.ncols(), "shapes of Y = A X");
     let mut start = 0;
-    let mut x_rows = Vec::new();
-    let mut y_rows = Vec::new();
     while start < x.ncols() {
         let width = PRODUCT_WIDTH.min(x.ncols() - start);
+        let (y, x) = (y.rb_mut().subcols_mut(start, width), x.subcols(start, width));
         match width {
-            PRODUCT_WIDTH => product_rows::<PRODUCT_WIDTH>(
-                y.rb_mut().subcols_mut(start, width),
-                a,
-                x.subcols(start, width),
-                &mut x_rows,
-                &mut y_rows,
-            ),
-            8 => product_rows::<8>(
-                y.rb_mut().subcols_mut(start, width),
-                a,
-                x.subcols(start, width),
-                &mut x_rows,
-                &mut y_rows,
-            ),
-            4 => product_rows::<4>(
-                y.rb_mut().subcols_mut(start, width),
-                a,
-                x.subcols(start, width),
-                &mut x_rows,
-                &mut y_rows,
-            ),
+            PRODUCT_WIDTH => product_by_rows::<PRODUCT_WIDTH>(y, a, x),
+            8 => product_by_rows::<8>(y, a, x),
+            4 => product_by_rows::<4>(y, a, x),
             _ => {
-                for column in start..start + width {
-                    product_rows::<1>(
-                        y.rb_mut().subcols_mut(column, 1),
-                        a,
-                        x.subcols(column, 1),
-                        &mut x_rows,
-                        &mut y_rows,
-                    );
+                let mut y = y;
+                for column in 0..width {
+                    product_by_rows::<1>(y.rb_mut().subcols_mut(column, 1), a, x.subcols(column, 1));
                 }
             }
         }
@@ -523,52 +708,58 @@ pub fn sparse_product_into(mut y: MatMut<'_, f64>, a: SparseColMatRef<'_, usize,
     }
 }
 
-/// Y = A X for exactly `W` columns, through row-major copies of X and Y.
-fn product_rows<const W: usize>(
-    mut y: MatMut<'_, f64>,
-    a: SparseColMatRef<'_, usize, f64>,
-    x: MatRef<'_, f64>,
-    x_rows: &mut Vec<f64>,
-    y_rows: &mut Vec<f64>,
-) {
-    let (rows, depth) = (a.nrows(), a.ncols());
-    x_rows.clear();
-    x_rows.resize(depth * W, 0.0);
-    let x_rows = x_rows.as_chunks_mut::<W>().0;
-    let columns: Vec<Option<&[f64]>> =
-        (0..W).map(|j| x.col(j).try_as_col_major().map(|column| column.as_slice())).collect();
-    if columns.iter().all(Option::is_some) {
-        let columns: Vec<&[f64]> = columns.into_iter().flatten().collect();
-        for (k, row) in x_rows.iter_mut().enumerate() {
+fn product_by_rows<const W: usize>(y: MatMut<'_, f64>, a: SparseColMatRef<'_, usize, f64>, x: MatRef<'_, f64>) {
+    let x_rows = rows_of::<W>(x);
+    let mut y_rows = vec![[0.0; W]; a.nrows()];
+    sparse_product_rows(a, &x_rows, &mut y_rows);
+    columns_from_rows(&y_rows, y);
+}
+
+/// The rows of X (exactly W columns) as arrays: `rows[i][j]` = x_ij.
+///
+/// # Panics
+/// If X does not have W columns.
+pub fn rows_of<const W: usize>(x: MatRef<'_, f64>) -> Vec<[f64; W]> {
+    assert_eq!(x.ncols(), W, "X has W columns");
+    let mut rows = vec![[0.0; W]; x.nrows()];
+    let columns: Vec<&[f64]> =
+        (0..W).filter_map(|j| x.col(j).try_as_col_major().map(|column| column.as_slice())).collect();
+    if columns.len() == W {
+        for (k, row) in rows.iter_mut().enumerate() {
             for j in 0..W {
                 row[j] = columns[j][k];
             }
         }
     } else {
-        for (k, row) in x_rows.iter_mut().enumerate() {
+        for (k, row) in rows.iter_mut().enumerate() {
             for j in 0..W {
                 row[j] = x[(k, j)];
             }
         }
     }
-    y_rows.clear();
-    y_rows.resize(rows * W, 0.0);
-    let y_rows = y_rows.as_chunks_mut::<W>().0;
-    faer::traits::pulp::Arch::new().dispatch(RowProduct::<W> { a, x_rows, y_rows });
+    rows
+}
+
+/// Y ← the matrix whose rows are `rows` (Y: as many rows, W columns).
+///
+/// # Panics
+/// If the shapes do not agree.
+pub fn columns_from_rows<const W: usize>(rows: &[[f64; W]], mut y: MatMut<'_, f64>) {
+    assert!(y.nrows() == rows.len() && y.ncols() == W, "Y has the rows' shape");
     let mut columns: Vec<&mut [f64]> = y
         .rb_mut()
         .col_iter_mut()
         .filter_map(|column| column.try_as_col_major_mut().map(|c| c.as_slice_mut()))
         .collect();
     if columns.len() == W {
-        for (i, row) in y_rows.iter().enumerate() {
+        for (i, row) in rows.iter().enumerate() {
             for j in 0..W {
                 columns[j][i] = row[j];
             }
         }
     } else {
         drop(columns);
-        for (i, row) in y_rows.iter().enumerate() {
+        for (i, row) in rows.iter().enumerate() {
             for j in 0..W {
                 y[(i, j)] = row[j];
             }
@@ -576,7 +767,19 @@ fn product_rows<const W: usize>(
     }
 }
 
-/// The inner loop of [`product_rows`] for the machine's vector instructions (chosen at run
+/// Y = A X for X and Y held row by row (W columns; `x[k][j]` = x_kj), with the operations of
+/// [`sparse_product_into`]: each entry summed in the storage order of A from zero, separate
+/// multiply and add, every column independent of the others (bitwise the same whatever W).
+///
+/// # Panics
+/// If the shapes do not agree (`y`: rows of A; `x`: columns of A).
+pub fn sparse_product_rows<const W: usize>(a: SparseColMatRef<'_, usize, f64>, x: &[[f64; W]], y: &mut [[f64; W]]) {
+    assert!(y.len() == a.nrows() && x.len() == a.ncols(), "shapes of Y = A X");
+    y.fill([0.0; W]);
+    faer::traits::pulp::Arch::new().dispatch(RowProduct::<W> { a, x_rows: x, y_rows: y });
+}
+
+/// The inner loop of [`sparse_product_rows`] for the machine's vector instructions (chosen at run
 /// time by pulp, through faer). Each entry is a separate multiply and add, as in scalar code,
 /// so the bits do not depend on the instructions chosen.
 struct RowProduct<'a, const W: usize> {
