@@ -294,6 +294,7 @@ pub(crate) fn iterate(
         locked_theta: Vec::new(),
         filled: block,
         current: 0,
+        coupled: 0,
         projected: Mat::<f64>::zeros(capacity, capacity),
         scale: 0.0,
         applications: 0,
@@ -310,7 +311,8 @@ pub(crate) fn iterate(
         let mut w = basis.as_ref().subcols(current, block).to_owned();
         transform.apply(w.as_mut());
         state.applications += block;
-        let coefficients = project_out(transform, basis.as_ref().subcols(0, filled), w.as_mut(), filled - current);
+        let coefficients =
+            project_out(transform, basis.as_ref().subcols(0, filled), w.as_mut(), filled - state.coupled);
         // Coefficients against locked vectors are below the tolerance and are not kept in T.
         for row in locked..filled {
             for k in 0..block {
@@ -389,6 +391,7 @@ pub(crate) fn iterate(
                 state.projected[(current - locked + k, filled - locked + row)] = value;
             }
         }
+        state.coupled = current;
         state.current = filled;
         state.filled = filled + block;
     }
@@ -402,6 +405,10 @@ struct State {
     filled: usize,
     /// First column of the block that is applied next.
     current: usize,
+    /// First column that the recurrence couples to C times the current block (in exact
+    /// arithmetic C V_j lies in the span of columns `coupled..` and the next block): the
+    /// previous block, or right after a restart the first kept Ritz vector (the arrowhead).
+    coupled: usize,
     /// T of the active columns (locked..filled), indexed from `locked`.
     projected: Mat<f64>,
     /// Largest key seen on T's diagonal (the scale for breakdown).
@@ -458,6 +465,7 @@ fn restart(
             state.projected[(j, keep + row)] = value;
         }
     }
+    state.coupled = new_locked;
     state.current = current;
     state.filled = current + block;
     state.restarts += 1;
@@ -500,11 +508,13 @@ fn assemble(
     }
 }
 
-/// W ← W − V (Vᵀ B W) for the basis V, returning Vᵀ B W. The last `local` columns of V (the
-/// current block and what follows it, which hold almost all of W) are removed first; then one
-/// global classical Gram-Schmidt pass, repeated only if it shrank some column below 1/√2 of its
-/// norm (the "twice is enough" criterion: Giraud, Langou, Rozložník, Comput. Math. Appl. 50
-/// (2005)).
+/// W ← W − V (Vᵀ B W) for the basis V, returning Vᵀ B W. The last `local` columns of V (those
+/// the recurrence couples to W = C V_j: the previous and the current block, or right after a
+/// restart the kept Ritz vectors and the current block; they hold almost all of W) are removed
+/// first; then one global classical Gram-Schmidt pass, repeated only if it shrank some column
+/// below 1/√2 of its norm (the "twice is enough" criterion: Giraud, Langou, Rozložník, Comput.
+/// Math. Appl. 50 (2005)). (With only the current block removed first, the previous block's
+/// O(1) coupling made every global pass shrink W and run twice.)
 fn project_out(transform: &Transform<'_>, basis: MatRef<'_, f64>, mut w: MatMut<'_, f64>, local: usize) -> Mat<f64> {
     let m = basis.ncols();
     let mut total = Mat::<f64>::zeros(m, w.ncols());
