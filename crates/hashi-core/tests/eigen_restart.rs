@@ -197,3 +197,29 @@ fn lanczos_on_a_model_barely_larger_than_the_wanted_count_does_not_panic() {
         assert!(relative(*b, *a) < 1e-10, "{a} vs {b}");
     }
 }
+
+/// Invariant: when the Krylov space of C is exhausted (C = L⁻¹ M L⁻ᵀ has rank = the number of
+/// DOFs with mass), the new block's columns vanish after orthogonalisation and are replaced by
+/// random directions orthogonal to the basis; the solver still returns the dense solution.
+/// Parameters: 30 m simply supported beam, 20 elements, lumped mass without rotary inertia
+/// (massless rotations: M singular); every mode with mass but the last (wanted = all of them),
+/// block 8, so the basis needs more vectors than C's range holds.
+/// Tolerance: eigenvalues 1e-9 relative (the Ritz tolerance is 1e-10; κ(K − σM) ≈ 1e8 here),
+/// M-orthonormality 1e-9.
+#[test]
+fn exhausting_the_krylov_space_replaces_dependent_columns_and_matches_dense() {
+    let supports = vec![hashi_core::bridges::BeamSupport::Pin, BeamSupport::Roller];
+    let bridge = common::beam_bridge(vec![30.0], 20, supports, MassKind::Lumped);
+    let system = assemble(&bridge.build().unwrap().model).unwrap();
+    let n = system.stiffness.nrows();
+    let with_mass = hashi_core::linalg::diagonal(system.mass.as_ref()).iter().filter(|m| **m > 0.0).count();
+    assert!(with_mass + 32 < n, "{with_mass} of {n} equations with mass");
+    let count = with_mass - 1;
+    let dense = solve(&system, EigenOptions { method: EigenMethod::Dense, ..lanczos(ModeSelection::Lowest(count)) });
+    let iterative = solve(&system, lanczos(ModeSelection::Lowest(count)));
+    assert_eq!(iterative.report.method, hashi_core::eigen::MethodUsed::Lanczos);
+    for (a, b) in dense.eigenvalues.iter().zip(&iterative.eigenvalues) {
+        assert!(relative(*b, *a) < 1e-9, "{a} vs {b}");
+    }
+    assert!(iterative.report.max_orthonormality_error < 1e-9, "{:?}", iterative.report);
+}

@@ -47,7 +47,7 @@
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::reborrow::{Reborrow, ReborrowMut};
 use faer::sparse::{SparseColMat, SparseColMatRef};
-use faer::{Mat, MatMut, MatRef, Par, Spec};
+use faer::{Accum, Mat, MatMut, MatRef, Par, Spec};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -552,9 +552,10 @@ fn column_norms(w: MatRef<'_, f64>, metric_w: MatRef<'_, f64>) -> Vec<f64> {
         .collect()
 }
 
-/// B-orthonormal QR of `w` (already B-orthogonal to `basis`) by two-pass modified
-/// Gram-Schmidt; dependent columns are replaced by random directions orthogonal to `basis` and
-/// to the new columns, with a zero column in R.
+/// B-orthonormal QR of `w` (already B-orthogonal to `basis`), column by column with two
+/// classical Gram-Schmidt passes against the columns before (matrix-vector products; CGS2 is
+/// as stable as two-pass MGS); dependent columns are replaced by random directions orthogonal
+/// to `basis` and to the new columns, with a zero column in R.
 fn orthonormalise(
     transform: &Transform<'_>,
     basis: MatRef<'_, f64>,
@@ -564,26 +565,30 @@ fn orthonormalise(
 ) -> (Mat<f64>, Mat<f64>) {
     let b = w.ncols();
     let n = w.nrows();
-    let mut metric_w = transform.metric(w.as_ref());
+    // B W, kept up to date with W (None: B = I, B W is W itself).
+    let mut metric_w = match transform {
+        Transform::Cholesky { .. } => None,
+        Transform::MassInnerProduct { .. } => Some(transform.metric(w.as_ref())),
+    };
     let mut r = Mat::<f64>::zeros(b, b);
+    let mut coefficients = Mat::<f64>::zeros(b, 1);
     for column in 0..b {
         for _ in 0..2 {
+            if column == 0 {
+                break;
+            }
+            let mut coefficients = coefficients.as_mut().subrows_mut(0, column);
+            remove_previous(w.as_mut(), metric_w.as_mut().map(|m| m.as_mut()), column, coefficients.rb_mut());
             for previous in 0..column {
-                let coefficient: f64 = (0..n).map(|i| metric_w[(i, previous)] * w[(i, column)]).sum();
-                for i in 0..n {
-                    let (value, metric_value) = (w[(i, previous)], metric_w[(i, previous)]);
-                    w[(i, column)] -= coefficient * value;
-                    metric_w[(i, column)] -= coefficient * metric_value;
-                }
-                r[(previous, column)] += coefficient;
+                r[(previous, column)] += coefficients[(previous, 0)];
             }
         }
-        let norm = (0..n).map(|i| w[(i, column)] * metric_w[(i, column)]).sum::<f64>().max(0.0).sqrt();
+        let norm = column_dot(w.as_ref(), metric_w.as_ref().map(|m| m.as_ref()), column).max(0.0).sqrt();
         if norm > BREAKDOWN_RATIO * scale {
             r[(column, column)] = norm;
-            for i in 0..n {
-                w[(i, column)] /= norm;
-                metric_w[(i, column)] /= norm;
+            scale_column(w.as_mut(), column, 1.0 / norm);
+            if let Some(metric_w) = metric_w.as_mut() {
+                scale_column(metric_w.as_mut(), column, 1.0 / norm);
             }
         } else {
             for previous in 0..column {
@@ -594,23 +599,79 @@ fn orthonormalise(
                 transform.apply(fresh.as_mut());
             }
             project_out(transform, basis, fresh.as_mut(), 0);
+            w.as_mut().subcols_mut(column, 1).copy_from(&fresh);
             for _ in 0..2 {
-                for previous in 0..column {
-                    let coefficient: f64 = (0..n).map(|i| metric_w[(i, previous)] * fresh[(i, 0)]).sum();
-                    for i in 0..n {
-                        fresh[(i, 0)] -= coefficient * w[(i, previous)];
-                    }
+                if column == 0 {
+                    break;
                 }
+                // Against the new columns only (fresh is not yet in B W).
+                let previous_metric = metric_w.as_ref().map(|m| m.as_ref());
+                let (done, rest) = w.as_mut().split_at_col_mut(column);
+                let mut target = rest.subcols_mut(0, 1);
+                let metric_done = previous_metric.map_or(done.rb(), |m| m.subcols(0, column));
+                let mut c = Mat::<f64>::zeros(column, 1);
+                faer::linalg::matmul::matmul(
+                    c.as_mut(),
+                    Accum::Replace,
+                    metric_done.transpose(),
+                    target.rb(),
+                    1.0,
+                    Par::Seq,
+                );
+                faer::linalg::matmul::matmul(target.rb_mut(), Accum::Add, done.rb(), c.as_ref(), -1.0, Par::Seq);
             }
-            let metric_fresh = transform.metric(fresh.as_ref());
-            let fresh_norm = column_norms(fresh.as_ref(), metric_fresh.as_ref())[0];
-            for i in 0..n {
-                w[(i, column)] = fresh[(i, 0)] / fresh_norm;
-                metric_w[(i, column)] = metric_fresh[(i, 0)] / fresh_norm;
+            let metric_fresh = transform.metric(w.as_ref().subcols(column, 1));
+            let fresh_norm = column_norms(w.as_ref().subcols(column, 1), metric_fresh.as_ref())[0];
+            scale_column(w.as_mut(), column, 1.0 / fresh_norm);
+            if let Some(metric_w) = metric_w.as_mut() {
+                metric_w.as_mut().subcols_mut(column, 1).copy_from(&metric_fresh);
+                scale_column(metric_w.as_mut(), column, 1.0 / fresh_norm);
             }
         }
     }
     (w, r)
+}
+
+/// One classical Gram-Schmidt pass of column `column` of W against the columns before it:
+/// c = (B W)[:, ..column]ᵀ w, w ← w − W[:, ..column] c (and B w likewise), c returned in
+/// `coefficients`.
+fn remove_previous(
+    mut w: MatMut<'_, f64>,
+    metric_w: Option<MatMut<'_, f64>>,
+    column: usize,
+    mut coefficients: MatMut<'_, f64>,
+) {
+    use faer::linalg::matmul::matmul;
+    let (done, rest) = w.rb_mut().split_at_col_mut(column);
+    let mut target = rest.subcols_mut(0, 1);
+    match metric_w {
+        None => {
+            matmul(coefficients.rb_mut(), Accum::Replace, done.rb().transpose(), target.rb(), 1.0, Par::Seq);
+            matmul(target.rb_mut(), Accum::Add, done.rb(), coefficients.rb(), -1.0, Par::Seq);
+        }
+        Some(mut metric_w) => {
+            let (metric_done, metric_rest) = metric_w.rb_mut().split_at_col_mut(column);
+            matmul(coefficients.rb_mut(), Accum::Replace, metric_done.rb().transpose(), target.rb(), 1.0, Par::Seq);
+            matmul(target.rb_mut(), Accum::Add, done.rb(), coefficients.rb(), -1.0, Par::Seq);
+            matmul(metric_rest.subcols_mut(0, 1), Accum::Add, metric_done.rb(), coefficients.rb(), -1.0, Par::Seq);
+        }
+    }
+}
+
+/// wᵀ B w for column `column` of W (B W given, or None for B = I).
+fn column_dot(w: MatRef<'_, f64>, metric_w: Option<MatRef<'_, f64>>, column: usize) -> f64 {
+    let x = w.col(column);
+    let y = metric_w.map_or(x, |m| m.col(column));
+    let mut value = Mat::<f64>::zeros(1, 1);
+    faer::linalg::matmul::matmul(value.as_mut(), Accum::Replace, x.transpose().as_mat(), y.as_mat(), 1.0, Par::Seq);
+    value[(0, 0)]
+}
+
+/// Column `column` of X ← factor × it.
+fn scale_column(mut x: MatMut<'_, f64>, column: usize, factor: f64) {
+    for value in x.rb_mut().col_mut(column).iter_mut() {
+        *value *= factor;
+    }
 }
 
 /// Ritz values (by decreasing key) and vectors of the projected matrix, with residual norms.
