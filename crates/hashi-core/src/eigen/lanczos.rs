@@ -10,8 +10,11 @@
 //!   slicing): C = A⁻¹ M, self-adjoint in the M inner product (ARPACK's mode 3), vectors in the
 //!   original numbering; the wanted θ are the largest in magnitude (the λ nearest σ).
 //!
-//! Each step applies C to a block of b vectors (the triangular solves on fixed pieces of
-//! columns, in parallel), orthogonalises the result against the whole basis twice (classical
+//! Each step applies C to a block of b vectors (in parallel pieces of columns; for the
+//! Cholesky transformation M is stored once as P M Pᵀ and the vectors stay in the factor's
+//! numbering, and the triangular solves and the M product work on the piece held row by row,
+//! one vector lane per column: [`crate::linalg::SparseFactor::lower_solve_rows`]),
+//! orthogonalises the result against the whole basis twice (classical
 //! Gram-Schmidt, CGS2, in fixed row chunks) and takes the next block from a two-pass modified
 //! Gram-Schmidt QR; a column that vanishes is replaced by a random direction orthogonal to the
 //! basis. The projected matrix T = Vᵀ C V (Vᵀ M C V) of the active part of the basis is kept
@@ -29,9 +32,12 @@
 //! iteration goes on. It stops when every wanted pair has converged; there is no iteration cap
 //! that returns fewer modes: it either converges or reports a failure ([`EigenError`]).
 //!
-//! Every kernel cuts its work into pieces that do not depend on the thread count (columns in
-//! pieces of [`PIECE_COLUMNS`], rows in chunks of [`crate::linalg::ROW_CHUNK`], partial sums
-//! added in a fixed order, dense eigen-decompositions and factorisations sequential), so the
+//! Every kernel either cuts its work into pieces that do not depend on the thread count
+//! (columns of the L D Lᵀ operator in pieces of [`PIECE_COLUMNS`], rows in chunks of
+//! [`crate::linalg::ROW_CHUNK`], partial sums added in a fixed order, dense
+//! eigen-decompositions and factorisations sequential) or gives each column a result that does
+//! not depend on the other columns it is computed with (the Cholesky operator's row-major
+//! kernels, cut into one piece per thread of at most [`ROW_PIECE_COLUMNS`]), so the
 //! eigenvalues and vectors are bitwise the same on one thread and on many.
 //!
 //! References: G.H. Golub, C.F. Van Loan, *Matrix Computations*, 4th ed., §10.3.6 (block
@@ -40,13 +46,16 @@
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::reborrow::{Reborrow, ReborrowMut};
-use faer::sparse::SparseColMatRef;
+use faer::sparse::{SparseColMat, SparseColMatRef};
 use faer::{Accum, Mat, MatMut, MatRef, Par, Spec};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::EigenError;
-use crate::linalg::{LinalgError, SparseFactor, add_product, for_column_pieces, symmetric_product, transpose_product};
+use crate::linalg::{
+    LinalgError, SparseFactor, add_product, columns_from_rows, for_column_pieces, rows_of, sparse_product_into,
+    sparse_product_rows, symmetric_product, transpose_product,
+};
 
 /// A column whose norm falls below this fraction of the operator's scale after
 /// orthogonalisation is taken as linearly dependent.
@@ -60,9 +69,16 @@ pub const MASSLESS_THETA_RATIO: f64 = 1e-12;
 /// restarts that make progress go on without limit).
 pub const STAGNATION_RESTARTS: usize = 50;
 
-/// Columns per piece of an operator application (fixed, so that results do not depend on the
-/// thread count; 4 keeps the supernodal solves BLAS-3 and gives two pieces per block of 8).
+/// Columns per piece of an operator application of the L D Lᵀ transformation (fixed, so that
+/// results do not depend on the thread count: faer's solves are not known to give a column
+/// the same bits whatever the other columns; 4 keeps the supernodal solves BLAS-3 and gives
+/// two pieces per block of 8).
 pub const PIECE_COLUMNS: usize = 4;
+
+/// Most columns per piece of the Cholesky transformation's kernels (row-major, one vector
+/// lane per column). Their results do not depend on the piece width, so a block is cut into
+/// as many pieces as there are threads, each at most this wide.
+pub const ROW_PIECE_COLUMNS: usize = 8;
 
 /// The spectral transformation of the generalized problem (see the module documentation).
 pub(crate) enum Transform<'a> {
@@ -70,8 +86,8 @@ pub(crate) enum Transform<'a> {
     Cholesky {
         /// The factor of A.
         factor: &'a SparseFactor,
-        /// M (original numbering).
-        mass: SparseColMatRef<'a, usize, f64>,
+        /// P M Pᵀ: M in the factor's (permuted) numbering ([`permuted`]).
+        permuted_mass: SparseColMatRef<'a, usize, f64>,
     },
     /// σ inside the spectrum, A = K − σ M factored L D Lᵀ.
     MassInnerProduct {
@@ -82,59 +98,120 @@ pub(crate) enum Transform<'a> {
     },
 }
 
+/// P A Pᵀ for the factor's permutation (`forward[i]` = original index of permuted row i),
+/// each column's entries sorted by row (duplicates, if A has any, are kept).
+pub(crate) fn permuted(matrix: SparseColMatRef<'_, usize, f64>, forward: &[usize]) -> SparseColMat<usize, f64> {
+    let n = forward.len();
+    let mut inverse = vec![0; n];
+    for (position, original) in forward.iter().enumerate() {
+        inverse[*original] = position;
+    }
+    let mut col_ptr = Vec::with_capacity(n + 1);
+    let mut row_idx = Vec::with_capacity(matrix.compute_nnz());
+    let mut values = Vec::with_capacity(matrix.compute_nnz());
+    let mut column_entries: Vec<(usize, f64)> = Vec::new();
+    col_ptr.push(0);
+    for original_column in forward {
+        column_entries.clear();
+        column_entries.extend(
+            matrix
+                .row_idx_of_col(*original_column)
+                .zip(matrix.val_of_col(*original_column))
+                .map(|(row, value)| (inverse[row], *value)),
+        );
+        column_entries.sort_unstable_by_key(|(row, _)| *row);
+        row_idx.extend(column_entries.iter().map(|(row, _)| *row));
+        values.extend(column_entries.iter().map(|(_, value)| *value));
+        col_ptr.push(row_idx.len());
+    }
+    let symbolic = faer::sparse::SymbolicSparseColMat::new_unsorted_checked(n, n, col_ptr, None, row_idx);
+    SparseColMat::new(symbolic, values)
+}
+
+/// The Cholesky transformation on a piece of W columns, row by row: Y = L⁻¹ (P M Pᵀ) L⁻ᵀ X.
+struct CholeskyRows<'a> {
+    factor: &'a SparseFactor,
+    permuted_mass: SparseColMatRef<'a, usize, f64>,
+}
+
+impl RowKernel for CholeskyRows<'_> {
+    fn run<const W: usize>(&self, mut rows: Vec<[f64; W]>) -> Vec<[f64; W]> {
+        self.factor.lower_transpose_solve_rows(&mut rows);
+        let mut product = vec![[0.0; W]; rows.len()];
+        sparse_product_rows(self.permuted_mass, &rows, &mut product);
+        self.factor.lower_solve_rows(&mut product);
+        product
+    }
+}
+
+/// Y = L⁻ᵀ X row by row (the back-transformation of Ritz vectors).
+pub(crate) struct TransposeSolveRows<'a>(pub &'a SparseFactor);
+
+impl RowKernel for TransposeSolveRows<'_> {
+    fn run<const W: usize>(&self, mut rows: Vec<[f64; W]>) -> Vec<[f64; W]> {
+        self.0.lower_transpose_solve_rows(&mut rows);
+        rows
+    }
+}
+
+/// A kernel on W columns held row by row whose every column's result depends on that column
+/// only (bit for bit).
+pub(crate) trait RowKernel: Sync {
+    fn run<const W: usize>(&self, rows: Vec<[f64; W]>) -> Vec<[f64; W]>;
+}
+
+/// X ← kernel(X) on pieces of at most [`ROW_PIECE_COLUMNS`] columns, as many pieces as there
+/// are threads (in parallel). The piece widths depend on the thread count, the results do not
+/// (see [`RowKernel`]).
+pub(crate) fn apply_rows<K: RowKernel>(x: MatMut<'_, f64>, kernel: &K) {
+    let threads = rayon::current_num_threads().max(1);
+    let width = x.ncols().div_ceil(threads).clamp(1, ROW_PIECE_COLUMNS);
+    for_column_pieces(x, width, |piece| run_rows(piece, kernel));
+}
+
+fn run_rows<K: RowKernel>(mut x: MatMut<'_, f64>, kernel: &K) {
+    fn run<const W: usize, K: RowKernel>(x: MatMut<'_, f64>, kernel: &K) {
+        let rows = kernel.run(rows_of::<W>(x.rb()));
+        columns_from_rows(&rows, x);
+    }
+    match x.ncols() {
+        0 => {}
+        1 => run::<1, K>(x, kernel),
+        2 => run::<2, K>(x, kernel),
+        3 => run::<3, K>(x, kernel),
+        4 => run::<4, K>(x, kernel),
+        5 => run::<5, K>(x, kernel),
+        6 => run::<6, K>(x, kernel),
+        7 => run::<7, K>(x, kernel),
+        8 => run::<8, K>(x, kernel),
+        wide => {
+            for start in (0..wide).step_by(8) {
+                run_rows(x.rb_mut().subcols_mut(start, 8.min(wide - start)), kernel);
+            }
+        }
+    }
+}
+
 impl Transform<'_> {
     fn dimension(&self) -> usize {
         match self {
-            Transform::Cholesky { mass, .. } | Transform::MassInnerProduct { mass, .. } => mass.nrows(),
+            Transform::Cholesky { permuted_mass: mass, .. } | Transform::MassInnerProduct { mass, .. } => mass.nrows(),
         }
     }
 
     /// X ← C X.
     fn apply(&self, x: MatMut<'_, f64>) {
-        for_column_pieces(x, PIECE_COLUMNS, |piece| self.apply_piece(piece));
-    }
-
-    /// X ← C X on a few columns with sequential kernels.
-    fn apply_piece(&self, mut x: MatMut<'_, f64>) {
         match self {
-            Transform::Cholesky { factor, mass } => {
-                let n = x.nrows();
-                let forward = factor.forward_permutation();
-                factor.lower_transpose_solve_permuted(x.rb_mut());
-                let mut original = Mat::<f64>::zeros(n, x.ncols());
-                for (position, row) in forward.iter().enumerate() {
-                    for k in 0..x.ncols() {
-                        original[(*row, k)] = x[(position, k)];
-                    }
-                }
-                let mut z = Mat::<f64>::zeros(n, x.ncols());
-                faer::sparse::linalg::matmul::sparse_dense_matmul(
-                    z.as_mut(),
-                    Accum::Replace,
-                    *mass,
-                    original.as_ref(),
-                    1.0,
-                    Par::Seq,
-                );
-                for (position, row) in forward.iter().enumerate() {
-                    for k in 0..x.ncols() {
-                        x[(position, k)] = z[(*row, k)];
-                    }
-                }
-                factor.lower_solve_permuted(x);
+            Transform::Cholesky { factor, permuted_mass } => {
+                apply_rows(x, &CholeskyRows { factor, permuted_mass: *permuted_mass });
             }
             Transform::MassInnerProduct { factor, mass } => {
-                let mut z = Mat::<f64>::zeros(x.nrows(), x.ncols());
-                faer::sparse::linalg::matmul::sparse_dense_matmul(
-                    z.as_mut(),
-                    Accum::Replace,
-                    *mass,
-                    x.rb(),
-                    1.0,
-                    Par::Seq,
-                );
-                factor.solve_in_place_with(z.as_mut(), Par::Seq);
-                x.copy_from(&z);
+                for_column_pieces(x, PIECE_COLUMNS, |mut piece| {
+                    let mut z = Mat::<f64>::zeros(piece.nrows(), piece.ncols());
+                    sparse_product_into(z.as_mut(), *mass, piece.rb());
+                    factor.solve_in_place_with(z.as_mut(), Par::Seq);
+                    piece.copy_from(&z);
+                });
             }
         }
     }
@@ -217,6 +294,7 @@ pub(crate) fn iterate(
         locked_theta: Vec::new(),
         filled: block,
         current: 0,
+        coupled: 0,
         projected: Mat::<f64>::zeros(capacity, capacity),
         scale: 0.0,
         applications: 0,
@@ -233,7 +311,8 @@ pub(crate) fn iterate(
         let mut w = basis.as_ref().subcols(current, block).to_owned();
         transform.apply(w.as_mut());
         state.applications += block;
-        let coefficients = project_out(transform, basis.as_ref().subcols(0, filled), w.as_mut(), filled - current);
+        let coefficients =
+            project_out(transform, basis.as_ref().subcols(0, filled), w.as_mut(), filled - state.coupled);
         // Coefficients against locked vectors are below the tolerance and are not kept in T.
         for row in locked..filled {
             for k in 0..block {
@@ -312,6 +391,7 @@ pub(crate) fn iterate(
                 state.projected[(current - locked + k, filled - locked + row)] = value;
             }
         }
+        state.coupled = current;
         state.current = filled;
         state.filled = filled + block;
     }
@@ -325,6 +405,10 @@ struct State {
     filled: usize,
     /// First column of the block that is applied next.
     current: usize,
+    /// First column that the recurrence couples to C times the current block (in exact
+    /// arithmetic C V_j lies in the span of columns `coupled..` and the next block): the
+    /// previous block, or right after a restart the first kept Ritz vector (the arrowhead).
+    coupled: usize,
     /// T of the active columns (locked..filled), indexed from `locked`.
     projected: Mat<f64>,
     /// Largest key seen on T's diagonal (the scale for breakdown).
@@ -381,6 +465,7 @@ fn restart(
             state.projected[(j, keep + row)] = value;
         }
     }
+    state.coupled = new_locked;
     state.current = current;
     state.filled = current + block;
     state.restarts += 1;
@@ -423,11 +508,13 @@ fn assemble(
     }
 }
 
-/// W ← W − V (Vᵀ B W) for the basis V, returning Vᵀ B W. The last `local` columns of V (the
-/// current block and what follows it, which hold almost all of W) are removed first; then one
-/// global classical Gram-Schmidt pass, repeated only if it shrank some column below 1/√2 of its
-/// norm (the "twice is enough" criterion: Giraud, Langou, Rozložník, Comput. Math. Appl. 50
-/// (2005)).
+/// W ← W − V (Vᵀ B W) for the basis V, returning Vᵀ B W. The last `local` columns of V (those
+/// the recurrence couples to W = C V_j: the previous and the current block, or right after a
+/// restart the kept Ritz vectors and the current block; they hold almost all of W) are removed
+/// first; then one global classical Gram-Schmidt pass, repeated only if it shrank some column
+/// below 1/√2 of its norm (the "twice is enough" criterion: Giraud, Langou, Rozložník, Comput.
+/// Math. Appl. 50 (2005)). (With only the current block removed first, the previous block's
+/// O(1) coupling made every global pass shrink W and run twice.)
 fn project_out(transform: &Transform<'_>, basis: MatRef<'_, f64>, mut w: MatMut<'_, f64>, local: usize) -> Mat<f64> {
     let m = basis.ncols();
     let mut total = Mat::<f64>::zeros(m, w.ncols());
@@ -465,9 +552,10 @@ fn column_norms(w: MatRef<'_, f64>, metric_w: MatRef<'_, f64>) -> Vec<f64> {
         .collect()
 }
 
-/// B-orthonormal QR of `w` (already B-orthogonal to `basis`) by two-pass modified
-/// Gram-Schmidt; dependent columns are replaced by random directions orthogonal to `basis` and
-/// to the new columns, with a zero column in R.
+/// B-orthonormal QR of `w` (already B-orthogonal to `basis`), column by column with two
+/// classical Gram-Schmidt passes against the columns before (matrix-vector products; CGS2 is
+/// as stable as two-pass MGS); dependent columns are replaced by random directions orthogonal
+/// to `basis` and to the new columns, with a zero column in R.
 fn orthonormalise(
     transform: &Transform<'_>,
     basis: MatRef<'_, f64>,
@@ -477,26 +565,30 @@ fn orthonormalise(
 ) -> (Mat<f64>, Mat<f64>) {
     let b = w.ncols();
     let n = w.nrows();
-    let mut metric_w = transform.metric(w.as_ref());
+    // B W, kept up to date with W (None: B = I, B W is W itself).
+    let mut metric_w = match transform {
+        Transform::Cholesky { .. } => None,
+        Transform::MassInnerProduct { .. } => Some(transform.metric(w.as_ref())),
+    };
     let mut r = Mat::<f64>::zeros(b, b);
+    let mut coefficients = Mat::<f64>::zeros(b, 1);
     for column in 0..b {
         for _ in 0..2 {
+            if column == 0 {
+                break;
+            }
+            let mut coefficients = coefficients.as_mut().subrows_mut(0, column);
+            remove_previous(w.as_mut(), metric_w.as_mut().map(|m| m.as_mut()), column, coefficients.rb_mut());
             for previous in 0..column {
-                let coefficient: f64 = (0..n).map(|i| metric_w[(i, previous)] * w[(i, column)]).sum();
-                for i in 0..n {
-                    let (value, metric_value) = (w[(i, previous)], metric_w[(i, previous)]);
-                    w[(i, column)] -= coefficient * value;
-                    metric_w[(i, column)] -= coefficient * metric_value;
-                }
-                r[(previous, column)] += coefficient;
+                r[(previous, column)] += coefficients[(previous, 0)];
             }
         }
-        let norm = (0..n).map(|i| w[(i, column)] * metric_w[(i, column)]).sum::<f64>().max(0.0).sqrt();
+        let norm = column_dot(w.as_ref(), metric_w.as_ref().map(|m| m.as_ref()), column).max(0.0).sqrt();
         if norm > BREAKDOWN_RATIO * scale {
             r[(column, column)] = norm;
-            for i in 0..n {
-                w[(i, column)] /= norm;
-                metric_w[(i, column)] /= norm;
+            scale_column(w.as_mut(), column, 1.0 / norm);
+            if let Some(metric_w) = metric_w.as_mut() {
+                scale_column(metric_w.as_mut(), column, 1.0 / norm);
             }
         } else {
             for previous in 0..column {
@@ -507,23 +599,79 @@ fn orthonormalise(
                 transform.apply(fresh.as_mut());
             }
             project_out(transform, basis, fresh.as_mut(), 0);
+            w.as_mut().subcols_mut(column, 1).copy_from(&fresh);
             for _ in 0..2 {
-                for previous in 0..column {
-                    let coefficient: f64 = (0..n).map(|i| metric_w[(i, previous)] * fresh[(i, 0)]).sum();
-                    for i in 0..n {
-                        fresh[(i, 0)] -= coefficient * w[(i, previous)];
-                    }
+                if column == 0 {
+                    break;
                 }
+                // Against the new columns only (fresh is not yet in B W).
+                let previous_metric = metric_w.as_ref().map(|m| m.as_ref());
+                let (done, rest) = w.as_mut().split_at_col_mut(column);
+                let mut target = rest.subcols_mut(0, 1);
+                let metric_done = previous_metric.map_or(done.rb(), |m| m.subcols(0, column));
+                let mut c = Mat::<f64>::zeros(column, 1);
+                faer::linalg::matmul::matmul(
+                    c.as_mut(),
+                    Accum::Replace,
+                    metric_done.transpose(),
+                    target.rb(),
+                    1.0,
+                    Par::Seq,
+                );
+                faer::linalg::matmul::matmul(target.rb_mut(), Accum::Add, done.rb(), c.as_ref(), -1.0, Par::Seq);
             }
-            let metric_fresh = transform.metric(fresh.as_ref());
-            let fresh_norm = column_norms(fresh.as_ref(), metric_fresh.as_ref())[0];
-            for i in 0..n {
-                w[(i, column)] = fresh[(i, 0)] / fresh_norm;
-                metric_w[(i, column)] = metric_fresh[(i, 0)] / fresh_norm;
+            let metric_fresh = transform.metric(w.as_ref().subcols(column, 1));
+            let fresh_norm = column_norms(w.as_ref().subcols(column, 1), metric_fresh.as_ref())[0];
+            scale_column(w.as_mut(), column, 1.0 / fresh_norm);
+            if let Some(metric_w) = metric_w.as_mut() {
+                metric_w.as_mut().subcols_mut(column, 1).copy_from(&metric_fresh);
+                scale_column(metric_w.as_mut(), column, 1.0 / fresh_norm);
             }
         }
     }
     (w, r)
+}
+
+/// One classical Gram-Schmidt pass of column `column` of W against the columns before it:
+/// c = (B W)[:, ..column]ᵀ w, w ← w − W[:, ..column] c (and B w likewise), c returned in
+/// `coefficients`.
+fn remove_previous(
+    mut w: MatMut<'_, f64>,
+    metric_w: Option<MatMut<'_, f64>>,
+    column: usize,
+    mut coefficients: MatMut<'_, f64>,
+) {
+    use faer::linalg::matmul::matmul;
+    let (done, rest) = w.rb_mut().split_at_col_mut(column);
+    let mut target = rest.subcols_mut(0, 1);
+    match metric_w {
+        None => {
+            matmul(coefficients.rb_mut(), Accum::Replace, done.rb().transpose(), target.rb(), 1.0, Par::Seq);
+            matmul(target.rb_mut(), Accum::Add, done.rb(), coefficients.rb(), -1.0, Par::Seq);
+        }
+        Some(mut metric_w) => {
+            let (metric_done, metric_rest) = metric_w.rb_mut().split_at_col_mut(column);
+            matmul(coefficients.rb_mut(), Accum::Replace, metric_done.rb().transpose(), target.rb(), 1.0, Par::Seq);
+            matmul(target.rb_mut(), Accum::Add, done.rb(), coefficients.rb(), -1.0, Par::Seq);
+            matmul(metric_rest.subcols_mut(0, 1), Accum::Add, metric_done.rb(), coefficients.rb(), -1.0, Par::Seq);
+        }
+    }
+}
+
+/// wᵀ B w for column `column` of W (B W given, or None for B = I).
+fn column_dot(w: MatRef<'_, f64>, metric_w: Option<MatRef<'_, f64>>, column: usize) -> f64 {
+    let x = w.col(column);
+    let y = metric_w.map_or(x, |m| m.col(column));
+    let mut value = Mat::<f64>::zeros(1, 1);
+    faer::linalg::matmul::matmul(value.as_mut(), Accum::Replace, x.transpose().as_mat(), y.as_mat(), 1.0, Par::Seq);
+    value[(0, 0)]
+}
+
+/// Column `column` of X ← factor × it.
+fn scale_column(mut x: MatMut<'_, f64>, column: usize, factor: f64) {
+    for value in x.rb_mut().col_mut(column).iter_mut() {
+        *value *= factor;
+    }
 }
 
 /// Ritz values (by decreasing key) and vectors of the projected matrix, with residual norms.

@@ -9,6 +9,7 @@
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::ldlt::factor::{LdltParams, LdltRegularization};
 use faer::linalg::cholesky::llt::factor::{LltParams, LltRegularization};
+use faer::reborrow::ReborrowMut;
 use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::linalg::cholesky::supernodal::{SupernodalLdltRef, SupernodalLltRef};
 use faer::sparse::linalg::cholesky::{
@@ -299,6 +300,45 @@ impl SparseFactor {
         }
     }
 
+    /// Solves L Y = X in place for W right-hand sides held row by row (`rows[i]` is row i of X,
+    /// permuted numbering; Cholesky only, does nothing for L D Lᵀ).
+    ///
+    /// Every operation acts on one right-hand side at a time (vector lanes, fused
+    /// multiply-adds, no sum across lanes), so each column of the result is bitwise the same
+    /// whatever W and whatever the other columns: a block can be cut into pieces of any width
+    /// without changing a bit.
+    ///
+    /// # Panics
+    /// If `rows` does not have one row per equation.
+    pub fn lower_solve_rows<const W: usize>(&self, rows: &mut [[f64; W]]) {
+        assert_eq!(rows.len(), self.dimension(), "one row per equation");
+        if let (FactorKind::Cholesky, Some(supernodal)) = (self.kind, self.supernodal()) {
+            faer::traits::pulp::Arch::new().dispatch(RowSolve {
+                supernodal,
+                values: &self.values,
+                rows,
+                transpose: false,
+            });
+        }
+    }
+
+    /// Solves Lᵀ Y = X in place for W right-hand sides held row by row (as
+    /// [`SparseFactor::lower_solve_rows`]).
+    ///
+    /// # Panics
+    /// If `rows` does not have one row per equation.
+    pub fn lower_transpose_solve_rows<const W: usize>(&self, rows: &mut [[f64; W]]) {
+        assert_eq!(rows.len(), self.dimension(), "one row per equation");
+        if let (FactorKind::Cholesky, Some(supernodal)) = (self.kind, self.supernodal()) {
+            faer::traits::pulp::Arch::new().dispatch(RowSolve {
+                supernodal,
+                values: &self.values,
+                rows,
+                transpose: true,
+            });
+        }
+    }
+
     /// The pivots D of an L D Lᵀ factorisation, in permuted order (empty for Cholesky).
     pub fn pivots(&self) -> Vec<f64> {
         let Some(supernodal) = self.supernodal() else {
@@ -336,6 +376,175 @@ impl SparseFactor {
             }
         }
         Some(inertia)
+    }
+}
+
+/// The supernodal triangular solves of [`SparseFactor::lower_solve_rows`] and
+/// [`SparseFactor::lower_transpose_solve_rows`] on rows of W lanes.
+///
+/// Supernode s holds columns `start..start + c` of L as a dense column-major block of c + p
+/// rows (the c × c lower-triangular diagonal block, then the p rows of its pattern). The
+/// forward solve divides by the diagonal and eliminates within the block, then subtracts
+/// from each pattern row the dot product of its c entries with the block's solved rows; the
+/// transposed solve runs the supernodes backwards, first subtracting the pattern rows' dot
+/// products, then the transposed diagonal block. Faer's solves (the same algorithm through
+/// its dense kernels) cost about as much per call on 4 columns as on 8: on a 36k-equation
+/// grillage with 2,300 supernodes the per-supernode dispatch dominated.
+struct RowSolve<'a, const W: usize> {
+    supernodal: &'a faer::sparse::linalg::cholesky::supernodal::SymbolicSupernodalCholesky<usize>,
+    values: &'a [f64],
+    rows: &'a mut [[f64; W]],
+    transpose: bool,
+}
+
+impl<const W: usize> faer::traits::pulp::WithSimd for RowSolve<'_, W> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: faer::traits::pulp::Simd>(self, simd: S) {
+        let RowSolve { supernodal, values, rows, transpose } = self;
+        let (begin, end) = (supernodal.supernode_begin(), supernodal.supernode_end());
+        let (value_start, pattern_start) = (supernodal.col_ptr_for_val(), supernodal.col_ptr_for_row_idx());
+        let row_idx = supernodal.row_idx();
+        let supernodes = supernodal.n_supernodes();
+        // (Plain loops and #[inline(always)] helpers only: a closure would be compiled outside
+        // the vector-instruction context and call every intrinsic out of line.)
+        for step in 0..supernodes {
+            let s = if transpose { supernodes - 1 - step } else { step };
+            let (start, end) = (begin[s], end[s]);
+            let c = end - start;
+            let block = &values[value_start[s]..value_start[s + 1]];
+            let ld = block.len() / c.max(1);
+            let pattern = &row_idx[pattern_start[s]..pattern_start[s] + (ld - c)];
+            // Pattern rows lie below the supernode's columns.
+            let (head, below) = rows.split_at_mut(end);
+            let top = &mut head[start..];
+            if transpose {
+                transpose_solve_supernode(simd, block, ld, pattern, top, below, end);
+            } else {
+                solve_supernode(simd, block, ld, pattern, top, below, end);
+            }
+        }
+    }
+}
+
+/// One supernode of the forward solve L Y = X (see [`RowSolve`]): `top` holds the rows of its
+/// c columns, `below` the rows from `offset` on (where its pattern lies).
+#[inline(always)]
+fn solve_supernode<S: faer::traits::pulp::Simd, const W: usize>(
+    simd: S,
+    block: &[f64],
+    ld: usize,
+    pattern: &[usize],
+    top: &mut [[f64; W]],
+    below: &mut [[f64; W]],
+    offset: usize,
+) {
+    let c = top.len();
+    for j in 0..c {
+        let column = &block[j * ld..(j + 1) * ld];
+        divide_lanes(simd, &mut top[j], column[j]);
+        let (solved, rest) = top.split_at_mut(j + 1);
+        let pivot = &solved[j];
+        for (row, value) in rest.iter_mut().zip(&column[j + 1..c]) {
+            subtract_product_lanes(simd, row, *value, pivot);
+        }
+    }
+    for (r, target) in pattern.iter().enumerate() {
+        let mut sum = [0.0; W];
+        for (j, solved) in top.iter().enumerate() {
+            add_product_lanes(simd, &mut sum, block[j * ld + c + r], solved);
+        }
+        subtract_lanes(simd, &mut below[*target - offset], &sum);
+    }
+}
+
+/// One supernode of the transposed solve Lᵀ Y = X (see [`solve_supernode`]).
+#[inline(always)]
+fn transpose_solve_supernode<S: faer::traits::pulp::Simd, const W: usize>(
+    simd: S,
+    block: &[f64],
+    ld: usize,
+    pattern: &[usize],
+    top: &mut [[f64; W]],
+    below: &[[f64; W]],
+    offset: usize,
+) {
+    let c = top.len();
+    for (j, row) in top.iter_mut().enumerate() {
+        let column = &block[j * ld + c..(j + 1) * ld];
+        let mut sum = [0.0; W];
+        for (value, source) in column.iter().zip(pattern) {
+            add_product_lanes(simd, &mut sum, *value, &below[*source - offset]);
+        }
+        subtract_lanes(simd, row, &sum);
+    }
+    for j in (0..c).rev() {
+        let column = &block[j * ld..j * ld + c];
+        let (row, later) = top[j..].split_first_mut().expect("j < c");
+        for (solved, value) in later.iter().zip(&column[j + 1..]) {
+            subtract_product_lanes(simd, row, *value, solved);
+        }
+        divide_lanes(simd, row, column[j]);
+    }
+}
+
+/// y ← y / d, lane by lane.
+#[inline(always)]
+fn divide_lanes<S: faer::traits::pulp::Simd, const W: usize>(simd: S, y: &mut [f64; W], d: f64) {
+    let (head, tail) = S::as_mut_simd_f64s(y);
+    let splat = simd.splat_f64s(d);
+    for y in head {
+        *y = simd.div_f64s(*y, splat);
+    }
+    for y in tail {
+        *y /= d;
+    }
+}
+
+/// y ← y − x, lane by lane.
+#[inline(always)]
+fn subtract_lanes<S: faer::traits::pulp::Simd, const W: usize>(simd: S, y: &mut [f64; W], x: &[f64; W]) {
+    let (head, tail) = S::as_mut_simd_f64s(y);
+    let (x_head, x_tail) = S::as_simd_f64s(x);
+    for (y, x) in head.iter_mut().zip(x_head) {
+        *y = simd.sub_f64s(*y, *x);
+    }
+    for (y, x) in tail.iter_mut().zip(x_tail) {
+        *y -= *x;
+    }
+}
+
+/// y ← a x + y, lane by lane, fused (one rounding, in vector lanes and scalar tail alike).
+#[inline(always)]
+fn add_product_lanes<S: faer::traits::pulp::Simd, const W: usize>(simd: S, y: &mut [f64; W], a: f64, x: &[f64; W]) {
+    let (head, tail) = S::as_mut_simd_f64s(y);
+    let (x_head, x_tail) = S::as_simd_f64s(x);
+    let splat = simd.splat_f64s(a);
+    for (y, x) in head.iter_mut().zip(x_head) {
+        *y = simd.mul_add_f64s(splat, *x, *y);
+    }
+    for (y, x) in tail.iter_mut().zip(x_tail) {
+        *y = a.mul_add(*x, *y);
+    }
+}
+
+/// y ← y − a x, lane by lane, fused.
+#[inline(always)]
+fn subtract_product_lanes<S: faer::traits::pulp::Simd, const W: usize>(
+    simd: S,
+    y: &mut [f64; W],
+    a: f64,
+    x: &[f64; W],
+) {
+    let (head, tail) = S::as_mut_simd_f64s(y);
+    let (x_head, x_tail) = S::as_simd_f64s(x);
+    let splat = simd.splat_f64s(a);
+    for (y, x) in head.iter_mut().zip(x_head) {
+        *y = simd.negate_mul_add_f64s(splat, *x, *y);
+    }
+    for (y, x) in tail.iter_mut().zip(x_tail) {
+        *y = (-a).mul_add(*x, *y);
     }
 }
 
@@ -437,6 +646,10 @@ pub fn for_column_slices(x: MatMut<'_, f64>, kernel: impl Fn(MatMut<'_, f64>) + 
 }
 
 /// Y = A X for a symmetric A stored as a full matrix (both triangles).
+///
+/// The columns of X are split among the rayon threads and each slice is formed by
+/// [`sparse_product_into`]; every entry of Y is summed in the same order whatever the split, so
+/// the result is bitwise the same for any thread count.
 pub fn symmetric_product(matrix: SparseColMatRef<'_, usize, f64>, x: MatRef<'_, f64>) -> Mat<f64> {
     let mut y = Mat::<f64>::zeros(matrix.nrows(), x.ncols());
     let columns = x.ncols();
@@ -455,16 +668,151 @@ pub fn symmetric_product(matrix: SparseColMatRef<'_, usize, f64>, x: MatRef<'_, 
     use rayon::prelude::*;
     pieces.into_par_iter().for_each(|(start, piece)| {
         let width = piece.ncols();
-        faer::sparse::linalg::matmul::sparse_dense_matmul(
-            piece,
-            faer::Accum::Replace,
-            matrix,
-            x.subcols(start, width),
-            1.0,
-            Par::Seq,
-        );
+        sparse_product_into(piece, matrix, x.subcols(start, width));
     });
     y
+}
+
+/// Columns of X that one pass over the sparse matrix serves in [`sparse_product_into`].
+const PRODUCT_WIDTH: usize = 16;
+
+/// Y = A X for a sparse A (every stored entry is used) and a dense X, with sequential kernels.
+///
+/// Each entry is the sum, in the storage order of A (columns ascending, then the entries of
+/// each column as stored), of the products a_ik x_kj, starting from zero, without fused
+/// multiply-adds: the same operations as faer's `sparse_dense_matmul`, so the result is
+/// bitwise the same as it. Unlike that kernel, which reads A once per column of X, this one
+/// reads A once per [`PRODUCT_WIDTH`] columns (X and Y are held row by row meanwhile, see
+/// [`sparse_product_rows`]).
+///
+/// # Panics
+/// If the shapes do not agree (Y: rows of A × columns of X; X: columns of A rows).
+pub fn sparse_product_into(mut y: MatMut<'_, f64>, a: SparseColMatRef<'_, usize, f64>, x: MatRef<'_, f64>) {
+    assert!(y.nrows() == a.nrows() && x.nrows() == a.ncols() && y.ncols() == x.ncols(), "shapes of Y = A X");
+    let mut start = 0;
+    while start < x.ncols() {
+        let width = PRODUCT_WIDTH.min(x.ncols() - start);
+        let (y, x) = (y.rb_mut().subcols_mut(start, width), x.subcols(start, width));
+        match width {
+            PRODUCT_WIDTH => product_by_rows::<PRODUCT_WIDTH>(y, a, x),
+            8 => product_by_rows::<8>(y, a, x),
+            4 => product_by_rows::<4>(y, a, x),
+            _ => {
+                let mut y = y;
+                for column in 0..width {
+                    product_by_rows::<1>(y.rb_mut().subcols_mut(column, 1), a, x.subcols(column, 1));
+                }
+            }
+        }
+        start += width;
+    }
+}
+
+fn product_by_rows<const W: usize>(y: MatMut<'_, f64>, a: SparseColMatRef<'_, usize, f64>, x: MatRef<'_, f64>) {
+    let x_rows = rows_of::<W>(x);
+    let mut y_rows = vec![[0.0; W]; a.nrows()];
+    sparse_product_rows(a, &x_rows, &mut y_rows);
+    columns_from_rows(&y_rows, y);
+}
+
+/// The rows of X (exactly W columns) as arrays: `rows[i][j]` = x_ij.
+///
+/// # Panics
+/// If X does not have W columns.
+pub fn rows_of<const W: usize>(x: MatRef<'_, f64>) -> Vec<[f64; W]> {
+    assert_eq!(x.ncols(), W, "X has W columns");
+    let mut rows = vec![[0.0; W]; x.nrows()];
+    let columns: Vec<&[f64]> =
+        (0..W).filter_map(|j| x.col(j).try_as_col_major().map(|column| column.as_slice())).collect();
+    if columns.len() == W {
+        for (k, row) in rows.iter_mut().enumerate() {
+            for j in 0..W {
+                row[j] = columns[j][k];
+            }
+        }
+    } else {
+        for (k, row) in rows.iter_mut().enumerate() {
+            for j in 0..W {
+                row[j] = x[(k, j)];
+            }
+        }
+    }
+    rows
+}
+
+/// Y ← the matrix whose rows are `rows` (Y: as many rows, W columns).
+///
+/// # Panics
+/// If the shapes do not agree.
+pub fn columns_from_rows<const W: usize>(rows: &[[f64; W]], mut y: MatMut<'_, f64>) {
+    assert!(y.nrows() == rows.len() && y.ncols() == W, "Y has the rows' shape");
+    let mut columns: Vec<&mut [f64]> = y
+        .rb_mut()
+        .col_iter_mut()
+        .filter_map(|column| column.try_as_col_major_mut().map(|c| c.as_slice_mut()))
+        .collect();
+    if columns.len() == W {
+        for (i, row) in rows.iter().enumerate() {
+            for j in 0..W {
+                columns[j][i] = row[j];
+            }
+        }
+    } else {
+        drop(columns);
+        for (i, row) in rows.iter().enumerate() {
+            for j in 0..W {
+                y[(i, j)] = row[j];
+            }
+        }
+    }
+}
+
+/// Y = A X for X and Y held row by row (W columns; `x[k][j]` = x_kj), with the operations of
+/// [`sparse_product_into`]: each entry summed in the storage order of A from zero, separate
+/// multiply and add, every column independent of the others (bitwise the same whatever W).
+///
+/// # Panics
+/// If the shapes do not agree (`y`: rows of A; `x`: columns of A).
+pub fn sparse_product_rows<const W: usize>(a: SparseColMatRef<'_, usize, f64>, x: &[[f64; W]], y: &mut [[f64; W]]) {
+    assert!(y.len() == a.nrows() && x.len() == a.ncols(), "shapes of Y = A X");
+    y.fill([0.0; W]);
+    faer::traits::pulp::Arch::new().dispatch(RowProduct::<W> { a, x_rows: x, y_rows: y });
+}
+
+/// The inner loop of [`sparse_product_rows`] for the machine's vector instructions (chosen at run
+/// time by pulp, through faer). Each entry is a separate multiply and add, as in scalar code,
+/// so the bits do not depend on the instructions chosen.
+struct RowProduct<'a, const W: usize> {
+    a: SparseColMatRef<'a, usize, f64>,
+    x_rows: &'a [[f64; W]],
+    y_rows: &'a mut [[f64; W]],
+}
+
+impl<const W: usize> faer::traits::pulp::WithSimd for RowProduct<'_, W> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: faer::traits::pulp::Simd>(self, simd: S) {
+        let RowProduct { a, x_rows, y_rows } = self;
+        let (col_ptr, row_idx, values, counts) = (a.col_ptr(), a.row_idx(), a.val(), a.col_nnz());
+        for (k, x_k) in x_rows.iter().enumerate() {
+            let range = match counts {
+                Some(counts) => col_ptr[k]..col_ptr[k] + counts[k],
+                None => col_ptr[k]..col_ptr[k + 1],
+            };
+            let (x_head, x_tail) = S::as_simd_f64s(x_k);
+            for (row, value) in row_idx[range.clone()].iter().zip(&values[range]) {
+                let splat = simd.splat_f64s(*value);
+                let (y_head, y_tail) = S::as_mut_simd_f64s(&mut y_rows[*row]);
+                for (y, x) in y_head.iter_mut().zip(x_head) {
+                    *y = simd.add_f64s(*y, simd.mul_f64s(splat, *x));
+                }
+                for (y, x) in y_tail.iter_mut().zip(x_tail) {
+                    *y += *value * *x;
+                }
+            }
+        }
+    }
 }
 
 /// Y = A X for a symmetric A of which only the lower triangle is read.
