@@ -3,7 +3,8 @@
 use std::path::PathBuf;
 
 use anyhow::{Context, Result, bail};
-use hashi_engine::core::road::{ElevationUnit, IsoClass, TrackCorrelation};
+use hashi_engine::core::road::{IsoClass, TrackCorrelation};
+use hashi_engine::input::road_profile_file::ElevationUnit;
 use hashi_engine::road::{GenerateRequest, ProfileSpectrum, analyse_file};
 use hashi_output::tables::road_profile_csv;
 use hashi_output::writers::write_atomically;

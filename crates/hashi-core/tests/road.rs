@@ -4,10 +4,10 @@
 use std::f64::consts::PI;
 
 use hashi_core::road::{
-    Amplitudes, Bump, BumpShape, BumpTracks, CoherenceModel, CsvProfileOptions, ElevationUnit, FrequencyBand,
-    IriOptions, IsoClass, Profile, QuarterCar, RoadError, RoadSpectrum, RoughnessParameters, SpectralAlpha, Surface,
-    SynthesisMethod, TrackCorrelation, TyreFootprint, fit_iso_8608, generate_roughness, international_roughness_index,
-    parse_profile_csv, state_transition_matrices, welch_psd,
+    Amplitudes, Bump, BumpShape, BumpTracks, CoherenceModel, FrequencyBand, IriOptions, IsoClass, Profile, QuarterCar,
+    RoadError, RoadSpectrum, RoughnessParameters, SpectralAlpha, Surface, SynthesisMethod, TrackCorrelation,
+    TyreFootprint, fit_iso_8608, generate_roughness, international_roughness_index, state_transition_matrices,
+    welch_psd,
 };
 use rustfft::num_complex::Complex;
 
@@ -519,55 +519,4 @@ fn source_chapter_5_joint_bumps_on_surface() {
     assert!((peak - expected).abs() < 4e-6, "{peak} {expected}");
     assert!(matches!(surface.elevation(2, 0.0), Err(RoadError::TrackOutOfRange { track: 2, .. })));
     assert!(matches!(surface.elevation(0, 10.5), Err(RoadError::OutsideProfile { .. })));
-}
-
-fn options() -> CsvProfileOptions {
-    CsvProfileOptions { max_gap_m: 0.5, elevation_unit: ElevationUnit::Millimetre }
-}
-
-// Source: design.md, "clear errors that point at the line of the input that is wrong".
-// Goal: bad CSV text gives the right error with the right (1-based) line and column; comment
-// and blank lines count in the line numbers; a good file resamples.
-// Parameters: small CSV texts, max gap 0.5 m, elevations in mm.
-// Tolerance: exact (error variants and line numbers); resampled values to 1e-15 m.
-#[test]
-fn design_bad_csv_errors_name_the_line() {
-    let good = "# measured on the approach\nx_m, left, right\n0.0, 1.0, 2.0\n\n0.1, 2.0, 3.0\n0.3, 4.0, 5.0\n";
-    let measured = parse_profile_csv(good, &options()).unwrap();
-    assert_eq!(measured.track_names(), &["left".to_string(), "right".to_string()]);
-    let profile = measured.resample(0.1).unwrap();
-    assert_eq!(profile.sample_count(), 4);
-    assert!((profile.track(1).unwrap()[2] - 0.004).abs() < 1e-15);
-
-    let header = "x_m, left, right\n";
-    let cases: Vec<(String, RoadError)> = vec![
-        (
-            format!("{header}0.0, 1, 2\n0.1, 1, 2\n0.1, 1, 2\n"),
-            RoadError::NonMonotonicX { line: 4, x_m: 0.1, previous_x_m: 0.1 },
-        ),
-        (
-            format!("{header}0.0, 1, 2\n# note\n1.0, 1, 2\n"),
-            RoadError::GapTooLarge { line: 4, x_m: 1.0, gap_m: 1.0, max_gap_m: 0.5 },
-        ),
-        (
-            format!("{header}0.0, 1, 2\n0.1, abc, 2\n"),
-            RoadError::InvalidNumber { line: 3, column: 2, text: "abc".to_string() },
-        ),
-        (
-            format!("{header}0.0, 1, 2\n0.1, 1, NaN\n"),
-            RoadError::NonFiniteValue { line: 3, column: 3, text: "NaN".to_string() },
-        ),
-        (format!("{header}0.0, 1, 2\n0.1, 1\n"), RoadError::WrongFieldCount { line: 3, expected: 3, found: 2 }),
-        ("\n# nothing\n".to_string(), RoadError::MissingHeader),
-        (format!("{header}0.0, 1, 2\n"), RoadError::NotEnoughData { data_lines: 1 }),
-    ];
-    for (text, expected) in cases {
-        let error = parse_profile_csv(&text, &options()).unwrap_err();
-        println!("{error}");
-        assert_eq!(error, expected);
-    }
-    let bad_header = parse_profile_csv("distance, left\n0, 1\n1, 2\n", &options()).unwrap_err();
-    assert!(matches!(bad_header, RoadError::InvalidHeader { line: 1, .. }));
-    let duplicate = parse_profile_csv("\nx_m, a, a\n0, 1, 1\n", &options()).unwrap_err();
-    assert!(matches!(duplicate, RoadError::InvalidHeader { line: 2, .. }));
 }

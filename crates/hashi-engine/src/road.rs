@@ -6,14 +6,11 @@
 use std::path::Path;
 
 use hashi_core::road::{
-    Amplitudes, AnalysisOptions, CsvProfileOptions, ElevationUnit, FrequencyBand, IsoClass, MeasuredProfile, Profile,
-    RoadError, RoadSpectrum, RoughnessParameters, SpectralAlpha, SynthesisMethod, TrackCorrelation, analyse_profile,
-    generate_roughness, parse_profile_csv,
+    Amplitudes, AnalysisOptions, FrequencyBand, IsoClass, MeasuredProfile, Profile, RoadError, RoadSpectrum,
+    RoughnessParameters, SpectralAlpha, SynthesisMethod, TrackCorrelation, analyse_profile, generate_roughness,
 };
-use hashi_input::InputError;
-use hashi_input::limits::{
-    MAX_COORDINATE_M, MAX_DATA_BYTES, MAX_ROAD_ELEVATION_M, check_profile_ranges, read_text_checked,
-};
+use hashi_input::limits::{MAX_COORDINATE_M, MAX_ROAD_ELEVATION_M};
+use hashi_input::road_profile_file::{CsvProfileOptions, ElevationUnit, RoadProfileError, load_road_profile};
 use serde::Serialize;
 
 /// The lowest spatial frequency (cycles/m) of a generated profile: wavelengths up to 91 m, as
@@ -140,9 +137,9 @@ pub struct ProfileAnalysis {
 /// Why a profile file could not be analysed.
 #[derive(Debug, thiserror::Error)]
 pub enum AnalyseError {
-    /// The file could not be read or has values out of range.
+    /// The file could not be read, or is not a profile file (its line, column and field).
     #[error(transparent)]
-    Input(#[from] InputError),
+    File(#[from] RoadProfileError),
     /// The profile is not analysable (too short, a gap, a bad spacing).
     #[error("{file}: {source}")]
     Road {
@@ -212,15 +209,13 @@ pub fn analyse_samples(
     })
 }
 
-/// Reads a profile CSV (a header, then x (m) and one elevation column per track, in `unit`),
+/// Reads a profile CSV (a header, then x (m) and one elevation column per track, in `unit`:
+/// `hashi_input::road_profile_file`, with at most [`DEFAULT_MAX_GAP_M`] between positions),
 /// resamples it at `spacing_m` and analyses every track ([`analyse_samples`]).
 pub fn analyse_file(path: &Path, spacing_m: f64, unit: ElevationUnit) -> Result<ProfileAnalysis, AnalyseError> {
     let file = path.display().to_string();
     let road = |source: RoadError| AnalyseError::Road { file: file.clone(), source };
-    let text = read_text_checked(path, MAX_DATA_BYTES)?;
-    let measured = parse_profile_csv(&text, &CsvProfileOptions { max_gap_m: DEFAULT_MAX_GAP_M, elevation_unit: unit })
-        .map_err(road)?;
-    check_profile_ranges(path, &text, &measured)?;
+    let measured = load_road_profile(path, &CsvProfileOptions { max_gap_m: DEFAULT_MAX_GAP_M, elevation_unit: unit })?;
     let mut tracks = Vec::with_capacity(measured.track_names().len());
     for (index, name) in measured.track_names().iter().enumerate() {
         tracks.push((name.clone(), measured.track(index).map_err(road)?.to_vec()));

@@ -395,8 +395,8 @@ fn output_names_that_are_not_identifier_like_are_refused() {
 }
 
 /// Issue 15, bullet 3, for road profiles: x beyond ±1e6 m or an elevation beyond ±1e4 m (a
-/// profile in micrometres read as metres) is refused with the CSV file's line and column; a
-/// profile within the ranges is accepted.
+/// profile in micrometres read as metres) is refused with the CSV file's line, column and
+/// field (the column's header name); a profile within the ranges is accepted.
 #[test]
 fn road_profile_values_beyond_the_physical_range_are_refused_at_their_line() {
     let directory = std::env::temp_dir().join(format!("hashi-guarantees-{}-profile", std::process::id()));
@@ -419,14 +419,14 @@ fn road_profile_values_beyond_the_physical_range_are_refused_at_their_line() {
     let error = parse_scenario(&path, &scenario).expect_err("an elevation of 20 km is refused");
     assert_eq!(error.file, directory.join("road.csv"));
     assert_eq!(error.line, Some(4), "{error}");
-    assert_eq!(error.field.as_deref(), Some("column 2"), "{error}");
+    assert_eq!((error.column, error.field.as_deref()), (Some(2), Some("elevation_m")), "{error}");
     assert!(error.message.contains("elevation 20000 m is beyond ±1e4 m"), "{error}");
     let far: Vec<(f64, f64)> = rows.iter().map(|(x, z)| (x + 2.0e6, *z)).collect();
     write(&far);
     let error = parse_scenario(&path, &scenario).expect_err("x = 2000 km is refused");
     assert_eq!(error.line, Some(3), "{error}");
     assert!(error.message.contains("is beyond ±1e6 m"), "{error}");
-    assert_eq!(error.field.as_deref(), Some("column 1"), "{error}");
+    assert_eq!((error.column, error.field.as_deref()), (Some(1), Some("x_m")), "{error}");
     std::fs::remove_dir_all(&directory).unwrap();
 }
 

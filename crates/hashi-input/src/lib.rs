@@ -1,7 +1,9 @@
-//! Hashi's input layer: every file format (scenario, model, vehicle, road profile, Gmsh mesh,
-//! history CSV, and the field paths that studies and comparisons vary) parsed and validated into
-//! `hashi-core` types, with errors that name the file, line, column and field
-//! ([`InputError`]). Nothing here computes a response; the engine (`hashi-engine`) does.
+//! Hashi's input layer: every file format (scenario, model, vehicle, road profile CSV
+//! ([`road_profile_file`]), Gmsh mesh, history CSV, and the field paths that studies and
+//! comparisons vary) parsed and validated into `hashi-core` types, with errors that name the
+//! file, line, column and field ([`InputError`], or a format's own enum that converts into it,
+//! such as [`road_profile_file::RoadProfileError`]). Nothing here computes a response; the
+//! engine (`hashi-engine`) does.
 
 pub mod comparison_file;
 pub mod design_loads;
@@ -13,6 +15,7 @@ pub mod limits;
 pub mod locate;
 pub mod model_file;
 pub mod ride_file;
+pub mod road_profile_file;
 pub mod scenario;
 pub mod static_loads;
 pub mod study_file;

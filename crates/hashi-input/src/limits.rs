@@ -19,56 +19,15 @@ pub const MAX_MAGNITUDE: f64 = 1e16;
 /// ratio of an accepted number to another stays below 1e46.
 pub const MIN_MAGNITUDE: f64 = 1e-30;
 /// The largest magnitude of a coordinate in a mesh or a road profile (m, 1000 km): beyond it a
-/// position's last bit is coarser than 1e-10 m and element geometry loses its digits.
+/// position's last bit is coarser than 1e-10 m and element geometry loses its digits. A road
+/// profile file's x is checked by [`crate::road_profile_file`], a mesh's nodes by
+/// [`crate::gmsh`].
 pub const MAX_COORDINATE_M: f64 = 1e6;
 
 /// The largest magnitude of a road elevation (m): 1e4, above any altitude on Earth, so that a
 /// profile given in absolute altitude still passes and one in wrong units (1e6 for micrometres
-/// taken as metres) does not.
+/// taken as metres) does not. Checked by [`crate::road_profile_file`] after the unit conversion.
 pub const MAX_ROAD_ELEVATION_M: f64 = 1e4;
-
-/// Checks a measured road profile read from `text` (the file at `path`): every x within
-/// ±[`MAX_COORDINATE_M`] and every elevation within ±[`MAX_ROAD_ELEVATION_M`] (after the unit
-/// conversion); the error names the file, its line and the column.
-pub fn check_profile_ranges(
-    path: &Path,
-    text: &str,
-    profile: &hashi_core::road::MeasuredProfile,
-) -> Result<(), InputError> {
-    // The data lines as the reader counts them: not blank, not a comment, after the header.
-    let lines: Vec<usize> = text
-        .lines()
-        .enumerate()
-        .filter(|(_, line)| !line.trim().is_empty() && !line.trim().starts_with('#'))
-        .map(|(index, _)| index + 1)
-        .skip(1)
-        .collect();
-    let located = |row: usize, column: usize, message: String| InputError {
-        file: path.to_path_buf(),
-        line: lines.get(row).copied(),
-        column: None,
-        field: Some(format!("column {column}")),
-        message,
-    };
-    for (row, x) in profile.positions_m().iter().enumerate() {
-        if x.abs() > MAX_COORDINATE_M {
-            return Err(located(row, 1, format!("x = {x} m is beyond ±{MAX_COORDINATE_M:e} m")));
-        }
-    }
-    for track in 0..profile.track_names().len() {
-        let Ok(elevations) = profile.track(track) else { continue };
-        for (row, z) in elevations.iter().enumerate() {
-            if z.abs() > MAX_ROAD_ELEVATION_M {
-                return Err(located(
-                    row,
-                    track + 2,
-                    format!("elevation {z} m is beyond ±{MAX_ROAD_ELEVATION_M:e} m (are the units right?)"),
-                ));
-            }
-        }
-    }
-    Ok(())
-}
 
 fn file_error(path: &Path, message: String) -> InputError {
     InputError { file: path.to_path_buf(), line: None, column: None, field: None, message }

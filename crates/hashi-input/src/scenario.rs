@@ -80,6 +80,7 @@ use crate::error::InputError;
 use crate::model_file::{
     BridgeInput, Context, DampingInput, GeneratedBridge, ModesInput, NoKeys, validate_model_bridge,
 };
+use crate::road_profile_file::{CsvProfileOptions, ElevationUnit, parse_road_profile};
 use hashi_core::bridges::{Fidelity, GirderBridgeModel};
 use hashi_core::eigen::{EigenMethod, ModeSelection};
 use hashi_core::fem::shell::shell_containing_point;
@@ -89,9 +90,8 @@ use hashi_core::interaction::{
 };
 use hashi_core::modal::ModalDamping;
 use hashi_core::road::{
-    Amplitudes, Bump, BumpShape, BumpTracks, CsvProfileOptions, ElevationUnit, FrequencyBand, IsoClass, Profile,
-    RoadSpectrum, RoughnessParameters, SpectralAlpha, Surface, SynthesisMethod, TrackCorrelation, generate_roughness,
-    parse_profile_csv,
+    Amplitudes, Bump, BumpShape, BumpTracks, FrequencyBand, IsoClass, Profile, RoadSpectrum, RoughnessParameters,
+    SpectralAlpha, Surface, SynthesisMethod, TrackCorrelation, generate_roughness,
 };
 use hashi_core::vehicle::{AssembledVehicle, Vehicle};
 
@@ -381,7 +381,8 @@ pub struct RoadInput {
 }
 
 /// A measured road profile as written: a CSV file (header, then x in m in the scenario's axes
-/// and one elevation column per track: left, then right; one column is used for both tracks).
+/// and one elevation column per track: left, then right; one column is used for both tracks),
+/// read by [`crate::road_profile_file`].
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ProfileInput {
@@ -1700,7 +1701,8 @@ pub fn parse_scenario(path: &Path, source: &str) -> Result<Scenario, InputError>
     })
 }
 
-/// Reads, checks and resamples a measured profile; errors name the CSV file and its line.
+/// Reads, checks and resamples a measured profile ([`crate::road_profile_file`]); errors name
+/// the CSV file, its line, column and field.
 fn measured_profile(context: &Context<'_>, input: &ProfileInput, spacing: f64) -> Result<Profile, InputError> {
     let path = context.file.parent().unwrap_or(Path::new(".")).join(&input.path);
     let located = |message: String| InputError { file: path.clone(), line: None, column: None, field: None, message };
@@ -1712,8 +1714,7 @@ fn measured_profile(context: &Context<'_>, input: &ProfileInput, spacing: f64) -
         max_gap_m: input.max_gap_m,
         elevation_unit: if input.millimetres { ElevationUnit::Millimetre } else { ElevationUnit::Metre },
     };
-    let measured = parse_profile_csv(&text, &options).map_err(|error| located(error.to_string()))?;
-    crate::limits::check_profile_ranges(&path, &text, &measured)?;
+    let measured = parse_road_profile(&path, &text, &options)?;
     let resampled = measured.resample(spacing).map_err(|error| located(error.to_string()))?;
     let tracks = resampled.tracks();
     let (left, right) = match tracks.len() {

@@ -3,7 +3,8 @@
 use thiserror::Error;
 
 /// An error of the road module. Every variant says where the problem is: the parameter, the
-/// track, the position (m) or the line and column of CSV text (both 1-based).
+/// track, the position (m) or the sample (0-based). (Errors of profile files, with their file,
+/// line and column, are `hashi_input::road_profile_file::RoadProfileError`.)
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum RoadError {
     /// A numeric parameter is out of its valid range (or not finite).
@@ -88,69 +89,6 @@ pub enum RoadError {
         /// What is wrong.
         reason: &'static str,
     },
-    /// The CSV text has no header line.
-    #[error("CSV: no header line (expected `x_m, <track names>...`)")]
-    MissingHeader,
-    /// The CSV header line is malformed.
-    #[error("CSV line {line}: bad header: {reason}")]
-    InvalidHeader {
-        /// Line number (1-based).
-        line: usize,
-        /// What is wrong.
-        reason: String,
-    },
-    /// A CSV data line with the wrong number of fields.
-    #[error("CSV line {line}: {found} fields, expected {expected}")]
-    WrongFieldCount {
-        /// Line number (1-based).
-        line: usize,
-        /// Number of fields of the header.
-        expected: usize,
-        /// Number of fields found.
-        found: usize,
-    },
-    /// A CSV field that is not a number.
-    #[error("CSV line {line}, column {column}: `{text}` is not a number")]
-    InvalidNumber {
-        /// Line number (1-based).
-        line: usize,
-        /// Column number (1-based).
-        column: usize,
-        /// The offending text.
-        text: String,
-    },
-    /// A CSV field that is NaN or infinite.
-    #[error("CSV line {line}, column {column}: value `{text}` is not finite")]
-    NonFiniteValue {
-        /// Line number (1-based).
-        line: usize,
-        /// Column number (1-based).
-        column: usize,
-        /// The offending text.
-        text: String,
-    },
-    /// Positions x that do not strictly increase.
-    #[error("CSV line {line}: x = {x_m} m does not increase (previous x = {previous_x_m} m)")]
-    NonMonotonicX {
-        /// Line number (1-based).
-        line: usize,
-        /// The position on this line, m.
-        x_m: f64,
-        /// The position on the previous data line, m.
-        previous_x_m: f64,
-    },
-    /// A gap between consecutive positions larger than the allowed tolerance.
-    #[error("CSV line {line}: gap of {gap_m} m before x = {x_m} m exceeds the allowed {max_gap_m} m")]
-    GapTooLarge {
-        /// Line number (1-based).
-        line: usize,
-        /// The position on this line, m.
-        x_m: f64,
-        /// The gap to the previous data line, m.
-        gap_m: f64,
-        /// The allowed gap, m.
-        max_gap_m: f64,
-    },
     /// Two consecutive positions of a profile given as arrays farther apart than allowed
     /// ([`crate::road::MeasuredProfile::check_largest_gap`]).
     #[error("sample {index}: gap of {gap_m} m before x = {x_m} m exceeds the allowed {max_gap_m} m")]
@@ -177,12 +115,6 @@ pub enum RoadError {
         limit_m: f64,
         /// A hint on the likely cause (empty when none).
         hint: &'static str,
-    },
-    /// The CSV text has a header but fewer than two data lines.
-    #[error("CSV: found {data_lines} data line(s), at least 2 needed")]
-    NotEnoughData {
-        /// Number of data lines found.
-        data_lines: usize,
     },
     /// An internal FFT failure (buffer lengths); should not happen.
     #[error("FFT failure: {message}")]

@@ -13,11 +13,12 @@
 //!   (`ChaCha8Rng::seed_from_u64(seed)` then `set_stream(stream)`), so Monte Carlo samples
 //!   (one stream each) are bit-identical whatever the thread count.
 //! - Tracks are indexed from 0; generated profiles have two, `left` (0) and `right` (1).
-//! - No file I/O: measured profiles are parsed from CSV text ([`parse_profile_csv`]).
+//! - No file I/O and no text parsing: a measured profile is a [`MeasuredProfile`] built from
+//!   arrays (profile files are read into one by `hashi_input::road_profile_file`).
 //! - The module never panics on user input; it returns [`RoadError`].
 //!
 //! Main entry points: [`RoadSpectrum`], [`generate_roughness`], [`Bump`], [`Surface`],
-//! [`parse_profile_csv`], [`TyreFootprint`], [`welch_psd`], [`fit_iso_8608`],
+//! [`MeasuredProfile`], [`TyreFootprint`], [`welch_psd`], [`fit_iso_8608`],
 //! [`international_roughness_index`], [`analyse_profile`].
 
 pub mod analysis;
@@ -42,7 +43,7 @@ pub use iri::{
     IriOptions, IriResult, IriSegment, QuarterCar, StateTransition, international_roughness_index, iri_per_track,
     state_transition_matrices,
 };
-pub use measured::{CsvProfileOptions, ElevationUnit, MeasuredProfile, parse_profile_csv};
+pub use measured::MeasuredProfile;
 pub use profile::Profile;
 pub use psd::{ISO_DEFAULT_WAVINESS, ISO_REFERENCE_FREQUENCY_CYCLES_PER_M, IsoClass, RoadSpectrum, SpectralAlpha};
 pub use surface::Surface;

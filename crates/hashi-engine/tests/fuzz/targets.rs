@@ -3,8 +3,8 @@
 
 use std::path::{Path, PathBuf};
 
-use hashi_core::road::{CsvProfileOptions, ElevationUnit, parse_profile_csv};
 use hashi_input::InputError;
+use hashi_input::road_profile_file::{CsvProfileOptions, ElevationUnit, parse_road_profile};
 
 /// The file formats fuzzed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -23,8 +23,8 @@ pub enum Format {
     Ride,
     /// A Gmsh mesh, ASCII or binary: `hashi_input::gmsh::parse_gmsh`.
     Gmsh,
-    /// A measured road profile CSV: `hashi_core::road::parse_profile_csv`, the range check
-    /// and the resampling a scenario does.
+    /// A measured road profile CSV: `hashi_input::road_profile_file::parse_road_profile`
+    /// (with its range checks) and the resampling a scenario does.
     RoadProfile,
     /// A time-history CSV (`hashi spectrum`): `hashi_input::history_csv::parse_time_histories`.
     History,
@@ -151,20 +151,17 @@ pub fn run(format: Format, bytes: &[u8]) -> Outcome {
     }
 }
 
-/// A measured profile as a scenario reads it: parsed, its ranges checked, resampled at a
+/// A measured profile as a scenario reads it: parsed (its ranges checked), resampled at a
 /// spacing (and in a unit) picked by the input's first byte.
 fn road_profile(path: &Path, text: &str, pick: u8) -> Outcome {
     let options = CsvProfileOptions {
         max_gap_m: [1.0, 0.01, 100.0][usize::from(pick % 3)],
         elevation_unit: if pick & 4 == 0 { ElevationUnit::Metre } else { ElevationUnit::Millimetre },
     };
-    let measured = match parse_profile_csv(text, &options) {
+    let measured = match parse_road_profile(path, text, &options) {
         Ok(measured) => measured,
-        Err(error) => return check_display(&error),
+        Err(error) => return check_input_error(&InputError::from(error), path, text),
     };
-    if let Err(error) = hashi_input::limits::check_profile_ranges(path, text, &measured) {
-        return check_input_error(&error, path, text);
-    }
     let spacing = [0.05, 0.25, 0.01][usize::from((pick >> 3) % 3)];
     // A profile of up to 2e6 m at 0.01 m would be 2e8 samples: resample only what a road of a
     // bridge scenario would (a few km), as the scenario's road length bounds it there.
