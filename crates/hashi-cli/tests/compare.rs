@@ -70,7 +70,7 @@ fn a_comparison_case_is_its_scenario_run_alone() {
     assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
     let summary: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
     assert_eq!(summary["kind"], "comparison");
-    assert_eq!(summary["schema_version"], 1);
+    assert_eq!(summary["schema_version"], hashi_engine::compare::COMPARISON_SCHEMA_VERSION);
     assert!(summary["units"].as_object().is_some_and(|units| !units.is_empty()), "{}", summary["units"]);
     assert_eq!(summary["bridges"].as_u64(), Some(2));
     let cases = summary["cases"].as_array().unwrap();

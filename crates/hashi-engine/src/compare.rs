@@ -239,6 +239,9 @@ pub struct CaseSummary {
     pub modes: usize,
     /// Highest retained frequency (Hz).
     pub highest_mode_hz: f64,
+    /// The seed of the case's road roughness ([`TransitSummary::road_seed`]; `null` without
+    /// random roughness).
+    pub road_seed: Option<u64>,
     /// The table's columns.
     pub values: BTreeMap<String, Option<f64>>,
     /// The run's warnings (each stored with its message).
@@ -303,7 +306,8 @@ pub enum ComparisonRunError<E> {
 
 /// The version of the layout of a comparison's `summary.json` (raised when a field changes
 /// meaning or shape). Each case's figures carry their units in its own case folder's summary.
-pub const COMPARISON_SCHEMA_VERSION: u32 = 1;
+/// 2: each case's `road_seed` added.
+pub const COMPARISON_SCHEMA_VERSION: u32 = 2;
 
 /// A group's level indices (one per grouping axis) and its points.
 type Group = (Vec<usize>, Vec<(f64, f64)>);
@@ -449,6 +453,7 @@ impl Comparison {
                 folder: case_folders.then(|| case.folder.clone()),
                 modes: summary.modes,
                 highest_mode_hz: summary.highest_mode_hz,
+                road_seed: summary.road_seed,
                 values: self.columns.iter().map(|c| (c.text(), c.value(summary))).collect(),
                 warnings: summary.warnings.clone(),
             })

@@ -625,7 +625,8 @@ pub struct ContactRecord {
 }
 
 /// The version of the layout of `summary.json` (raised when a field changes meaning or shape).
-pub const SUMMARY_SCHEMA_VERSION: u32 = 1;
+/// 2: `road_seed` added (version 1 had none; the report read the seed from the scenario's text).
+pub const SUMMARY_SCHEMA_VERSION: u32 = 2;
 
 /// The time-integration scheme as data in `summary.json`, e.g.
 /// `{"kind": "newmark", "beta": 0.25, "gamma": 0.5}`.
@@ -809,6 +810,9 @@ pub struct TransitSummary {
     pub contact: ContactRecord,
     /// Most iterations in a step.
     pub max_iterations_per_step: usize,
+    /// The seed of the road roughness's random phases (`road.roughness.seed`); `null` when the
+    /// road has no random roughness (smooth, bumps only, or a measured profile).
+    pub road_seed: Option<u64>,
     /// The SI unit of each output's values (extremes, RMS; DIF and impact factor are
     /// dimensionless, levels in dB re 1e-5 m/s²), by output name.
     pub units: BTreeMap<String, String>,
@@ -1485,6 +1489,7 @@ pub fn run_transit_recorded(
             unsettled_steps: result.unsettled_contact_steps,
         },
         max_iterations_per_step: result.max_iterations,
+        road_seed: scenario.road.roughness.as_ref().map(|(_, seed, _)| *seed),
         units,
         history_units,
         outputs,

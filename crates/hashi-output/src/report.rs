@@ -1,9 +1,10 @@
 //! `report.html` of a run folder (`hashi run`), a study folder (`hashi mcs`) or a comparison
 //! folder (`hashi compare`): one self-contained page (inline CSS, PNG plots embedded as base64
 //! data URIs, SVG-only plots inlined) with the summary tables, the plots, the input files used,
-//! the Hashi version and the seed. It reads only the folder (`summary.json`, `plots/`,
-//! `inputs/`), so it can be written again at any time and the page can be moved or opened
-//! offline.
+//! the Hashi version and the seed (a run's and a comparison's cases' `road_seed`, a study's
+//! `seed`, all from `summary.json`). It reads only the folder (`summary.json`, `plots/`,
+//! `inputs/`; the input files are shown as text, never parsed), so it can be written again at
+//! any time and the page can be moved or opened offline.
 //!
 //! `summary.json` is deserialised into the engine's typed summary
 //! ([`TransitSummary`], [`StudySummary`] or [`ComparisonSummary`]; which one by its keys), so a
@@ -308,16 +309,27 @@ thead th{background:#e8eef5}td.number{text-align:right;font-variant-numeric:tabu
 figure{margin:1em 0}figure img,figure svg{max-width:100%;height:auto;border:1px solid #ddd}figcaption{font-size:0.85em;color:#555}\
 div.wide{overflow-x:auto}pre{background:#f6f6f6;border:1px solid #ddd;padding:0.8em;overflow-x:auto;font-size:0.85em}.warning{color:#a40000}";
 
-/// The seed of a run: the roughness seed of its scenario text, if it has a random road.
-fn scenario_seed(inputs: &[(String, String)]) -> Option<String> {
-    for (_, text) in inputs {
-        if let Ok(value) = text.parse::<toml::Table>()
-            && let Some(seed) = value.get("road").and_then(|r| r.get("roughness")).and_then(|r| r.get("seed"))
-        {
-            return Some(seed.to_string());
-        }
+/// The seed shown for a run or a comparison without random roughness.
+const NO_SEED: &str = "none (no random road in the scenario)";
+
+/// The seed of a run: its summary's road seed ([`TransitSummary::road_seed`]).
+fn run_seed(run: &TransitSummary) -> String {
+    run.road_seed.map_or_else(|| NO_SEED.to_string(), |seed| seed.to_string())
+}
+
+/// The seed of a comparison: its cases' road seed when they share one (or none of them has
+/// random roughness), else each case's (`by case: NAME SEED; ...`).
+fn comparison_seed(comparison: &ComparisonSummary) -> String {
+    let first = comparison.cases.first().and_then(|case| case.road_seed);
+    if comparison.cases.iter().all(|case| case.road_seed == first) {
+        return first.map_or_else(|| NO_SEED.to_string(), |seed| seed.to_string());
     }
-    None
+    let cases: Vec<String> = comparison
+        .cases
+        .iter()
+        .map(|case| format!("{} {}", case.name, case.road_seed.map_or_else(|| "none".to_string(), |s| s.to_string())))
+        .collect();
+    format!("by case: {}", cases.join("; "))
 }
 
 fn read(path: &Path) -> Result<String, ReportError> {
@@ -618,12 +630,15 @@ pub fn render_report(directory: &Path) -> Result<String, ReportError> {
         let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
         inputs.push((name, read(&path)?));
     }
-    let scenario_seed = || scenario_seed(&inputs).unwrap_or_else(|| "none (no random road in the scenario)".into());
     let (title, default_title, kind, seed, version) = match &summary {
-        Summary::Run(run) => (&run.title, "Hashi run", "Transit", scenario_seed(), &run.hashi_version),
-        Summary::Comparison(comparison) => {
-            (&comparison.title, "Hashi comparison", "Comparison", scenario_seed(), &comparison.hashi_version)
-        }
+        Summary::Run(run) => (&run.title, "Hashi run", "Transit", run_seed(run), &run.hashi_version),
+        Summary::Comparison(comparison) => (
+            &comparison.title,
+            "Hashi comparison",
+            "Comparison",
+            comparison_seed(comparison),
+            &comparison.hashi_version,
+        ),
         Summary::Study(study) => {
             (&study.title, "Hashi study", "Monte Carlo study", study.seed.to_string(), &study.hashi_version)
         }
