@@ -341,7 +341,7 @@ impl std::error::Error for RoadProfileError {
 }
 
 /// Reads the profile file at `path` (a regular file of at most
-/// [`MAX_DATA_BYTES`](crate::limits::MAX_DATA_BYTES)) and parses it ([`parse_road_profile`]).
+/// [`MAX_DATA_BYTES`]) and parses it ([`parse_road_profile`]).
 pub fn load_road_profile(path: &Path, options: &CsvProfileOptions) -> Result<MeasuredProfile, RoadProfileError> {
     let text = read_text_checked(path, MAX_DATA_BYTES)
         .map_err(|error| RoadProfileError::Read { file: path.to_path_buf(), message: error.message })?;
