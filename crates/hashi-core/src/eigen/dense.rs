@@ -4,7 +4,7 @@ use faer::linalg::triangular_solve::{solve_lower_triangular_in_place, solve_uppe
 use faer::sparse::SparseColMatRef;
 use faer::{Mat, Par, Side};
 
-use super::{EigenError, MethodUsed, RawSolution, mass_normalise};
+use super::{EigenError, MethodUsed, RawSolution};
 use crate::linalg::LinalgError;
 
 /// θ below this fraction of the largest θ is taken as zero (a massless direction, λ = ∞).
@@ -60,7 +60,6 @@ pub(crate) fn solve(
     // φ = L⁻ᵀ y.
     let mut shapes = Mat::<f64>::from_fn(n, count, |row, mode| vectors[(row, finite[mode])]);
     solve_upper_triangular_in_place(l.transpose(), shapes.as_mut(), Par::Seq);
-    mass_normalise(&mut shapes, mass);
     Ok(RawSolution {
         eigenvalues,
         shapes,

@@ -53,8 +53,8 @@ use rand_chacha::ChaCha8Rng;
 
 use super::EigenError;
 use crate::linalg::{
-    LinalgError, SparseFactor, add_product, columns_from_rows, for_column_pieces, rows_of, sparse_product_into,
-    sparse_product_rows, symmetric_product, transpose_product,
+    LinalgError, ROW_CHUNK, SparseFactor, add_product, columns_from_rows, for_column_pieces, rows_of,
+    sparse_product_into, sparse_product_rows, symmetric_product, transpose_product,
 };
 
 /// A column whose norm falls below this fraction of the operator's scale after
@@ -360,7 +360,7 @@ pub(crate) fn iterate(
             }
             if active >= needed && converged[..needed].iter().all(|c| *c) {
                 let selection: Vec<usize> = (0..needed).collect();
-                return Ok(assemble(transform, &basis, &state, &pairs, &selection, capacity));
+                return Ok(assemble(transform, basis, &state, &pairs, &selection, capacity));
             }
             if full {
                 let converged_wanted = converged[..needed].iter().filter(|c| **c).count();
@@ -444,10 +444,7 @@ fn restart(
     let kept: Vec<usize> = unconverged.iter().copied().chain(needed..needed + extras).collect();
     let selection: Vec<usize> = to_lock.iter().chain(&kept).copied().collect();
     let s = Mat::<f64>::from_fn(active, selection.len(), |row, column| pairs.vectors[(row, selection[column])]);
-    let mut rotated = Mat::<f64>::zeros(basis.nrows(), selection.len());
-    add_product(rotated.as_mut(), basis.as_ref().subcols(locked, active), s.as_ref(), 1.0);
-    basis.as_mut().subcols_mut(locked, selection.len()).copy_from(&rotated);
-    drop(rotated);
+    rotate_in_place(basis.as_mut().subcols_mut(locked, active), s.as_ref());
     state.locked_theta.extend(to_lock.iter().map(|i| pairs.theta[*i]));
     let keep = kept.len();
     let current = new_locked + keep;
@@ -471,40 +468,95 @@ fn restart(
     state.restarts += 1;
 }
 
+/// V[:, ..k] ← V S for V (n × m) and S (m × k, k ≤ m), row chunk by row chunk (each chunk's
+/// product formed in a small buffer before it overwrites the chunk), so that no n × k copy is
+/// made. Every row's result depends on that row only (bitwise the same for any thread count).
+fn rotate_in_place(basis: MatMut<'_, f64>, s: MatRef<'_, f64>) {
+    use rayon::prelude::*;
+    let k = s.ncols();
+    let mut chunks: Vec<MatMut<'_, f64>> = Vec::new();
+    let mut rest = basis;
+    while rest.nrows() > ROW_CHUNK {
+        let (head, tail) = rest.split_at_row_mut(ROW_CHUNK);
+        chunks.push(head);
+        rest = tail;
+    }
+    chunks.push(rest);
+    chunks.into_par_iter().for_each(|chunk| {
+        let mut product = Mat::<f64>::zeros(chunk.nrows(), k);
+        faer::linalg::matmul::matmul(product.as_mut(), Accum::Add, chunk.rb(), s, 1.0, Par::Seq);
+        let mut chunk = chunk;
+        chunk.rb_mut().subcols_mut(0, k).copy_from(&product);
+    });
+}
+
 /// The converged pairs: the locked ones and the selected active Ritz pairs, most wanted first.
+/// Consumes the basis: the Ritz vectors are formed in its columns (no second n × k array), sorted
+/// there, and the basis is cut down to them.
 fn assemble(
     transform: &Transform<'_>,
-    basis: &Mat<f64>,
+    mut basis: Mat<f64>,
     state: &State,
     pairs: &RitzPairs,
     selection: &[usize],
     capacity: usize,
 ) -> Krylov {
-    let n = basis.nrows();
     let locked = state.locked_theta.len();
     let active = state.filled - locked;
     let s = Mat::<f64>::from_fn(active, selection.len(), |row, column| pairs.vectors[(row, selection[column])]);
-    let mut vectors = Mat::<f64>::zeros(n, locked + selection.len());
-    vectors.as_mut().subcols_mut(0, locked).copy_from(basis.as_ref().subcols(0, locked));
-    add_product(
-        vectors.as_mut().subcols_mut(locked, selection.len()),
-        basis.as_ref().subcols(locked, active),
-        s.as_ref(),
-        1.0,
-    );
+    rotate_in_place(basis.as_mut().subcols_mut(locked, active), s.as_ref());
+    let count = locked + selection.len();
     let mut theta: Vec<f64> = state.locked_theta.clone();
     theta.extend(selection.iter().map(|i| pairs.theta[*i]));
     // Most wanted first (locked values are not ordered against the active ones). Ties keep
     // their order (stable sort), so the result is deterministic.
     let mut order: Vec<usize> = (0..theta.len()).collect();
     order.sort_by(|a, b| transform.key(theta[*b]).total_cmp(&transform.key(theta[*a])));
-    let sorted = Mat::<f64>::from_fn(n, order.len(), |row, column| vectors[(row, order[column])]);
+    permute_columns(basis.as_mut().subcols_mut(0, count), &order);
+    // Keep only the Ritz vectors: a fresh allocation, so that the basis's memory is returned.
+    let vectors = basis.as_ref().subcols(0, count).to_owned();
+    drop(basis);
     Krylov {
         theta: order.iter().map(|i| theta[*i]).collect(),
-        vectors: sorted,
+        vectors,
         applications: state.applications,
         restarts: state.restarts,
         capacity,
+    }
+}
+
+/// X[:, j] ← X[:, order[j]] for every j (`order` a permutation), in place, cycle by cycle with
+/// one column of scratch.
+fn permute_columns(mut x: MatMut<'_, f64>, order: &[usize]) {
+    let mut done = vec![false; order.len()];
+    let mut scratch = Mat::<f64>::zeros(x.nrows(), 1);
+    for start in 0..order.len() {
+        if done[start] {
+            continue;
+        }
+        scratch.as_mut().col_mut(0).copy_from(x.rb().col(start));
+        let mut target = start;
+        loop {
+            done[target] = true;
+            let source = order[target];
+            if source == start {
+                x.rb_mut().col_mut(target).copy_from(scratch.as_ref().col(0));
+                break;
+            }
+            copy_column(x.rb_mut(), source, target);
+            target = source;
+        }
+    }
+}
+
+/// X[:, to] ← X[:, from] (from ≠ to).
+fn copy_column(x: MatMut<'_, f64>, from: usize, to: usize) {
+    if from < to {
+        let (left, mut right) = x.split_at_col_mut(to);
+        right.rb_mut().col_mut(0).copy_from(left.rb().col(from));
+    } else {
+        let (mut left, right) = x.split_at_col_mut(from);
+        left.rb_mut().col_mut(to).copy_from(right.rb().col(0));
     }
 }
 

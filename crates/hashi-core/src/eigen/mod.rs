@@ -22,6 +22,7 @@
 pub mod dense;
 pub mod lanczos;
 
+use faer::reborrow::{Reborrow, ReborrowMut};
 use faer::sparse::SparseColMatRef;
 use faer::{Mat, MatRef};
 
@@ -369,7 +370,7 @@ fn solve_in_pool(
         if raw.eigenvalues.len() > count {
             raw.next_eigenvalue = Some(raw.eigenvalues[count]);
             raw.eigenvalues.truncate(count);
-            raw.shapes = raw.shapes.subcols(0, count).to_owned();
+            raw.shapes.truncate(n, count);
         }
         match finish(stiffness, mass, raw, cut) {
             Err(EigenError::MissedModes { count_below, computed_below, .. }) if attempt < 2 && wanted < n => {
@@ -423,27 +424,30 @@ fn lowest(
     if finite < count {
         return Err(EigenError::TooManyModes { requested: count, available: finite });
     }
-    // φ = Pᵀ L⁻ᵀ y.
-    let mut ritz = krylov.vectors.as_ref().subcols(0, count).to_owned();
-    lanczos::apply_rows(ritz.as_mut(), &lanczos::TransposeSolveRows(&factor));
+    // φ = Pᵀ L⁻ᵀ y, formed in the Krylov vectors' own storage (no n × count copies).
+    let lanczos::Krylov { theta, vectors, applications, restarts, capacity } = krylov;
+    let mut shapes = vectors;
+    shapes.truncate(n, count);
+    lanczos::apply_rows(shapes.as_mut(), &lanczos::TransposeSolveRows(&factor));
     let forward = factor.forward_permutation();
-    let mut shapes = Mat::<f64>::zeros(n, count);
+    let mut scratch = vec![0.0; n];
     for mode in 0..count {
-        let (source, target) = (ritz.col(mode), shapes.col_mut(mode));
-        let mut target = target;
+        let mut column = shapes.as_mut().col_mut(mode);
+        for (position, value) in scratch.iter_mut().enumerate() {
+            *value = column[position];
+        }
         for (position, row) in forward.iter().enumerate() {
-            target[*row] = source[position];
+            column[*row] = scratch[position];
         }
     }
-    mass_normalise(&mut shapes, mass);
     Ok(RawSolution {
-        eigenvalues: krylov.theta[..count].iter().map(|theta| shift + 1.0 / theta).collect(),
+        eigenvalues: theta[..count].iter().map(|theta| shift + 1.0 / theta).collect(),
         shapes,
-        next_eigenvalue: (finite > count).then(|| shift + 1.0 / krylov.theta[count]),
+        next_eigenvalue: (finite > count).then(|| shift + 1.0 / theta[count]),
         method: MethodUsed::Lanczos,
-        operator_applications: krylov.applications,
-        subspace_dimension: krylov.capacity,
-        restarts: krylov.restarts,
+        operator_applications: applications,
+        subspace_dimension: capacity,
+        restarts,
         slices: 1,
     })
 }
@@ -578,8 +582,7 @@ fn solve_slice(
         });
     }
     inside.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let mut shapes = Mat::<f64>::from_fn(n, inside.len(), |row, column| krylov.vectors[(row, inside[column].1)]);
-    mass_normalise(&mut shapes, mass);
+    let shapes = Mat::<f64>::from_fn(n, inside.len(), |row, column| krylov.vectors[(row, inside[column].1)]);
     Ok(RawSolution {
         eigenvalues: inside.iter().map(|(lambda, _)| *lambda).collect(),
         shapes,
@@ -592,7 +595,8 @@ fn solve_slice(
     })
 }
 
-/// Eigenpairs before the checks: eigenvalues ascending, shapes M-normalised, plus the next
+/// Eigenpairs before the checks: eigenvalues ascending, shapes of any scale (M-normalised by
+/// [`finish`]), plus the next
 /// converged eigenvalue above the returned ones (if any), which brackets the Sturm shift.
 pub(crate) struct RawSolution {
     pub eigenvalues: Vec<f64>,
@@ -629,20 +633,9 @@ fn finish(
     raw: RawSolution,
     cut: Option<f64>,
 ) -> Result<EigenSolution, EigenError> {
-    let count = raw.eigenvalues.len();
-    let k_phi = symmetric_product(stiffness, raw.shapes.as_ref());
-    let m_phi = symmetric_product(mass, raw.shapes.as_ref());
-    let max_relative_residual =
-        residuals_of_products(k_phi.as_ref(), m_phi.as_ref(), &raw.eigenvalues).into_iter().fold(0.0, f64::max);
-    let gram = transpose_product(raw.shapes.as_ref(), m_phi.as_ref());
-    let mut max_orthonormality_error: f64 = 0.0;
-    for i in 0..count {
-        for j in 0..count {
-            let target = if i == j { 1.0 } else { 0.0 };
-            max_orthonormality_error = max_orthonormality_error.max((gram[(i, j)] - target).abs());
-        }
-    }
-
+    let mut raw = raw;
+    let (max_relative_residual, max_orthonormality_error) =
+        normalise_and_check(stiffness, mass, &raw.eigenvalues, &mut raw.shapes);
     let sturm_shift = match cut {
         Some(cut) => cut,
         None => {
@@ -664,7 +657,8 @@ fn finish(
             }
         }
     };
-    let count_below_shift = if count == 0 && cut.is_none() { 0 } else { count_below(stiffness, mass, sturm_shift)? };
+    let count_below_shift =
+        if raw.eigenvalues.is_empty() && cut.is_none() { 0 } else { count_below(stiffness, mass, sturm_shift)? };
     let computed_below = raw.eigenvalues.iter().filter(|l| **l < sturm_shift).count()
         + raw.next_eigenvalue.filter(|l| *l < sturm_shift).map_or(0, |_| 1);
     if count_below_shift != computed_below {
@@ -684,6 +678,61 @@ fn finish(
             slices: raw.slices,
         },
     })
+}
+
+/// Columns of the mode shapes whose K and M products are formed at a time in
+/// [`normalise_and_check`] (so that no n × modes products are held).
+const CHECK_COLUMNS: usize = 16;
+
+/// M-normalises the columns of `shapes` (φ / √(φᵀ M φ)) and returns the largest relative
+/// residual of the normalised shapes ([`relative_residuals`], bit for bit) and the largest
+/// |Φᵀ M Φ − I| entry. The products with K and M are formed [`CHECK_COLUMNS`] columns at a time
+/// (no n × modes products are held): a first pass normalises, a second forms K Φ and M Φ of
+/// the normalised shapes for the residuals and the lower triangle of Φᵀ M Φ.
+fn normalise_and_check(
+    stiffness: SparseColMatRef<'_, usize, f64>,
+    mass: SparseColMatRef<'_, usize, f64>,
+    eigenvalues: &[f64],
+    shapes: &mut Mat<f64>,
+) -> (f64, f64) {
+    let count = eigenvalues.len();
+    let mut start = 0;
+    while start < count {
+        let width = CHECK_COLUMNS.min(count - start);
+        let mut block = shapes.as_mut().subcols_mut(start, width);
+        let m_phi = symmetric_product(mass, block.rb());
+        for column in 0..width {
+            let norm: f64 = block.rb().col(column).iter().zip(m_phi.col(column).iter()).map(|(x, y)| x * y).sum();
+            if norm > 0.0 {
+                let scale = 1.0 / norm.sqrt();
+                for value in block.rb_mut().col_mut(column).iter_mut() {
+                    *value *= scale;
+                }
+            }
+        }
+        start += width;
+    }
+    let mut max_relative_residual: f64 = 0.0;
+    let mut max_orthonormality_error: f64 = 0.0;
+    let mut start = 0;
+    while start < count {
+        let width = CHECK_COLUMNS.min(count - start);
+        let block = shapes.as_ref().subcols(start, width);
+        let k_phi = symmetric_product(stiffness, block);
+        let m_phi = symmetric_product(mass, block);
+        let residuals = residuals_of_products(k_phi.as_ref(), m_phi.as_ref(), &eigenvalues[start..start + width]);
+        max_relative_residual = residuals.into_iter().fold(max_relative_residual, f64::max);
+        // Rows start.. of columns start..start + width of Φᵀ M Φ (the lower triangle).
+        let gram = transpose_product(shapes.as_ref().subcols(start, count - start), m_phi.as_ref());
+        for column in 0..width {
+            for row in column..count - start {
+                let target = if row == column { 1.0 } else { 0.0 };
+                max_orthonormality_error = max_orthonormality_error.max((gram[(row, column)] - target).abs());
+            }
+        }
+        start += width;
+    }
+    (max_relative_residual, max_orthonormality_error)
 }
 
 /// Each mode's relative residual ‖K φ − λ M φ‖ / ‖K φ‖ (Euclidean norms over the equations;
@@ -715,21 +764,4 @@ fn residuals_of_products(k_phi: MatRef<'_, f64>, m_phi: MatRef<'_, f64>, eigenva
             if norm > 0.0 { (residual / norm).sqrt() } else { residual.sqrt() }
         })
         .collect()
-}
-
-/// M-normalises the columns of `shapes` in place (x / sqrt(xᵀ M x)).
-pub(crate) fn mass_normalise(shapes: &mut Mat<f64>, mass: SparseColMatRef<'_, usize, f64>) {
-    let m_x = symmetric_product(mass, shapes.as_ref());
-    for column in 0..shapes.ncols() {
-        let mut norm = 0.0;
-        for i in 0..shapes.nrows() {
-            norm += shapes[(i, column)] * m_x[(i, column)];
-        }
-        if norm > 0.0 {
-            let scale = 1.0 / norm.sqrt();
-            for i in 0..shapes.nrows() {
-                shapes[(i, column)] *= scale;
-            }
-        }
-    }
 }

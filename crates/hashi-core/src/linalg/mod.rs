@@ -839,13 +839,30 @@ fn symmetric_lower_product(matrix: SparseColMatRef<'_, usize, f64>, x: MatRef<'_
     y
 }
 
-/// a K + b M for two symmetric sparse matrices of the same order (pattern: the union).
+/// a K + b M for two symmetric sparse matrices of the same order (pattern: the union; an entry
+/// in both is a k + b m, one in only one of them its scaled value).
+///
+/// Columns whose rows are stored strictly ascending in both matrices (the assembled K and M)
+/// are merged in one pass; otherwise the sum goes through triplets (sorting, duplicates summed
+/// in the order K then M), with the same values.
 pub fn linear_combination(
     a: f64,
     first: SparseColMatRef<'_, usize, f64>,
     b: f64,
     second: SparseColMatRef<'_, usize, f64>,
 ) -> Result<SparseColMat<usize, f64>, LinalgError> {
+    if first.nrows() != second.nrows() || first.ncols() != second.ncols() {
+        return Err(LinalgError::Structure(format!(
+            "a K + b M of a {} x {} and a {} x {} matrix",
+            first.nrows(),
+            first.ncols(),
+            second.nrows(),
+            second.ncols()
+        )));
+    }
+    if sorted_columns(first) && sorted_columns(second) {
+        return Ok(merged_combination(a, first, b, second));
+    }
     let mut triplets = Vec::with_capacity(first.compute_nnz() + second.compute_nnz());
     for (scale, matrix) in [(a, first), (b, second)] {
         let col_ptr = matrix.col_ptr();
@@ -859,6 +876,53 @@ pub fn linear_combination(
     }
     SparseColMat::try_new_from_triplets(first.nrows(), first.ncols(), &triplets)
         .map_err(|error| LinalgError::Structure(format!("{error:?}")))
+}
+
+/// Whether every column of A stores its rows strictly ascending (and A has no column counts).
+fn sorted_columns(a: SparseColMatRef<'_, usize, f64>) -> bool {
+    a.col_nnz().is_none()
+        && (0..a.ncols()).all(|column| a.row_idx_of_col_raw(column).windows(2).all(|pair| pair[0] < pair[1]))
+}
+
+/// a K + b M of two matrices with strictly ascending rows in every column, column by column.
+fn merged_combination(
+    a: f64,
+    first: SparseColMatRef<'_, usize, f64>,
+    b: f64,
+    second: SparseColMatRef<'_, usize, f64>,
+) -> SparseColMat<usize, f64> {
+    let n = first.ncols();
+    let mut col_ptr = Vec::with_capacity(n + 1);
+    let capacity = first.compute_nnz() + second.compute_nnz();
+    let mut row_idx = Vec::with_capacity(capacity);
+    let mut values = Vec::with_capacity(capacity);
+    col_ptr.push(0);
+    for column in 0..n {
+        let (rows_k, values_k) = (first.row_idx_of_col_raw(column), first.val_of_col(column));
+        let (rows_m, values_m) = (second.row_idx_of_col_raw(column), second.val_of_col(column));
+        let (mut i, mut j) = (0, 0);
+        while i < rows_k.len() || j < rows_m.len() {
+            let row_k = rows_k.get(i).copied().unwrap_or(usize::MAX);
+            let row_m = rows_m.get(j).copied().unwrap_or(usize::MAX);
+            if row_k == row_m {
+                row_idx.push(row_k);
+                values.push(a * values_k[i] + b * values_m[j]);
+                i += 1;
+                j += 1;
+            } else if row_k < row_m {
+                row_idx.push(row_k);
+                values.push(a * values_k[i]);
+                i += 1;
+            } else {
+                row_idx.push(row_m);
+                values.push(b * values_m[j]);
+                j += 1;
+            }
+        }
+        col_ptr.push(row_idx.len());
+    }
+    let symbolic = faer::sparse::SymbolicSparseColMat::new_unsorted_checked(first.nrows(), n, col_ptr, None, row_idx);
+    SparseColMat::new(symbolic, values)
 }
 
 /// Lower-triangle entries of a symmetric sparse matrix's diagonal.
