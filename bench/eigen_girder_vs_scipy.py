@@ -10,7 +10,8 @@ copy of at least 50,000 equations, in the same run.
 3. Prints a table: times, ratios (SciPy / Hashi), peak memories, largest eigenvalue difference.
 
 Usage: python3 bench/eigen_girder_vs_scipy.py [--reuse]   (from the repository root; --reuse
-keeps Hashi's figures of an earlier run and times SciPy only). A SciPy solve that takes longer
+keeps Hashi's figures of an earlier run and times SciPy only; HASHI_BENCH_CASES=ch5-full, a
+comma-separated list, runs only those cases on both sides). A SciPy solve that takes longer
 than HASHI_BENCH_SCIPY_TIMEOUT seconds (default 1800) is reported as not finished.
 """
 import json
@@ -25,7 +26,8 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 DIRECTORY = ROOT / "target" / "bench-eigen-girder"
-CASES = ["ch5-full", "ch5-full-refined"]
+CASES = [case for case in ["ch5-full", "ch5-full-refined"]
+         if case in os.environ.get("HASHI_BENCH_CASES", "ch5-full,ch5-full-refined").split(",")]
 
 
 def child(case, key):

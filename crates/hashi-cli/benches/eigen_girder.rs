@@ -88,7 +88,9 @@ fn main() {
         return;
     }
     let executable = std::env::current_exe().expect("the bench knows its own path");
-    for case in CASES {
+    // HASHI_BENCH_CASES=ch5-full (a comma-separated list) runs only those cases.
+    let only = std::env::var("HASHI_BENCH_CASES").ok();
+    for case in CASES.iter().filter(|case| only.as_deref().is_none_or(|list| list.split(',').any(|c| c == **case))) {
         let status = std::process::Command::new(&executable)
             .env("HASHI_BENCH_CASE", case)
             .status()
