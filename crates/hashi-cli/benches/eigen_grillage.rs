@@ -64,10 +64,13 @@ fn main() {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(EigenOptions::default().block_size);
+    // HASHI_BENCH_BASIS overrides the basis capacity (EigenOptions::max_basis).
+    let max_basis: Option<usize> = std::env::var("HASHI_BENCH_BASIS").ok().and_then(|v| v.parse().ok());
     let options = EigenOptions {
         selection: ModeSelection::Lowest(modes),
         method: EigenMethod::Lanczos,
         block_size,
+        max_basis,
         ..Default::default()
     };
     let mut best = f64::INFINITY;
