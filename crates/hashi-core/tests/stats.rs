@@ -19,9 +19,9 @@ use hashi_core::stats::{
     RunningStatistics, SOURCE_TARGETS, StatsError, TargetVerdict, TrafficVolume, assess_code_value, code_impact_factor,
     derived_seed, draw_variables, exceedance_probability, exceedance_probability_of_index,
     expected_exceedances_per_day, fit_extreme_type_i, fit_lognormal, fit_normal, goodness_of_fit, histogram,
-    histogram_with_edges, kolmogorov_smirnov, kolmogorov_survival, plotting_positions, probability_of_any_exceedance,
-    probability_paper, reliability_index, running_statistics, sample_stream, sample_substream,
-    standard_normal_inverse_cdf,
+    histogram_with_edges, kolmogorov_smirnov, kolmogorov_survival, plotting_position_quantile, plotting_positions,
+    probability_of_any_exceedance, probability_paper, reliability_index, running_statistics, sample_stream,
+    sample_substream, standard_normal_inverse_cdf,
 };
 use rand::Rng;
 use rayon::prelude::*;
@@ -575,6 +575,35 @@ fn ang_tang_2007_probability_papers() {
     let fit = goodness_of_fit(&samples, &gumbel).unwrap();
     assert_eq!(fit.paper, Some(ProbabilityPaper::ExtremeTypeI));
     assert_eq!(fit.probability_paper_correlation, Some(on_gumbel));
+}
+
+/// Hyndman & Fan (1996), "Sample quantiles in statistical packages", The American Statistician
+/// 50(4), 361-365, definition 6: the sample quantile at the Weibull plotting positions
+/// i/(n + 1), linear between them, clamped beyond the outermost ones. Goal: the quantile the
+/// study summary's 95th percentiles use reproduces hand values and NumPy 2.4's
+/// `quantile(..., method="weibull")` (computed while writing this test).
+/// Parameters: {2, 8, 4, 6} (n = 4: h = p (n + 1)); 100 values (k · 37 mod 101)/7, k = 0..99;
+/// their first 19 (h = 0.95 · 20 = 19 = n: the largest). Tolerance: 1e-15 relative (one
+/// multiplication and one addition of exact operands); the clamped and exact-position cases
+/// are compared exactly.
+#[test]
+fn hyndman_fan_1996_definition_6_quantiles_at_the_plotting_positions() {
+    let four = [2.0, 8.0, 4.0, 6.0];
+    for (p, expected) in [(0.1, 2.0), (0.3, 3.0), (0.5, 5.0), (0.7, 7.0), (0.9, 8.0)] {
+        let value = plotting_position_quantile(&four, p).unwrap();
+        assert!((value - expected).abs() <= 1e-15 * expected, "p = {p}: {value} vs {expected}");
+    }
+    let hundred: Vec<f64> = (0..100).map(|k| ((k * 37) % 101) as f64 / 7.0).collect();
+    let value = plotting_position_quantile(&hundred, 0.95).unwrap();
+    assert!(relative(value, 13.707_142_857_142_857) < 1e-15, "{value}");
+    assert_eq!(plotting_position_quantile(&hundred[..19], 0.95).unwrap(), 13.428_571_428_571_429);
+    assert_eq!(plotting_position_quantile(&[0.25], 0.95).unwrap(), 0.25);
+    assert_eq!(plotting_position_quantile(&[], 0.5), Err(StatsError::TooFewSamples { got: 0, needed: 1 }));
+    assert!(matches!(plotting_position_quantile(&four, 1.0), Err(StatsError::ProbabilityOutOfRange { .. })));
+    assert!(matches!(
+        plotting_position_quantile(&[1.0, f64::NAN], 0.5),
+        Err(StatsError::NonFiniteSample { index: 1, .. })
+    ));
 }
 
 // ---------------------------------------------------------------------------------------------

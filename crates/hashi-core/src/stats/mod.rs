@@ -8,7 +8,8 @@
 //! - [`sampling`]: [`sample_stream`]`(study_seed, sample_index)`, one ChaCha8 stream per sample.
 //! - [`fit`]: normal, lognormal and extreme type I fits with standard errors, Kolmogorov-Smirnov,
 //!   Welford running statistics, histograms.
-//! - [`mod@probability_paper`]: points and fitted lines on the three papers.
+//! - [`mod@probability_paper`]: points and fitted lines on the three papers, and sample quantiles
+//!   at the same plotting positions.
 //! - [`reliability`]: P(exceed code value), β = −Φ⁻¹(P), targets, exceedances per day.
 
 mod code_impact;
@@ -33,7 +34,8 @@ pub use fit::{
     kolmogorov_survival, running_statistics,
 };
 pub use probability_paper::{
-    PaperPlot, PaperPoint, ProbabilityPaper, StraightLine, plotting_positions, probability_paper,
+    PaperPlot, PaperPoint, ProbabilityPaper, StraightLine, plotting_position_quantile, plotting_positions,
+    probability_paper,
 };
 pub use reliability::{
     AASHTO_LRFD_TARGETS, CodeValueAssessment, EN1990_RC2_TARGETS, LimitState, SOURCE_TARGETS, TargetComparison,

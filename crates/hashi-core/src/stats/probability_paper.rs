@@ -167,3 +167,38 @@ pub fn probability_paper(samples: &[f64], paper: ProbabilityPaper) -> Result<Pap
     let correlation = if sxx > 0.0 { sxs / (sss * sxx).sqrt() } else { 0.0 };
     Ok(PaperPlot { paper, points, line: StraightLine { intercept: mean_x - slope * mean_s, slope }, correlation })
 }
+
+/// The sample quantile of non-exceedance probability `p` in (0, 1) read off the same Weibull
+/// plotting positions as the probability papers: the i-th smallest of n samples x₍ᵢ₎ stands at
+/// pᵢ = i/(n + 1), and between two plotting positions the quantile is linear, so with
+/// h = p (n + 1), k = ⌊h⌋:
+///
+/// x_p = x₍ₖ₎ + (h − k)(x₍ₖ₊₁₎ − x₍ₖ₎), and x₍₁₎ for h < 1, x₍ₙ₎ for h ≥ n.
+///
+/// This is definition 6 of Hyndman & Fan (1996), "Sample quantiles in statistical packages",
+/// The American Statistician 50(4), 361-365 (NumPy's `method="weibull"`). Beyond the outermost
+/// plotting positions it is clamped to the smallest or largest sample (with n = 19 samples the
+/// 0.95 quantile is exactly the largest). `samples` must be non-empty and finite; units are
+/// those of the samples.
+pub fn plotting_position_quantile(samples: &[f64], p: f64) -> Result<f64, StatsError> {
+    super::distributions::check_open_probability(p)?;
+    if samples.is_empty() {
+        return Err(StatsError::TooFewSamples { got: 0, needed: 1 });
+    }
+    if let Some(index) = samples.iter().position(|x| !x.is_finite()) {
+        return Err(StatsError::NonFiniteSample { index, value: samples[index] });
+    }
+    let mut sorted = samples.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let n = sorted.len();
+    let h = p * (n + 1) as f64;
+    if h < 1.0 {
+        return Ok(sorted[0]);
+    }
+    if h >= n as f64 {
+        return Ok(sorted[n - 1]);
+    }
+    let k = h.floor() as usize; // 1 ≤ k ≤ n − 1
+    let (below, above) = (sorted[k - 1], sorted[k]);
+    Ok(below + (h - k as f64) * (above - below))
+}
