@@ -1,13 +1,16 @@
 //! `hashi mcs STUDY [--out DIR] [--threads N] [--resume | --overwrite] [--shard i/N] [--json]` and
 //! `hashi mcs merge DIR... --out DIR [--json]`: Monte Carlo studies. The folder (`samples.csv`
 //! in job order, `shard.json`, `summary.json`, the tables, `inputs/`, `plots/`) and the checks
-//! that make resume and merge safe are `hashi_output::study_run`'s and `study_folder`'s.
+//! that make resume and merge safe are `hashi_output::study_run`'s and `study_folder`'s. A study
+//! file with `[design_loads]` has the codes' design effects computed once on the study's bridge
+//! (before its jobs) and set beside the samples in the summary (`hashi_engine::study_design`).
 
 use std::path::{Path, PathBuf};
 
 use anyhow::{Result, bail};
 use hashi_engine::core::montecarlo::Shard;
 use hashi_engine::study::{Study, TABLE_FILES, load_study};
+use hashi_engine::study_design::StudyDesignEffects;
 use hashi_output::output_folder::default_folder;
 use hashi_output::study_folder::write_study_results;
 use hashi_output::study_run::{Existing, StudyFolder, merge_shards, write_merged};
@@ -83,8 +86,15 @@ pub fn run(arguments: &McsArguments) -> Result<()> {
     }
 }
 
-fn write_summary(study: &Study, directory: &Path, text: &str, json_output: bool, no_plots: bool) -> Result<()> {
-    let (summary, rendered) = write_study_results(directory, study, text, !no_plots)?;
+fn write_summary(
+    study: &Study,
+    directory: &Path,
+    text: &str,
+    design: Option<&StudyDesignEffects>,
+    json_output: bool,
+    no_plots: bool,
+) -> Result<()> {
+    let (summary, rendered) = write_study_results(directory, study, text, design, !no_plots)?;
     if json_output {
         println!("{rendered}");
     } else {
@@ -117,7 +127,8 @@ fn run_study(arguments: &StudyArguments) -> Result<()> {
     let threads = |per_job| crate::worker_threads_for(arguments.threads, per_job);
     with_bars(|bars| folder.run_remaining(&study, threads, bars))?;
     if shard == Shard::WHOLE {
-        write_summary(&study, &directory, &folder.rows()?, arguments.json, arguments.no_plots)?;
+        let design = with_bars(|bars| folder.design_effects(&study, bars))?;
+        write_summary(&study, &directory, &folder.rows()?, design.as_ref(), arguments.json, arguments.no_plots)?;
     } else if arguments.json {
         println!("{}", serde_json::to_string_pretty(&folder.record)?);
     } else {
@@ -136,5 +147,12 @@ fn run_study(arguments: &StudyArguments) -> Result<()> {
 fn merge(arguments: &MergeArguments) -> Result<()> {
     let merged = with_bars(|bars| merge_shards(&arguments.shards, bars))?;
     let _lock = write_merged(&arguments.out, &arguments.shards, &merged)?;
-    write_summary(&merged.study, &arguments.out, &merged.rows, arguments.json, arguments.no_plots)
+    write_summary(
+        &merged.study,
+        &arguments.out,
+        &merged.rows,
+        merged.design.as_ref(),
+        arguments.json,
+        arguments.no_plots,
+    )
 }

@@ -155,17 +155,8 @@ pub const TRANSVERSAL_MODEL: &str = "influence surface: the output under a unit 
      load centred on them; LM1 tandems on the lane axes, lanes numbered for the worst effect; JSHB's 5.5 m main \
      loading moved across, p1 one window along the bridge over the whole width";
 
-/// A code model of `hashi influence --code`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum DesignCodeChoice {
-    /// AASHTO LRFD HL-93.
-    Hl93,
-    /// EN 1991-2 Load Model 1.
-    Lm1,
-    /// JSHB L loading (A or B live load from `[design_loads]`).
-    Jshb,
-}
+/// A code model of `hashi influence --code` and of a study's `[design_loads] codes`.
+pub use hashi_input::design_loads::DesignCodeChoice;
 
 /// The figures of the same output in a transit (from its summary).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]

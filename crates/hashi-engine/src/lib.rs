@@ -14,6 +14,7 @@ mod samples_csv;
 pub mod spectra;
 pub mod statics;
 pub mod study;
+pub mod study_design;
 pub mod threads;
 pub mod transit_run;
 pub mod vehicle;

@@ -38,12 +38,17 @@ use hashi_input::error::InputError;
 use hashi_input::scenario::Scenario;
 /// The study file's types, read and validated by [`hashi_input::study_file`].
 pub use hashi_input::study_file::{
-    Assessment, AssessmentInput, CodeValue, DistributionInput, InputFile, Metric, ScenarioField, StudyFile,
-    StudyVariable, Target, TrafficInput, ValueError, VariableInput, Variant, VariantInput,
+    Assessment, AssessmentInput, CodeValue, DistributionInput, InputFile, Metric, ScenarioField, StudyDesignLoads,
+    StudyDesignLoadsInput, StudyFile, StudyVariable, Target, TrafficInput, ValueError, VariableInput, Variant,
+    VariantInput,
 };
 use hashi_input::study_file::{
-    FNV_OFFSET, ScenarioSource, StudyDefinition, fnv1a, output_column, same_place, sample_columns, scale_axle,
-    scale_vehicle, wheel_column,
+    DESIGN_COLUMNS, FNV_OFFSET, ScenarioSource, StudyDefinition, fnv1a, output_column, same_place, sample_columns,
+    scale_axle, scale_vehicle, wheel_column,
+};
+
+use crate::study_design::{
+    CodeDesignRatios, DesignLoadsError, StudyDesignEffects, design_ratios, study_design_effects,
 };
 
 /// A validated study, ready to run: the definition read from its file and the fingerprint of
@@ -66,6 +71,9 @@ pub struct Study {
     pub variants: Vec<Variant>,
     /// Assessment.
     pub assessment: Assessment,
+    /// The code live loads set beside the samples' extremes (the study file's `[design_loads]`),
+    /// if any: their design effects are computed once per study by [`Study::design_effects`].
+    pub design_loads: Option<StudyDesignLoads>,
     /// FNV-1a (64-bit) hash of everything the rows depend on: the Hashi version, the content
     /// hash of every file in [`Study::inputs`] and [`Study::settings_hash`]. Rows written
     /// under another fingerprint are not this study's (`hashi mcs --resume` and `merge`).
@@ -113,6 +121,18 @@ pub enum StudyError {
         /// What is wrong.
         message: String,
     },
+    /// The study's design loads could not be placed ([`Study::design_effects`]).
+    #[error(transparent)]
+    DesignLoads(Box<DesignLoadsError>),
+    /// A study with `[design_loads]` summarised without its design effects.
+    #[error(
+        "the study has [design_loads]: its summary needs the design effects computed on the prepared bridge \
+         (Study::design_effects)"
+    )]
+    NoDesignEffects,
+    /// Design effects that are not of this study's `[design_loads]`.
+    #[error("the design effects given are not this study's: {0}")]
+    OtherDesignEffects(String),
 }
 
 /// The value a sample used for a variable.
@@ -207,6 +227,7 @@ impl Study {
             variables,
             variants,
             assessment,
+            design_loads,
             inputs,
             scenario_fields,
             scenario_source,
@@ -226,6 +247,7 @@ impl Study {
             variables,
             variants,
             assessment,
+            design_loads,
             fingerprint,
             inputs,
             settings_hash,
@@ -336,7 +358,12 @@ impl Study {
 
     /// The column names of `samples.csv`.
     fn header_fields(&self) -> Vec<String> {
-        sample_columns(&self.variables, &self.scenario)
+        sample_columns(&self.variables, &self.scenario, self.design_outputs())
+    }
+
+    /// The outputs of the study's `[design_loads]` (none without it).
+    fn design_outputs(&self) -> &[String] {
+        self.design_loads.as_ref().map_or(&[], |design| &design.outputs)
     }
 
     /// The first fields of job `job`'s row as written by [`Study::csv_row`] (without a line
@@ -460,6 +487,10 @@ impl Study {
             });
             fields.push(number(extreme));
             fields.push(number(summary.and_then(|s| s.static_extreme)));
+            if self.design_outputs().contains(&output.name) {
+                fields.push(number(summary.map(|s| s.max_dynamic)));
+                fields.push(number(summary.map(|s| s.min_dynamic)));
+            }
         }
         for wheel in &outcome.summary.wheels {
             fields.push(number(wheel.dlc));
@@ -786,6 +817,10 @@ pub struct OutputStatistics {
     pub histogram_counts: Vec<usize>,
     /// Fits.
     pub fits: Vec<FitSummary>,
+    /// For an output of the study's `[design_loads]`: per code, the samples' dynamic extremes
+    /// beside the design effects ([`crate::study_design`]); absent otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub design_loads: Option<Vec<CodeDesignRatios>>,
 }
 
 /// One variant's results.
@@ -839,8 +874,14 @@ pub struct StudySummary {
     /// probability papers, see [`Study::tables`]); the histograms are in this file.
     pub tables: Vec<String>,
     /// The unit of every statistic's quantity: the assessed metric and the DLC (`-`), and
-    /// each drawn input by its name (`..._kmh`: km/h, `..._m`: m, factors and seeds: `-`).
+    /// each drawn input by its name (`..._kmh`: km/h, `..._m`: m, factors and seeds: `-`);
+    /// with design loads, `design_ratio` and `exceedance_fraction` (`-`; each output's effects
+    /// carry their own unit).
     pub units: BTreeMap<String, String>,
+    /// The design static effects of the study's `[design_loads]` (computed once per study on
+    /// its bridge); absent without it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub design_loads: Option<StudyDesignEffects>,
     /// Per variant, in the study's order.
     pub variants: Vec<VariantSummary>,
 }
@@ -1238,13 +1279,59 @@ impl Study {
         Ok(StudyTables { convergence, probability_papers, series, convergence_rows, paper_rows })
     }
 
+    /// The design static effects of the study's `[design_loads]` on `bridge` (the study's
+    /// prepared bridge), computed once per study ([`study_design_effects`]); `None` for a study
+    /// without `[design_loads]`.
+    pub fn design_effects(&self, bridge: &PreparedBridge) -> Result<Option<StudyDesignEffects>, StudyError> {
+        let Some(design) = &self.design_loads else { return Ok(None) };
+        study_design_effects(bridge, &self.scenario, design)
+            .map(Some)
+            .map_err(|error| StudyError::DesignLoads(Box::new(error)))
+    }
+
+    /// `design` checked against the study's `[design_loads]`: present exactly when the study
+    /// has one, with its codes and an entry for each of its outputs.
+    fn checked_design<'d>(
+        &self,
+        design: Option<&'d StudyDesignEffects>,
+    ) -> Result<Option<&'d StudyDesignEffects>, StudyError> {
+        match (&self.design_loads, design) {
+            (None, None) => Ok(None),
+            (Some(_), None) => Err(StudyError::NoDesignEffects),
+            (None, Some(_)) => Err(StudyError::OtherDesignEffects("the study has no [design_loads]".into())),
+            (Some(wanted), Some(given)) => {
+                if given.codes != wanted.codes {
+                    let names = |codes: &[hashi_input::design_loads::DesignCodeChoice]| {
+                        codes.iter().map(|code| code.name()).collect::<Vec<_>>().join(", ")
+                    };
+                    return Err(StudyError::OtherDesignEffects(format!(
+                        "codes {}, the study's are {}",
+                        names(&given.codes),
+                        names(&wanted.codes)
+                    )));
+                }
+                for output in &wanted.outputs {
+                    let codes = given.outputs.get(output).map(|effects| effects.codes.len());
+                    if codes != Some(wanted.codes.len()) {
+                        return Err(StudyError::OtherDesignEffects(format!("no design effects of output `{output}`")));
+                    }
+                }
+                Ok(Some(given))
+            }
+        }
+    }
+
     /// `summary.json` of the rows of a `samples.csv` text (header included), per variant and
     /// assessed output: statistics, histogram, the three fits with their goodness of fit, and
-    /// per fit the exceedance of each code value with β and the expected exceedances per day.
+    /// per fit the exceedance of each code value with β and the expected exceedances per day;
+    /// for a study with `[design_loads]`, its design effects (`design`, from
+    /// [`Study::design_effects`]; required then, refused otherwise) and per variant and output
+    /// of the design loads the samples' extremes beside them ([`design_ratios`]).
     /// Computed from the file, so a resumed or merged study gives the same summary as one run.
     /// The running statistics and the probability-paper points are in the tables of
     /// [`Study::tables`] (named in [`StudySummary::tables`]).
-    pub fn summarize(&self, text: &str) -> Result<StudySummary, StudyError> {
+    pub fn summarize(&self, text: &str, design: Option<&StudyDesignEffects>) -> Result<StudySummary, StudyError> {
+        let design = self.checked_design(design)?;
         let table = Rows::new(text);
         let rows = &table.rows;
         let values = |rows: &[&Vec<String>], name: &str| table.values(rows, name);
@@ -1266,6 +1353,13 @@ impl Study {
                     Err(_) => (Vec::new(), Vec::new()),
                 };
                 let fits = FITS.iter().map(|name| fit_summary(name, &metric_values, &self.assessment)).collect();
+                let design_loads = match design.and_then(|design| design.outputs.get(output)) {
+                    Some(effects) => {
+                        let [largest, smallest] = DESIGN_COLUMNS.map(|what| output_column(output, what));
+                        Some(design_ratios(effects, &values(&mine, &largest)?, &values(&mine, &smallest)?))
+                    }
+                    None => None,
+                };
                 outputs.insert(
                     output.clone(),
                     OutputStatistics {
@@ -1277,6 +1371,7 @@ impl Study {
                         histogram_edges: edges,
                         histogram_counts: counts,
                         fits,
+                        design_loads,
                     },
                 );
             }
@@ -1292,6 +1387,10 @@ impl Study {
         let mut units = BTreeMap::new();
         units.insert(self.assessment.metric.name().to_string(), "-".to_string());
         units.insert("dlc".to_string(), "-".to_string());
+        if design.is_some() {
+            units.insert("design_ratio".to_string(), "-".to_string());
+            units.insert("exceedance_fraction".to_string(), "-".to_string());
+        }
         for variant in &variants {
             for name in variant.inputs.keys() {
                 units.insert(name.clone(), input_unit(name).to_string());
@@ -1315,6 +1414,7 @@ impl Study {
                 .collect(),
             vehicles_per_day: self.assessment.vehicles_per_day,
             tables: TABLE_FILES.iter().map(|name| name.to_string()).collect(),
+            design_loads: design.cloned(),
             variants,
         })
     }

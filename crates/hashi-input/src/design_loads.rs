@@ -1,5 +1,6 @@
-//! `[design_loads]` of a scenario: where and how `hashi influence --code` places the code live
-//! loads (`hashi_core::live_loads`). Every key is optional; other commands ignore the table.
+//! `[design_loads]` of a scenario: where and how `hashi influence --code` and a study file's
+//! `[design_loads]` (`crate::study_file`) place the code live loads (`hashi_core::live_loads`).
+//! Every key is optional; other commands ignore the table.
 //!
 //! ```toml
 //! [design_loads]
@@ -82,6 +83,30 @@ pub enum LiveLoadClassInput {
     A,
     /// B live load.
     B,
+}
+
+/// A code live-load model (`hashi influence --code`, a study's `[design_loads] codes`), written
+/// `hl93`, `lm1` or `jshb`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Deserialize, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DesignCodeChoice {
+    /// AASHTO LRFD HL-93.
+    Hl93,
+    /// EN 1991-2 Load Model 1.
+    Lm1,
+    /// JSHB L loading (A or B live load from `[design_loads]`).
+    Jshb,
+}
+
+impl DesignCodeChoice {
+    /// Its name in files (`hl93`, `lm1`, `jshb`).
+    pub fn name(self) -> &'static str {
+        match self {
+            DesignCodeChoice::Hl93 => "hl93",
+            DesignCodeChoice::Lm1 => "lm1",
+            DesignCodeChoice::Jshb => "jshb",
+        }
+    }
 }
 
 /// The validated `[design_loads]`.

@@ -50,7 +50,19 @@
 //!                                   # lrfd_other, en1991_joint (needs joint_distance_m)
 //! targets = ["source"]              # or en1990_rc2, aashto_lrfd
 //! traffic = { vehicles_per_hour_per_lane = 862.0, hours_per_day = 24.0, heavy_fraction = 0.2, class_fraction = 0.3 }
+//!
+//! [design_loads]                    # optional: code live loads beside the samples' extremes
+//! codes = ["hl93", "lm1", "jshb"]   # as `hashi influence --code` (at least one)
+//! outputs = ["P1"]                  # default: the assessment's outputs (each must be one)
+//! spacing_m = 0.1                   # stations of the influence surfaces along the bridge (m)
 //! ```
+//!
+//! `[design_loads]` places the codes' live loads on each named output's influence surface once
+//! per study, as `hashi influence --code` does (carriageway, lateral step, span and factors from
+//! the scenario's own `[design_loads]`), and sets every sample's largest and smallest dynamic
+//! value beside the design effects: `samples.csv` then has `<name>_max_dynamic` and
+//! `<name>_min_dynamic` for those outputs, and `summary.json` the ratios
+//! (`hashi_engine::study_design`). Without it, none of this is computed or written.
 //!
 //!
 //! Every error names the study file, line and column of the field at fault
@@ -69,6 +81,7 @@ use hashi_core::stats::{
 use hashi_core::vehicle::{Rotation, assemble, scale_axle_load};
 use serde::Deserialize;
 
+use crate::design_loads::DesignCodeChoice;
 use crate::error::InputError;
 use crate::model_file::Context;
 use crate::scenario::{Quantity, Scenario, VehicleModel, load_scenario};
@@ -96,6 +109,37 @@ pub struct StudyFile {
     /// What to assess.
     #[serde(default)]
     pub assessment: AssessmentInput,
+    /// Code live loads set beside the samples' extremes.
+    pub design_loads: Option<StudyDesignLoadsInput>,
+}
+
+/// A study file's `[design_loads]` as written.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StudyDesignLoadsInput {
+    /// The codes (`hl93`, `lm1`, `jshb`).
+    pub codes: Vec<DesignCodeChoice>,
+    /// The outputs (default: the assessment's).
+    pub outputs: Option<Vec<String>>,
+    /// The largest spacing of the influence surfaces' stations along the bridge (m).
+    pub spacing_m: Option<f64>,
+}
+
+/// The default spacing of a study's influence surfaces along the bridge (m): `hashi influence`'s
+/// default `--spacing`.
+pub const DEFAULT_DESIGN_SPACING_M: f64 = 0.1;
+
+/// A validated `[design_loads]` of a study file: which code live loads are placed on which
+/// outputs' influence surfaces (where and with which factors is the scenario's `[design_loads]`,
+/// [`crate::design_loads::DesignLoads`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct StudyDesignLoads {
+    /// The codes, as listed (at least one, each once).
+    pub codes: Vec<DesignCodeChoice>,
+    /// The outputs, each an assessed output, each once.
+    pub outputs: Vec<String>,
+    /// The largest spacing of the surfaces' stations along the bridge (m, > 0).
+    pub spacing_m: f64,
 }
 
 /// A random variable as written.
@@ -280,10 +324,11 @@ pub struct ScenarioField {
 pub enum ValueError {
     /// A table that a study may not change.
     #[error(
-        "`{root}` is fixed in a study: the bridge and its modes are computed once, and the outputs are the columns of samples.csv"
+        "`{root}` is fixed in a study: the bridge and its modes are computed once, the outputs are the columns of \
+         samples.csv, and the design loads are placed once per study"
     )]
     FixedTable {
-        /// The table (`bridge`, `modes`, `damping`, `outputs`).
+        /// The table (`bridge`, `modes`, `damping`, `outputs`, `design_loads`).
         root: String,
     },
     /// The field holds something other than a number.
@@ -333,8 +378,9 @@ pub enum ValueError {
 }
 
 /// Top-level scenario tables a study may not change: they define the bridge and its modal
-/// basis, computed once per study, and the outputs, which are the columns of `samples.csv`.
-const FIXED_SCENARIO_TABLES: [&str; 4] = ["bridge", "modes", "damping", "outputs"];
+/// basis, computed once per study, the outputs, which are the columns of `samples.csv`, and
+/// the design loads, placed once per study (and without effect on a transit).
+const FIXED_SCENARIO_TABLES: [&str; 5] = ["bridge", "modes", "damping", "outputs", "design_loads"];
 
 /// Validates a `scenario.` path against the base scenario's text; returns the field.
 fn scenario_field(table: &toml::Table, path: &str) -> Result<ScenarioField, ValueError> {
@@ -476,6 +522,8 @@ pub struct StudyDefinition {
     pub variants: Vec<Variant>,
     /// Assessment.
     pub assessment: Assessment,
+    /// The code live loads set beside the samples' extremes, if the study file asks for them.
+    pub design_loads: Option<StudyDesignLoads>,
     /// Every file the study reads, with its content hash: the study file, the scenario, and the
     /// files the scenario references (vehicle files, a Gmsh mesh, a measured road profile).
     pub inputs: Vec<InputFile>,
@@ -795,6 +843,11 @@ pub fn parse_study_file(path: &Path, source: &str) -> Result<StudyDefinition, In
     }
 
     let assessment = assessment(&context, &file.assessment, &scenario)?;
+    let design_loads = match &file.design_loads {
+        Some(input) => Some(design_loads(&context, input, &assessment, &scenario)?),
+        None => None,
+    };
+    let design_outputs: &[String] = design_loads.as_ref().map_or(&[], |design| &design.outputs);
     let mut inputs = vec![
         InputFile { role: "study".into(), path: path.to_path_buf(), hash: fnv1a(FNV_OFFSET, source.as_bytes()) },
         InputFile {
@@ -810,7 +863,7 @@ pub fn parse_study_file(path: &Path, source: &str) -> Result<StudyDefinition, In
     }
     // Two columns of samples.csv with one name (a variable `midspan_dif` beside output
     // `midspan`'s DIF) would give one of them the other's statistics.
-    let header = sample_columns(&variables, &scenario);
+    let header = sample_columns(&variables, &scenario, design_outputs);
     let mut seen: BTreeMap<String, &str> = BTreeMap::new();
     for column in &header {
         if let Some(first) = seen.insert(crate::scenario::sanitised_name(column), column) {
@@ -821,7 +874,8 @@ pub fn parse_study_file(path: &Path, source: &str) -> Result<StudyDefinition, In
                 format!(
                     "the columns `{first}` and `{column}` of samples.csv would have one name: rename the variable, \
                      output or vehicle that makes one of them (outputs add `_dif`, `_impact_factor`, \
-                     `_dynamic_extreme`, `_static_extreme`; tyres `VEHICLE_TYRE_dlc`)"
+                     `_dynamic_extreme`, `_static_extreme`, with design loads `_max_dynamic`, `_min_dynamic`; \
+                     tyres `VEHICLE_TYRE_dlc`)"
                 ),
             ));
         }
@@ -835,6 +889,7 @@ pub fn parse_study_file(path: &Path, source: &str) -> Result<StudyDefinition, In
         variables,
         variants,
         assessment,
+        design_loads,
         inputs,
         scenario_fields,
         scenario_source: ScenarioSource { path: scenario_path, table: scenario_table },
@@ -843,14 +898,21 @@ pub fn parse_study_file(path: &Path, source: &str) -> Result<StudyDefinition, In
 
 /// The column names of a study's `samples.csv`: `sample`, `variant`, one per variable (its
 /// name), then per scenario output `<name>_dif`, `<name>_impact_factor`,
-/// `<name>_dynamic_extreme`, `<name>_static_extreme` ([`output_column`]), then per tyre of
-/// each vehicle `<vehicle>_<tyre>_dlc` ([`wheel_column`]).
-pub fn sample_columns(variables: &[StudyVariable], scenario: &Scenario) -> Vec<String> {
+/// `<name>_dynamic_extreme`, `<name>_static_extreme` ([`output_column`]) and, for the outputs
+/// among `design_outputs` (a study's `[design_loads] outputs`), `<name>_max_dynamic` and
+/// `<name>_min_dynamic`; then per tyre of each vehicle `<vehicle>_<tyre>_dlc`
+/// ([`wheel_column`]).
+pub fn sample_columns(variables: &[StudyVariable], scenario: &Scenario, design_outputs: &[String]) -> Vec<String> {
     let mut columns = vec!["sample".to_string(), "variant".to_string()];
     columns.extend(variables.iter().map(|v| v.name.clone()));
     for output in &scenario.outputs {
         for what in ["dif", "impact_factor", "dynamic_extreme", "static_extreme"] {
             columns.push(output_column(&output.name, what));
+        }
+        if design_outputs.contains(&output.name) {
+            for what in DESIGN_COLUMNS {
+                columns.push(output_column(&output.name, what));
+            }
         }
     }
     for vehicle in &scenario.vehicles {
@@ -859,6 +921,71 @@ pub fn sample_columns(variables: &[StudyVariable], scenario: &Scenario) -> Vec<S
         }
     }
     columns
+}
+
+/// The figures `samples.csv` adds for an output of a study's `[design_loads]`: the sample's
+/// largest and smallest dynamic value (the output's unit), beside the design effects of the
+/// maximum and minimum sense.
+pub const DESIGN_COLUMNS: [&str; 2] = ["max_dynamic", "min_dynamic"];
+
+/// Validates a study file's `[design_loads]` against the assessment and the scenario.
+fn design_loads(
+    context: &Context<'_>,
+    input: &StudyDesignLoadsInput,
+    assessment: &Assessment,
+    scenario: &Scenario,
+) -> Result<StudyDesignLoads, InputError> {
+    if input.codes.is_empty() {
+        return Err(context.error("design_loads.codes", "give at least one code: hl93, lm1 or jshb"));
+    }
+    for (index, code) in input.codes.iter().enumerate() {
+        let field = format!("design_loads.codes[{index}]");
+        if input.codes[..index].contains(code) {
+            return Err(context.error(&field, format!("`{}` is listed twice", code.name())));
+        }
+        if *code == DesignCodeChoice::Jshb && scenario.design_loads.span_m.is_none() {
+            return Err(context.error(
+                &field,
+                "JSHB L loading needs a span: the bridge has fewer than two support lines, so give the \
+                 scenario's [design_loads] span_m (m)",
+            ));
+        }
+    }
+    let outputs = match &input.outputs {
+        None => assessment.outputs.clone(),
+        Some(names) => {
+            if names.is_empty() {
+                return Err(context.error("design_loads.outputs", "give at least one output (or leave it out)"));
+            }
+            for (index, name) in names.iter().enumerate() {
+                let field = format!("design_loads.outputs[{index}]");
+                if !assessment.outputs.contains(name) {
+                    return Err(context.error(
+                        &field,
+                        format!(
+                            "`{name}` is not an assessed output; the assessment's outputs are: {} (add it to \
+                             assessment.outputs)",
+                            assessment.outputs.join(", ")
+                        ),
+                    ));
+                }
+                if names[..index].contains(name) {
+                    return Err(context.error(&field, format!("`{name}` is listed twice")));
+                }
+            }
+            names.clone()
+        }
+    };
+    let spacing_m = match input.spacing_m {
+        None => DEFAULT_DESIGN_SPACING_M,
+        Some(spacing) if spacing.is_finite() && spacing > 0.0 => spacing,
+        Some(spacing) => {
+            return Err(
+                context.error("design_loads.spacing_m", format!("must be a positive length (m), got {spacing}"))
+            );
+        }
+    };
+    Ok(StudyDesignLoads { codes: input.codes.clone(), outputs, spacing_m })
 }
 
 /// The target of a `scenario.` path, registering the field once.

@@ -516,6 +516,9 @@ fn study_sections(summary: &StudySummary, html: &mut String) {
             summary.code_values.iter().map(|c| (c.code.clone(), vec![number(c.value)])).collect();
         html.push_str(&table("codes", &["code", "code impact factor"], &rows));
     }
+    if let Some(design) = &summary.design_loads {
+        html.push_str(&design_effects_table(design));
+    }
     for (index, variant) in summary.variants.iter().enumerate() {
         let _ = writeln!(html, "<h2>Variant {}: {} samples</h2>", escape(&variant.name), variant.samples);
         let rows: Vec<(String, Vec<String>)> = variant
@@ -532,6 +535,7 @@ fn study_sections(summary: &StudySummary, html: &mut String) {
             &["output", "metric", "count", "mean", "std", "min", "max"],
             &rows,
         ));
+        html.push_str(&design_ratios_table(index, variant));
         let mut fit_rows = Vec::new();
         for (output, statistics) in &variant.outputs {
             for fit in &statistics.fits {
@@ -575,6 +579,60 @@ fn study_sections(summary: &StudySummary, html: &mut String) {
             ));
         }
     }
+}
+
+/// The design static effects of a study's `[design_loads]`, per output, code and sense.
+fn design_effects_table(design: &hashi_engine::study_design::StudyDesignEffects) -> String {
+    let mut rows = Vec::new();
+    for (output, effects) in &design.outputs {
+        for code in &effects.codes {
+            for (sense, effect) in [("max", &code.maximum), ("min", &code.minimum)] {
+                let cells = vec![
+                    text(&effects.unit),
+                    number(effect.static_effect),
+                    number(effect.with_allowance),
+                    count(effect.loaded_lanes),
+                ];
+                rows.push((format!("{output} / {} / {sense}", code.name), cells));
+            }
+        }
+    }
+    let header = ["output / code / sense", "unit", "design static effect", "with allowance", "lanes"];
+    format!("<h3>Design static effects (code live loads)</h3>\n{}", table("design-effects", &header, &rows))
+}
+
+/// A variant's dynamic extremes over the design effects (empty without design loads).
+fn design_ratios_table(index: usize, variant: &hashi_engine::study::VariantSummary) -> String {
+    let mut rows = Vec::new();
+    for (output, statistics) in &variant.outputs {
+        for code in statistics.design_loads.iter().flatten() {
+            for (sense, ratios) in [("max", &code.maximum), ("min", &code.minimum)] {
+                let cells = match ratios {
+                    Some(r) => vec![
+                        number(r.over_static.mean),
+                        number(r.over_static.p95),
+                        number(r.over_static.max),
+                        number(r.over_with_allowance.max),
+                        number(r.exceedance_fraction),
+                    ],
+                    None => vec![ABSENT.to_string(); 5],
+                };
+                rows.push((format!("{output} / {} / {sense}", code.code.name()), cells));
+            }
+        }
+    }
+    if rows.is_empty() {
+        return String::new();
+    }
+    let header = [
+        "output / code / sense",
+        "mean extreme / static",
+        "p95 extreme / static",
+        "max extreme / static",
+        "max extreme / with allowance",
+        "fraction beyond with allowance",
+    ];
+    table(&format!("variant-{index}-design"), &header, &rows)
 }
 
 /// A summary of one of the three kinds, typed.

@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 
 use hashi_engine::core::montecarlo::Shard;
 use hashi_engine::study::{Study, StudyError, StudySummary, TABLE_FILES};
+use hashi_engine::study_design::StudyDesignEffects;
 
 use crate::plots::{PlotError, PlotFormat, write_study_plots};
 use crate::report::{ReportError, copy_inputs};
@@ -72,20 +73,22 @@ pub fn shard_record(study: &Study, shard: Shard) -> serde_json::Value {
 }
 
 /// Writes what a finished study's rows (`samples_text`, the whole `samples.csv`) give into
-/// `directory`: `summary.json` and the result tables, the copied study and scenario in
-/// `inputs/`, and unless `plots` is false the histograms and running means in `plots/`.
-/// Returns the summary (and its JSON text, as written).
+/// `directory`: `summary.json` (with the study's design effects `design`, from
+/// `Study::design_effects`, when it has `[design_loads]`) and the result tables, the copied
+/// study and scenario in `inputs/`, and unless `plots` is false the histograms and running
+/// means in `plots/`. Returns the summary (and its JSON text, as written).
 pub fn write_study_results(
     directory: &Path,
     study: &Study,
     samples_text: &str,
+    design: Option<&StudyDesignEffects>,
     plots: bool,
 ) -> Result<(StudySummary, String), StudyFolderError> {
     let write = |name: &str, contents: &[u8]| {
         let path = directory.join(name);
         write_atomically(&path, contents).map_err(|source| StudyFolderError::Write { path, source })
     };
-    let summary = study.summarize(samples_text)?;
+    let summary = study.summarize(samples_text, design)?;
     let tables = study.tables(samples_text)?;
     for (name, contents) in TABLE_FILES.iter().zip([&tables.convergence, &tables.probability_papers]) {
         write(name, contents.as_bytes())?;

@@ -17,6 +17,7 @@ use std::path::{Path, PathBuf};
 use hashi_engine::core::montecarlo::{RunnerError, Shard};
 use hashi_engine::progress::Observer;
 use hashi_engine::study::{MergeError, Study, StudyError, load_study, normalise_samples_text};
+use hashi_engine::study_design::StudyDesignEffects;
 use hashi_engine::transit_run::{PreparedBridge, RunError, prepare_bridge_observed};
 
 use crate::output_folder::{ClearError, FolderLock, LockError, clear_owned};
@@ -117,6 +118,14 @@ pub enum StudyRunError {
         /// The reason.
         source: Box<RunError>,
     },
+    /// The study's design loads could not be placed on the bridge.
+    #[error("{}: {source}", path.display())]
+    DesignLoads {
+        /// The study file.
+        path: PathBuf,
+        /// The reason.
+        source: StudyError,
+    },
     /// A job failed.
     #[error("{}: {source}", path.display())]
     Job {
@@ -192,7 +201,14 @@ pub struct StudyFolder {
     /// Bytes of a torn last line a resume dropped (0 if none).
     pub dropped_bytes: usize,
     bridge: Option<PreparedBridge>,
+    /// The study's design effects, once computed (`None` inside: a study without them).
+    design: Option<Option<StudyDesignEffects>>,
     _lock: FolderLock,
+}
+
+/// The design effects of `study` on its prepared `bridge` ([`Study::design_effects`]).
+fn design_effects(study: &Study, bridge: &PreparedBridge) -> Result<Option<StudyDesignEffects>, StudyRunError> {
+    study.design_effects(bridge).map_err(|source| StudyRunError::DesignLoads { path: study.path.clone(), source })
 }
 
 /// Prepares the study's bridge (assembly, modes, static counterparts), reporting to `observer`.
@@ -278,12 +294,49 @@ impl StudyFolder {
         let text = serde_json::to_string_pretty(&record)
             .map_err(|error| StudyRunError::Record { path: record_path.clone(), reason: error.to_string() })?;
         write(&record_path, text.as_bytes())?;
-        Ok(StudyFolder { directory: directory.into(), samples, record, jobs, done, dropped_bytes, bridge, _lock: lock })
+        Ok(StudyFolder {
+            directory: directory.into(),
+            samples,
+            record,
+            jobs,
+            done,
+            dropped_bytes,
+            bridge,
+            design: None,
+            _lock: lock,
+        })
+    }
+
+    /// The study's design effects ([`Study::design_effects`], `None` for a study without
+    /// `[design_loads]`), computed once on the folder's prepared bridge (prepared here,
+    /// reporting to `observer`, if no resume or run has prepared it).
+    pub fn design_effects(
+        &mut self,
+        study: &Study,
+        observer: &mut dyn Observer,
+    ) -> Result<Option<StudyDesignEffects>, StudyRunError> {
+        if study.design_loads.is_none() {
+            return Ok(None);
+        }
+        if let Some(design) = &self.design {
+            return Ok(design.clone());
+        }
+        let bridge = match self.bridge.take() {
+            Some(bridge) => bridge,
+            None => prepare_study_bridge(study, observer)?,
+        };
+        let design = design_effects(study, &bridge);
+        self.bridge = Some(bridge);
+        let design = design?;
+        self.design = Some(design.clone());
+        Ok(design)
     }
 
     /// Runs the jobs not yet in `samples.csv` on `threads` workers (a function of the memory
     /// one transit needs, in bytes, when it is known), appending each row as it is ready;
-    /// preparation and samples report to `observer`.
+    /// preparation and samples report to `observer`. A study with `[design_loads]` has its
+    /// design effects computed first ([`StudyFolder::design_effects`]), so that a code that
+    /// cannot be placed fails before the jobs run.
     pub fn run_remaining(
         &mut self,
         study: &Study,
@@ -293,6 +346,7 @@ impl StudyFolder {
         if self.jobs.start + self.done >= self.jobs.end {
             return Ok(());
         }
+        self.design_effects(study, observer)?;
         let bridge = match self.bridge.take() {
             Some(bridge) => bridge,
             None => prepare_study_bridge(study, observer)?,
@@ -335,6 +389,8 @@ pub struct MergedShards {
     pub study: Study,
     /// `samples.csv` of the whole study.
     pub rows: String,
+    /// Its design effects ([`Study::design_effects`]; `None` without `[design_loads]`).
+    pub design: Option<StudyDesignEffects>,
 }
 
 /// Reads, checks and merges the shard folders `shards` (in any order); preparing the bridge
@@ -384,8 +440,10 @@ pub fn merge_shards(shards: &[PathBuf], observer: &mut dyn Observer) -> Result<M
     };
     let rows = study.merge_shard_rows(count, &texts).map_err(located)?;
     // A few rows run again (the study's first, last and one between): an edited result is refused.
-    study.recompute_shard_rows(&prepare_study_bridge(&study, observer)?, count, &texts).map_err(located)?;
-    Ok(MergedShards { study, rows })
+    let bridge = prepare_study_bridge(&study, observer)?;
+    study.recompute_shard_rows(&bridge, count, &texts).map_err(located)?;
+    let design = design_effects(&study, &bridge)?;
+    Ok(MergedShards { study, rows, design })
 }
 
 /// Writes merged rows into `out` (locked for the write; refused when `out` is one of the

@@ -12,7 +12,8 @@ use hashi_engine::modes::ModesSummary;
 use hashi_engine::ride::RideSummary;
 use hashi_engine::road::ProfileAnalysis;
 use hashi_engine::spectra::SpectrumReport;
-use hashi_engine::study::StudySummary;
+use hashi_engine::study::{StudySummary, VariantSummary};
+use hashi_engine::study_design::StudyDesignEffects;
 use hashi_engine::transit_run::TransitSummary;
 use hashi_engine::vehicle::VehicleDescription;
 
@@ -272,18 +273,101 @@ pub fn road_table(analysis: &ProfileAnalysis) -> String {
 }
 
 /// A study's summary without `--json`: the title (or the study file), then per variant its
-/// samples and per assessed output the metric's mean and standard deviation.
+/// samples and per assessed output the metric's mean and standard deviation. With design
+/// loads: first the design static effects (per output, code and sense, without and with the
+/// code's allowance), then per variant the samples' dynamic extremes over them (mean, 95th
+/// percentile and largest ratio to the static effect, the largest to the effect with the
+/// allowance, and the samples beyond that).
 pub fn study_lines(summary: &StudySummary) -> String {
     let mut text = String::new();
     let _ = writeln!(text, "{}", title_or(&summary.title, &summary.study));
+    if let Some(design) = &summary.design_loads {
+        study_design_effects_text(&mut text, design);
+    }
     for variant in &summary.variants {
         let _ = writeln!(text, "variant `{}`: {} samples", variant.name, variant.samples);
         for (name, output) in &variant.outputs {
             let statistics = &output.statistics;
             let _ = writeln!(text, "  {name}: {} mean {:?}, std {:?}", output.metric, statistics.mean, statistics.std);
         }
+        study_design_ratios_text(&mut text, summary, variant);
     }
     text
+}
+
+/// `table` with every line indented by `indent` and a final line break.
+fn indented(text: &mut String, indent: &str, table: &str) {
+    for line in table.lines() {
+        let _ = writeln!(text, "{indent}{line}");
+    }
+}
+
+/// The design static effects of a study, one row per output, code and sense.
+fn study_design_effects_text(text: &mut String, design: &StudyDesignEffects) {
+    let _ = writeln!(
+        text,
+        "design static effects (code live loads on the influence surfaces, carriageway y = {} to {} m):",
+        design.carriageway_y_m[0], design.carriageway_y_m[1]
+    );
+    let mut rows = Vec::new();
+    for (name, output) in &design.outputs {
+        for code in &output.codes {
+            for (sense, effect) in [("max", &code.maximum), ("min", &code.minimum)] {
+                rows.push(vec![
+                    name.clone(),
+                    output.unit.clone(),
+                    code.code.name().to_string(),
+                    sense.to_string(),
+                    number(Some(effect.static_effect)),
+                    number(Some(effect.with_allowance)),
+                    effect.loaded_lanes.to_string(),
+                ]);
+            }
+        }
+    }
+    let header = ["output", "unit", "code", "sense", "static", "with allowance", "lanes"];
+    indented(text, "  ", &aligned(&header, &rows));
+}
+
+/// One variant's dynamic extremes over the design effects, one row per output, code and sense
+/// with a design effect (a sense whose design effect is zero has no ratios and no row).
+fn study_design_ratios_text(text: &mut String, summary: &StudySummary, variant: &VariantSummary) {
+    let mut rows = Vec::new();
+    let mut without = 0;
+    for (name, output) in &variant.outputs {
+        for code in output.design_loads.iter().flatten() {
+            for (sense, ratios) in [("max", &code.maximum), ("min", &code.minimum)] {
+                let Some(r) = ratios else {
+                    without += 1;
+                    continue;
+                };
+                rows.push(vec![
+                    name.clone(),
+                    code.code.name().to_string(),
+                    sense.to_string(),
+                    number(Some(r.over_static.mean)),
+                    number(Some(r.over_static.p95)),
+                    number(Some(r.over_static.max)),
+                    number(Some(r.over_with_allowance.max)),
+                    format!("{} of {} ({})", r.exceedances, r.samples, number(Some(r.exceedance_fraction))),
+                ]);
+            }
+        }
+    }
+    if summary.design_loads.is_none() || rows.len() + without == 0 {
+        return;
+    }
+    let _ = writeln!(
+        text,
+        "  dynamic extreme / design static effect over the samples (exceeding: beyond the effect with allowance):"
+    );
+    let header = ["output", "code", "sense", "mean", "p95", "max", "max / with allowance", "exceeding"];
+    if !rows.is_empty() {
+        indented(text, "    ", &aligned(&header, &rows));
+    }
+    if without > 0 {
+        let _ = writeln!(text, "    ({without} output/code/sense combinations have a zero design effect: no ratios)");
+    }
 }
 
 /// The first warning of each case of a comparison that has any, and how many more its

@@ -97,7 +97,7 @@ fn summaries(name: &str) -> (Value, Value, Value) {
     for job in 0..study.job_count() {
         rows.push_str(&study.csv_row(&study.run_job(&bridge, job).unwrap()));
     }
-    let study_summary = study.summarize(&rows).unwrap();
+    let study_summary = study.summarize(&rows, None).unwrap();
 
     let comparison = hashi_engine::compare::load_comparison(&directory.join("comparison.toml")).unwrap();
     let cases = comparison

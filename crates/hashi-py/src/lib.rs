@@ -24,6 +24,7 @@ use hashi_engine::progress::{Control, Observer, Phase, Progress};
 use hashi_engine::road::{GenerateRequest, ProfileSpectrum, analyse_samples};
 use hashi_engine::spectra::analyse_signal;
 use hashi_engine::study::{Study, StudyError, load_study};
+use hashi_engine::study_design::StudyDesignEffects;
 use hashi_engine::transit_run::{PreparedBridge, RunError, RunOutcome, prepare_bridge_observed, run_transit};
 use hashi_engine::vehicle::{VehicleDescribeError, VehicleDescription, VehicleSource, describe_vehicle};
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};
@@ -113,7 +114,10 @@ fn study_error(py: Python<'_>, error: StudyError, context: &Path, cancel: Option
             PyErr::from_type(kind, format!("sample {sample}, variant `{variant}`: {text}"))
         }
         error @ StudyError::Value { .. } => InputError::new_err(format!("{}: {error}", context.display())),
-        error @ StudyError::Rows { .. } => HashiError::new_err(format!("{}: {error}", context.display())),
+        error @ (StudyError::Rows { .. }
+        | StudyError::DesignLoads(_)
+        | StudyError::NoDesignEffects
+        | StudyError::OtherDesignEffects(_)) => HashiError::new_err(format!("{}: {error}", context.display())),
     }
 }
 
@@ -973,14 +977,20 @@ fn run_jobs(
     range: std::ops::Range<u64>,
     threads: Option<usize>,
     progress: Option<Py<PyAny>>,
-) -> PyResult<String> {
-    if range.is_empty() {
-        return Ok(String::new());
+    with_design: bool,
+) -> PyResult<(String, Option<StudyDesignEffects>)> {
+    if range.is_empty() && !(with_design && study.design_loads.is_some()) {
+        return Ok((String::new(), None));
     }
     let mut observer = PyObserver::new(progress);
-    // The engine's own run (the same as `hashi mcs`): rows in job order, `Samples` progress.
-    let outcome = py.detach(|| -> Result<String, JobsFailure> {
+    // The engine's own run (the same as `hashi mcs`): rows in job order, `Samples` progress;
+    // the design effects (when asked for) before the jobs, as `hashi mcs` computes them.
+    let outcome = py.detach(|| -> Result<(String, Option<StudyDesignEffects>), JobsFailure> {
         let bridge = prepare_bridge_observed(&study.scenario, &mut observer).map_err(JobsFailure::Run)?;
+        let design = if with_design { study.design_effects(&bridge).map_err(JobsFailure::Study)? } else { None };
+        if range.is_empty() {
+            return Ok((String::new(), design));
+        }
         let mut rows = String::new();
         let result = study.run_rows(&bridge, range, 0, threads.unwrap_or(0), &mut observer, |_, row| {
             rows.push_str(&row);
@@ -988,7 +998,7 @@ fn run_jobs(
         });
         match result {
             Ok(report) if report.stopped => Err(JobsFailure::Run(RunError::Cancelled { phase: Phase::Samples })),
-            Ok(_) => Ok(rows),
+            Ok(_) => Ok((rows, design)),
             Err(RunnerError::Job { error, .. }) => Err(JobsFailure::Study(error)),
             Err(RunnerError::Sink { error, .. }) => match error {},
             Err(error @ RunnerError::ThreadPool { .. }) => Err(JobsFailure::Pool(error.to_string())),
@@ -1040,12 +1050,14 @@ fn resume_study(
     threads: usize,
     plots: bool,
     observer: &mut PyObserver,
-) -> Result<String, ResumeFailure> {
+) -> Result<(String, Option<StudyDesignEffects>), ResumeFailure> {
     use hashi_output::study_folder::write_study_results;
     use hashi_output::study_run::{Existing, StudyFolder, StudyRunError};
     let failure = |error: StudyRunError| match error {
         StudyRunError::Prepare { source, .. } => ResumeFailure::Jobs(JobsFailure::Run(*source)),
-        StudyRunError::Job { source, .. } => ResumeFailure::Jobs(JobsFailure::Study(source)),
+        StudyRunError::Job { source, .. } | StudyRunError::DesignLoads { source, .. } => {
+            ResumeFailure::Jobs(JobsFailure::Study(source))
+        }
         StudyRunError::Threads(message) => ResumeFailure::Jobs(JobsFailure::Pool(message)),
         StudyRunError::Cancelled { .. } => {
             ResumeFailure::Jobs(JobsFailure::Run(RunError::Cancelled { phase: Phase::Samples }))
@@ -1055,9 +1067,10 @@ fn resume_study(
     };
     let mut folder = StudyFolder::claim(directory, study, Shard::WHOLE, Existing::Resume, observer).map_err(failure)?;
     folder.run_remaining(study, |_| threads, observer).map_err(failure)?;
+    let design = folder.design_effects(study, observer).map_err(failure)?;
     let text = folder.rows().map_err(failure)?;
-    write_study_results(directory, study, &text, plots).map_err(io_failure)?;
-    Ok(text)
+    write_study_results(directory, study, &text, design.as_ref(), plots).map_err(io_failure)?;
+    Ok((text, design))
 }
 
 /// Why a study's jobs did not all run.
@@ -1133,8 +1146,9 @@ impl PyStudy {
         plots: bool,
     ) -> PyResult<PyStudyResult> {
         let Some(directory) = resume_dir else {
-            let rows = run_jobs(py, &self.inner, 0..self.inner.job_count(), threads, progress)?;
-            return Ok(PyStudyResult { study: self.inner.clone(), text: self.inner.csv_header() + &rows });
+            let (rows, design) = run_jobs(py, &self.inner, 0..self.inner.job_count(), threads, progress, true)?;
+            let text = self.inner.csv_header() + &rows;
+            return Ok(PyStudyResult { study: self.inner.clone(), text, design });
         };
         let mut observer = PyObserver::new(progress);
         let study = &self.inner;
@@ -1144,12 +1158,12 @@ impl PyStudy {
         {
             return Err(error);
         }
-        let text = outcome.map_err(|error| match error {
+        let (text, design) = outcome.map_err(|error| match error {
             ResumeFailure::Jobs(error) => jobs_error(py, study, error, observer.error.take()),
             ResumeFailure::Refused(message) => HashiError::new_err(message),
             ResumeFailure::Io(error) => os_error(error),
         })?;
-        Ok(PyStudyResult { study: self.inner.clone(), text })
+        Ok(PyStudyResult { study: self.inner.clone(), text, design })
     }
 
     /// Runs shard `index` of `count` (1-based; the jobs `hashi mcs --shard index/count` runs)
@@ -1167,7 +1181,7 @@ impl PyStudy {
             return Err(PyValueError::new_err(format!("shard {index}/{count}: expected 1 <= index <= count")));
         }
         let jobs = Shard { index, count }.jobs(self.inner.job_count());
-        let rows = run_jobs(py, &self.inner, jobs, threads, progress)?;
+        let (rows, _) = run_jobs(py, &self.inner, jobs, threads, progress, false)?;
         Ok((self.fingerprint(), self.inner.csv_header() + &rows))
     }
 
@@ -1215,7 +1229,9 @@ impl PyStudy {
             parts.push((index, text));
         }
         let merged = study.merge_shard_rows(count, &parts).map_err(|error| HashiError::new_err(error.to_string()))?;
-        Ok(PyStudyResult { study: Arc::new(study), text: merged })
+        // A study with [design_loads]: its design effects on the bridge, prepared here once.
+        let (_, design) = run_jobs(py, &study, 0..0, None, None, true)?;
+        Ok(PyStudyResult { study: Arc::new(study), text: merged, design })
     }
 
     fn __repr__(&self) -> String {
@@ -1233,6 +1249,8 @@ impl PyStudy {
 struct PyStudyResult {
     study: Arc<Study>,
     text: String,
+    /// The study's design effects (`None` without `[design_loads]`).
+    design: Option<StudyDesignEffects>,
 }
 
 #[pymethods]
@@ -1291,7 +1309,10 @@ impl PyStudyResult {
     /// the statistics, fits, code exceedance probabilities and reliability indices).
     #[getter]
     fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let summary = self.study.summarize(&self.text).map_err(|error| HashiError::new_err(error.to_string()))?;
+        let summary = self
+            .study
+            .summarize(&self.text, self.design.as_ref())
+            .map_err(|error| HashiError::new_err(error.to_string()))?;
         json_to_python(py, &summary)
     }
 
@@ -1307,7 +1328,7 @@ impl PyStudyResult {
     /// `plots`, plots/. What an earlier study left there is replaced.
     #[pyo3(signature = (directory, plots = true))]
     fn write(&self, py: Python<'_>, directory: PathBuf, plots: bool) -> PyResult<()> {
-        py.detach(|| write_study(&directory, &self.study, &self.text, plots)).map_err(os_error)
+        py.detach(|| write_study(&directory, &self.study, &self.text, self.design.as_ref(), plots)).map_err(os_error)
     }
 
     fn __repr__(&self) -> String {
@@ -1324,7 +1345,13 @@ fn cannot_write(path: &Path, error: std::io::Error) -> WriteError {
     Box::new(std::io::Error::new(error.kind(), format!("cannot write {}: {error}", path.display())))
 }
 
-fn write_study(directory: &Path, study: &Study, text: &str, plots: bool) -> Result<(), WriteError> {
+fn write_study(
+    directory: &Path,
+    study: &Study,
+    text: &str,
+    design: Option<&StudyDesignEffects>,
+    plots: bool,
+) -> Result<(), WriteError> {
     use hashi_output::study_folder::{STUDY_OWNED, shard_record, write_study_results};
     use hashi_output::writers::write_atomically;
     let _lock = hashi_output::output_folder::FolderLock::acquire(directory)?;
@@ -1335,7 +1362,7 @@ fn write_study(directory: &Path, study: &Study, text: &str, plots: bool) -> Resu
     let path = directory.join("shard.json");
     let rendered = serde_json::to_string_pretty(&record)?;
     write_atomically(&path, rendered.as_bytes()).map_err(|error| cannot_write(&path, error))?;
-    write_study_results(directory, study, text, plots)?;
+    write_study_results(directory, study, text, design, plots)?;
     Ok(())
 }
 
