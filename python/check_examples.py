@@ -70,9 +70,15 @@ def main():
         print(f"FAIL examples/expected.json: figures without a kind among {sorted(kinds)}: {unknown}")
         sys.exit(1)
     failures = 0
+    # Several figures of one example share its command: it runs once, and each figure is read
+    # from that run's JSON (the commands are deterministic, so a second run would print the same).
+    runs = {}
     for example in listing["examples"]:
         command = [hashi, example["arguments"][0], str(ROOT / "examples" / example["file"]), *example["arguments"][1:]]
-        result = subprocess.run(command, capture_output=True, text=True, check=False)
+        key = tuple(command)
+        if key not in runs:
+            runs[key] = subprocess.run(command, capture_output=True, text=True, check=False)
+        result = runs[key]
         if result.returncode != 0:
             print(f"FAIL [{example['kind']}] {example['file']}: exit {result.returncode}\n{result.stderr}")
             failures += 1
@@ -98,7 +104,7 @@ def main():
         print(f"FAIL [invariant] running levels: {problem}")
     print(f"running levels: {checked} summaries checked (vl_max_db >= vl_db, MTVV >= RMS), {len(problems)} problems")
     total = len(listing["examples"])
-    print(f"examples: {total - failures} passed, {failures} failed")
+    print(f"examples: {total - failures} passed, {failures} failed ({len(runs)} commands run)")
     sys.exit(1 if failures or problems else 0)
 
 
