@@ -8,8 +8,10 @@
 //! variant removed its target), then per scenario output `<name>_dif` (DIF = 1 + ΔY/|Y_st|),
 //! `<name>_impact_factor` (Y_dyn/Y_st − 1), `<name>_dynamic_extreme` (m, m/s, m/s² or N, up
 //! positive; for displacements and reactions in the direction of the static extreme) and
-//! `<name>_static_extreme` (m or N), then per tyre `<vehicle>_<tyre>_dlc`. An empty field is
-//! a value that does not exist (e.g. the DIF of an acceleration).
+//! `<name>_static_extreme` (m or N) and, for the outputs of the study file's `[design_loads]`
+//! only, `<name>_max_dynamic` and `<name>_min_dynamic` (the largest and smallest dynamic value,
+//! output's unit; [`crate::study_design`]), then per tyre `<vehicle>_<tyre>_dlc`. An empty field
+//! is a value that does not exist (e.g. the DIF of an acceleration).
 //! Rows are written and read through the `csv` crate (one record a line; see `samples_csv`).
 //!
 //! `deterministic` (value). Variables are independent.

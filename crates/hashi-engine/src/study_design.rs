@@ -188,9 +188,9 @@ pub struct CodeDesignRatios {
 pub struct DesignLoadsError {
     /// The output.
     pub output: String,
-    /// Why.
+    /// Why (boxed: a run error is large).
     #[source]
-    pub error: InfluenceError,
+    pub error: Box<InfluenceError>,
 }
 
 /// The design effects of the codes of `design` on each of its outputs of `scenario` on its
@@ -205,7 +205,7 @@ pub fn study_design_effects(
     let mut outputs = BTreeMap::new();
     for output in &design.outputs {
         let outcome = design_loads(bridge, scenario, output, design.spacing_m, &design.codes, None)
-            .map_err(|error| DesignLoadsError { output: output.clone(), error })?;
+            .map_err(|error| DesignLoadsError { output: output.clone(), error: Box::new(error) })?;
         let report = outcome.report;
         outputs.insert(
             output.clone(),

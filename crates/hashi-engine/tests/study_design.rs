@@ -315,6 +315,7 @@ fn bad_study_design_loads_are_located() {
         ("[design_loads]\ncodes = [\"lm1\"]\noutputs = [\"quarter\"]\n", "design_loads.outputs[0]", "not an assessed"),
         ("[design_loads]\ncodes = [\"lm1\"]\noutputs = []\n", "design_loads.outputs", "at least one output"),
         ("[design_loads]\ncodes = [\"lm1\"]\nspacing_m = 0.0\n", "design_loads.spacing_m", "positive length"),
+        ("[design_loads]\ncodes = [\"lm1\"]\nspacing_m = 1e-6\n", "design_loads.spacing_m", "at least 0.01 m"),
     ] {
         let text = format!("{base}{table}");
         let error = parse_study(&path, &text).expect_err(table);

@@ -54,7 +54,8 @@
 //! [design_loads]                    # optional: code live loads beside the samples' extremes
 //! codes = ["hl93", "lm1", "jshb"]   # as `hashi influence --code` (at least one)
 //! outputs = ["P1"]                  # default: the assessment's outputs (each must be one)
-//! spacing_m = 0.1                   # stations of the influence surfaces along the bridge (m)
+//! spacing_m = 0.1                   # stations of the influence surfaces along the bridge (m,
+//!                                   # at least 0.01)
 //! ```
 //!
 //! `[design_loads]` places the codes' live loads on each named output's influence surface once
@@ -129,6 +130,11 @@ pub struct StudyDesignLoadsInput {
 /// default `--spacing`.
 pub const DEFAULT_DESIGN_SPACING_M: f64 = 0.1;
 
+/// The finest spacing a study file may ask for (m): the surface holds a station every spacing
+/// along the bridge on every lateral row, so a spacing near zero would ask for more memory
+/// than any machine has (1 cm already samples a 100 m bridge 10,000 times a row).
+pub const MIN_DESIGN_SPACING_M: f64 = 0.01;
+
 /// A validated `[design_loads]` of a study file: which code live loads are placed on which
 /// outputs' influence surfaces (where and with which factors is the scenario's `[design_loads]`,
 /// [`crate::design_loads::DesignLoads`]).
@@ -138,7 +144,7 @@ pub struct StudyDesignLoads {
     pub codes: Vec<DesignCodeChoice>,
     /// The outputs, each an assessed output, each once.
     pub outputs: Vec<String>,
-    /// The largest spacing of the surfaces' stations along the bridge (m, > 0).
+    /// The largest spacing of the surfaces' stations along the bridge (m, ≥ [`MIN_DESIGN_SPACING_M`]).
     pub spacing_m: f64,
 }
 
@@ -978,11 +984,12 @@ fn design_loads(
     };
     let spacing_m = match input.spacing_m {
         None => DEFAULT_DESIGN_SPACING_M,
-        Some(spacing) if spacing.is_finite() && spacing > 0.0 => spacing,
+        Some(spacing) if spacing.is_finite() && spacing >= MIN_DESIGN_SPACING_M => spacing,
         Some(spacing) => {
-            return Err(
-                context.error("design_loads.spacing_m", format!("must be a positive length (m), got {spacing}"))
-            );
+            return Err(context.error(
+                "design_loads.spacing_m",
+                format!("must be a positive length of at least {MIN_DESIGN_SPACING_M} m, got {spacing}"),
+            ));
         }
     };
     Ok(StudyDesignLoads { codes: input.codes.clone(), outputs, spacing_m })
