@@ -576,3 +576,60 @@ fn quoted_names_round_trip_through_samples_csv_and_resume() {
         assert_eq!(read(&out.join(name)), read(&whole.join(name)), "resumed {name}");
     }
 }
+
+/// Issue 20 item 3 through `hashi mcs`: a study file's `[design_loads]` (HL-93 and LM1 on the
+/// mid-span deflection and the entrance bearing's reaction, a 3.6 m carriageway in the
+/// scenario) gives the design effects and each variant's ratios in `summary.json`, the table
+/// printed and the report; the summary is the same for one run, two shards merged and a
+/// resume of the finished folder (each of which computes the design effects on its own
+/// prepared bridge). A code that cannot be placed (HL-93 on a 2 m carriageway, narrower than a
+/// lane) fails before any job runs.
+#[test]
+fn a_study_with_design_loads_summarises_them_alike_when_run_merged_and_resumed() {
+    let directory = scratch("design-loads");
+    let scenario = |carriageway: &str| format!("{SCENARIO}\n[design_loads]\ncarriageway_y_m = {carriageway}\n");
+    std::fs::write(directory.join("scenario.toml"), scenario("[-1.8, 1.8]")).unwrap();
+    let design = "[design_loads]\ncodes = [\"hl93\", \"lm1\"]\noutputs = [\"midspan\", \"entrance_bearing\"]\n";
+    let study = directory.join("study.toml");
+    std::fs::write(&study, format!("{}{design}", study_text(3))).unwrap();
+
+    let whole = directory.join("whole");
+    let printed = run_ok(&["mcs", text(&study), "--out", text(&whole), "--threads", "1"]);
+    let printed = String::from_utf8_lossy(&printed.stdout);
+    assert!(printed.contains("design static effects") && printed.contains("dynamic extreme / design static effect"));
+    let summary = read(&whole.join("summary.json"));
+    let json: serde_json::Value = serde_json::from_str(&summary).unwrap();
+    let effects = &json["design_loads"]["outputs"];
+    assert_eq!(effects["midspan"]["unit"], "m");
+    assert_eq!(effects["entrance_bearing"]["codes"][1]["code"], "lm1");
+    assert!(effects.get("quarter").is_none(), "only the outputs asked for");
+    let ratios = &json["variants"][0]["outputs"]["midspan"]["design_loads"][0];
+    assert_eq!(ratios["code"], "hl93");
+    assert!(ratios["maximum"].is_null() && ratios["minimum"]["samples"] == 3, "{ratios}");
+    assert!(json["variants"][0]["outputs"]["quarter"].get("design_loads").is_none());
+    let header = read(&whole.join("samples.csv")).lines().next().unwrap().to_string();
+    assert!(header.contains("midspan_min_dynamic") && !header.contains("quarter_min_dynamic"), "{header}");
+
+    let parts: Vec<PathBuf> = (1..=2).map(|i| directory.join(format!("part{i}"))).collect();
+    for (i, part) in parts.iter().enumerate() {
+        run_ok(&["mcs", text(&study), "--out", text(part), "--shard", &format!("{}/2", i + 1), "--threads", "1"]);
+    }
+    let merged = directory.join("merged");
+    run_ok(&["mcs", "merge", text(&parts[0]), text(&parts[1]), "--out", text(&merged)]);
+    let strip = |s: &str| s.lines().filter(|l| !l.contains("\"study\":")).collect::<Vec<_>>().join("\n");
+    assert_eq!(strip(&read(&merged.join("summary.json"))), strip(&summary));
+    run_ok(&["mcs", text(&study), "--out", text(&whole), "--resume"]);
+    assert_eq!(read(&whole.join("summary.json")), summary);
+    run_ok(&["report", text(&whole)]);
+    let report = read(&whole.join("report.html"));
+    assert!(report.contains("id=\"design-effects\"") && report.contains("id=\"variant-0-design\""));
+
+    std::fs::write(directory.join("scenario.toml"), scenario("[-1.0, 1.0]")).unwrap();
+    let narrow = directory.join("narrow");
+    let refused = hashi(&["mcs", text(&study), "--out", text(&narrow), "--threads", "1"]);
+    assert!(!refused.status.success());
+    let message = String::from_utf8_lossy(&refused.stderr);
+    assert!(message.contains("design loads on output `midspan`"), "{message}");
+    let rows = read(&narrow.join("samples.csv"));
+    assert_eq!(rows.lines().count(), 1, "no job ran before the design loads failed: {rows}");
+}

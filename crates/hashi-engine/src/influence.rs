@@ -20,6 +20,7 @@ use hashi_core::live_loads::{
 use hashi_input::scenario::{Quantity, Scenario, ScenarioOutput, quantity_unit, sanitised_name};
 use serde::Serialize;
 
+use crate::progress::{Observer, Phase, Silent};
 use crate::transit_run::{OutputSummary, PreparedBridge, RunError, StaticResponse, static_response};
 
 /// One tyre track: the line at a constant y.
@@ -529,7 +530,28 @@ pub fn design_loads(
     codes: &[DesignCodeChoice],
     transit: Option<&OutputSummary>,
 ) -> Result<DesignLoadsOutcome, InfluenceError> {
+    design_loads_observed(bridge, scenario, output, spacing_m, codes, transit, &mut Silent)
+}
+
+/// [`design_loads`] reporting to `observer` after the surface is sampled and after each code
+/// is placed ([`Phase::StaticSolutions`], `done` codes of `total`); the observer can cancel
+/// between them ([`RunError::Cancelled`] inside [`InfluenceError::Run`]).
+pub fn design_loads_observed(
+    bridge: &PreparedBridge,
+    scenario: &Scenario,
+    output: &str,
+    spacing_m: f64,
+    codes: &[DesignCodeChoice],
+    transit: Option<&OutputSummary>,
+    observer: &mut dyn Observer,
+) -> Result<DesignLoadsOutcome, InfluenceError> {
+    let total = Some(codes.len() as u64);
+    let step = |observer: &mut dyn Observer, done: usize| {
+        crate::progress::report(observer, Phase::StaticSolutions, done as u64, total)
+            .map_err(|phase| InfluenceError::Run(RunError::Cancelled { phase }))
+    };
     let (definition, surface) = sampled_surface(bridge, scenario, output, spacing_m)?;
+    step(observer, 0)?;
     let loads = &scenario.design_loads;
     let transit = transit.map(TransitFigures::from);
     let mut records = Vec::with_capacity(codes.len());
@@ -538,6 +560,7 @@ pub fn design_loads(
         let design = design_effects(&surface, &model, loads.lateral_step_m)
             .map_err(|error| InfluenceError::LiveLoad { code: model.name(), error })?;
         records.push(code_record(*choice, &design, transit.as_ref()));
+        step(observer, records.len())?;
     }
     let quantity = definition.quantity.name();
     let units =

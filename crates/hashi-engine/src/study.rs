@@ -1285,8 +1285,19 @@ impl Study {
     /// prepared bridge), computed once per study ([`study_design_effects`]); `None` for a study
     /// without `[design_loads]`.
     pub fn design_effects(&self, bridge: &PreparedBridge) -> Result<Option<StudyDesignEffects>, StudyError> {
+        self.design_effects_observed(bridge, &mut crate::progress::Silent)
+    }
+
+    /// [`Study::design_effects`] reporting to `observer` after each code on each output
+    /// ([`Phase::StaticSolutions`]); a cancel is [`StudyError::DesignLoads`] holding
+    /// [`RunError::Cancelled`].
+    pub fn design_effects_observed(
+        &self,
+        bridge: &PreparedBridge,
+        observer: &mut dyn Observer,
+    ) -> Result<Option<StudyDesignEffects>, StudyError> {
         let Some(design) = &self.design_loads else { return Ok(None) };
-        study_design_effects(bridge, &self.scenario, design)
+        study_design_effects(bridge, &self.scenario, design, observer)
             .map(Some)
             .map_err(|error| StudyError::DesignLoads(Box::new(error)))
     }

@@ -27,7 +27,10 @@ use hashi_input::scenario::Scenario;
 use hashi_input::study_file::StudyDesignLoads;
 use serde::{Deserialize, Serialize};
 
-use crate::influence::{CodeDesignRecord, DesignEffectRecord, InfluenceError, TRANSVERSAL_MODEL, design_loads};
+use crate::influence::{
+    CodeDesignRecord, DesignEffectRecord, InfluenceError, TRANSVERSAL_MODEL, design_loads_observed,
+};
+use crate::progress::{Observer, Progress};
 use crate::transit_run::PreparedBridge;
 
 /// The non-exceedance probability of the percentile reported beside the mean and the largest.
@@ -197,15 +200,26 @@ pub struct DesignLoadsError {
 /// prepared `bridge`: each output's influence surface sampled once (stations every
 /// `design.spacing_m` at most along, the lateral step of the scenario's `[design_loads]`
 /// across) and every code placed on it for the worst effect ([`design_loads`]).
+///
+/// Reports to `observer` after each code on each output
+/// ([`crate::progress::Phase::StaticSolutions`], `done` of outputs × codes), which can cancel
+/// between them (`RunError::Cancelled` inside the error).
 pub fn study_design_effects(
     bridge: &PreparedBridge,
     scenario: &Scenario,
     design: &StudyDesignLoads,
+    observer: &mut dyn Observer,
 ) -> Result<StudyDesignEffects, DesignLoadsError> {
     let mut outputs = BTreeMap::new();
-    for output in &design.outputs {
-        let outcome = design_loads(bridge, scenario, output, design.spacing_m, &design.codes, None)
-            .map_err(|error| DesignLoadsError { output: output.clone(), error: Box::new(error) })?;
+    let codes = design.codes.len() as u64;
+    let total = Some(design.outputs.len() as u64 * codes);
+    for (index, output) in design.outputs.iter().enumerate() {
+        let before = index as u64 * codes;
+        let mut overall =
+            |progress: Progress| observer.report(Progress { done: before + progress.done, total, ..progress });
+        let outcome =
+            design_loads_observed(bridge, scenario, output, design.spacing_m, &design.codes, None, &mut overall)
+                .map_err(|error| DesignLoadsError { output: output.clone(), error: Box::new(error) })?;
         let report = outcome.report;
         outputs.insert(
             output.clone(),

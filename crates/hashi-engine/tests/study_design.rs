@@ -335,3 +335,38 @@ fn bad_study_design_loads_are_located() {
     let error = parse_study(&path, &text).expect_err("fixed table");
     assert!(error.to_string().contains("`design_loads` is fixed in a study"), "{error}");
 }
+
+/// The design effects report their progress (static solutions: after the surface of each
+/// output and after each code, `done` of outputs × codes, ending at the total) and stop at the
+/// first report when the observer cancels, as a cancelled run.
+#[test]
+fn the_design_effects_report_progress_and_can_be_cancelled() {
+    use hashi_engine::influence::InfluenceError;
+    use hashi_engine::progress::{Control, Phase, Progress};
+    use hashi_engine::transit_run::RunError;
+    let study = study_in("progress", 1.0, &STUDY.replace("samples = 20", "samples = 1"));
+    let bridge = prepare_bridge(&study.scenario).unwrap();
+    let mut reports: Vec<Progress> = Vec::new();
+    study
+        .design_effects_observed(&bridge, &mut |progress: Progress| {
+            reports.push(progress);
+            Control::Continue
+        })
+        .unwrap()
+        .unwrap();
+    assert!(reports.iter().all(|p| p.phase == Phase::StaticSolutions && p.total == Some(6)), "{reports:?}");
+    let done: Vec<u64> = reports.iter().map(|p| p.done).collect();
+    assert_eq!(done, [0, 1, 2, 3, 3, 4, 5, 6]);
+    let error = study.design_effects_observed(&bridge, &mut |_: Progress| Control::Cancel).unwrap_err();
+    match error {
+        StudyError::DesignLoads(error) => {
+            assert_eq!(error.output, "midspan");
+            assert!(
+                matches!(*error.error, InfluenceError::Run(RunError::Cancelled { phase: Phase::StaticSolutions })),
+                "{}",
+                error.error
+            );
+        }
+        other => panic!("{other}"),
+    }
+}

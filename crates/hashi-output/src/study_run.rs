@@ -206,9 +206,16 @@ pub struct StudyFolder {
     _lock: FolderLock,
 }
 
-/// The design effects of `study` on its prepared `bridge` ([`Study::design_effects`]).
-fn design_effects(study: &Study, bridge: &PreparedBridge) -> Result<Option<StudyDesignEffects>, StudyRunError> {
-    study.design_effects(bridge).map_err(|source| StudyRunError::DesignLoads { path: study.path.clone(), source })
+/// The design effects of `study` on its prepared `bridge` ([`Study::design_effects_observed`],
+/// reporting to `observer`).
+fn design_effects(
+    study: &Study,
+    bridge: &PreparedBridge,
+    observer: &mut dyn Observer,
+) -> Result<Option<StudyDesignEffects>, StudyRunError> {
+    study
+        .design_effects_observed(bridge, observer)
+        .map_err(|source| StudyRunError::DesignLoads { path: study.path.clone(), source })
 }
 
 /// Prepares the study's bridge (assembly, modes, static counterparts), reporting to `observer`.
@@ -308,8 +315,8 @@ impl StudyFolder {
     }
 
     /// The study's design effects ([`Study::design_effects`], `None` for a study without
-    /// `[design_loads]`), computed once on the folder's prepared bridge (prepared here,
-    /// reporting to `observer`, if no resume or run has prepared it).
+    /// `[design_loads]`), computed once on the folder's prepared bridge (prepared here if no
+    /// resume or run has prepared it), reporting to `observer`.
     pub fn design_effects(
         &mut self,
         study: &Study,
@@ -325,7 +332,7 @@ impl StudyFolder {
             Some(bridge) => bridge,
             None => prepare_study_bridge(study, observer)?,
         };
-        let design = design_effects(study, &bridge);
+        let design = design_effects(study, &bridge, observer);
         self.bridge = Some(bridge);
         let design = design?;
         self.design = Some(design.clone());
@@ -442,7 +449,7 @@ pub fn merge_shards(shards: &[PathBuf], observer: &mut dyn Observer) -> Result<M
     // A few rows run again (the study's first, last and one between): an edited result is refused.
     let bridge = prepare_study_bridge(&study, observer)?;
     study.recompute_shard_rows(&bridge, count, &texts).map_err(located)?;
-    let design = design_effects(&study, &bridge)?;
+    let design = design_effects(&study, &bridge, observer)?;
     Ok(MergedShards { study, rows, design })
 }
 

@@ -16,6 +16,7 @@ use hashi_engine::core::montecarlo::{RunnerError, Shard};
 use hashi_engine::core::road::{IsoClass, TrackCorrelation};
 use hashi_engine::core::signal::FrequencyWeighting;
 use hashi_engine::core::vehicle::PRESETS;
+use hashi_engine::influence::InfluenceError;
 use hashi_engine::input::error::InputError as EngineInputError;
 use hashi_engine::input::model_file::{ValidatedModel, load_model_file};
 use hashi_engine::input::scenario::{Scenario, parse_scenario};
@@ -114,10 +115,19 @@ fn study_error(py: Python<'_>, error: StudyError, context: &Path, cancel: Option
             PyErr::from_type(kind, format!("sample {sample}, variant `{variant}`: {text}"))
         }
         error @ StudyError::Value { .. } => InputError::new_err(format!("{}: {error}", context.display())),
-        error @ (StudyError::Rows { .. }
-        | StudyError::DesignLoads(_)
-        | StudyError::NoDesignEffects
-        | StudyError::OtherDesignEffects(_)) => HashiError::new_err(format!("{}: {error}", context.display())),
+        // The design loads' static solutions fail (or are cancelled) as a run does.
+        StudyError::DesignLoads(error) => {
+            let hashi_engine::study_design::DesignLoadsError { output, error } = *error;
+            match *error {
+                InfluenceError::Run(run) => run_error(py, run, context, cancel),
+                other => {
+                    HashiError::new_err(format!("{}: design loads on output `{output}`: {other}", context.display()))
+                }
+            }
+        }
+        error @ (StudyError::Rows { .. } | StudyError::NoDesignEffects | StudyError::OtherDesignEffects(_)) => {
+            HashiError::new_err(format!("{}: {error}", context.display()))
+        }
     }
 }
 
@@ -987,7 +997,11 @@ fn run_jobs(
     // the design effects (when asked for) before the jobs, as `hashi mcs` computes them.
     let outcome = py.detach(|| -> Result<(String, Option<StudyDesignEffects>), JobsFailure> {
         let bridge = prepare_bridge_observed(&study.scenario, &mut observer).map_err(JobsFailure::Run)?;
-        let design = if with_design { study.design_effects(&bridge).map_err(JobsFailure::Study)? } else { None };
+        let design = if with_design {
+            study.design_effects_observed(&bridge, &mut observer).map_err(JobsFailure::Study)?
+        } else {
+            None
+        };
         if range.is_empty() {
             return Ok((String::new(), design));
         }
