@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import os
 import pickle
+import re
 import signal
 import threading
 import time
@@ -13,7 +14,7 @@ import numpy as np
 import pytest
 
 import hashi
-from conftest import STUDY, cli, small_study
+from conftest import EXAMPLES, STUDY, cli, small_study
 
 
 @pytest.fixture(scope="module")
@@ -119,3 +120,25 @@ def test_study_input_error(tmp_path):
     with pytest.raises(hashi.InputError) as caught:
         hashi.Study.load(bad)
     assert "missing.toml" in str(caught.value)
+
+
+def test_design_loads_study_equals_the_cli(hashi_bin, tmp_path):
+    """A study file with [design_loads] (examples/kim2003-ch4-design-loads-mcs.toml, 3
+    samples): the design effects and each variant's ratios in Study.run's summary, in
+    Study.merge's and in a resumed folder's are those of `hashi mcs`'s summary.json."""
+    text = (EXAMPLES / "kim2003-ch4-design-loads-mcs.toml").read_text()
+    text = re.sub(r"(?m)^samples = \d+", "samples = 3", text)
+    text = re.sub(r'(?m)^scenario = "', f'scenario = "{EXAMPLES}/', text)
+    study_file = tmp_path / "study.toml"
+    study_file.write_text(text)
+    out = tmp_path / "cli"
+    cli(hashi_bin, "mcs", str(study_file), "--out", str(out), "--no-plots")
+    expected = json.loads((out / "summary.json").read_text())
+    assert expected["design_loads"]["outputs"]["midspan_moment"]["codes"][0]["code"] == "hl93"
+    ratios = expected["variants"][0]["outputs"]["midspan_moment"]["design_loads"][0]
+    assert ratios["maximum"]["samples"] == 3 and ratios["minimum"] is None
+    study = hashi.Study.load(study_file)
+    assert study.run(threads=2).summary == expected
+    merged = hashi.Study.merge([task() for task in study.shards(2)])
+    assert merged.summary == expected
+    assert study.run(resume_dir=out, plots=False).summary == expected
