@@ -451,10 +451,21 @@ fn solve_supernode<S: faer::traits::pulp::Simd, const W: usize>(
         }
     }
     for (r, target) in pattern.iter().enumerate() {
-        let mut sum = [0.0; W];
-        for (j, solved) in top.iter().enumerate() {
-            add_product_lanes(simd, &mut sum, block[j * ld + c + r], solved);
+        // Σ_j L[r, j] y_j in ACCUMULATORS interleaved partial sums (independent chains of
+        // fused multiply-adds), added in a fixed order.
+        let mut sums = [[0.0; W]; ACCUMULATORS];
+        let mut chunks = top.chunks_exact(ACCUMULATORS);
+        let mut j = 0;
+        for rows in &mut chunks {
+            for (k, (sum, solved)) in sums.iter_mut().zip(rows).enumerate() {
+                add_product_lanes(simd, sum, block[(j + k) * ld + c + r], solved);
+            }
+            j += ACCUMULATORS;
         }
+        for (k, solved) in chunks.remainder().iter().enumerate() {
+            add_product_lanes(simd, &mut sums[k], block[(j + k) * ld + c + r], solved);
+        }
+        let sum = combine_lanes(simd, &sums);
         subtract_lanes(simd, &mut below[*target - offset], &sum);
     }
 }
@@ -473,19 +484,70 @@ fn transpose_solve_supernode<S: faer::traits::pulp::Simd, const W: usize>(
     let c = top.len();
     for (j, row) in top.iter_mut().enumerate() {
         let column = &block[j * ld + c..(j + 1) * ld];
-        let mut sum = [0.0; W];
-        for (value, source) in column.iter().zip(pattern) {
-            add_product_lanes(simd, &mut sum, *value, &below[*source - offset]);
+        // Σ_r L[r, j] y_r over the pattern in interleaved partial sums (see solve_supernode).
+        let mut sums = [[0.0; W]; ACCUMULATORS];
+        let mut values = column.chunks_exact(ACCUMULATORS);
+        let mut sources = pattern.chunks_exact(ACCUMULATORS);
+        for (value_chunk, source_chunk) in (&mut values).zip(&mut sources) {
+            for (sum, (value, source)) in sums.iter_mut().zip(value_chunk.iter().zip(source_chunk)) {
+                add_product_lanes(simd, sum, *value, &below[*source - offset]);
+            }
         }
+        for (sum, (value, source)) in sums.iter_mut().zip(values.remainder().iter().zip(sources.remainder())) {
+            add_product_lanes(simd, sum, *value, &below[*source - offset]);
+        }
+        let sum = combine_lanes(simd, &sums);
         subtract_lanes(simd, row, &sum);
     }
     for j in (0..c).rev() {
         let column = &block[j * ld..j * ld + c];
         let (row, later) = top[j..].split_first_mut().expect("j < c");
-        for (solved, value) in later.iter().zip(&column[j + 1..]) {
-            subtract_product_lanes(simd, row, *value, solved);
+        let mut sums = [[0.0; W]; ACCUMULATORS];
+        let mut solved_chunks = later.chunks_exact(ACCUMULATORS);
+        let mut value_chunks = column[j + 1..].chunks_exact(ACCUMULATORS);
+        for (solved_chunk, value_chunk) in (&mut solved_chunks).zip(&mut value_chunks) {
+            for (sum, (solved, value)) in sums.iter_mut().zip(solved_chunk.iter().zip(value_chunk)) {
+                add_product_lanes(simd, sum, *value, solved);
+            }
         }
+        for (sum, (solved, value)) in
+            sums.iter_mut().zip(solved_chunks.remainder().iter().zip(value_chunks.remainder()))
+        {
+            add_product_lanes(simd, sum, *value, solved);
+        }
+        let sum = combine_lanes(simd, &sums);
+        subtract_lanes(simd, row, &sum);
         divide_lanes(simd, row, column[j]);
+    }
+}
+
+/// Partial sums per dot product in the row-major solves: independent chains of fused
+/// multiply-adds instead of one chain that waits on each result (measured on the 36,475-equation
+/// grillage, one thread, three interleaved pairs of runs: the operator 4-10 % faster; the solves
+/// are mostly limited by the scattered row accesses, not by this latency).
+const ACCUMULATORS: usize = 4;
+
+/// (s₀ + s₁) + (s₂ + s₃), lane by lane.
+#[inline(always)]
+fn combine_lanes<S: faer::traits::pulp::Simd, const W: usize>(simd: S, sums: &[[f64; W]; ACCUMULATORS]) -> [f64; W] {
+    let mut low = sums[0];
+    add_lanes(simd, &mut low, &sums[1]);
+    let mut high = sums[2];
+    add_lanes(simd, &mut high, &sums[3]);
+    add_lanes(simd, &mut low, &high);
+    low
+}
+
+/// y ← y + x, lane by lane.
+#[inline(always)]
+fn add_lanes<S: faer::traits::pulp::Simd, const W: usize>(simd: S, y: &mut [f64; W], x: &[f64; W]) {
+    let (head, tail) = S::as_mut_simd_f64s(y);
+    let (x_head, x_tail) = S::as_simd_f64s(x);
+    for (y, x) in head.iter_mut().zip(x_head) {
+        *y = simd.add_f64s(*y, *x);
+    }
+    for (y, x) in tail.iter_mut().zip(x_tail) {
+        *y += *x;
     }
 }
 
@@ -585,10 +647,16 @@ pub fn transpose_product(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Mat<f64> {
     total
 }
 
-/// Y ← Y + α A C for tall Y and A (same rows), in fixed row chunks with sequential kernels
-/// (bitwise the same for any thread count).
+/// Y ← Y + α A C for tall Y and A (same rows) and a small C, in fixed row chunks of
+/// [`ROW_CHUNK`] with sequential kernels (bitwise the same for any thread count).
+///
+/// Each chunk's product is formed transposed, P = α Cᵀ A_chunkᵀ (b × rows, b = C's columns),
+/// and then added: with the thin Cᵀ on the left the kernel streams the tall A once, where
+/// Y += A C with the tall operand on the left ran a third slower (measured: 9.4 against
+/// 14.5 ms for 36,475 × 300 times 300 × 8 on one core of this machine).
 pub fn add_product(y: MatMut<'_, f64>, a: MatRef<'_, f64>, c: MatRef<'_, f64>, alpha: f64) {
     use rayon::prelude::*;
+    let c_transposed = c.transpose().to_owned();
     let mut pieces: Vec<(usize, MatMut<'_, f64>)> = Vec::new();
     let mut rest = y;
     let mut start = 0;
@@ -599,9 +667,23 @@ pub fn add_product(y: MatMut<'_, f64>, a: MatRef<'_, f64>, c: MatRef<'_, f64>, a
         rest = tail;
     }
     pieces.push((start, rest));
-    pieces.into_par_iter().for_each(|(start, piece)| {
+    pieces.into_par_iter().for_each(|(start, mut piece)| {
         let rows = piece.nrows();
-        faer::linalg::matmul::matmul(piece, faer::Accum::Add, a.subrows(start, rows), c, alpha, Par::Seq);
+        let mut product = Mat::<f64>::zeros(c.ncols(), rows);
+        faer::linalg::matmul::matmul(
+            product.as_mut(),
+            faer::Accum::Replace,
+            c_transposed.as_ref(),
+            a.subrows(start, rows).transpose(),
+            alpha,
+            Par::Seq,
+        );
+        for j in 0..piece.ncols() {
+            let row = product.as_ref().row(j);
+            for (i, value) in piece.rb_mut().col_mut(j).iter_mut().enumerate() {
+                *value += row[i];
+            }
+        }
     });
 }
 
