@@ -634,8 +634,6 @@ fn finish(
     cut: Option<f64>,
 ) -> Result<EigenSolution, EigenError> {
     let mut raw = raw;
-    let (max_relative_residual, max_orthonormality_error) =
-        normalise_and_check(stiffness, mass, &raw.eigenvalues, &mut raw.shapes);
     let sturm_shift = match cut {
         Some(cut) => cut,
         None => {
@@ -657,8 +655,14 @@ fn finish(
             }
         }
     };
-    let count_below_shift =
-        if raw.eigenvalues.is_empty() && cut.is_none() { 0 } else { count_below(stiffness, mass, sturm_shift)? };
+    // The Sylvester count and the normalisation and checks are independent: on two or more
+    // threads they run side by side (neither result depends on it).
+    let check_inertia = !(raw.eigenvalues.is_empty() && cut.is_none());
+    let ((max_relative_residual, max_orthonormality_error), count_below_shift) = rayon::join(
+        || normalise_and_check(stiffness, mass, &raw.eigenvalues, &mut raw.shapes),
+        || if check_inertia { count_below(stiffness, mass, sturm_shift) } else { Ok(0) },
+    );
+    let count_below_shift = count_below_shift?;
     let computed_below = raw.eigenvalues.iter().filter(|l| **l < sturm_shift).count()
         + raw.next_eigenvalue.filter(|l| *l < sturm_shift).map_or(0, |_| 1);
     if count_below_shift != computed_below {
