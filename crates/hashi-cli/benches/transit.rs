@@ -55,22 +55,6 @@ fn main() {
     .build()
     .expect("valid bridge");
     let system = assemble(&bridge.model).expect("valid model");
-    let start = Instant::now();
-    let options =
-        EigenOptions { selection: ModeSelection::Lowest(400), method: EigenMethod::Lanczos, ..Default::default() };
-    let modes = solve_eigen(system.stiffness.as_ref(), system.mass.as_ref(), &options).expect("eigen");
-    let eigen_400 = start.elapsed().as_secs_f64();
-    let options =
-        EigenOptions { selection: ModeSelection::Lowest(200), method: EigenMethod::Lanczos, ..Default::default() };
-    let eigen_200 = best_of(1, || {
-        solve_eigen(system.stiffness.as_ref(), system.mass.as_ref(), &options).expect("eigen");
-    });
-    println!(
-        "bridge: {} equations; eigen-analysis: 200 modes {eigen_200:.3} s, 400 modes {eigen_400:.3} s (up to {:.1} Hz)",
-        system.dofs.equation_count(),
-        modes.circular_frequencies().last().copied().unwrap_or(0.0) / (2.0 * std::f64::consts::PI)
-    );
-
     let positions: Vec<f64> = bridge.axis_nodes.iter().map(|n| bridge.model.position(*n)[0]).collect();
     let truck = TransitVehicle::from_assembled(
         &hashi_core::vehicle::assemble(&hashi_core::vehicle::preset("kim2003-three-axle").expect("preset"))
@@ -89,6 +73,28 @@ fn main() {
         },
     ];
     let road = Surface::new(Profile::flat(-150.0, 250.0, 0.01, 2).expect("profile"), &bumps, None).expect("road");
+    // HASHI_BENCH_LONG_ONLY=1: only the 100,000-step, 800-mode transit, so that the process's
+    // peak memory is that run's (its eigen-analysis included).
+    if std::env::var("HASHI_BENCH_LONG_ONLY").is_ok_and(|v| v == "1") {
+        long_transit(&bridge, &system, &positions, &truck, &road);
+        return;
+    }
+    let start = Instant::now();
+    let options =
+        EigenOptions { selection: ModeSelection::Lowest(400), method: EigenMethod::Lanczos, ..Default::default() };
+    let modes = solve_eigen(system.stiffness.as_ref(), system.mass.as_ref(), &options).expect("eigen");
+    let eigen_400 = start.elapsed().as_secs_f64();
+    let options =
+        EigenOptions { selection: ModeSelection::Lowest(200), method: EigenMethod::Lanczos, ..Default::default() };
+    let eigen_200 = best_of(1, || {
+        solve_eigen(system.stiffness.as_ref(), system.mass.as_ref(), &options).expect("eigen");
+    });
+    println!(
+        "bridge: {} equations; eigen-analysis: 200 modes {eigen_200:.3} s, 400 modes {eigen_400:.3} s (up to {:.1} Hz)",
+        system.dofs.equation_count(),
+        modes.circular_frequencies().last().copied().unwrap_or(0.0) / (2.0 * std::f64::consts::PI)
+    );
+
     let steps = 2000;
     println!("transit: {steps} steps of 1 ms; times are the best of {repeats}");
     println!(
@@ -163,11 +169,24 @@ fn main() {
         seconds / sprung_steps as f64 * 1e6
     );
 
+    long_transit(&bridge, &system, &positions, &truck, &road);
+}
+
+/// A 100,000-step transit of one truck at 800 modes that records ten projections, with the
+/// memory its result holds and the process's peak resident memory.
+fn long_transit(
+    bridge: &hashi_core::bridges::BeamBridge,
+    system: &hashi_core::fem::AssembledSystem,
+    positions: &[f64],
+    truck: &TransitVehicle,
+    road: &Surface,
+) {
     // 100,000 steps at 800 modes, recording ten projections.
     let options_800 =
         EigenOptions { selection: ModeSelection::Lowest(800), method: EigenMethod::Lanczos, ..Default::default() };
     let modes_800 = solve_eigen(system.stiffness.as_ref(), system.mass.as_ref(), &options_800).expect("eigen");
-    let deck_800 = BeamDeck::new(&bridge.axis_nodes, &positions, &system.dofs, modes_800.shapes.as_ref());
+    println!("800-mode eigen-analysis done; peak resident memory so far {}", peak_resident_memory());
+    let deck_800 = BeamDeck::new(&bridge.axis_nodes, positions, &system.dofs, modes_800.shapes.as_ref());
     let modal_800 =
         ModalProperties { circular_frequencies: modes_800.circular_frequencies(), damping_ratios: vec![0.02; 800] };
     let projections: Vec<Projection> = (0..10)
@@ -183,7 +202,7 @@ fn main() {
     let result = simulate_recorded(
         &deck_800,
         &modal_800,
-        Some(&road),
+        Some(road),
         &slow,
         &options,
         Recorder::Projections(&projections),
