@@ -360,7 +360,7 @@ pub(crate) fn iterate(
             }
             if active >= needed && converged[..needed].iter().all(|c| *c) {
                 let selection: Vec<usize> = (0..needed).collect();
-                return Ok(assemble(transform, basis, &state, &pairs, &selection, capacity));
+                return Ok(assemble(transform, basis, state, pairs, &selection, capacity));
             }
             if full {
                 let converged_wanted = converged[..needed].iter().filter(|c| **c).count();
@@ -491,13 +491,15 @@ fn rotate_in_place(basis: MatMut<'_, f64>, s: MatRef<'_, f64>) {
 }
 
 /// The converged pairs: the locked ones and the selected active Ritz pairs, most wanted first.
-/// Consumes the basis: the Ritz vectors are formed in its columns (no second n × k array), sorted
-/// there, and the basis is cut down to them.
+/// Consumes the basis, the state and the Ritz pairs: the Ritz vectors are formed in the basis's
+/// columns (no second n × k array) and sorted there; T and the Ritz pairs are freed before the
+/// basis is cut down to them (a copy of the kept columns, so that the basis's memory is
+/// returned), which keeps the peak to the basis plus the kept columns.
 fn assemble(
     transform: &Transform<'_>,
     mut basis: Mat<f64>,
-    state: &State,
-    pairs: &RitzPairs,
+    state: State,
+    pairs: RitzPairs,
     selection: &[usize],
     capacity: usize,
 ) -> Krylov {
@@ -505,9 +507,13 @@ fn assemble(
     let active = state.filled - locked;
     let s = Mat::<f64>::from_fn(active, selection.len(), |row, column| pairs.vectors[(row, selection[column])]);
     rotate_in_place(basis.as_mut().subcols_mut(locked, active), s.as_ref());
+    drop(s);
     let count = locked + selection.len();
-    let mut theta: Vec<f64> = state.locked_theta.clone();
+    let State { locked_theta, projected, applications, restarts, .. } = state;
+    drop(projected);
+    let mut theta: Vec<f64> = locked_theta;
     theta.extend(selection.iter().map(|i| pairs.theta[*i]));
+    drop(pairs);
     // Most wanted first (locked values are not ordered against the active ones). Ties keep
     // their order (stable sort), so the result is deterministic.
     let mut order: Vec<usize> = (0..theta.len()).collect();
@@ -516,13 +522,7 @@ fn assemble(
     // Keep only the Ritz vectors: a fresh allocation, so that the basis's memory is returned.
     let vectors = basis.as_ref().subcols(0, count).to_owned();
     drop(basis);
-    Krylov {
-        theta: order.iter().map(|i| theta[*i]).collect(),
-        vectors,
-        applications: state.applications,
-        restarts: state.restarts,
-        capacity,
-    }
+    Krylov { theta: order.iter().map(|i| theta[*i]).collect(), vectors, applications, restarts, capacity }
 }
 
 /// X[:, j] ← X[:, order[j]] for every j (`order` a permutation), in place, cycle by cycle with
@@ -742,11 +742,12 @@ fn ritz_pairs(
     last_block: usize,
 ) -> Result<RitzPairs, EigenError> {
     let m = projected.nrows();
-    let (values, vectors_ascending) = symmetric_eigen_sequential(projected)?;
+    let (values, mut vectors) = symmetric_eigen_sequential(projected)?;
     let mut order: Vec<usize> = (0..m).rev().collect();
     order.sort_by(|a, b| transform.key(values[*b]).total_cmp(&transform.key(values[*a])));
     let theta: Vec<f64> = order.iter().map(|i| values[*i]).collect();
-    let vectors = Mat::<f64>::from_fn(m, m, |row, column| vectors_ascending[(row, order[column])]);
+    // Most wanted first, in place (no second m × m array).
+    permute_columns(vectors.as_mut(), &order);
     let b = last_r.ncols();
     let residuals = (0..m)
         .map(|column| {
