@@ -51,7 +51,11 @@ fn run_case(case: &str, solve: &str) {
         write_matrix_market(&directory.join("K.mtx"), system.stiffness.as_ref(), case).expect("write K");
         write_matrix_market(&directory.join("M.mtx"), system.mass.as_ref(), case).expect("write M");
     }
-    let selection = if solve == SOLVES[0] { ModeSelection::Lowest(200) } else { ModeSelection::UpToFrequency(100.0) };
+    let selection = match solve {
+        "200" => ModeSelection::Lowest(200),
+        "100hz" => ModeSelection::UpToFrequency(100.0),
+        other => panic!("HASHI_BENCH_SOLVE = {other:?}: expected one of {SOLVES:?}"),
+    };
     let options = EigenOptions { selection, method: EigenMethod::Lanczos, ..Default::default() };
     let cpu_start = cpu_seconds();
     let start = Instant::now();

@@ -523,8 +523,8 @@ fn transpose_solve_supernode<S: faer::traits::pulp::Simd, const W: usize>(
 
 /// Partial sums per dot product in the row-major solves: independent chains of fused
 /// multiply-adds instead of one chain that waits on each result (measured on the 36,475-equation
-/// grillage, one thread, three interleaved pairs of runs: the operator 4-10 % faster; the solves
-/// are mostly limited by the scattered row accesses, not by this latency).
+/// grillage, one thread, three interleaved pairs of runs: the operator 4-10 % faster, so this
+/// latency is only a small part of what the solves wait on).
 const ACCUMULATORS: usize = 4;
 
 /// (s₀ + s₁) + (s₂ + s₃), lane by lane.
